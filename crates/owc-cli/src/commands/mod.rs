@@ -1,0 +1,6 @@
+/// `owc check`.
+pub mod check;
+/// `owc columns`.
+pub mod columns;
+/// `owc run`.
+pub mod run;

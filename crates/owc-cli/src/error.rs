@@ -1,0 +1,33 @@
+//! The error type of the command line.
+
+use std::path::PathBuf;
+
+/// What can fail in `owc`: the engine, or writing the results.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The engine refused the input or failed to solve.
+    #[error(transparent)]
+    Engine(#[from] owc_core::Error),
+    /// A result file could not be written.
+    #[error("{}: cannot write: {source}", path.display())]
+    Write {
+        /// The file or folder.
+        path: PathBuf,
+        /// The operating-system error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Writing to the terminal failed.
+    #[error("cannot write to the terminal: {0}")]
+    Terminal(#[from] std::io::Error),
+}
+
+impl CliError {
+    /// 2 for bad input, 1 for anything else.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Engine(e) if e.is_input_error() => 2,
+            _ => 1,
+        }
+    }
+}

@@ -1,0 +1,588 @@
+//! Case files (docs/CASE_FORMAT.md): a serde mirror of the TOML, then a validated conversion
+//! into domain types. Every error names the file, the field and the rule broken.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Matrix3, Vector4};
+use serde::Deserialize;
+
+use crate::assembly::Model;
+use crate::device::{Body, Chamber, Device, PowerTakeOff};
+use crate::dof::Dof;
+use crate::environment::{self, Environment};
+use crate::error::{Error, Result};
+use crate::frequency::FrequencyDomainOptions;
+use crate::hydro::{table, HydroDatabase, DEFAULT_SYMMETRY_TOLERANCE};
+use crate::waves;
+
+/// The TOML document as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// Name and description.
+    #[serde(default)]
+    pub case: CaseSection,
+    /// Water and air.
+    pub environment: EnvironmentSection,
+    /// Regular waves.
+    pub waves: WavesSection,
+    /// Where the coefficients come from.
+    pub hydrodynamics: HydrodynamicsSection,
+    /// The hull.
+    pub body: BodySection,
+    /// The air chamber.
+    pub chamber: ChamberSection,
+    /// The turbine or orifice.
+    pub pto: PtoSection,
+    /// What to solve.
+    #[serde(default)]
+    pub solve: SolveSection,
+}
+
+/// `[case]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSection {
+    /// Short name of the case.
+    pub name: Option<String>,
+    /// Where the numbers come from.
+    pub description: Option<String>,
+}
+
+/// `[environment]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSection {
+    /// Water depth h, m.
+    pub water_depth_m: f64,
+    /// Water density ρ, kg/m³ (default 1000).
+    pub water_density_kg_m3: Option<f64>,
+    /// Gravity g, m/s² (default 9.81).
+    pub gravity_m_s2: Option<f64>,
+    /// Air density ρ_air, kg/m³ (default 1.225).
+    pub air_density_kg_m3: Option<f64>,
+    /// Atmospheric pressure p_atm, Pa (default 101325).
+    pub atmospheric_pressure_pa: Option<f64>,
+}
+
+/// `[waves]`: exactly one of `omega_rad_s`, `periods_s`, `table_frequencies`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WavesSection {
+    /// Regular wave height H, m.
+    pub height_m: f64,
+    /// Reference width B of the device for the incident power, m.
+    pub reference_width_m: f64,
+    /// Wave frequencies ω, rad/s, strictly increasing.
+    pub omega_rad_s: Option<Vec<f64>>,
+    /// Wave periods T, s, strictly increasing.
+    pub periods_s: Option<Vec<f64>>,
+    /// Use every frequency of the hydrodynamic table.
+    pub table_frequencies: Option<bool>,
+}
+
+/// `[hydrodynamics]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydrodynamicsSection {
+    /// Path of the table file, relative to the case file.
+    pub table: String,
+    /// Tolerance of the A and B symmetry check, relative (default 0.05).
+    pub symmetry_tolerance: Option<f64>,
+}
+
+/// `[body]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySection {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Centre of gravity [x, z], m.
+    pub centre_of_gravity_m: [f64; 2],
+    /// Pitch moment of inertia about the centre of gravity, kg·m².
+    pub pitch_inertia_kg_m2: f64,
+    /// Mooring stiffness 3×3 on (surge, heave, pitch), SI (default zero).
+    pub mooring_stiffness: Option<[[f64; 3]; 3]>,
+}
+
+/// `[chamber]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChamberSection {
+    /// Inner free-surface area S_w, m².
+    pub free_surface_area_m2: f64,
+    /// x of the free-surface centroid, m (default 0).
+    pub centroid_x_m: Option<f64>,
+    /// Mean air volume V0, m³.
+    pub air_volume_m3: f64,
+    /// Chamber water depth l for the seed's coefficients, m.
+    pub water_depth_m: f64,
+    /// Compressible air (default true).
+    pub compressible: Option<bool>,
+    /// Ratio of specific heats γ (default 1.4).
+    pub adiabatic_index: Option<f64>,
+    /// Force per unit pressure f_p on (surge, heave, pitch, piston), m², m², m³, m²
+    /// (default S_w (0, 1, −x_c, −1)).
+    pub pressure_force_vector_m2: Option<[f64; 4]>,
+}
+
+/// `[pto]`.
+#[derive(Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PtoSection {
+    /// Q = G p.
+    LinearTurbine {
+        /// G, m³/(s·Pa).
+        conductance_m3_s_pa: f64,
+    },
+    /// Q = C_d A_o sign(p) √(2|p|/ρ_air).
+    Orifice {
+        /// C_d, dimensionless.
+        discharge_coefficient: f64,
+        /// A_o, m².
+        area_m2: f64,
+    },
+}
+
+/// `[solve]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolveSection {
+    /// Models to solve, `sdof` and/or `mdof` (default both).
+    pub models: Option<Vec<String>>,
+    /// Fixed-point tolerance of the orifice describing function (default 1e-10).
+    pub describing_function_tolerance: Option<f64>,
+    /// Iteration cap of the describing function (default 200).
+    pub maximum_describing_function_iterations: Option<usize>,
+}
+
+/// A validated case, ready to solve.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// File the case came from.
+    pub path: PathBuf,
+    /// Case name (file stem if not given).
+    pub name: String,
+    /// Water and air.
+    pub environment: Environment,
+    /// Regular wave height H, m.
+    pub wave_height_m: f64,
+    /// Reference width B, m.
+    pub reference_width_m: f64,
+    /// Wave frequencies ω, rad/s.
+    pub omega_rad_s: Vec<f64>,
+    /// Hydrodynamic coefficients.
+    pub hydrodynamics: HydroDatabase,
+    /// The device.
+    pub device: Device,
+    /// Models to solve.
+    pub models: Vec<Model>,
+    /// Frequency-domain solver options.
+    pub frequency_domain: FrequencyDomainOptions,
+}
+
+impl Case {
+    /// Reads, parses and validates a case file (and the table it references).
+    pub fn from_file(path: &Path) -> Result<Case> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Case::from_toml_str(&text, path)
+    }
+
+    /// Parses and validates case text; `path` names the file and anchors relative table paths.
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Case> {
+        let file: CaseFile = toml::from_str(text).map_err(|e| Error::Parse {
+            file: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Case::from_case_file(file, path)
+    }
+
+    /// Validates a parsed document.
+    pub fn from_case_file(file: CaseFile, path: &Path) -> Result<Case> {
+        let check = Checker { path };
+        let env = &file.environment;
+        let environment = Environment {
+            water_depth_m: check.positive("environment.water_depth_m", env.water_depth_m, "m")?,
+            water_density_kg_m3: check.positive(
+                "environment.water_density_kg_m3",
+                env.water_density_kg_m3
+                    .unwrap_or(environment::WATER_DENSITY_KG_M3),
+                "kg/m³",
+            )?,
+            gravity_m_s2: check.positive(
+                "environment.gravity_m_s2",
+                env.gravity_m_s2.unwrap_or(environment::GRAVITY_M_S2),
+                "m/s²",
+            )?,
+            air_density_kg_m3: check.positive(
+                "environment.air_density_kg_m3",
+                env.air_density_kg_m3
+                    .unwrap_or(environment::AIR_DENSITY_KG_M3),
+                "kg/m³",
+            )?,
+            atmospheric_pressure_pa: check.positive(
+                "environment.atmospheric_pressure_pa",
+                env.atmospheric_pressure_pa
+                    .unwrap_or(environment::ATMOSPHERIC_PRESSURE_PA),
+                "Pa",
+            )?,
+        };
+
+        let hydro = &file.hydrodynamics;
+        let symmetry_tolerance = check.positive(
+            "hydrodynamics.symmetry_tolerance",
+            hydro
+                .symmetry_tolerance
+                .unwrap_or(DEFAULT_SYMMETRY_TOLERANCE),
+            "(relative)",
+        )?;
+        let table_path = path.parent().unwrap_or(Path::new("")).join(&hydro.table);
+        let hydrodynamics = table::read_table(&table_path, symmetry_tolerance)?;
+        for (field, case_value, table_value, unit) in [
+            (
+                "environment.water_depth_m",
+                environment.water_depth_m,
+                hydrodynamics.metadata.water_depth_m,
+                "m",
+            ),
+            (
+                "environment.water_density_kg_m3",
+                environment.water_density_kg_m3,
+                hydrodynamics.metadata.water_density_kg_m3,
+                "kg/m³",
+            ),
+            (
+                "environment.gravity_m_s2",
+                environment.gravity_m_s2,
+                hydrodynamics.metadata.gravity_m_s2,
+                "m/s²",
+            ),
+        ] {
+            if let Some(t) = table_value {
+                if ((case_value - t) / t).abs() > 1e-9 {
+                    return Err(check.invalid(
+                        field,
+                        format!("{case_value} {unit} differs from the {t} {unit} the table {} was computed for", table_path.display()),
+                    ));
+                }
+            }
+        }
+
+        let waves_section = &file.waves;
+        let wave_height_m = check.positive("waves.height_m", waves_section.height_m, "m")?;
+        let reference_width_m = check.positive(
+            "waves.reference_width_m",
+            waves_section.reference_width_m,
+            "m",
+        )?;
+        let omega_rad_s = check.frequencies(waves_section, &hydrodynamics)?;
+
+        let models = match &file.solve.models {
+            None => Model::ALL.to_vec(),
+            Some(names) => {
+                if names.is_empty() {
+                    return Err(check.invalid(
+                        "solve.models",
+                        "name at least one model (`sdof`, `mdof`)".into(),
+                    ));
+                }
+                let mut models = Vec::new();
+                for name in names {
+                    let model = Model::from_name(name).ok_or_else(|| {
+                        check.invalid(
+                            "solve.models",
+                            format!("unknown model `{name}`; expected `sdof` or `mdof`"),
+                        )
+                    })?;
+                    if models.contains(&model) {
+                        return Err(
+                            check.invalid("solve.models", format!("`{name}` is listed twice"))
+                        );
+                    }
+                    models.push(model);
+                }
+                models
+            }
+        };
+        for model in &models {
+            for dof in model.dofs() {
+                if hydrodynamics.dof_index(*dof).is_none() {
+                    return Err(check.invalid(
+                        "solve.models",
+                        format!(
+                            "model `{}` needs the {dof} DOF, which the table {} does not hold",
+                            model.name(),
+                            table_path.display()
+                        ),
+                    ));
+                }
+            }
+        }
+
+        let body_section = &file.body;
+        let [x_g, z_g] = body_section.centre_of_gravity_m;
+        let body = Body {
+            mass_kg: check.positive("body.mass_kg", body_section.mass_kg, "kg")?,
+            centre_of_gravity_m: [
+                check.finite("body.centre_of_gravity_m", x_g, "m")?,
+                check.finite("body.centre_of_gravity_m", z_g, "m")?,
+            ],
+            pitch_inertia_kg_m2: check.positive(
+                "body.pitch_inertia_kg_m2",
+                body_section.pitch_inertia_kg_m2,
+                "kg·m²",
+            )?,
+            mooring_stiffness: match body_section.mooring_stiffness {
+                None => Matrix3::zeros(),
+                Some(rows) => {
+                    let m = Matrix3::from_fn(|i, j| rows[i][j]);
+                    if m.iter().any(|v| !v.is_finite()) {
+                        return Err(check
+                            .invalid("body.mooring_stiffness", "entries must be finite".into()));
+                    }
+                    if (0..3).any(|i| m[(i, i)] < 0.0) {
+                        return Err(check.invalid(
+                            "body.mooring_stiffness",
+                            "diagonal entries must be ≥ 0".into(),
+                        ));
+                    }
+                    m
+                }
+            },
+        };
+
+        let chamber_section = &file.chamber;
+        let free_surface_area_m2 = check.positive(
+            "chamber.free_surface_area_m2",
+            chamber_section.free_surface_area_m2,
+            "m²",
+        )?;
+        let centroid_x_m = check.finite(
+            "chamber.centroid_x_m",
+            chamber_section.centroid_x_m.unwrap_or(0.0),
+            "m",
+        )?;
+        let compressible = chamber_section.compressible.unwrap_or(true);
+        let air_volume_m3 = if compressible {
+            check.positive("chamber.air_volume_m3", chamber_section.air_volume_m3, "m³")?
+        } else {
+            check.non_negative("chamber.air_volume_m3", chamber_section.air_volume_m3, "m³")?
+        };
+        let adiabatic_index = chamber_section
+            .adiabatic_index
+            .unwrap_or(environment::ADIABATIC_INDEX);
+        if !(adiabatic_index.is_finite() && adiabatic_index >= 1.0) {
+            return Err(check.invalid(
+                "chamber.adiabatic_index",
+                format!("must be ≥ 1 (1 isothermal, 1.4 isentropic air), got {adiabatic_index}"),
+            ));
+        }
+        let pressure_force_vector_m2 = match chamber_section.pressure_force_vector_m2 {
+            None => Chamber::default_pressure_force_vector(free_surface_area_m2, centroid_x_m),
+            Some(v) => {
+                if v.iter().any(|x| !x.is_finite()) || v[3] >= 0.0 {
+                    return Err(check.invalid(
+                        "chamber.pressure_force_vector_m2",
+                        "entries must be finite and the piston entry < 0 (pressure pushes the water down)".into(),
+                    ));
+                }
+                Vector4::from(v)
+            }
+        };
+        let chamber = Chamber {
+            free_surface_area_m2,
+            centroid_x_m,
+            air_volume_m3,
+            water_depth_m: check.positive(
+                "chamber.water_depth_m",
+                chamber_section.water_depth_m,
+                "m",
+            )?,
+            compressible,
+            adiabatic_index,
+            pressure_force_vector_m2,
+        };
+        if let Some(k) = hydrodynamics.dof_index(Dof::Piston) {
+            let table_stiffness = hydrodynamics.hydrostatic_stiffness[(k, k)];
+            let expected =
+                environment.water_density_kg_m3 * environment.gravity_m_s2 * free_surface_area_m2;
+            if ((table_stiffness - expected) / expected).abs() > 0.01 {
+                return Err(check.invalid(
+                    "chamber.free_surface_area_m2",
+                    format!(
+                        "the piston's hydrostatic stiffness in the table, {table_stiffness:.6} N/m, must equal ρ g S_w = {expected:.6} N/m within 1 %"
+                    ),
+                ));
+            }
+        }
+
+        let power_take_off = match file.pto {
+            PtoSection::LinearTurbine {
+                conductance_m3_s_pa,
+            } => PowerTakeOff::LinearTurbine {
+                conductance_m3_s_pa: check.non_negative(
+                    "pto.conductance_m3_s_pa",
+                    conductance_m3_s_pa,
+                    "m³/(s·Pa)",
+                )?,
+            },
+            PtoSection::Orifice {
+                discharge_coefficient,
+                area_m2,
+            } => {
+                if !(discharge_coefficient > 0.0 && discharge_coefficient <= 1.0) {
+                    return Err(check.invalid(
+                        "pto.discharge_coefficient",
+                        format!("must lie in (0, 1], got {discharge_coefficient}"),
+                    ));
+                }
+                PowerTakeOff::Orifice {
+                    discharge_coefficient,
+                    area_m2: check.positive("pto.area_m2", area_m2, "m²")?,
+                }
+            }
+        };
+
+        let defaults = FrequencyDomainOptions::default();
+        let frequency_domain = FrequencyDomainOptions {
+            describing_function_tolerance: check.positive(
+                "solve.describing_function_tolerance",
+                file.solve
+                    .describing_function_tolerance
+                    .unwrap_or(defaults.describing_function_tolerance),
+                "(relative)",
+            )?,
+            maximum_describing_function_iterations: match file
+                .solve
+                .maximum_describing_function_iterations
+            {
+                Some(0) => {
+                    return Err(check.invalid(
+                        "solve.maximum_describing_function_iterations",
+                        "must be ≥ 1".into(),
+                    ))
+                }
+                Some(n) => n,
+                None => defaults.maximum_describing_function_iterations,
+            },
+        };
+
+        let name = file.case.name.clone().unwrap_or_else(|| {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        });
+        Ok(Case {
+            path: path.to_path_buf(),
+            name,
+            environment,
+            wave_height_m,
+            reference_width_m,
+            omega_rad_s,
+            hydrodynamics,
+            device: Device {
+                body,
+                chamber,
+                power_take_off,
+            },
+            models,
+            frequency_domain,
+        })
+    }
+}
+
+/// Validation helpers that name the case file.
+struct Checker<'a> {
+    path: &'a Path,
+}
+
+impl Checker<'_> {
+    fn invalid(&self, field: &str, rule: String) -> Error {
+        Error::invalid(self.path, field, rule)
+    }
+
+    fn finite(&self, field: &str, value: f64, unit: &str) -> Result<f64> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.invalid(
+                field,
+                format!("must be a finite number of {unit}, got {value}"),
+            ))
+        }
+    }
+
+    fn positive(&self, field: &str, value: f64, unit: &str) -> Result<f64> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(field, format!("must be finite and > 0 {unit}, got {value}")))
+        }
+    }
+
+    fn non_negative(&self, field: &str, value: f64, unit: &str) -> Result<f64> {
+        if value.is_finite() && value >= 0.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(field, format!("must be finite and ≥ 0 {unit}, got {value}")))
+        }
+    }
+
+    fn frequencies(&self, waves_section: &WavesSection, hydro: &HydroDatabase) -> Result<Vec<f64>> {
+        let given = [
+            waves_section.omega_rad_s.is_some(),
+            waves_section.periods_s.is_some(),
+            waves_section.table_frequencies == Some(true),
+        ];
+        if given.iter().filter(|&&g| g).count() != 1 {
+            return Err(self.invalid(
+                "waves",
+                "give exactly one of `omega_rad_s`, `periods_s` or `table_frequencies = true`"
+                    .into(),
+            ));
+        }
+        let (field, values, unit): (&str, Vec<f64>, &str) =
+            if let Some(w) = &waves_section.omega_rad_s {
+                ("waves.omega_rad_s", w.clone(), "rad/s")
+            } else if let Some(t) = &waves_section.periods_s {
+                ("waves.periods_s", t.clone(), "s")
+            } else {
+                return Ok(hydro.omega_rad_s.clone());
+            };
+        if values.is_empty() {
+            return Err(self.invalid(field, "the list is empty".into()));
+        }
+        for (k, &v) in values.iter().enumerate() {
+            self.positive(field, v, unit)?;
+            if k > 0 && v <= values[k - 1] {
+                return Err(self.invalid(
+                    field,
+                    format!("values must be strictly increasing (no duplicates): {v} {unit} follows {} {unit}", values[k - 1]),
+                ));
+            }
+        }
+        let omega: Vec<f64> = if field == "waves.periods_s" {
+            values
+                .iter()
+                .map(|&t| waves::omega_from_period(t))
+                .collect()
+        } else {
+            values.clone()
+        };
+        let (lo, hi) = hydro.frequency_range();
+        // Periods converted to ω may miss a table end by rounding; allow 1e-12 relative.
+        let slack = 1e-12;
+        for (&w, &v) in omega.iter().zip(&values) {
+            if w < lo * (1.0 - slack) || w > hi * (1.0 + slack) {
+                return Err(self.invalid(
+                    field,
+                    format!("{v} {unit} (ω = {w:.6} rad/s) lies outside the hydrodynamic table's [{lo}, {hi}] rad/s; owc does not extrapolate"),
+                ));
+            }
+        }
+        Ok(omega.into_iter().map(|w| w.clamp(lo, hi)).collect())
+    }
+}

@@ -1,0 +1,93 @@
+//! The error type of `owc-core`: every failure of loading, validating or solving a case.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in the engine.
+///
+/// Input errors ([`Error::Read`], [`Error::Parse`], [`Error::Invalid`]) name the file, the field
+/// and the rule broken; solver errors carry the numbers that describe the failure.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read.
+    #[error("{}: cannot read: {source}", file.display())]
+    Read {
+        /// The file that could not be read.
+        file: PathBuf,
+        /// The operating-system error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A file is not well-formed (TOML or CSV syntax, unknown or missing fields).
+    #[error("{}: {message}", file.display())]
+    Parse {
+        /// The malformed file.
+        file: PathBuf,
+        /// What the parser said, with line and column where known.
+        message: String,
+    },
+    /// A value breaks a physical or structural rule.
+    #[error("{}: field `{field}`: {rule}", file.display())]
+    Invalid {
+        /// The file holding the value (`<memory>` for data built in code).
+        file: PathBuf,
+        /// The field, table entry or line at fault.
+        field: String,
+        /// The rule broken, with the offending value and its unit.
+        rule: String,
+    },
+    /// A frequency outside the hydrodynamic table was requested (no extrapolation).
+    #[error("ω = {omega_rad_s} rad/s lies outside the hydrodynamic table [{minimum_rad_s}, {maximum_rad_s}] rad/s")]
+    OutsideTable {
+        /// The requested frequency, rad/s.
+        omega_rad_s: f64,
+        /// The lowest table frequency, rad/s.
+        minimum_rad_s: f64,
+        /// The highest table frequency, rad/s.
+        maximum_rad_s: f64,
+    },
+    /// The orifice describing-function iteration did not reach its fixed point.
+    #[error("orifice describing function did not converge at ω = {omega_rad_s} rad/s after {iterations} iterations (relative residual {relative_residual:e})")]
+    DescribingFunctionNotConverged {
+        /// Wave frequency, rad/s.
+        omega_rad_s: f64,
+        /// Iterations made.
+        iterations: usize,
+        /// |G − G_eq| / G at the last iterate.
+        relative_residual: f64,
+    },
+    /// The coupled (n+1)×(n+1) frequency-domain system could not be solved.
+    #[error("the coupled frequency-domain system is singular at ω = {omega_rad_s} rad/s")]
+    SingularSystem {
+        /// Wave frequency, rad/s.
+        omega_rad_s: f64,
+    },
+}
+
+impl Error {
+    /// True for errors caused by the input (files, fields, values), false for solver failures.
+    pub fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            Error::Read { .. }
+                | Error::Parse { .. }
+                | Error::Invalid { .. }
+                | Error::OutsideTable { .. }
+        )
+    }
+
+    /// Shorthand for [`Error::Invalid`].
+    pub fn invalid(
+        file: impl Into<PathBuf>,
+        field: impl Into<String>,
+        rule: impl Into<String>,
+    ) -> Self {
+        Error::Invalid {
+            file: file.into(),
+            field: field.into(),
+            rule: rule.into(),
+        }
+    }
+}
+
+/// Result with the engine's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,419 @@
+//! The owc hydrodynamic table format (docs/HYDRO_TABLE.md): one CSV file, long layout.
+//!
+//! ```text
+//! # owc hydrodynamic table, format 1
+//! # water_depth_m = 0.75
+//! # source = …
+//! quantity,omega_rad_s,dof_i,dof_j,real,imag
+//! added_mass,3.0,surge,surge,87.6,0
+//! excitation,3.0,heave,,120.4,-3.1
+//! hydrostatic_stiffness,,heave,heave,1037.3,0
+//! ```
+//! Quantities: `added_mass`, `radiation_damping` (real), `excitation`,
+//! `excitation_from_negative_x` (complex), per frequency; `hydrostatic_stiffness`,
+//! `added_mass_infinite_frequency` (real) without a frequency. Units: SI, per the DOFs.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write as _;
+use std::path::Path;
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+use super::{HydroDatabase, TableMetadata};
+use crate::dof::Dof;
+use crate::error::{Error, Result};
+
+/// First line of every table file.
+pub const MAGIC_LINE: &str = "# owc hydrodynamic table, format 1";
+/// The CSV header row.
+pub const HEADER: [&str; 6] = ["quantity", "omega_rad_s", "dof_i", "dof_j", "real", "imag"];
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Quantity {
+    AddedMass,
+    RadiationDamping,
+    Excitation,
+    ExcitationFromNegativeX,
+    HydrostaticStiffness,
+    AddedMassInfiniteFrequency,
+}
+
+impl Quantity {
+    const ALL: [Quantity; 6] = [
+        Quantity::AddedMass,
+        Quantity::RadiationDamping,
+        Quantity::Excitation,
+        Quantity::ExcitationFromNegativeX,
+        Quantity::HydrostaticStiffness,
+        Quantity::AddedMassInfiniteFrequency,
+    ];
+    fn name(self) -> &'static str {
+        match self {
+            Quantity::AddedMass => "added_mass",
+            Quantity::RadiationDamping => "radiation_damping",
+            Quantity::Excitation => "excitation",
+            Quantity::ExcitationFromNegativeX => "excitation_from_negative_x",
+            Quantity::HydrostaticStiffness => "hydrostatic_stiffness",
+            Quantity::AddedMassInfiniteFrequency => "added_mass_infinite_frequency",
+        }
+    }
+    fn per_frequency(self) -> bool {
+        !matches!(
+            self,
+            Quantity::HydrostaticStiffness | Quantity::AddedMassInfiniteFrequency
+        )
+    }
+    fn is_vector(self) -> bool {
+        matches!(
+            self,
+            Quantity::Excitation | Quantity::ExcitationFromNegativeX
+        )
+    }
+}
+
+/// Key of one entry: quantity, frequency index, row DOF, column DOF (vectors: row only).
+type EntryKey = (Quantity, usize, Dof, Option<Dof>);
+
+/// Reads and checks a table file.
+pub fn read_table(path: &Path, symmetry_tolerance: f64) -> Result<HydroDatabase> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    let database = parse_table(&text, path)?;
+    database.check(path, symmetry_tolerance)?;
+    Ok(database)
+}
+
+/// Parses table text; `origin` names the file in messages. Does not run [`HydroDatabase::check`].
+pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
+    let invalid = |line: usize, field: &str, rule: String| {
+        Error::invalid(origin, format!("line {line}: {field}"), rule)
+    };
+    let mut lines = text.lines();
+    if lines.next().map(str::trim_end) != Some(MAGIC_LINE) {
+        return Err(Error::Parse {
+            file: origin.to_path_buf(),
+            message: format!("line 1: a hydrodynamic table starts with `{MAGIC_LINE}`"),
+        });
+    }
+    let mut metadata = TableMetadata::default();
+    let mut header_line = 0;
+    for (k, line) in text.lines().enumerate().skip(1) {
+        let Some(comment) = line.strip_prefix('#') else {
+            header_line = k + 1;
+            break;
+        };
+        let Some((key, value)) = comment.split_once('=') else {
+            continue;
+        };
+        let (key, value) = (key.trim(), value.trim());
+        let number = || -> Result<f64> {
+            value
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| {
+                    invalid(
+                        k + 1,
+                        key,
+                        format!("must be a finite number > 0, got `{value}`"),
+                    )
+                })
+        };
+        match key {
+            "water_depth_m" => metadata.water_depth_m = Some(number()?),
+            "water_density_kg_m3" => metadata.water_density_kg_m3 = Some(number()?),
+            "gravity_m_s2" => metadata.gravity_m_s2 = Some(number()?),
+            _ => metadata.notes.push((key.to_string(), value.to_string())),
+        }
+    }
+    if header_line == 0 {
+        return Err(Error::Parse {
+            file: origin.to_path_buf(),
+            message: "no CSV header row after the comments".into(),
+        });
+    }
+    let body: String = text
+        .lines()
+        .skip(header_line - 1)
+        .flat_map(|l| [l, "\n"])
+        .collect();
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .trim(csv::Trim::All)
+        .from_reader(body.as_bytes());
+    let header = reader.headers().map_err(|e| Error::Parse {
+        file: origin.to_path_buf(),
+        message: format!("line {header_line}: {e}"),
+    })?;
+    if header.iter().collect::<Vec<_>>() != HEADER {
+        return Err(Error::Parse {
+            file: origin.to_path_buf(),
+            message: format!("line {header_line}: header must be `{}`", HEADER.join(",")),
+        });
+    }
+
+    let mut frequencies: Vec<f64> = Vec::new();
+    let mut entries: BTreeMap<EntryKey, Complex64> = BTreeMap::new();
+    let mut dofs_seen: BTreeSet<Dof> = BTreeSet::new();
+    for (k, record) in reader.records().enumerate() {
+        let line = header_line + 1 + k;
+        let record = record.map_err(|e| Error::Parse {
+            file: origin.to_path_buf(),
+            message: format!("line {line}: {e}"),
+        })?;
+        let field = |i: usize| record.get(i).unwrap_or("");
+        let quantity = Quantity::ALL
+            .into_iter()
+            .find(|q| q.name() == field(0))
+            .ok_or_else(|| {
+                invalid(
+                    line,
+                    "quantity",
+                    format!(
+                        "unknown quantity `{}`; expected one of {}",
+                        field(0),
+                        Quantity::ALL.map(Quantity::name).join(", ")
+                    ),
+                )
+            })?;
+        let number = |i: usize, name: &str| -> Result<f64> {
+            let text = field(i);
+            if text.is_empty() && i == 5 {
+                return Ok(0.0);
+            }
+            text.parse::<f64>()
+                .map_err(|_| invalid(line, name, format!("`{text}` is not a number")))
+        };
+        let frequency_index = if quantity.per_frequency() {
+            let omega = number(1, "omega_rad_s")?;
+            if !(omega.is_finite() && omega > 0.0) {
+                return Err(invalid(
+                    line,
+                    "omega_rad_s",
+                    format!("frequencies must be finite and > 0 rad/s, got {omega}"),
+                ));
+            }
+            match frequencies.iter().position(|&w| w == omega) {
+                Some(index) => index,
+                None => {
+                    if let Some(&last) = frequencies.last() {
+                        if omega <= last {
+                            return Err(invalid(
+                                line,
+                                "omega_rad_s",
+                                format!(
+                                    "frequencies must appear in strictly increasing order: {omega} rad/s after {last} rad/s"
+                                ),
+                            ));
+                        }
+                    }
+                    frequencies.push(omega);
+                    frequencies.len() - 1
+                }
+            }
+        } else {
+            if !field(1).is_empty() {
+                return Err(invalid(
+                    line,
+                    "omega_rad_s",
+                    format!("{} takes no frequency", quantity.name()),
+                ));
+            }
+            0
+        };
+        let dof = |i: usize, name: &str| -> Result<Dof> {
+            Dof::from_name(field(i)).ok_or_else(|| {
+                invalid(
+                    line,
+                    name,
+                    format!(
+                        "unknown DOF `{}`; expected surge, heave, pitch or piston",
+                        field(i)
+                    ),
+                )
+            })
+        };
+        let dof_i = dof(2, "dof_i")?;
+        let dof_j = if quantity.is_vector() {
+            if !field(3).is_empty() {
+                return Err(invalid(
+                    line,
+                    "dof_j",
+                    format!("{} is a vector: leave dof_j empty", quantity.name()),
+                ));
+            }
+            None
+        } else {
+            Some(dof(3, "dof_j")?)
+        };
+        let real = number(4, "real")?;
+        let imag = number(5, "imag")?;
+        if !quantity.is_vector() && imag != 0.0 {
+            return Err(invalid(
+                line,
+                "imag",
+                format!("{} is real: imag must be 0 or empty", quantity.name()),
+            ));
+        }
+        dofs_seen.insert(dof_i);
+        dofs_seen.extend(dof_j);
+        if entries
+            .insert(
+                (quantity, frequency_index, dof_i, dof_j),
+                Complex64::new(real, imag),
+            )
+            .is_some()
+        {
+            return Err(invalid(
+                line,
+                "quantity",
+                format!(
+                    "duplicate entry for {} ({dof_i}{})",
+                    quantity.name(),
+                    dof_j.map(|d| format!(", {d}")).unwrap_or_default()
+                ),
+            ));
+        }
+    }
+
+    let dofs: Vec<Dof> = dofs_seen.into_iter().collect();
+    let n = dofs.len();
+    let missing = |quantity: Quantity, w: Option<f64>, i: Dof, j: Option<Dof>| {
+        Error::invalid(
+            origin,
+            format!(
+                "{}({i}{}){}",
+                quantity.name(),
+                j.map(|d| format!(", {d}")).unwrap_or_default(),
+                w.map(|w| format!(" at ω = {w} rad/s")).unwrap_or_default()
+            ),
+            "missing entry: every DOF pair needs a value at every frequency".to_string(),
+        )
+    };
+    let matrix = |quantity: Quantity, k: usize, required: bool| -> Result<Option<DMatrix<f64>>> {
+        let any = entries.keys().any(|key| key.0 == quantity && key.1 == k);
+        if !any && !required {
+            return Ok(None);
+        }
+        let mut m = DMatrix::zeros(n, n);
+        for (i, &di) in dofs.iter().enumerate() {
+            for (j, &dj) in dofs.iter().enumerate() {
+                match entries.get(&(quantity, k, di, Some(dj))) {
+                    Some(v) => m[(i, j)] = v.re,
+                    // The hydrostatic matrix is sparse by nature: absent entries are zero.
+                    None if quantity == Quantity::HydrostaticStiffness => {}
+                    None => {
+                        return Err(missing(
+                            quantity,
+                            quantity.per_frequency().then(|| frequencies[k]),
+                            di,
+                            Some(dj),
+                        ))
+                    }
+                }
+            }
+        }
+        Ok(Some(m))
+    };
+    let vector = |quantity: Quantity, k: usize| -> Result<Option<DVector<Complex64>>> {
+        if !entries.keys().any(|key| key.0 == quantity) {
+            return Ok(None);
+        }
+        let mut v = DVector::zeros(n);
+        for (i, &di) in dofs.iter().enumerate() {
+            v[i] = *entries
+                .get(&(quantity, k, di, None))
+                .ok_or_else(|| missing(quantity, Some(frequencies[k]), di, None))?;
+        }
+        Ok(Some(v))
+    };
+    let mut added_mass = Vec::new();
+    let mut radiation_damping = Vec::new();
+    let mut excitation = Vec::new();
+    let mut excitation_from_negative_x = Vec::new();
+    for (k, &omega) in frequencies.iter().enumerate() {
+        added_mass.extend(matrix(Quantity::AddedMass, k, true)?);
+        radiation_damping.extend(matrix(Quantity::RadiationDamping, k, true)?);
+        excitation.push(
+            vector(Quantity::Excitation, k)?
+                .ok_or_else(|| missing(Quantity::Excitation, Some(omega), dofs[0], None))?,
+        );
+        excitation_from_negative_x.extend(vector(Quantity::ExcitationFromNegativeX, k)?);
+    }
+    let excitation_from_negative_x =
+        (!excitation_from_negative_x.is_empty()).then_some(excitation_from_negative_x);
+    let hydrostatic_stiffness =
+        matrix(Quantity::HydrostaticStiffness, 0, false)?.unwrap_or_else(|| DMatrix::zeros(n, n));
+    let added_mass_infinite_frequency = matrix(Quantity::AddedMassInfiniteFrequency, 0, false)?;
+    Ok(HydroDatabase {
+        dofs,
+        omega_rad_s: frequencies,
+        added_mass,
+        radiation_damping,
+        excitation,
+        excitation_from_negative_x,
+        hydrostatic_stiffness,
+        added_mass_infinite_frequency,
+        metadata,
+    })
+}
+
+/// Writes a database in the table format (numbers in shortest round-trip form).
+pub fn format_table(database: &HydroDatabase) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "{MAGIC_LINE}");
+    let meta = &database.metadata;
+    for (key, value) in &meta.notes {
+        let _ = writeln!(out, "# {key} = {value}");
+    }
+    for (key, value) in [
+        ("water_depth_m", meta.water_depth_m),
+        ("water_density_kg_m3", meta.water_density_kg_m3),
+        ("gravity_m_s2", meta.gravity_m_s2),
+    ] {
+        if let Some(v) = value {
+            let _ = writeln!(out, "# {key} = {v:?}");
+        }
+    }
+    let _ = writeln!(out, "{}", HEADER.join(","));
+    let dofs = &database.dofs;
+    let write_matrix = |out: &mut String, name: &str, omega: Option<f64>, m: &DMatrix<f64>| {
+        let w = omega.map(|w| format!("{w:?}")).unwrap_or_default();
+        for (i, di) in dofs.iter().enumerate() {
+            for (j, dj) in dofs.iter().enumerate() {
+                let _ = writeln!(out, "{name},{w},{di},{dj},{:?},0", m[(i, j)]);
+            }
+        }
+    };
+    let write_vector = |out: &mut String, name: &str, omega: f64, v: &DVector<Complex64>| {
+        for (i, di) in dofs.iter().enumerate() {
+            let _ = writeln!(out, "{name},{omega:?},{di},,{:?},{:?}", v[i].re, v[i].im);
+        }
+    };
+    for (k, &w) in database.omega_rad_s.iter().enumerate() {
+        write_matrix(&mut out, "added_mass", Some(w), &database.added_mass[k]);
+        write_matrix(
+            &mut out,
+            "radiation_damping",
+            Some(w),
+            &database.radiation_damping[k],
+        );
+        write_vector(&mut out, "excitation", w, &database.excitation[k]);
+        if let Some(x) = &database.excitation_from_negative_x {
+            write_vector(&mut out, "excitation_from_negative_x", w, &x[k]);
+        }
+    }
+    write_matrix(
+        &mut out,
+        "hydrostatic_stiffness",
+        None,
+        &database.hydrostatic_stiffness,
+    );
+    if let Some(a) = &database.added_mass_infinite_frequency {
+        write_matrix(&mut out, "added_mass_infinite_frequency", None, a);
+    }
+    out
+}

@@ -1,0 +1,57 @@
+//! # owc-core — the engine of owc
+//!
+//! A floating oscillating-water-column wave energy converter: a hull moving in surge, heave and
+//! pitch, an internal water column (a massless piston), compressible chamber air and a turbine
+//! or orifice. The physics follows `PHYSICS.md` of the project; conventions are SI units,
+//! time factor e^{+iωt} and the DOF order surge, heave, pitch, piston ([`dof::Dof`]).
+//!
+//! ## Data flow
+//!
+//! ```text
+//! case.toml ──► case::Case::from_file ──► validated Case
+//!                 │  reads the table file  ─► hydro::table::read_table ─► hydro::HydroDatabase
+//!                 ▼
+//! sweep::frequency_domain(case)
+//!   for every model (SDOF, MDOF) and wave frequency ω:
+//!     HydroDatabase::coefficients_at(ω)          A(ω), B(ω), X(ω), C      (hydro)
+//!     assembly::CoupledSystem::assemble          M, C_moor, f_p, C_a      (device, assembly)
+//!     frequency::solve                           (ξ̂, p̂), orifice G_eq   (frequency)
+//!     results::FrequencyDomainRow::new           power, CWR, m*, c*, Z*, P*
+//!   ──► Vec<FrequencyDomainRow>, written by the front ends through results::frequency_domain_columns
+//! ```
+//!
+//! The command line (`owc-cli`) and the Python module (`owc-py`) are thin layers over this
+//! crate; it knows nothing of them.
+
+/// The coupled system of a model at one frequency.
+pub mod assembly;
+/// Case files: parsing and validation.
+pub mod case;
+/// Body, chamber and power take-off.
+pub mod device;
+/// Degrees of freedom and their canonical order.
+pub mod dof;
+/// Physical constants and the fluid environment.
+pub mod environment;
+/// The engine's error type.
+pub mod error;
+/// Frequency-domain solver (linear turbine, orifice describing function).
+pub mod frequency;
+/// Hydrodynamic database, its checks and its table format.
+pub mod hydro;
+/// Result rows and the CSV column table.
+pub mod results;
+/// Sweeps over the frequencies and models of a case.
+pub mod sweep;
+/// Linear waves: dispersion, group velocity, incident power.
+pub mod waves;
+
+pub use assembly::{CoupledSystem, LinearResponse, Model};
+pub use case::Case;
+pub use device::{Body, Chamber, Device, PowerTakeOff};
+pub use dof::Dof;
+pub use environment::Environment;
+pub use error::{Error, Result};
+pub use frequency::{FrequencyDomainOptions, FrequencyResponse};
+pub use hydro::{HydroCoefficients, HydroDatabase, TableMetadata};
+pub use results::{frequency_domain_columns, Cell, Column, FrequencyDomainRow};

@@ -1,0 +1,151 @@
+//! Shared fixtures of the end-to-end and verification tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector4};
+use num_complex::Complex64;
+use owc_core::{Body, Case, Chamber, Device, Dof, HydroDatabase, PowerTakeOff, TableMetadata};
+
+/// Root of the workspace.
+pub fn workspace() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The shipped default case.
+pub fn default_case_path() -> PathBuf {
+    workspace().join("cases/lab_buoy.toml")
+}
+
+/// The shipped default case, loaded.
+pub fn default_case() -> Case {
+    Case::from_file(&default_case_path()).expect("the default case loads")
+}
+
+/// Every `*.toml` file in `cases/`.
+pub fn shipped_cases() -> Vec<PathBuf> {
+    let mut cases: Vec<PathBuf> = std::fs::read_dir(workspace().join("cases"))
+        .expect("cases/ exists")
+        .map(|e| e.expect("readable entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    cases.sort();
+    cases
+}
+
+/// A small deterministic pseudo-random generator (xorshift), so fixtures need no crate.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(seed.max(1))
+    }
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+}
+
+/// A random symmetric positive-definite n×n matrix with diagonal near `scale`.
+pub fn random_spd(rng: &mut Rng, n: usize, scale: f64) -> DMatrix<f64> {
+    let l = DMatrix::from_fn(n, n, |i, j| if j <= i { rng.range(0.2, 1.0) } else { 0.0 });
+    let m = &l * l.transpose();
+    let d = (0..n).map(|i| m[(i, i)]).fold(0.0, f64::max);
+    m * (scale / d)
+}
+
+/// A synthetic 4-DOF database with random (but physical: symmetric, B ≥ 0) coefficients.
+pub fn synthetic_database(rng: &mut Rng, frequencies: &[f64]) -> HydroDatabase {
+    let n = 4;
+    HydroDatabase {
+        dofs: Dof::ALL.to_vec(),
+        omega_rad_s: frequencies.to_vec(),
+        added_mass: frequencies
+            .iter()
+            .map(|_| random_spd(rng, n, 50.0))
+            .collect(),
+        radiation_damping: frequencies
+            .iter()
+            .map(|_| random_spd(rng, n, 10.0))
+            .collect(),
+        excitation: frequencies
+            .iter()
+            .map(|_| {
+                DVector::from_fn(n, |_, _| {
+                    Complex64::new(rng.range(-200.0, 200.0), rng.range(-200.0, 200.0))
+                })
+            })
+            .collect(),
+        excitation_from_negative_x: Some(
+            frequencies
+                .iter()
+                .map(|_| {
+                    DVector::from_fn(n, |_, _| {
+                        Complex64::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0))
+                    })
+                })
+                .collect(),
+        ),
+        hydrostatic_stiffness: DMatrix::from_diagonal(&DVector::from_vec(vec![
+            0.0, 1000.0, 40.0, 1232.76,
+        ])),
+        added_mass_infinite_frequency: Some(random_spd(rng, n, 40.0)),
+        metadata: TableMetadata {
+            water_depth_m: Some(0.75),
+            water_density_kg_m3: Some(1000.0),
+            gravity_m_s2: Some(9.81),
+            notes: vec![("source".into(), "synthetic test fixture".into())],
+        },
+    }
+}
+
+/// A device like the default case's, with the given PTO and compressibility.
+pub fn device(power_take_off: PowerTakeOff, compressible: bool) -> Device {
+    let area = 0.125_663_7;
+    Device {
+        body: Body {
+            mass_kg: 31.0,
+            centre_of_gravity_m: [0.01, -0.2],
+            pitch_inertia_kg_m2: 1.0,
+            mooring_stiffness: Matrix3::new(20.0, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 1.0),
+        },
+        chamber: Chamber {
+            free_surface_area_m2: area,
+            centroid_x_m: 0.02,
+            air_volume_m3: 0.025,
+            water_depth_m: 0.3,
+            compressible,
+            adiabatic_index: 1.4,
+            pressure_force_vector_m2: Chamber::default_pressure_force_vector(area, 0.02),
+        },
+        power_take_off,
+    }
+}
+
+/// The default f_p of [`device`].
+pub fn pressure_force(device: &Device) -> Vector4<f64> {
+    device.chamber.pressure_force_vector_m2
+}
+
+/// Writes `text` to `name` in `dir` and returns the path.
+pub fn write_file(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("write fixture");
+    path
+}
+
+/// Relative difference |a − b| / max(|a|, |b|).
+pub fn relative_difference(a: f64, b: f64) -> f64 {
+    let scale = a.abs().max(b.abs());
+    if scale == 0.0 {
+        0.0
+    } else {
+        (a - b).abs() / scale
+    }
+}

@@ -1,0 +1,412 @@
+//! Frequency-domain physics (PHYSICS.md §5): closed forms, the power bound, an independent dense
+//! solve of the MDOF system, and the orifice describing function.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use common::{default_case, device, relative_difference, synthetic_database, Rng};
+use num_complex::Complex64;
+use owc_core::{frequency, CoupledSystem, FrequencyDomainOptions, Model, PowerTakeOff};
+
+const P_ATM: f64 = 101_325.0;
+const RHO_AIR: f64 = 1.225;
+
+fn linear(conductance_m3_s_pa: f64) -> PowerTakeOff {
+    PowerTakeOff::LinearTurbine {
+        conductance_m3_s_pa,
+    }
+}
+
+fn sdof_system(omega: f64, compressible: bool) -> CoupledSystem {
+    let case = default_case();
+    let coefficients = case
+        .hydrodynamics
+        .coefficients_at(omega)
+        .expect("inside the table");
+    CoupledSystem::assemble(
+        &device(linear(0.0), compressible),
+        &coefficients,
+        Model::Sdof,
+        P_ATM,
+    )
+    .expect("piston present")
+}
+
+#[test]
+fn sdof_linear_turbine_equals_closed_form() {
+    // C_a = 0: x_w = a X / (Z + iω S_w²/G).
+    let case = default_case();
+    let area = device(linear(0.0), false).chamber.free_surface_area_m2;
+    for &omega in &case.hydrodynamics.omega_rad_s {
+        let system = sdof_system(omega, false);
+        for g in [1e-6, 1e-4, 1e-3, 1e-2] {
+            let a = 0.05;
+            let response = frequency::solve(
+                &system,
+                a,
+                &linear(g),
+                RHO_AIR,
+                &FrequencyDomainOptions::default(),
+            )
+            .expect("solves");
+            let z = system.impedance()[(0, 0)];
+            let expected =
+                system.excitation[0] * a / (z + Complex64::new(0.0, omega * area * area / g));
+            let error = (response.displacement[0] - expected).norm() / expected.norm();
+            assert!(
+                error < 1e-12,
+                "ω = {omega}, G = {g}: relative error {error}"
+            );
+        }
+    }
+}
+
+/// Root of Re Z(ω) = C − ω² A(ω) of the SDOF piston, by bisection on the interpolated table.
+fn sdof_resonance() -> f64 {
+    let case = default_case();
+    let reactance = |w: f64| sdof_system(w, false).impedance()[(0, 0)].re;
+    let (mut lo, mut hi) = case.hydrodynamics.frequency_range();
+    assert!(
+        reactance(lo) > 0.0 && reactance(hi) < 0.0,
+        "the piston resonance lies inside the table"
+    );
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if reactance(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn matched_turbine_at_resonance_reaches_the_power_bound() {
+    let omega = sdof_resonance();
+    let system = sdof_system(omega, false);
+    let b = system.radiation_damping[(0, 0)];
+    let area = device(linear(0.0), false).chamber.free_surface_area_m2;
+    let a = 0.05;
+    let matched = area * area / b;
+    let response = frequency::solve(
+        &system,
+        a,
+        &linear(matched),
+        RHO_AIR,
+        &FrequencyDomainOptions::default(),
+    )
+    .expect("solves");
+    let bound = a * a * system.excitation[0].norm_sqr() / (8.0 * b);
+    // Linear interpolation leaves Re Z at the bisection root ~1e-13 of |Z|: the power is exact
+    // to that order.
+    assert!(
+        relative_difference(response.mean_power_w, bound) < 1e-9,
+        "P̄ = {} W, bound {bound} W",
+        response.mean_power_w
+    );
+}
+
+#[test]
+fn no_conductance_or_frequency_beats_the_power_bound() {
+    let case = default_case();
+    let a = 0.05;
+    let (lo, hi) = case.hydrodynamics.frequency_range();
+    for compressible in [false, true] {
+        for i in 0..=60 {
+            let omega = lo + (hi - lo) * i as f64 / 60.0;
+            let system = sdof_system(omega, compressible);
+            let bound =
+                a * a * system.excitation[0].norm_sqr() / (8.0 * system.radiation_damping[(0, 0)]);
+            for j in 0..=40 {
+                let g = 10f64.powf(-7.0 + 6.0 * j as f64 / 40.0);
+                let power = frequency::solve(
+                    &system,
+                    a,
+                    &linear(g),
+                    RHO_AIR,
+                    &FrequencyDomainOptions::default(),
+                )
+                .expect("solves")
+                .mean_power_w;
+                assert!(
+                    power <= bound * (1.0 + 1e-12),
+                    "ω = {omega}, G = {g}: P̄ = {power} W > bound {bound} W"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn power_stays_below_the_axisymmetric_capture_width_bound() {
+    // An axisymmetric body radiates heave and piston waves into the m = 0 mode only and surge and
+    // pitch waves into m = ±1: its capture width cannot exceed λ/2π (SDOF, piston alone) or
+    // 3λ/2π (MDOF) (Falnes 2002, §6.6). The table satisfies Haskind's relation to ~1 %, so the
+    // bound may be exceeded by at most that much.
+    let case = default_case();
+    let env = case.environment;
+    let a = 0.05;
+    for model in Model::ALL {
+        let modes = match model {
+            Model::Sdof => 1.0,
+            Model::Mdof => 3.0,
+        };
+        for &omega in &case.hydrodynamics.omega_rad_s {
+            let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside");
+            let system =
+                CoupledSystem::assemble(&device(linear(0.0), true), &coefficients, model, P_ATM)
+                    .expect("dofs");
+            let k = owc_core::waves::wavenumber(omega, env.water_depth_m, env.gravity_m_s2);
+            let energy_flux = owc_core::waves::incident_power(
+                2.0 * a,
+                1.0,
+                env.water_density_kg_m3,
+                env.gravity_m_s2,
+                owc_core::waves::group_velocity(omega, k, env.water_depth_m),
+            );
+            let bound = modes / k * energy_flux;
+            for j in 0..=30 {
+                let g = 10f64.powf(-7.0 + 6.0 * j as f64 / 30.0);
+                let power = frequency::solve(
+                    &system,
+                    a,
+                    &linear(g),
+                    RHO_AIR,
+                    &FrequencyDomainOptions::default(),
+                )
+                .expect("solves")
+                .mean_power_w;
+                assert!(
+                    power <= bound * 1.02,
+                    "{model:?} ω = {omega}, G = {g}: P̄ = {power} W > {bound} W"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn mdof_matches_an_independent_real_block_solve() {
+    // The (n+1) complex system written out from PHYSICS §5 as a 2(n+1) real system and solved
+    // with faer; only the coefficients are shared with the engine.
+    use faer::prelude::*;
+    let mut rng = Rng::new(7);
+    let frequencies = [1.0, 2.0, 3.0, 4.0, 5.0];
+    let database = synthetic_database(&mut rng, &frequencies);
+    let device = device(linear(3e-4), true);
+    let a = 0.05;
+    for &omega in &[1.0, 1.7, 3.3, 5.0] {
+        let coefficients = database.coefficients_at(omega).expect("inside");
+        let system =
+            CoupledSystem::assemble(&device, &coefficients, Model::Mdof, P_ATM).expect("dofs");
+        let response = frequency::solve(
+            &system,
+            a,
+            &device.power_take_off,
+            RHO_AIR,
+            &FrequencyDomainOptions::default(),
+        )
+        .expect("solves");
+
+        let n = 4;
+        let mass = device.body.mass_matrix();
+        let fp = device.chamber.pressure_force_vector_m2;
+        let compliance = device.chamber.air_volume_m3 / (device.chamber.adiabatic_index * P_ATM);
+        let g = 3e-4;
+        // Complex matrix entries (re, im) of [[Z, −f_p], [iω f_pᵀ, G + iωC_a]].
+        let entry = |i: usize, j: usize| -> (f64, f64) {
+            match (i < n, j < n) {
+                (true, true) => {
+                    let m = if i < 3 && j < 3 { mass[(i, j)] } else { 0.0 };
+                    let moor = if i < 3 && j < 3 {
+                        device.body.mooring_stiffness[(i, j)]
+                    } else {
+                        0.0
+                    };
+                    (
+                        -omega * omega * (m + coefficients.added_mass[(i, j)])
+                            + coefficients.hydrostatic_stiffness[(i, j)]
+                            + moor,
+                        omega * coefficients.radiation_damping[(i, j)],
+                    )
+                }
+                (true, false) => (-fp[i], 0.0),
+                (false, true) => (0.0, omega * fp[j]),
+                (false, false) => (g, omega * compliance),
+            }
+        };
+        let size = 2 * (n + 1);
+        let matrix = Mat::<f64>::from_fn(size, size, |r, c| {
+            let (i, j) = (r % (n + 1), c % (n + 1));
+            let (re, im) = entry(i, j);
+            match (r < n + 1, c < n + 1) {
+                (true, true) | (false, false) => re,
+                (true, false) => -im,
+                (false, true) => im,
+            }
+        });
+        let rhs = Mat::<f64>::from_fn(size, 1, |r, _| {
+            let i = r % (n + 1);
+            if i == n {
+                0.0
+            } else if r < n + 1 {
+                a * coefficients.excitation[i].re
+            } else {
+                a * coefficients.excitation[i].im
+            }
+        });
+        let solution = matrix.partial_piv_lu().solve(&rhs);
+        for i in 0..=n {
+            let reference = Complex64::new(solution[(i, 0)], solution[(i + n + 1, 0)]);
+            let ours = if i < n {
+                response.displacement[i]
+            } else {
+                response.pressure_pa
+            };
+            let error = (ours - reference).norm() / reference.norm();
+            assert!(
+                error < 1e-10,
+                "ω = {omega}, unknown {i}: {ours} vs {reference}"
+            );
+        }
+    }
+}
+
+fn orifice() -> PowerTakeOff {
+    PowerTakeOff::Orifice {
+        discharge_coefficient: 0.9,
+        area_m2: 1.133_54e-3,
+    }
+}
+
+#[test]
+fn orifice_describing_function_reaches_its_fixed_point() {
+    let case = default_case();
+    let loss = PowerTakeOff::quadratic_loss_coefficient(0.9, 1.133_54e-3, RHO_AIR);
+    let options = FrequencyDomainOptions::default();
+    for model in Model::ALL {
+        for &omega in &case.omega_rad_s {
+            let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside");
+            let system =
+                CoupledSystem::assemble(&case.device, &coefficients, model, P_ATM).expect("dofs");
+            let response =
+                frequency::solve(&system, 0.05, &orifice(), RHO_AIR, &options).expect("converges");
+            let g_eq = 3.0 * PI / (8.0 * loss * response.volume_flux_m3_s.norm());
+            let residual = (response.conductance_m3_s_pa / g_eq - 1.0).abs();
+            assert!(
+                residual < 1e-10,
+                "{model:?} ω = {omega}: |G/G_eq − 1| = {residual}"
+            );
+            // The linearized power equals the orifice's mean power for harmonic flow, 4 K_q |Q̂|³ / 3π.
+            let orifice_power = 4.0 * loss * response.volume_flux_m3_s.norm().powi(3) / (3.0 * PI);
+            assert!(relative_difference(response.mean_power_w, orifice_power) < 1e-9);
+            assert!(
+                response.describing_function_iterations
+                    < options.maximum_describing_function_iterations
+            );
+        }
+    }
+}
+
+#[test]
+fn orifice_power_grows_like_wave_height_cubed_at_small_amplitude() {
+    // Small H: the orifice's damping S_w²/G_eq ∝ |Q̂| is negligible against B, so Q̂ ∝ H and
+    // P̄ = 4 K_q |Q̂|³/(3π) ∝ H³; the correction is of the order of that damping ratio (≲1e-3 here).
+    let case = default_case();
+    let omega = case.omega_rad_s[case.omega_rad_s.len() / 2];
+    let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside");
+    for model in Model::ALL {
+        let system =
+            CoupledSystem::assemble(&case.device, &coefficients, model, P_ATM).expect("dofs");
+        let heights: Vec<f64> = (0..6).map(|i| 1e-6 * 2f64.powi(i)).collect();
+        let points: Vec<(f64, f64)> = heights
+            .iter()
+            .map(|&h| {
+                let p = frequency::solve(
+                    &system,
+                    h / 2.0,
+                    &orifice(),
+                    RHO_AIR,
+                    &FrequencyDomainOptions::default(),
+                )
+                .expect("converges")
+                .mean_power_w;
+                (h.ln(), p.ln())
+            })
+            .collect();
+        let n = points.len() as f64;
+        let (sx, sy) = points
+            .iter()
+            .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+        let (mx, my) = (sx / n, sy / n);
+        let slope = points.iter().map(|(x, y)| (x - mx) * (y - my)).sum::<f64>()
+            / points.iter().map(|(x, _)| (x - mx).powi(2)).sum::<f64>();
+        assert!(
+            (slope - 3.0).abs() < 0.01,
+            "{model:?}: fitted exponent {slope}"
+        );
+        // At the case's H ~ 0.1 m the orifice damping is no longer small: the exponent departs from 3
+        // by far more than the small-amplitude fit does.
+        let big = |h: f64| {
+            frequency::solve(
+                &system,
+                h / 2.0,
+                &orifice(),
+                RHO_AIR,
+                &FrequencyDomainOptions::default(),
+            )
+            .expect("converges")
+            .mean_power_w
+        };
+        let large_slope = (big(0.1) / big(0.05)).ln() / 2f64.ln();
+        assert!(
+            (slope - 3.0).abs() < (large_slope - 3.0).abs() / 10.0,
+            "{model:?}: exponents {slope} and {large_slope}"
+        );
+    }
+}
+
+#[test]
+fn incompressible_limit_of_the_chamber_is_continuous() {
+    // V0 → 0 makes C_a → 0: the compressible answer must tend to the incompressible one.
+    let case = default_case();
+    let omega = 5.0;
+    let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside");
+    let incompressible = CoupledSystem::assemble(
+        &device(linear(1e-3), false),
+        &coefficients,
+        Model::Mdof,
+        P_ATM,
+    )
+    .expect("dofs");
+    let reference = frequency::solve(
+        &incompressible,
+        0.05,
+        &linear(1e-3),
+        RHO_AIR,
+        &FrequencyDomainOptions::default(),
+    )
+    .expect("solves")
+    .mean_power_w;
+    let mut previous = f64::INFINITY;
+    for volume in [1e-1, 1e-2, 1e-3, 1e-4] {
+        let mut d = device(linear(1e-3), true);
+        d.chamber.air_volume_m3 = volume;
+        let system = CoupledSystem::assemble(&d, &coefficients, Model::Mdof, P_ATM).expect("dofs");
+        let power = frequency::solve(
+            &system,
+            0.05,
+            &linear(1e-3),
+            RHO_AIR,
+            &FrequencyDomainOptions::default(),
+        )
+        .expect("solves")
+        .mean_power_w;
+        let gap = relative_difference(power, reference);
+        assert!(gap < previous, "V0 = {volume} m³: gap {gap} did not shrink");
+        previous = gap;
+    }
+    assert!(previous < 1e-3);
+}
