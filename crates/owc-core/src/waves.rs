@@ -156,8 +156,11 @@ mod tests {
             for n in 1..=5 {
                 let x = evanescent_root(y, n);
                 assert!(x > (n as f64 - 0.5) * PI && x < n as f64 * PI);
+                // Smooth residual (tan is too steep near nπ to test): its slope is at most x + y,
+                // so a relative error 1e-12 in x moves it by at most 1e-12 x (x + y).
+                let residual = x * x.sin() + y * x.cos();
                 assert!(
-                    ((-x * x.tan() - y) / y).abs() < 1e-10,
+                    residual.abs() < 1e-12 * x * (x + y),
                     "y = {y}, n = {n}: x = {x}"
                 );
             }
