@@ -16,17 +16,9 @@ fn benchmarks(c: &mut Criterion) {
     let case = default_case();
     let env = case.environment;
     let omega = 4.8;
-    let coefficients = case
-        .hydrodynamics
-        .coefficients_at(omega)
-        .expect("inside the table");
-    let system = CoupledSystem::assemble(
-        &case.device,
-        &coefficients,
-        Model::Mdof,
-        env.atmospheric_pressure_pa,
-    )
-    .expect("MDOF DOFs present");
+    let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside the table");
+    let system = CoupledSystem::assemble(&case.device, &coefficients, Model::Mdof, env.atmospheric_pressure_pa)
+        .expect("MDOF DOFs present");
     let linear = PowerTakeOff::LinearTurbine {
         conductance_m3_s_pa: 2e-4,
     };

@@ -39,25 +39,127 @@ fn header(csv: &Path) -> Vec<String> {
         .collect()
 }
 
+fn names<R>(columns: &[owc_core::Column<R>]) -> Vec<String> {
+    columns.iter().map(|c| c.name.to_string()).collect()
+}
+
+fn data_rows(csv: &Path) -> usize {
+    std::fs::read_to_string(csv).expect("read").lines().count() - 1
+}
+
 #[test]
 fn every_shipped_case_runs_and_writes_every_column() {
-    let expected: Vec<String> = owc_core::frequency_domain_columns()
-        .iter()
-        .map(|c| c.name.to_string())
-        .collect();
     let cases = shipped_cases();
     assert!(!cases.is_empty());
     for case in cases {
         let out = tempfile::tempdir().expect("tempdir");
-        let result = owc(&["run", path_str(&case), "--output", path_str(out.path())]);
+        let result = owc(&["run", path_str(&case), "--output", path_str(out.path()), "--quiet"]);
         assert_eq!(result.code, 0, "{}: {}", case.display(), result.stderr);
-        let csv = out.path().join("frequency_domain.csv");
-        assert_eq!(header(&csv), expected);
-        let rows = std::fs::read_to_string(&csv).expect("read").lines().count() - 1;
         let loaded = owc_core::Case::from_file(&case).expect("loads");
-        assert_eq!(rows, loaded.models.len() * loaded.omega_rad_s.len());
+        let rows = loaded.models.len() * loaded.omega_rad_s.len();
+        let frequency = out.path().join("frequency_domain.csv");
+        let time = out.path().join("time_domain.csv");
+        let comparison = out.path().join("comparison.csv");
+        assert_eq!(frequency.exists(), loaded.solve_frequency_domain);
+        assert_eq!(time.exists(), loaded.time_domain.is_some());
+        assert_eq!(
+            comparison.exists(),
+            loaded.solve_frequency_domain && loaded.time_domain.is_some()
+        );
+        if frequency.exists() {
+            assert_eq!(header(&frequency), names(&owc_core::frequency_domain_columns()));
+            assert_eq!(data_rows(&frequency), rows);
+        }
+        if time.exists() {
+            assert_eq!(header(&time), names(&owc_core::time_domain_columns()));
+            assert_eq!(data_rows(&time), rows);
+        }
+        if comparison.exists() {
+            assert_eq!(header(&comparison), names(&owc_core::comparison_columns()));
+            assert_eq!(data_rows(&comparison), rows);
+        }
+        for model in &loaded.models {
+            for &omega in &loaded.time_series_omega_rad_s {
+                let series = out.path().join(owc_cli::commands::run::time_series_file(*model, omega));
+                assert_eq!(
+                    header(&series),
+                    names(&owc_core::time_series_columns()),
+                    "{}",
+                    series.display()
+                );
+                assert!(data_rows(&series) > 100);
+            }
+        }
         assert!(result.stdout.contains("peak CWR"), "{}", result.stdout);
+        assert!(
+            result.stderr.is_empty(),
+            "quiet and not a terminal: no progress bar: {}",
+            result.stderr
+        );
     }
+}
+
+#[test]
+fn a_newton_failure_exits_with_1_and_writes_nothing() {
+    let (dir, case) = broken_case(|t| {
+        set(
+            t,
+            "steps_per_period",
+            "steps_per_period = 200\nmaximum_newton_iterations = 1",
+        )
+    });
+    let out = dir.path().join("out");
+    let result = owc(&["run", path_str(&case), "--output", path_str(&out)]);
+    assert_eq!(result.code, 1, "{}", result.stderr);
+    assert!(
+        result.stderr.contains("Newton did not converge at t ="),
+        "{}",
+        result.stderr
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn bad_time_domain_settings_are_rejected() {
+    assert_rejected(
+        |t| set(t, "steps_per_period", "steps_per_period = 4"),
+        &["time_domain.steps_per_period", "≥ 8"],
+    );
+    assert_rejected(
+        |t| set(t, "periods = 80", "periods = 20"),
+        &["time_domain.periods", "ramp"],
+    );
+    assert_rejected(
+        |t| set(t, "chamber_law", "chamber_law = \"adiabatic\""),
+        &["time_domain.chamber_law", "adiabatic"],
+    );
+    assert_rejected(
+        |t| set(t, "time_series_periods_s", "time_series_periods_s = [1.27]"),
+        &["time_domain.time_series_periods_s", "not one of"],
+    );
+    assert_rejected(
+        |t| set(t, "steps_per_period", "steps_per_period = 200\ntime_step_s = 0.001"),
+        &["time_domain", "not both"],
+    );
+    assert_rejected(
+        |t| set(t, "steps_per_period", "time_step_s = 0.5"),
+        &["time_domain.time_step_s", "fewer than 8"],
+    );
+    assert_rejected(
+        |t| set(t, "ramp_periods", "ramp_periods = -1"),
+        &["time_domain.ramp_periods"],
+    );
+    assert_rejected(
+        |t| {
+            set(
+                t,
+                "frequency_domain = true",
+                "frequency_domain = false\ntime_domain = false",
+            )
+            .replace("time_domain = true", "")
+        },
+        &["solve", "nothing to solve"],
+    );
 }
 
 #[test]
@@ -87,8 +189,7 @@ fn help_explains_every_subcommand_and_option() {
 fn columns_lists_the_documented_table() {
     let result = owc(&["columns"]);
     assert_eq!(result.code, 0);
-    let docs = std::fs::read_to_string(workspace().join("docs/CSV_COLUMNS.md"))
-        .expect("docs/CSV_COLUMNS.md");
+    let docs = std::fs::read_to_string(workspace().join("docs/CSV_COLUMNS.md")).expect("docs/CSV_COLUMNS.md");
     assert!(
         docs.contains(result.stdout.trim()),
         "docs/CSV_COLUMNS.md must hold the output of `owc columns`"
@@ -99,11 +200,7 @@ fn columns_lists_the_documented_table() {
 fn broken_case(edit: impl Fn(&str) -> String) -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().expect("tempdir");
     let cases = workspace().join("cases");
-    std::fs::copy(
-        cases.join("lab_buoy_hydro.csv"),
-        dir.path().join("lab_buoy_hydro.csv"),
-    )
-    .expect("copy table");
+    std::fs::copy(cases.join("lab_buoy_hydro.csv"), dir.path().join("lab_buoy_hydro.csv")).expect("copy table");
     let text = std::fs::read_to_string(cases.join("lab_buoy.toml")).expect("read case");
     let path = write_file(dir.path(), "case.toml", &edit(&text));
     (dir, path)
@@ -118,11 +215,7 @@ fn assert_rejected(edit: impl Fn(&str) -> String, needles: &[&str]) {
         } else {
             owc(&["check", path_str(&case)])
         };
-        assert_eq!(
-            result.code, 2,
-            "{command}: exit code; stderr: {}",
-            result.stderr
-        );
+        assert_eq!(result.code, 2, "{command}: exit code; stderr: {}", result.stderr);
         for needle in needles {
             assert!(
                 result.stderr.contains(needle),
@@ -153,10 +246,7 @@ fn set(text: &str, key_line_start: &str, new_line: &str) -> String {
 
 #[test]
 fn malformed_toml_is_rejected_with_its_line() {
-    assert_rejected(
-        |t| set(t, "mass_kg", "mass_kg = = 3"),
-        &["case.toml", "line"],
-    );
+    assert_rejected(|t| set(t, "mass_kg", "mass_kg = = 3"), &["case.toml", "line"]);
 }
 
 #[test]
@@ -185,19 +275,13 @@ fn physically_impossible_values_are_rejected() {
         |t| set(t, "water_depth_m = 0.75", "water_depth_m = 0.0"),
         &["environment.water_depth_m", "> 0"],
     );
-    assert_rejected(
-        |t| set(t, "area_m2", "area_m2 = 0.0"),
-        &["pto.area_m2", "> 0"],
-    );
+    assert_rejected(|t| set(t, "area_m2", "area_m2 = 0.0"), &["pto.area_m2", "> 0"]);
     assert_rejected(|t| set(t, "area_m2", "area_m2 = -1e-3"), &["pto.area_m2"]);
     assert_rejected(
         |t| set(t, "discharge_coefficient", "discharge_coefficient = 1.5"),
         &["pto.discharge_coefficient"],
     );
-    assert_rejected(
-        |t| set(t, "height_m", "height_m = nan"),
-        &["waves.height_m"],
-    );
+    assert_rejected(|t| set(t, "height_m", "height_m = nan"), &["waves.height_m"]);
     assert_rejected(
         |t| set(t, "adiabatic_index", "adiabatic_index = 0.5"),
         &["chamber.adiabatic_index"],
@@ -235,10 +319,7 @@ fn bad_frequency_lists_are_rejected() {
         |t| set_frequencies(t, "periods_s = [0.5, 1.0]"),
         &["waves.periods_s", "outside", "table"],
     );
-    assert_rejected(
-        |t| set_frequencies(t, "periods_s = []"),
-        &["waves.periods_s", "empty"],
-    );
+    assert_rejected(|t| set_frequencies(t, "periods_s = []"), &["waves.periods_s", "empty"]);
     assert_rejected(
         |t| set_frequencies(t, "omega_rad_s = [2.0, 3.0]"),
         &["waves.omega_rad_s", "outside"],
@@ -262,11 +343,7 @@ fn a_broken_table_is_reported_with_the_table_file() {
     std::fs::write(&table, bad).expect("write");
     let result = owc(&["check", path_str(&case)]);
     assert_eq!(result.code, 2, "{}", result.stderr);
-    assert!(
-        result.stderr.contains("lab_buoy_hydro.csv"),
-        "{}",
-        result.stderr
-    );
+    assert!(result.stderr.contains("lab_buoy_hydro.csv"), "{}", result.stderr);
     std::fs::remove_file(&table).expect("remove");
     let result = owc(&["check", path_str(&case)]);
     assert_eq!(result.code, 2);
@@ -286,10 +363,7 @@ fn the_binary_reports_bad_input_with_exit_code_2() {
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("body.mass_kg"));
     assert!(!dir.path().join("out").exists());
-    let output = Command::new(&binary)
-        .arg("--version")
-        .output()
-        .expect("runs");
+    let output = Command::new(&binary).arg("--version").output().expect("runs");
     assert_eq!(output.status.code(), Some(0));
 }
 
@@ -297,10 +371,7 @@ fn the_binary_reports_bad_input_with_exit_code_2() {
 /// other packages' binaries).
 fn owc_binary() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable");
-    let profile_dir = exe
-        .parent()
-        .and_then(Path::parent)
-        .expect("target/<profile>");
+    let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
     let binary = profile_dir.join(format!("owc{}", std::env::consts::EXE_SUFFIX));
     if !binary.exists() {
         let release = profile_dir.file_name().is_some_and(|n| n == "release");

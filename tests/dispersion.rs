@@ -13,11 +13,7 @@ fn laboratory_depth_reference_values() {
     assert!((kh - 2.00327).abs() < 5e-6, "kh = {kh}");
     let evanescent = waves::evanescent_wavenumbers(omega, h, G, 3);
     for (kappa, expected) in evanescent.iter().zip([2.47982, 5.97027, 9.21822]) {
-        assert!(
-            (kappa * h - expected).abs() < 5e-6,
-            "κ h = {} vs {expected}",
-            kappa * h
-        );
+        assert!((kappa * h - expected).abs() < 5e-6, "κ h = {} vs {expected}", kappa * h);
     }
 }
 
@@ -56,17 +52,13 @@ fn roots_are_accurate_to_1e_12_relative() {
     // The root lies inside [k(1 − 1e-12), k(1 + 1e-12)] when the dispersion residual changes
     // sign across that interval (a well-conditioned test even where tan is steep).
     let h = 0.75;
-    let brackets_root = |residual: &dyn Fn(f64) -> f64, x: f64| {
-        residual(x * (1.0 - 1e-12)) * residual(x * (1.0 + 1e-12)) <= 0.0
-    };
+    let brackets_root =
+        |residual: &dyn Fn(f64) -> f64, x: f64| residual(x * (1.0 - 1e-12)) * residual(x * (1.0 + 1e-12)) <= 0.0;
     for i in 0..200 {
         let omega = 0.01 * 1.06f64.powi(i);
         let y = omega * omega * h / G;
         let kh = waves::wavenumber(omega, h, G) * h;
-        assert!(
-            brackets_root(&|x: f64| x * x.tanh() - y, kh),
-            "ω = {omega}: kh = {kh}"
-        );
+        assert!(brackets_root(&|x: f64| x * x.tanh() - y, kh), "ω = {omega}: kh = {kh}");
         for kappa in waves::evanescent_wavenumbers(omega, h, G, 4) {
             let x = kappa * h;
             assert!(
@@ -83,14 +75,7 @@ fn incident_power_matches_seed_eq_37() {
     let (h, omega, height, width) = (0.75, 4.0, 0.1, 0.54);
     let k = waves::wavenumber(omega, h, G);
     let cg = waves::group_velocity(omega, k, h);
-    let seed = 1000.0
-        * G
-        * height
-        * height
-        * width
-        * (omega / k)
-        * (1.0 + 2.0 * k * h / (2.0 * k * h).sinh())
-        / 16.0;
+    let seed = 1000.0 * G * height * height * width * (omega / k) * (1.0 + 2.0 * k * h / (2.0 * k * h).sinh()) / 16.0;
     let ours = waves::incident_power(height, width, 1000.0, G, cg);
     assert!((ours / seed - 1.0).abs() < 1e-14);
 }

@@ -13,24 +13,14 @@ const P_ATM: f64 = 101_325.0;
 const RHO_AIR: f64 = 1.225;
 
 fn linear(conductance_m3_s_pa: f64) -> PowerTakeOff {
-    PowerTakeOff::LinearTurbine {
-        conductance_m3_s_pa,
-    }
+    PowerTakeOff::LinearTurbine { conductance_m3_s_pa }
 }
 
 fn sdof_system(omega: f64, compressible: bool) -> CoupledSystem {
     let case = default_case();
-    let coefficients = case
-        .hydrodynamics
-        .coefficients_at(omega)
-        .expect("inside the table");
-    CoupledSystem::assemble(
-        &device(linear(0.0), compressible),
-        &coefficients,
-        Model::Sdof,
-        P_ATM,
-    )
-    .expect("piston present")
+    let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside the table");
+    CoupledSystem::assemble(&device(linear(0.0), compressible), &coefficients, Model::Sdof, P_ATM)
+        .expect("piston present")
 }
 
 #[test]
@@ -42,22 +32,12 @@ fn sdof_linear_turbine_equals_closed_form() {
         let system = sdof_system(omega, false);
         for g in [1e-6, 1e-4, 1e-3, 1e-2] {
             let a = 0.05;
-            let response = frequency::solve(
-                &system,
-                a,
-                &linear(g),
-                RHO_AIR,
-                &FrequencyDomainOptions::default(),
-            )
-            .expect("solves");
+            let response =
+                frequency::solve(&system, a, &linear(g), RHO_AIR, &FrequencyDomainOptions::default()).expect("solves");
             let z = system.impedance()[(0, 0)];
-            let expected =
-                system.excitation[0] * a / (z + Complex64::new(0.0, omega * area * area / g));
+            let expected = system.excitation[0] * a / (z + Complex64::new(0.0, omega * area * area / g));
             let error = (response.displacement[0] - expected).norm() / expected.norm();
-            assert!(
-                error < 1e-12,
-                "ω = {omega}, G = {g}: relative error {error}"
-            );
+            assert!(error < 1e-12, "ω = {omega}, G = {g}: relative error {error}");
         }
     }
 }
@@ -117,19 +97,12 @@ fn no_conductance_or_frequency_beats_the_power_bound() {
         for i in 0..=60 {
             let omega = lo + (hi - lo) * i as f64 / 60.0;
             let system = sdof_system(omega, compressible);
-            let bound =
-                a * a * system.excitation[0].norm_sqr() / (8.0 * system.radiation_damping[(0, 0)]);
+            let bound = a * a * system.excitation[0].norm_sqr() / (8.0 * system.radiation_damping[(0, 0)]);
             for j in 0..=40 {
                 let g = 10f64.powf(-7.0 + 6.0 * j as f64 / 40.0);
-                let power = frequency::solve(
-                    &system,
-                    a,
-                    &linear(g),
-                    RHO_AIR,
-                    &FrequencyDomainOptions::default(),
-                )
-                .expect("solves")
-                .mean_power_w;
+                let power = frequency::solve(&system, a, &linear(g), RHO_AIR, &FrequencyDomainOptions::default())
+                    .expect("solves")
+                    .mean_power_w;
                 assert!(
                     power <= bound * (1.0 + 1e-12),
                     "ω = {omega}, G = {g}: P̄ = {power} W > bound {bound} W"
@@ -156,8 +129,7 @@ fn power_stays_below_the_axisymmetric_capture_width_bound() {
         for &omega in &case.hydrodynamics.omega_rad_s {
             let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside");
             let system =
-                CoupledSystem::assemble(&device(linear(0.0), true), &coefficients, model, P_ATM)
-                    .expect("dofs");
+                CoupledSystem::assemble(&device(linear(0.0), true), &coefficients, model, P_ATM).expect("dofs");
             let k = owc_core::waves::wavenumber(omega, env.water_depth_m, env.gravity_m_s2);
             let energy_flux = owc_core::waves::incident_power(
                 2.0 * a,
@@ -169,15 +141,9 @@ fn power_stays_below_the_axisymmetric_capture_width_bound() {
             let bound = modes / k * energy_flux;
             for j in 0..=30 {
                 let g = 10f64.powf(-7.0 + 6.0 * j as f64 / 30.0);
-                let power = frequency::solve(
-                    &system,
-                    a,
-                    &linear(g),
-                    RHO_AIR,
-                    &FrequencyDomainOptions::default(),
-                )
-                .expect("solves")
-                .mean_power_w;
+                let power = frequency::solve(&system, a, &linear(g), RHO_AIR, &FrequencyDomainOptions::default())
+                    .expect("solves")
+                    .mean_power_w;
                 assert!(
                     power <= bound * 1.02,
                     "{model:?} ω = {omega}, G = {g}: P̄ = {power} W > {bound} W"
@@ -199,8 +165,7 @@ fn mdof_matches_an_independent_real_block_solve() {
     let a = 0.05;
     for &omega in &[1.0, 1.7, 3.3, 5.0] {
         let coefficients = database.coefficients_at(omega).expect("inside");
-        let system =
-            CoupledSystem::assemble(&device, &coefficients, Model::Mdof, P_ATM).expect("dofs");
+        let system = CoupledSystem::assemble(&device, &coefficients, Model::Mdof, P_ATM).expect("dofs");
         let response = frequency::solve(
             &system,
             a,
@@ -266,10 +231,7 @@ fn mdof_matches_an_independent_real_block_solve() {
                 response.pressure_pa
             };
             let error = (ours - reference).norm() / reference.norm();
-            assert!(
-                error < 1e-10,
-                "ω = {omega}, unknown {i}: {ours} vs {reference}"
-            );
+            assert!(error < 1e-10, "ω = {omega}, unknown {i}: {ours} vs {reference}");
         }
     }
 }
@@ -289,23 +251,15 @@ fn orifice_describing_function_reaches_its_fixed_point() {
     for model in Model::ALL {
         for &omega in &case.omega_rad_s {
             let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside");
-            let system =
-                CoupledSystem::assemble(&case.device, &coefficients, model, P_ATM).expect("dofs");
-            let response =
-                frequency::solve(&system, 0.05, &orifice(), RHO_AIR, &options).expect("converges");
+            let system = CoupledSystem::assemble(&case.device, &coefficients, model, P_ATM).expect("dofs");
+            let response = frequency::solve(&system, 0.05, &orifice(), RHO_AIR, &options).expect("converges");
             let g_eq = 3.0 * PI / (8.0 * loss * response.volume_flux_m3_s.norm());
             let residual = (response.conductance_m3_s_pa / g_eq - 1.0).abs();
-            assert!(
-                residual < 1e-10,
-                "{model:?} ω = {omega}: |G/G_eq − 1| = {residual}"
-            );
+            assert!(residual < 1e-10, "{model:?} ω = {omega}: |G/G_eq − 1| = {residual}");
             // The linearized power equals the orifice's mean power for harmonic flow, 4 K_q |Q̂|³ / 3π.
             let orifice_power = 4.0 * loss * response.volume_flux_m3_s.norm().powi(3) / (3.0 * PI);
             assert!(relative_difference(response.mean_power_w, orifice_power) < 1e-9);
-            assert!(
-                response.describing_function_iterations
-                    < options.maximum_describing_function_iterations
-            );
+            assert!(response.describing_function_iterations < options.maximum_describing_function_iterations);
         }
     }
 }
@@ -318,8 +272,7 @@ fn orifice_power_grows_like_wave_height_cubed_at_small_amplitude() {
     let omega = case.omega_rad_s[case.omega_rad_s.len() / 2];
     let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside");
     for model in Model::ALL {
-        let system =
-            CoupledSystem::assemble(&case.device, &coefficients, model, P_ATM).expect("dofs");
+        let system = CoupledSystem::assemble(&case.device, &coefficients, model, P_ATM).expect("dofs");
         let heights: Vec<f64> = (0..6).map(|i| 1e-6 * 2f64.powi(i)).collect();
         let points: Vec<(f64, f64)> = heights
             .iter()
@@ -337,16 +290,11 @@ fn orifice_power_grows_like_wave_height_cubed_at_small_amplitude() {
             })
             .collect();
         let n = points.len() as f64;
-        let (sx, sy) = points
-            .iter()
-            .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+        let (sx, sy) = points.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
         let (mx, my) = (sx / n, sy / n);
         let slope = points.iter().map(|(x, y)| (x - mx) * (y - my)).sum::<f64>()
             / points.iter().map(|(x, _)| (x - mx).powi(2)).sum::<f64>();
-        assert!(
-            (slope - 3.0).abs() < 0.01,
-            "{model:?}: fitted exponent {slope}"
-        );
+        assert!((slope - 3.0).abs() < 0.01, "{model:?}: fitted exponent {slope}");
         // At the case's H ~ 0.1 m the orifice damping is no longer small: the exponent departs from 3
         // by far more than the small-amplitude fit does.
         let big = |h: f64| {
@@ -374,13 +322,8 @@ fn incompressible_limit_of_the_chamber_is_continuous() {
     let case = default_case();
     let omega = 5.0;
     let coefficients = case.hydrodynamics.coefficients_at(omega).expect("inside");
-    let incompressible = CoupledSystem::assemble(
-        &device(linear(1e-3), false),
-        &coefficients,
-        Model::Mdof,
-        P_ATM,
-    )
-    .expect("dofs");
+    let incompressible =
+        CoupledSystem::assemble(&device(linear(1e-3), false), &coefficients, Model::Mdof, P_ATM).expect("dofs");
     let reference = frequency::solve(
         &incompressible,
         0.05,

@@ -32,10 +32,7 @@ fn rejects(text: &str, needles: &[&str]) {
         "the message names the file: {message}"
     );
     for needle in needles {
-        assert!(
-            message.contains(needle),
-            "`{needle}` missing from: {message}"
-        );
+        assert!(message.contains(needle), "`{needle}` missing from: {message}");
     }
 }
 
@@ -102,17 +99,9 @@ fn replace_line(text: &str, starts_with: &str, new: &str) -> String {
 #[test]
 fn rejects_nan() {
     let text = format_table(&database());
-    let bad = replace_line(
-        &text,
-        "added_mass,1.5,heave,heave",
-        "added_mass,1.5,heave,heave,NaN,0",
-    );
+    let bad = replace_line(&text, "added_mass,1.5,heave,heave", "added_mass,1.5,heave,heave,NaN,0");
     rejects(&bad, &["added_mass", "1.5", "NaN"]);
-    let bad = replace_line(
-        &text,
-        "excitation,2.25,pitch",
-        "excitation,2.25,pitch,,1.0,nan",
-    );
+    let bad = replace_line(&text, "excitation,2.25,pitch", "excitation,2.25,pitch,,1.0,nan");
     rejects(&bad, &["excitation", "NaN"]);
 }
 
@@ -126,20 +115,14 @@ fn rejects_asymmetric_added_mass_and_damping() {
     );
     let mut db = database();
     db.added_mass[0][(2, 1)] += 0.2 * (db.added_mass[0][(1, 1)] * db.added_mass[0][(2, 2)]).sqrt();
-    rejects(
-        &format_table(&db),
-        &["added_mass(heave, pitch)", "symmetric"],
-    );
+    rejects(&format_table(&db), &["added_mass(heave, pitch)", "symmetric"]);
 }
 
 #[test]
 fn rejects_damping_that_is_not_positive_semidefinite() {
     let mut db = database();
     db.radiation_damping[1][(1, 1)] = -1.0;
-    rejects(
-        &format_table(&db),
-        &["radiation_damping", "positive semi-definite"],
-    );
+    rejects(&format_table(&db), &["radiation_damping", "positive semi-definite"]);
     // Positive diagonal, but a coupling stronger than √(B_ii B_jj) allows.
     let mut db = database();
     let b = &mut db.radiation_damping[3];
@@ -170,40 +153,21 @@ fn rejects_missing_entries_and_unknown_names() {
         .filter(|l| !l.starts_with("radiation_damping,2.25,pitch,heave"))
         .flat_map(|l| [l, "\n"])
         .collect();
+    rejects(&without, &["radiation_damping(pitch, heave) at ω = 2.25", "missing"]);
     rejects(
-        &without,
-        &["radiation_damping(pitch, heave) at ω = 2.25", "missing"],
-    );
-    rejects(
-        &replace_line(
-            &text,
-            "added_mass,1.0,surge,surge",
-            "added_mass,1.0,sway,surge,1,0",
-        ),
+        &replace_line(&text, "added_mass,1.0,surge,surge", "added_mass,1.0,sway,surge,1,0"),
         &["dof_i", "sway"],
     );
     rejects(
-        &replace_line(
-            &text,
-            "added_mass,1.0,surge,surge",
-            "added_mas,1.0,surge,surge,1,0",
-        ),
+        &replace_line(&text, "added_mass,1.0,surge,surge", "added_mas,1.0,surge,surge,1,0"),
         &["quantity", "added_mas"],
     );
     rejects(
-        &replace_line(
-            &text,
-            "added_mass,1.0,surge,surge",
-            "added_mass,1.0,surge,surge,1,2",
-        ),
+        &replace_line(&text, "added_mass,1.0,surge,surge", "added_mass,1.0,surge,surge,1,2"),
         &["imag", "real"],
     );
     rejects(
-        &replace_line(
-            &text,
-            "added_mass,1.0,surge,surge",
-            "added_mass,1.0,surge,surge,abc,0",
-        ),
+        &replace_line(&text, "added_mass,1.0,surge,surge", "added_mass,1.0,surge,surge,abc,0"),
         &["real", "abc"],
     );
 }

@@ -66,14 +66,8 @@ pub fn synthetic_database(rng: &mut Rng, frequencies: &[f64]) -> HydroDatabase {
     HydroDatabase {
         dofs: Dof::ALL.to_vec(),
         omega_rad_s: frequencies.to_vec(),
-        added_mass: frequencies
-            .iter()
-            .map(|_| random_spd(rng, n, 50.0))
-            .collect(),
-        radiation_damping: frequencies
-            .iter()
-            .map(|_| random_spd(rng, n, 10.0))
-            .collect(),
+        added_mass: frequencies.iter().map(|_| random_spd(rng, n, 50.0)).collect(),
+        radiation_damping: frequencies.iter().map(|_| random_spd(rng, n, 10.0)).collect(),
         excitation: frequencies
             .iter()
             .map(|_| {
@@ -85,16 +79,10 @@ pub fn synthetic_database(rng: &mut Rng, frequencies: &[f64]) -> HydroDatabase {
         excitation_from_negative_x: Some(
             frequencies
                 .iter()
-                .map(|_| {
-                    DVector::from_fn(n, |_, _| {
-                        Complex64::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0))
-                    })
-                })
+                .map(|_| DVector::from_fn(n, |_, _| Complex64::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0))))
                 .collect(),
         ),
-        hydrostatic_stiffness: DMatrix::from_diagonal(&DVector::from_vec(vec![
-            0.0, 1000.0, 40.0, 1232.76,
-        ])),
+        hydrostatic_stiffness: DMatrix::from_diagonal(&DVector::from_vec(vec![0.0, 1000.0, 40.0, 1232.76])),
         added_mass_infinite_frequency: Some(random_spd(rng, n, 40.0)),
         metadata: TableMetadata {
             water_depth_m: Some(0.75),

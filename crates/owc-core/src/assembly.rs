@@ -98,11 +98,9 @@ impl CoupledSystem {
             }
         };
         let mass = DMatrix::from_fn(n, n, |i, j| body_entry(&body_mass, dofs[i], dofs[j]));
-        let stiffness = &hydro.hydrostatic_stiffness
-            + DMatrix::from_fn(n, n, |i, j| body_entry(&mooring, dofs[i], dofs[j]));
-        let pressure_force = DVector::from_fn(n, |i, _| {
-            device.chamber.pressure_force_vector_m2[dofs[i].index()]
-        });
+        let stiffness =
+            &hydro.hydrostatic_stiffness + DMatrix::from_fn(n, n, |i, j| body_entry(&mooring, dofs[i], dofs[j]));
+        let pressure_force = DVector::from_fn(n, |i, _| device.chamber.pressure_force_vector_m2[dofs[i].index()]);
         Some(CoupledSystem {
             model,
             omega_rad_s: coefficients.omega_rad_s,
@@ -135,11 +133,7 @@ impl CoupledSystem {
 
     /// Solves  Z ξ̂ − f_p p̂ = a X,  iω f_p·ξ̂ + (G + iω C_a) p̂ = 0  for a wave amplitude a (m)
     /// and a conductance G (m³ s⁻¹ Pa⁻¹).
-    pub fn solve_linear(
-        &self,
-        wave_amplitude_m: f64,
-        conductance_m3_s_pa: f64,
-    ) -> Result<LinearResponse> {
+    pub fn solve_linear(&self, wave_amplitude_m: f64, conductance_m3_s_pa: f64) -> Result<LinearResponse> {
         let n = self.dof_count();
         let w = self.omega_rad_s;
         let impedance = self.impedance();
@@ -157,10 +151,7 @@ impl CoupledSystem {
             .lu()
             .solve(&rhs)
             .ok_or(Error::SingularSystem { omega_rad_s: w })?;
-        if solution
-            .iter()
-            .any(|x| !(x.re.is_finite() && x.im.is_finite()))
-        {
+        if solution.iter().any(|x| !(x.re.is_finite() && x.im.is_finite())) {
             return Err(Error::SingularSystem { omega_rad_s: w });
         }
         Ok(LinearResponse {

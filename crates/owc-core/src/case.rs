@@ -13,7 +13,11 @@ use crate::environment::{self, Environment};
 use crate::error::{Error, Result};
 use crate::frequency::FrequencyDomainOptions;
 use crate::hydro::{table, HydroDatabase, DEFAULT_SYMMETRY_TOLERANCE};
+use crate::time_domain::{ChamberLaw, TimeDomainOptions, TimeStep};
 use crate::waves;
+
+/// Fewest time steps per wave period a case may ask for.
+pub const MINIMUM_STEPS_PER_PERIOD: usize = 8;
 
 /// The TOML document as written.
 #[derive(Debug, Deserialize)]
@@ -37,6 +41,9 @@ pub struct CaseFile {
     /// What to solve.
     #[serde(default)]
     pub solve: SolveSection,
+    /// Time-domain settings.
+    #[serde(default)]
+    pub time_domain: TimeDomainSection,
 }
 
 /// `[case]`.
@@ -154,6 +161,38 @@ pub struct SolveSection {
     pub describing_function_tolerance: Option<f64>,
     /// Iteration cap of the describing function (default 200).
     pub maximum_describing_function_iterations: Option<usize>,
+    /// Solve the frequency domain (default true).
+    pub frequency_domain: Option<bool>,
+    /// Solve the time domain (default false).
+    pub time_domain: Option<bool>,
+}
+
+/// `[time_domain]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeDomainSection {
+    /// Time steps per wave period (default 200); exclusive with `time_step_s`.
+    pub steps_per_period: Option<usize>,
+    /// Fixed time step, s.
+    pub time_step_s: Option<f64>,
+    /// Simulated duration in wave periods (default 80).
+    pub periods: Option<usize>,
+    /// Excitation ramp length in wave periods (default 5).
+    pub ramp_periods: Option<f64>,
+    /// Whole periods averaged at the end (default 10).
+    pub averaging_periods: Option<usize>,
+    /// `linearized` (default) or `isentropic`.
+    pub chamber_law: Option<String>,
+    /// Newton tolerance on the scaled corrections (default 1e-6, the seed's).
+    pub newton_tolerance: Option<f64>,
+    /// Newton iteration cap per step (default 30).
+    pub maximum_newton_iterations: Option<usize>,
+    /// Quadratic drag coefficient of the water column on S_w (default 0: off).
+    pub water_column_drag_coefficient: Option<f64>,
+    /// Periods whose time series are written, s (each one of the case's).
+    pub time_series_periods_s: Option<Vec<f64>>,
+    /// Frequencies whose time series are written, rad/s (each one of the case's).
+    pub time_series_omega_rad_s: Option<Vec<f64>>,
 }
 
 /// A validated case, ready to solve.
@@ -179,6 +218,12 @@ pub struct Case {
     pub models: Vec<Model>,
     /// Frequency-domain solver options.
     pub frequency_domain: FrequencyDomainOptions,
+    /// Whether to solve the frequency domain.
+    pub solve_frequency_domain: bool,
+    /// Time-domain options, when the time domain is asked for.
+    pub time_domain: Option<TimeDomainOptions>,
+    /// Frequencies (rad/s, among `omega_rad_s`) whose time series are written.
+    pub time_series_omega_rad_s: Vec<f64>,
 }
 
 impl Case {
@@ -208,8 +253,7 @@ impl Case {
             water_depth_m: check.positive("environment.water_depth_m", env.water_depth_m, "m")?,
             water_density_kg_m3: check.positive(
                 "environment.water_density_kg_m3",
-                env.water_density_kg_m3
-                    .unwrap_or(environment::WATER_DENSITY_KG_M3),
+                env.water_density_kg_m3.unwrap_or(environment::WATER_DENSITY_KG_M3),
                 "kg/m³",
             )?,
             gravity_m_s2: check.positive(
@@ -219,8 +263,7 @@ impl Case {
             )?,
             air_density_kg_m3: check.positive(
                 "environment.air_density_kg_m3",
-                env.air_density_kg_m3
-                    .unwrap_or(environment::AIR_DENSITY_KG_M3),
+                env.air_density_kg_m3.unwrap_or(environment::AIR_DENSITY_KG_M3),
                 "kg/m³",
             )?,
             atmospheric_pressure_pa: check.positive(
@@ -234,9 +277,7 @@ impl Case {
         let hydro = &file.hydrodynamics;
         let symmetry_tolerance = check.positive(
             "hydrodynamics.symmetry_tolerance",
-            hydro
-                .symmetry_tolerance
-                .unwrap_or(DEFAULT_SYMMETRY_TOLERANCE),
+            hydro.symmetry_tolerance.unwrap_or(DEFAULT_SYMMETRY_TOLERANCE),
             "(relative)",
         )?;
         let table_path = path.parent().unwrap_or(Path::new("")).join(&hydro.table);
@@ -265,7 +306,10 @@ impl Case {
                 if ((case_value - t) / t).abs() > 1e-9 {
                     return Err(check.invalid(
                         field,
-                        format!("{case_value} {unit} differs from the {t} {unit} the table {} was computed for", table_path.display()),
+                        format!(
+                            "{case_value} {unit} differs from the {t} {unit} the table {} was computed for",
+                            table_path.display()
+                        ),
                     ));
                 }
             }
@@ -273,21 +317,14 @@ impl Case {
 
         let waves_section = &file.waves;
         let wave_height_m = check.positive("waves.height_m", waves_section.height_m, "m")?;
-        let reference_width_m = check.positive(
-            "waves.reference_width_m",
-            waves_section.reference_width_m,
-            "m",
-        )?;
+        let reference_width_m = check.positive("waves.reference_width_m", waves_section.reference_width_m, "m")?;
         let omega_rad_s = check.frequencies(waves_section, &hydrodynamics)?;
 
         let models = match &file.solve.models {
             None => Model::ALL.to_vec(),
             Some(names) => {
                 if names.is_empty() {
-                    return Err(check.invalid(
-                        "solve.models",
-                        "name at least one model (`sdof`, `mdof`)".into(),
-                    ));
+                    return Err(check.invalid("solve.models", "name at least one model (`sdof`, `mdof`)".into()));
                 }
                 let mut models = Vec::new();
                 for name in names {
@@ -298,9 +335,7 @@ impl Case {
                         )
                     })?;
                     if models.contains(&model) {
-                        return Err(
-                            check.invalid("solve.models", format!("`{name}` is listed twice"))
-                        );
+                        return Err(check.invalid("solve.models", format!("`{name}` is listed twice")));
                     }
                     models.push(model);
                 }
@@ -340,14 +375,10 @@ impl Case {
                 Some(rows) => {
                     let m = Matrix3::from_fn(|i, j| rows[i][j]);
                     if m.iter().any(|v| !v.is_finite()) {
-                        return Err(check
-                            .invalid("body.mooring_stiffness", "entries must be finite".into()));
+                        return Err(check.invalid("body.mooring_stiffness", "entries must be finite".into()));
                     }
                     if (0..3).any(|i| m[(i, i)] < 0.0) {
-                        return Err(check.invalid(
-                            "body.mooring_stiffness",
-                            "diagonal entries must be ≥ 0".into(),
-                        ));
+                        return Err(check.invalid("body.mooring_stiffness", "diagonal entries must be ≥ 0".into()));
                     }
                     m
                 }
@@ -360,20 +391,14 @@ impl Case {
             chamber_section.free_surface_area_m2,
             "m²",
         )?;
-        let centroid_x_m = check.finite(
-            "chamber.centroid_x_m",
-            chamber_section.centroid_x_m.unwrap_or(0.0),
-            "m",
-        )?;
+        let centroid_x_m = check.finite("chamber.centroid_x_m", chamber_section.centroid_x_m.unwrap_or(0.0), "m")?;
         let compressible = chamber_section.compressible.unwrap_or(true);
         let air_volume_m3 = if compressible {
             check.positive("chamber.air_volume_m3", chamber_section.air_volume_m3, "m³")?
         } else {
             check.non_negative("chamber.air_volume_m3", chamber_section.air_volume_m3, "m³")?
         };
-        let adiabatic_index = chamber_section
-            .adiabatic_index
-            .unwrap_or(environment::ADIABATIC_INDEX);
+        let adiabatic_index = chamber_section.adiabatic_index.unwrap_or(environment::ADIABATIC_INDEX);
         if !(adiabatic_index.is_finite() && adiabatic_index >= 1.0) {
             return Err(check.invalid(
                 "chamber.adiabatic_index",
@@ -396,19 +421,14 @@ impl Case {
             free_surface_area_m2,
             centroid_x_m,
             air_volume_m3,
-            water_depth_m: check.positive(
-                "chamber.water_depth_m",
-                chamber_section.water_depth_m,
-                "m",
-            )?,
+            water_depth_m: check.positive("chamber.water_depth_m", chamber_section.water_depth_m, "m")?,
             compressible,
             adiabatic_index,
             pressure_force_vector_m2,
         };
         if let Some(k) = hydrodynamics.dof_index(Dof::Piston) {
             let table_stiffness = hydrodynamics.hydrostatic_stiffness[(k, k)];
-            let expected =
-                environment.water_density_kg_m3 * environment.gravity_m_s2 * free_surface_area_m2;
+            let expected = environment.water_density_kg_m3 * environment.gravity_m_s2 * free_surface_area_m2;
             if ((table_stiffness - expected) / expected).abs() > 0.01 {
                 return Err(check.invalid(
                     "chamber.free_surface_area_m2",
@@ -420,14 +440,8 @@ impl Case {
         }
 
         let power_take_off = match file.pto {
-            PtoSection::LinearTurbine {
-                conductance_m3_s_pa,
-            } => PowerTakeOff::LinearTurbine {
-                conductance_m3_s_pa: check.non_negative(
-                    "pto.conductance_m3_s_pa",
-                    conductance_m3_s_pa,
-                    "m³/(s·Pa)",
-                )?,
+            PtoSection::LinearTurbine { conductance_m3_s_pa } => PowerTakeOff::LinearTurbine {
+                conductance_m3_s_pa: check.non_negative("pto.conductance_m3_s_pa", conductance_m3_s_pa, "m³/(s·Pa)")?,
             },
             PtoSection::Orifice {
                 discharge_coefficient,
@@ -455,19 +469,28 @@ impl Case {
                     .unwrap_or(defaults.describing_function_tolerance),
                 "(relative)",
             )?,
-            maximum_describing_function_iterations: match file
-                .solve
-                .maximum_describing_function_iterations
-            {
+            maximum_describing_function_iterations: match file.solve.maximum_describing_function_iterations {
                 Some(0) => {
-                    return Err(check.invalid(
-                        "solve.maximum_describing_function_iterations",
-                        "must be ≥ 1".into(),
-                    ))
+                    return Err(check.invalid("solve.maximum_describing_function_iterations", "must be ≥ 1".into()))
                 }
                 Some(n) => n,
                 None => defaults.maximum_describing_function_iterations,
             },
+        };
+
+        let solve_frequency_domain = file.solve.frequency_domain.unwrap_or(true);
+        let solve_time_domain = file.solve.time_domain.unwrap_or(false);
+        if !solve_frequency_domain && !solve_time_domain {
+            return Err(check.invalid(
+                "solve",
+                "`frequency_domain` and `time_domain` are both false: nothing to solve".into(),
+            ));
+        }
+        let (time_domain, time_series_omega_rad_s) = if solve_time_domain {
+            let (options, series) = check.time_domain(&file.time_domain, &omega_rad_s)?;
+            (Some(options), series)
+        } else {
+            (None, Vec::new())
         };
 
         let name = file.case.name.clone().unwrap_or_else(|| {
@@ -490,6 +513,9 @@ impl Case {
             },
             models,
             frequency_domain,
+            solve_frequency_domain,
+            time_domain,
+            time_series_omega_rad_s,
         })
     }
 }
@@ -508,10 +534,7 @@ impl Checker<'_> {
         if value.is_finite() {
             Ok(value)
         } else {
-            Err(self.invalid(
-                field,
-                format!("must be a finite number of {unit}, got {value}"),
-            ))
+            Err(self.invalid(field, format!("must be a finite number of {unit}, got {value}")))
         }
     }
 
@@ -531,6 +554,127 @@ impl Checker<'_> {
         }
     }
 
+    fn time_domain(&self, section: &TimeDomainSection, omega_rad_s: &[f64]) -> Result<(TimeDomainOptions, Vec<f64>)> {
+        let defaults = TimeDomainOptions::default();
+        let shortest_period = waves::period_from_omega(omega_rad_s.iter().copied().fold(0.0, f64::max));
+        let time_step = match (section.steps_per_period, section.time_step_s) {
+            (Some(_), Some(_)) => {
+                return Err(self.invalid(
+                    "time_domain",
+                    "give `steps_per_period` or `time_step_s`, not both".into(),
+                ))
+            }
+            (Some(n), None) => {
+                if n < MINIMUM_STEPS_PER_PERIOD {
+                    return Err(self.invalid(
+                        "time_domain.steps_per_period",
+                        format!("must be ≥ {MINIMUM_STEPS_PER_PERIOD} to resolve the wave, got {n}"),
+                    ));
+                }
+                TimeStep::StepsPerPeriod(n)
+            }
+            (None, Some(dt)) => {
+                self.positive("time_domain.time_step_s", dt, "s")?;
+                if dt > shortest_period / MINIMUM_STEPS_PER_PERIOD as f64 {
+                    return Err(self.invalid(
+                        "time_domain.time_step_s",
+                        format!(
+                            "{dt} s leaves fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the shortest period {shortest_period:.4} s"
+                        ),
+                    ));
+                }
+                TimeStep::Fixed(dt)
+            }
+            (None, None) => defaults.time_step,
+        };
+        let periods = section.periods.unwrap_or(defaults.periods);
+        let ramp_periods = self.non_negative(
+            "time_domain.ramp_periods",
+            section.ramp_periods.unwrap_or(defaults.ramp_periods),
+            "periods",
+        )?;
+        let averaging_periods = section.averaging_periods.unwrap_or(defaults.averaging_periods);
+        if averaging_periods == 0 {
+            return Err(self.invalid("time_domain.averaging_periods", "must be ≥ 1".into()));
+        }
+        if (periods as f64) < ramp_periods + 2.0 * averaging_periods as f64 {
+            return Err(self.invalid(
+                "time_domain.periods",
+                format!(
+                    "{periods} periods cannot hold the ramp ({ramp_periods}) and two averaging windows (2 × {averaging_periods}) after it"
+                ),
+            ));
+        }
+        let chamber_law = match section.chamber_law.as_deref() {
+            None | Some("linearized") => ChamberLaw::Linearized,
+            Some("isentropic") => ChamberLaw::Isentropic,
+            Some(other) => {
+                return Err(self.invalid(
+                    "time_domain.chamber_law",
+                    format!("unknown law `{other}`; expected `linearized` or `isentropic`"),
+                ))
+            }
+        };
+        let newton_tolerance = self.positive(
+            "time_domain.newton_tolerance",
+            section.newton_tolerance.unwrap_or(defaults.newton_tolerance),
+            "(relative)",
+        )?;
+        let maximum_newton_iterations = section
+            .maximum_newton_iterations
+            .unwrap_or(defaults.maximum_newton_iterations);
+        if maximum_newton_iterations == 0 {
+            return Err(self.invalid("time_domain.maximum_newton_iterations", "must be ≥ 1".into()));
+        }
+        let water_column_drag_coefficient = self.non_negative(
+            "time_domain.water_column_drag_coefficient",
+            section.water_column_drag_coefficient.unwrap_or(0.0),
+            "(dimensionless)",
+        )?;
+        let (field, requested): (&str, Vec<f64>) =
+            match (&section.time_series_periods_s, &section.time_series_omega_rad_s) {
+                (Some(_), Some(_)) => {
+                    return Err(self.invalid(
+                        "time_domain",
+                        "give `time_series_periods_s` or `time_series_omega_rad_s`, not both".into(),
+                    ))
+                }
+                (Some(t), None) => (
+                    "time_domain.time_series_periods_s",
+                    t.iter().map(|&t| waves::omega_from_period(t)).collect(),
+                ),
+                (None, Some(w)) => ("time_domain.time_series_omega_rad_s", w.clone()),
+                (None, None) => ("", Vec::new()),
+            };
+        let mut series = Vec::new();
+        for w in requested {
+            let matched = omega_rad_s
+                .iter()
+                .copied()
+                .find(|&c| ((c - w) / c).abs() < 1e-9)
+                .ok_or_else(|| {
+                    self.invalid(
+                        field,
+                        format!("ω = {w:.6} rad/s is not one of the case's wave frequencies"),
+                    )
+                })?;
+            series.push(matched);
+        }
+        Ok((
+            TimeDomainOptions {
+                time_step,
+                periods,
+                ramp_periods,
+                averaging_periods,
+                chamber_law,
+                newton_tolerance,
+                maximum_newton_iterations,
+                water_column_drag_coefficient,
+            },
+            series,
+        ))
+    }
+
     fn frequencies(&self, waves_section: &WavesSection, hydro: &HydroDatabase) -> Result<Vec<f64>> {
         let given = [
             waves_section.omega_rad_s.is_some(),
@@ -540,18 +684,16 @@ impl Checker<'_> {
         if given.iter().filter(|&&g| g).count() != 1 {
             return Err(self.invalid(
                 "waves",
-                "give exactly one of `omega_rad_s`, `periods_s` or `table_frequencies = true`"
-                    .into(),
+                "give exactly one of `omega_rad_s`, `periods_s` or `table_frequencies = true`".into(),
             ));
         }
-        let (field, values, unit): (&str, Vec<f64>, &str) =
-            if let Some(w) = &waves_section.omega_rad_s {
-                ("waves.omega_rad_s", w.clone(), "rad/s")
-            } else if let Some(t) = &waves_section.periods_s {
-                ("waves.periods_s", t.clone(), "s")
-            } else {
-                return Ok(hydro.omega_rad_s.clone());
-            };
+        let (field, values, unit): (&str, Vec<f64>, &str) = if let Some(w) = &waves_section.omega_rad_s {
+            ("waves.omega_rad_s", w.clone(), "rad/s")
+        } else if let Some(t) = &waves_section.periods_s {
+            ("waves.periods_s", t.clone(), "s")
+        } else {
+            return Ok(hydro.omega_rad_s.clone());
+        };
         if values.is_empty() {
             return Err(self.invalid(field, "the list is empty".into()));
         }
@@ -560,15 +702,15 @@ impl Checker<'_> {
             if k > 0 && v <= values[k - 1] {
                 return Err(self.invalid(
                     field,
-                    format!("values must be strictly increasing (no duplicates): {v} {unit} follows {} {unit}", values[k - 1]),
+                    format!(
+                        "values must be strictly increasing (no duplicates): {v} {unit} follows {} {unit}",
+                        values[k - 1]
+                    ),
                 ));
             }
         }
         let omega: Vec<f64> = if field == "waves.periods_s" {
-            values
-                .iter()
-                .map(|&t| waves::omega_from_period(t))
-                .collect()
+            values.iter().map(|&t| waves::omega_from_period(t)).collect()
         } else {
             values.clone()
         };

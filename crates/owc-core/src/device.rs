@@ -60,10 +60,7 @@ pub struct Chamber {
 
 impl Chamber {
     /// The default pressure-force vector f_p = S_w (0, 1, −x_c, −1) (PHYSICS §4).
-    pub fn default_pressure_force_vector(
-        free_surface_area_m2: f64,
-        centroid_x_m: f64,
-    ) -> Vector4<f64> {
+    pub fn default_pressure_force_vector(free_surface_area_m2: f64, centroid_x_m: f64) -> Vector4<f64> {
         free_surface_area_m2 * Vector4::new(0.0, 1.0, -centroid_x_m, -1.0)
     }
 
@@ -96,11 +93,7 @@ pub enum PowerTakeOff {
 
 impl PowerTakeOff {
     /// Orifice pressure-loss coefficient K_q = ρ_air / (2 C_d² A_o²), Pa·s²/m⁶ (p = K_q |Q| Q).
-    pub fn quadratic_loss_coefficient(
-        discharge_coefficient: f64,
-        area_m2: f64,
-        air_density_kg_m3: f64,
-    ) -> f64 {
+    pub fn quadratic_loss_coefficient(discharge_coefficient: f64, area_m2: f64, air_density_kg_m3: f64) -> f64 {
         air_density_kg_m3 / (2.0 * (discharge_coefficient * area_m2).powi(2))
     }
 }

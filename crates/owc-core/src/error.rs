@@ -55,6 +55,16 @@ pub enum Error {
         /// |G − G_eq| / G at the last iterate.
         relative_residual: f64,
     },
+    /// Newton's method did not converge on a time step.
+    #[error("Newton did not converge at t = {time_s} s after {iterations} iterations (scaled correction {scaled_correction:e})")]
+    NewtonNotConverged {
+        /// Time of the step, s.
+        time_s: f64,
+        /// Iterations made.
+        iterations: usize,
+        /// Largest scaled correction of the last iteration, dimensionless.
+        scaled_correction: f64,
+    },
     /// The coupled (n+1)×(n+1) frequency-domain system could not be solved.
     #[error("the coupled frequency-domain system is singular at ω = {omega_rad_s} rad/s")]
     SingularSystem {
@@ -68,19 +78,12 @@ impl Error {
     pub fn is_input_error(&self) -> bool {
         matches!(
             self,
-            Error::Read { .. }
-                | Error::Parse { .. }
-                | Error::Invalid { .. }
-                | Error::OutsideTable { .. }
+            Error::Read { .. } | Error::Parse { .. } | Error::Invalid { .. } | Error::OutsideTable { .. }
         )
     }
 
     /// Shorthand for [`Error::Invalid`].
-    pub fn invalid(
-        file: impl Into<PathBuf>,
-        field: impl Into<String>,
-        rule: impl Into<String>,
-    ) -> Self {
+    pub fn invalid(file: impl Into<PathBuf>, field: impl Into<String>, rule: impl Into<String>) -> Self {
         Error::Invalid {
             file: file.into(),
             field: field.into(),

@@ -54,9 +54,7 @@ pub fn solve(
     options: &FrequencyDomainOptions,
 ) -> Result<FrequencyResponse> {
     match *power_take_off {
-        PowerTakeOff::LinearTurbine {
-            conductance_m3_s_pa,
-        } => {
+        PowerTakeOff::LinearTurbine { conductance_m3_s_pa } => {
             let linear = system.solve_linear(wave_amplitude_m, conductance_m3_s_pa)?;
             Ok(response(
                 linear.displacement,
@@ -69,11 +67,7 @@ pub fn solve(
             discharge_coefficient,
             area_m2,
         } => {
-            let loss = PowerTakeOff::quadratic_loss_coefficient(
-                discharge_coefficient,
-                area_m2,
-                air_density_kg_m3,
-            );
+            let loss = PowerTakeOff::quadratic_loss_coefficient(discharge_coefficient, area_m2, air_density_kg_m3);
             solve_orifice(system, wave_amplitude_m, loss, options)
         }
     }
@@ -109,12 +103,7 @@ fn solve_orifice(
     if system.excitation.iter().all(|x| x.norm() == 0.0) || wave_amplitude_m == 0.0 {
         // No flow: the orifice offers no resistance at Q = 0 (G_eq → ∞) and nothing moves.
         let n = system.dof_count();
-        return Ok(response(
-            DVector::zeros(n),
-            Complex64::new(0.0, 0.0),
-            f64::INFINITY,
-            0,
-        ));
+        return Ok(response(DVector::zeros(n), Complex64::new(0.0, 0.0), f64::INFINITY, 0));
     }
     let target = 3.0 * PI / (8.0 * loss_coefficient);
     let mut iterations = 0usize;
@@ -133,9 +122,7 @@ fn solve_orifice(
         .copied()
         .fold(0.0, f64::max)
         .max(1e-12);
-    let mut lower = (system.pressure_force.norm_squared() / damping_scale)
-        .max(1e-30)
-        .ln();
+    let mut lower = (system.pressure_force.norm_squared() / damping_scale).max(1e-30).ln();
     let mut upper = lower;
     let mut f_lower = evaluate(lower)?;
     let mut f_upper = f_lower;
@@ -166,25 +153,14 @@ fn solve_orifice(
     }
     let tolerance = options.describing_function_tolerance;
     let maximum = options.maximum_describing_function_iterations;
-    let root = brent(
-        &mut evaluate,
-        (lower, f_lower),
-        (upper, f_upper),
-        tolerance,
-        maximum,
-    )?;
+    let root = brent(&mut evaluate, (lower, f_lower), (upper, f_upper), tolerance, maximum)?;
     let (u, residual) = root.ok_or_else(|| not_converged(maximum, f64::NAN))?;
     if residual.abs() > tolerance {
         return Err(not_converged(iterations, residual));
     }
     let g = u.exp();
     let linear = system.solve_linear(wave_amplitude_m, g)?;
-    Ok(response(
-        linear.displacement,
-        linear.pressure_pa,
-        g,
-        iterations + 1,
-    ))
+    Ok(response(linear.displacement, linear.pressure_pa, g, iterations + 1))
 }
 
 /// Brent's root finder on a sign-changing bracket; stops when |f| ≤ `tolerance`.

@@ -16,8 +16,14 @@
 //!     HydroDatabase::coefficients_at(ω)          A(ω), B(ω), X(ω), C      (hydro)
 //!     assembly::CoupledSystem::assemble          M, C_moor, f_p, C_a      (device, assembly)
 //!     frequency::solve                           (ξ̂, p̂), orifice G_eq   (frequency)
-//!     results::FrequencyDomainRow::new           power, CWR, m*, c*, Z*, P*
-//!   ──► Vec<FrequencyDomainRow>, written by the front ends through results::frequency_domain_columns
+//!     results::ResponseRow::new           power, CWR, m*, c*, Z*, P*
+//!   ──► Vec<ResponseRow>, written by the front ends through results::frequency_domain_columns
+//!
+//! sweep::time_domain(case, options, progress)        (parallel over (model, ω) with rayon)
+//!   for every model and ω: the same CoupledSystem, then
+//!     time_domain::simulate   Newmark-β + trapezoidal pressure, Newton per step (5×5 on the stack)
+//!     ResponseRow::from_time_domain   first harmonics, mean p Q, energy balance, Newton statistics
+//!   ──► TimeDomainResults { rows, series }; sweep::compare pairs them with the frequency domain
 //! ```
 //!
 //! The command line (`owc-cli`) and the Python module (`owc-py`) are thin layers over this
@@ -43,6 +49,8 @@ pub mod hydro;
 pub mod results;
 /// Sweeps over the frequencies and models of a case.
 pub mod sweep;
+/// Time-domain integration: Newmark-β with Newton on the pressure–motion coupling.
+pub mod time_domain;
 /// Linear waves: dispersion, group velocity, incident power.
 pub mod waves;
 
@@ -54,4 +62,8 @@ pub use environment::Environment;
 pub use error::{Error, Result};
 pub use frequency::{FrequencyDomainOptions, FrequencyResponse};
 pub use hydro::{HydroCoefficients, HydroDatabase, TableMetadata};
-pub use results::{frequency_domain_columns, Cell, Column, FrequencyDomainRow};
+pub use results::{
+    comparison_columns, frequency_domain_columns, time_domain_columns, time_series_columns, Cell, Column,
+    ComparisonRow, ResponseRow,
+};
+pub use time_domain::{ChamberLaw, TimeDomainOptions, TimeStep};

@@ -5,10 +5,12 @@ use num_complex::Complex64;
 use crate::assembly::{CoupledSystem, Model};
 use crate::dof::Dof;
 use crate::frequency::FrequencyResponse;
+use crate::time_domain::{NewtonStatistics, Sample, TimeDomainRun};
 
-/// Everything reported for one model at one frequency.
+/// Everything reported for one model at one frequency: from the frequency domain, or from the
+/// first harmonics of a time-domain run (then `time_domain` holds what only a run has).
 #[derive(Debug, Clone, PartialEq)]
-pub struct FrequencyDomainRow {
+pub struct ResponseRow {
     /// The model solved.
     pub model: Model,
     /// Wave frequency ω, rad/s.
@@ -43,11 +45,28 @@ pub struct FrequencyDomainRow {
     pub water_density_kg_m3: f64,
     /// Gravity g, m/s².
     pub gravity_m_s2: f64,
-    /// Linear solves of the describing-function iteration.
+    /// Linear solves of the describing-function iteration (0 in the time domain).
     pub describing_function_iterations: usize,
+    /// What only a time-domain run reports.
+    pub time_domain: Option<TimeDomainSummary>,
 }
 
-impl FrequencyDomainRow {
+/// Time-domain quantities beyond the harmonic amplitudes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeDomainSummary {
+    /// Largest |p| over the averaging window, Pa.
+    pub peak_pressure_pa: f64,
+    /// Mean pneumatic power over the window before the averaging window, W.
+    pub previous_mean_power_w: f64,
+    /// Residual of the power balance (P_exc − P_rad − P_pneu − P_drag) / P_exc over the window.
+    pub energy_balance_residual: f64,
+    /// Time step, s.
+    pub time_step_s: f64,
+    /// Newton statistics.
+    pub newton: NewtonStatistics,
+}
+
+impl ResponseRow {
     /// Collects the reported quantities of a solved system.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
@@ -76,7 +95,7 @@ impl FrequencyDomainRow {
             .zip(response.displacement.iter())
             .map(|(f, x)| x * *f)
             .sum();
-        FrequencyDomainRow {
+        ResponseRow {
             model: system.model,
             omega_rad_s: system.omega_rad_s,
             wavenumber_rad_m,
@@ -95,7 +114,60 @@ impl FrequencyDomainRow {
             water_density_kg_m3,
             gravity_m_s2,
             describing_function_iterations: response.describing_function_iterations,
+            time_domain: None,
         }
+    }
+
+    /// A row from the first harmonics of a time-domain run of `system`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn from_time_domain(
+        system: &CoupledSystem,
+        run: &TimeDomainRun,
+        wavenumber_rad_m: f64,
+        water_depth_m: f64,
+        wave_height_m: f64,
+        incident_power_w: f64,
+        free_surface_area_m2: f64,
+        chamber_water_depth_m: f64,
+        water_density_kg_m3: f64,
+        gravity_m_s2: f64,
+    ) -> Self {
+        let dofs = system.model.dofs();
+        let displacement = nalgebra::DVector::from_fn(dofs.len(), |i, _| run.displacement[dofs[i].index()]);
+        let pressure = run.pressure_pa.norm();
+        let response = FrequencyResponse {
+            displacement,
+            pressure_pa: run.pressure_pa,
+            volume_flux_m3_s: run.volume_flux_m3_s,
+            conductance_m3_s_pa: if pressure > 0.0 {
+                run.volume_flux_m3_s.norm() / pressure
+            } else {
+                f64::NAN
+            },
+            mean_power_w: run.mean_power_w,
+            describing_function_iterations: 0,
+        };
+        let mut row = ResponseRow::new(
+            system,
+            &response,
+            wavenumber_rad_m,
+            water_depth_m,
+            wave_height_m,
+            incident_power_w,
+            free_surface_area_m2,
+            chamber_water_depth_m,
+            water_density_kg_m3,
+            gravity_m_s2,
+        );
+        let e = run.energy;
+        row.time_domain = Some(TimeDomainSummary {
+            peak_pressure_pa: run.peak_pressure_pa,
+            previous_mean_power_w: run.previous_mean_power_w,
+            energy_balance_residual: (e.excitation_w - e.radiation_w - e.pneumatic_w - e.drag_w) / e.excitation_w,
+            time_step_s: run.time_step_s,
+            newton: run.newton,
+        });
+        row
     }
 
     /// Capture width ratio P̄ / P_reg, dimensionless.
@@ -116,8 +188,7 @@ impl FrequencyDomainRow {
 
     /// c* = B_jj / (ρ l³ ω) (pitch: ρ l⁵ ω), seed eq. 26.
     pub fn radiation_damping_coefficient(&self, dof: Dof) -> Option<f64> {
-        self.radiation_damping[dof.index()]
-            .map(|b| b / (self.inertia_scale(dof) * self.omega_rad_s))
+        self.radiation_damping[dof.index()].map(|b| b / (self.inertia_scale(dof) * self.omega_rad_s))
     }
 
     /// |Z*| = |m* + i c*|, seed eq. 27.
@@ -185,14 +256,8 @@ macro_rules! dof_columns {
             Column {
                 name: concat!($name, "_amplitude_", $unit),
                 unit: $unit,
-                description: concat!(
-                    "amplitude |ξ̂| of ",
-                    $name,
-                    " (empty where the model holds it fixed)"
-                ),
-                value: |r: &FrequencyDomainRow| {
-                    number(r.displacement[$dof.index()].map(|x| x.norm()))
-                },
+                description: concat!("amplitude |ξ̂| of ", $name, " (empty where the model holds it fixed)"),
+                value: |r: &ResponseRow| number(r.displacement[$dof.index()].map(|x| x.norm())),
             },
             Column {
                 name: concat!($name, "_phase_rad"),
@@ -202,46 +267,37 @@ macro_rules! dof_columns {
                     $name,
                     " against the incident wave elevation at x = 0, e^{+iωt}"
                 ),
-                value: |r: &FrequencyDomainRow| {
-                    number(r.displacement[$dof.index()].map(|x| x.arg()))
-                },
+                value: |r: &ResponseRow| number(r.displacement[$dof.index()].map(|x| x.arg())),
             },
             Column {
                 name: concat!($name, "_added_mass_coefficient"),
                 unit: "-",
                 description: concat!("seed's m* = A_jj / (", $scale, ") of ", $name, " (eq. 25)"),
-                value: |r: &FrequencyDomainRow| number(r.added_mass_coefficient($dof)),
+                value: |r: &ResponseRow| number(r.added_mass_coefficient($dof)),
             },
             Column {
                 name: concat!($name, "_radiation_damping_coefficient"),
                 unit: "-",
-                description: concat!(
-                    "seed's c* = B_jj / (",
-                    $scale,
-                    " ω) of ",
-                    $name,
-                    " (eq. 26)"
-                ),
-                value: |r: &FrequencyDomainRow| number(r.radiation_damping_coefficient($dof)),
+                description: concat!("seed's c* = B_jj / (", $scale, " ω) of ", $name, " (eq. 26)"),
+                value: |r: &ResponseRow| number(r.radiation_damping_coefficient($dof)),
             },
             Column {
                 name: concat!($name, "_impedance_coefficient"),
                 unit: "-",
                 description: concat!("seed's |Z*| = |m* + i c*| of ", $name, " (eq. 27)"),
-                value: |r: &FrequencyDomainRow| number(r.impedance_coefficient($dof)),
+                value: |r: &ResponseRow| number(r.impedance_coefficient($dof)),
             },
         ]
     };
 }
 
 /// Columns of `frequency_domain.csv`, in order.
-pub fn frequency_domain_columns() -> Vec<Column<FrequencyDomainRow>> {
-    let mut columns: Vec<Column<FrequencyDomainRow>> = vec![
+pub fn frequency_domain_columns() -> Vec<Column<ResponseRow>> {
+    let mut columns: Vec<Column<ResponseRow>> = vec![
         Column {
             name: "model",
             unit: "text",
-            description:
-                "`sdof` (water column, body fixed) or `mdof` (surge, heave, pitch and water column)",
+            description: "`sdof` (water column, body fixed) or `mdof` (surge, heave, pitch and water column)",
             value: |r| Cell::Text(r.model.name()),
         },
         Column {
@@ -284,7 +340,7 @@ pub fn frequency_domain_columns() -> Vec<Column<FrequencyDomainRow>> {
             name: "relative_stroke_amplitude_m",
             unit: "m",
             description: "amplitude of the water surface relative to the chamber, |f_p·ξ̂| / S_w",
-            value: |r: &FrequencyDomainRow| Cell::Number(r.relative_stroke_m.norm()),
+            value: |r: &ResponseRow| Cell::Number(r.relative_stroke_m.norm()),
         },
         Column {
             name: "chamber_pressure_amplitude_pa",
@@ -307,13 +363,13 @@ pub fn frequency_domain_columns() -> Vec<Column<FrequencyDomainRow>> {
         Column {
             name: "pto_conductance_m3_s_pa",
             unit: "m³/(s·Pa)",
-            description: "turbine conductance G, or the orifice's describing-function G_eq = 3π/(8 K_q |Q̂|)",
+            description: "turbine conductance G, or the orifice's describing-function G_eq = 3π/(8 K_q |Q̂|); time domain: |Q̂₁|/|p̂₁| of the first harmonics",
             value: |r| Cell::Number(r.conductance_m3_s_pa),
         },
         Column {
             name: "mean_pneumatic_power_w",
             unit: "W",
-            description: "mean pneumatic power P̄ = ½ G |p̂|²",
+            description: "mean pneumatic power P̄ = ½ G |p̂|² (time domain: mean of p Q over the averaging window)",
             value: |r| Cell::Number(r.mean_power_w),
         },
         Column {
@@ -337,8 +393,205 @@ pub fn frequency_domain_columns() -> Vec<Column<FrequencyDomainRow>> {
         Column {
             name: "describing_function_iterations",
             unit: "-",
-            description: "linear solves of the orifice describing-function iteration (1 for a linear turbine)",
+            description: "linear solves of the orifice describing-function iteration (1 for a linear turbine, 0 in the time domain)",
             value: |r| Cell::Count(r.describing_function_iterations),
+        },
+    ]);
+    columns
+}
+
+fn time_domain_value(r: &ResponseRow, f: fn(&TimeDomainSummary) -> Cell) -> Cell {
+    r.time_domain.as_ref().map(f).unwrap_or(Cell::Empty)
+}
+
+/// Columns of `time_domain.csv`: those of `frequency_domain.csv` (amplitudes and phases are the
+/// first harmonics over the averaging window), then the run's own.
+pub fn time_domain_columns() -> Vec<Column<ResponseRow>> {
+    let mut columns = frequency_domain_columns();
+    columns.extend([
+        Column {
+            name: "peak_chamber_pressure_pa",
+            unit: "Pa",
+            description: "largest |p(t)| over the averaging window",
+            value: |r: &ResponseRow| time_domain_value(r, |t| Cell::Number(t.peak_pressure_pa)),
+        },
+        Column {
+            name: "steady_state_power_change",
+            unit: "-",
+            description: "(P̄ − P̄_prev) / P̄, P̄_prev over the window just before the averaging window: near 0 in steady state",
+            value: |r| match &r.time_domain {
+                Some(t) => Cell::Number((r.mean_power_w - t.previous_mean_power_w) / r.mean_power_w),
+                None => Cell::Empty,
+            },
+        },
+        Column {
+            name: "energy_balance_residual",
+            unit: "-",
+            description: "(P_exc − P_rad − P̄ − P_drag) / P_exc over the averaging window: excitation work against radiated, pneumatic and drag energy",
+            value: |r| time_domain_value(r, |t| Cell::Number(t.energy_balance_residual)),
+        },
+        Column {
+            name: "time_step_s",
+            unit: "s",
+            description: "time step Δt",
+            value: |r| time_domain_value(r, |t| Cell::Number(t.time_step_s)),
+        },
+        Column {
+            name: "time_steps",
+            unit: "-",
+            description: "time steps taken",
+            value: |r| time_domain_value(r, |t| Cell::Count(t.newton.steps)),
+        },
+        Column {
+            name: "newton_iterations",
+            unit: "-",
+            description: "Newton iterations over all steps",
+            value: |r| time_domain_value(r, |t| Cell::Count(t.newton.iterations)),
+        },
+        Column {
+            name: "newton_iterations_max_per_step",
+            unit: "-",
+            description: "largest number of Newton iterations of one step",
+            value: |r| time_domain_value(r, |t| Cell::Count(t.newton.maximum_iterations_per_step)),
+        },
+    ]);
+    columns
+}
+
+/// Frequency domain and time domain side by side for one model and frequency.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComparisonRow {
+    /// Frequency-domain row.
+    pub frequency_domain: ResponseRow,
+    /// Time-domain row.
+    pub time_domain: ResponseRow,
+}
+
+/// Columns of `comparison.csv`.
+pub fn comparison_columns() -> Vec<Column<ComparisonRow>> {
+    vec![
+        Column {
+            name: "model",
+            unit: "text",
+            description: "`sdof` or `mdof`",
+            value: |r| Cell::Text(r.frequency_domain.model.name()),
+        },
+        Column {
+            name: "omega_rad_s",
+            unit: "rad/s",
+            description: "wave frequency ω",
+            value: |r| Cell::Number(r.frequency_domain.omega_rad_s),
+        },
+        Column {
+            name: "period_s",
+            unit: "s",
+            description: "wave period T",
+            value: |r| Cell::Number(crate::waves::period_from_omega(r.frequency_domain.omega_rad_s)),
+        },
+        Column {
+            name: "fd_mean_pneumatic_power_w",
+            unit: "W",
+            description: "frequency-domain P̄ (orifice: describing function)",
+            value: |r| Cell::Number(r.frequency_domain.mean_power_w),
+        },
+        Column {
+            name: "td_mean_pneumatic_power_w",
+            unit: "W",
+            description: "time-domain P̄",
+            value: |r| Cell::Number(r.time_domain.mean_power_w),
+        },
+        Column {
+            name: "power_relative_difference",
+            unit: "-",
+            description: "(P̄_td − P̄_fd) / P̄_td",
+            value: |r| {
+                Cell::Number(
+                    (r.time_domain.mean_power_w - r.frequency_domain.mean_power_w) / r.time_domain.mean_power_w,
+                )
+            },
+        },
+        Column {
+            name: "fd_capture_width_ratio",
+            unit: "-",
+            description: "frequency-domain CWR",
+            value: |r| Cell::Number(r.frequency_domain.capture_width_ratio()),
+        },
+        Column {
+            name: "td_capture_width_ratio",
+            unit: "-",
+            description: "time-domain CWR",
+            value: |r| Cell::Number(r.time_domain.capture_width_ratio()),
+        },
+        Column {
+            name: "fd_chamber_pressure_amplitude_pa",
+            unit: "Pa",
+            description: "frequency-domain |p̂|",
+            value: |r| Cell::Number(r.frequency_domain.pressure_pa.norm()),
+        },
+        Column {
+            name: "td_chamber_pressure_amplitude_pa",
+            unit: "Pa",
+            description: "time-domain first-harmonic |p̂₁|",
+            value: |r| Cell::Number(r.time_domain.pressure_pa.norm()),
+        },
+        Column {
+            name: "td_peak_chamber_pressure_pa",
+            unit: "Pa",
+            description: "time-domain largest |p(t)|",
+            value: |r| time_domain_value(&r.time_domain, |t| Cell::Number(t.peak_pressure_pa)),
+        },
+    ]
+}
+
+macro_rules! series_dof {
+    ($i:literal, $name:literal, $unit:literal) => {
+        [
+            Column {
+                name: concat!($name, "_displacement_", $unit),
+                unit: $unit,
+                description: concat!($name, " displacement (0 where the model holds it fixed)"),
+                value: |s: &Sample| Cell::Number(s.displacement[$i]),
+            },
+            Column {
+                name: concat!($name, "_velocity_", $unit, "_s"),
+                unit: concat!($unit, "/s"),
+                description: concat!($name, " velocity"),
+                value: |s: &Sample| Cell::Number(s.velocity[$i]),
+            },
+        ]
+    };
+}
+
+/// Columns of the time-series files.
+pub fn time_series_columns() -> Vec<Column<Sample>> {
+    let mut columns: Vec<Column<Sample>> = vec![Column {
+        name: "time_s",
+        unit: "s",
+        description: "time t",
+        value: |s| Cell::Number(s.time_s),
+    }];
+    columns.extend(series_dof!(0, "surge", "m"));
+    columns.extend(series_dof!(1, "heave", "m"));
+    columns.extend(series_dof!(2, "pitch", "rad"));
+    columns.extend(series_dof!(3, "piston", "m"));
+    columns.extend([
+        Column {
+            name: "chamber_pressure_pa",
+            unit: "Pa",
+            description: "chamber gauge pressure p",
+            value: |s: &Sample| Cell::Number(s.pressure_pa),
+        },
+        Column {
+            name: "volume_flux_m3_s",
+            unit: "m³/s",
+            description: "air volume flux Q out through the turbine",
+            value: |s: &Sample| Cell::Number(s.volume_flux_m3_s),
+        },
+        Column {
+            name: "pneumatic_power_w",
+            unit: "W",
+            description: "instantaneous pneumatic power p Q",
+            value: |s: &Sample| Cell::Number(s.pneumatic_power_w),
         },
     ]);
     columns

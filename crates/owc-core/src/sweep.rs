@@ -1,34 +1,85 @@
-//! The frequency sweep of a case: every model at every wave frequency.
+//! Sweeps of a case: every model at every wave frequency, in the frequency domain (serial: a
+//! sweep takes under a millisecond) and in the time domain (in parallel over all cores).
 
-use crate::assembly::CoupledSystem;
+use rayon::prelude::*;
+
+use crate::assembly::{CoupledSystem, Model};
 use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::frequency;
-use crate::results::FrequencyDomainRow;
+use crate::results::{ComparisonRow, ResponseRow};
+use crate::time_domain::{self, InitialState, Sample, TimeDomainInputs, TimeDomainOptions, TimeDomainRun};
 use crate::waves;
 
-/// Solves the frequency domain of every model of the case at every frequency; rows are ordered
-/// by model, then by frequency.
-pub fn frequency_domain(case: &Case) -> Result<Vec<FrequencyDomainRow>> {
+/// Time-domain results of a case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeDomainResults {
+    /// One row per model and frequency, ordered by model then frequency.
+    pub rows: Vec<ResponseRow>,
+    /// The recorded runs of the frequencies the case names.
+    pub series: Vec<TimeSeries>,
+}
+
+/// Every step of one recorded run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeSeries {
+    /// The model.
+    pub model: Model,
+    /// Wave frequency ω, rad/s.
+    pub omega_rad_s: f64,
+    /// The samples, one per step from t = 0.
+    pub samples: Vec<Sample>,
+}
+
+/// The (model, ω) pairs of a case, in output order.
+pub fn tasks(case: &Case) -> Vec<(Model, f64)> {
+    case.models
+        .iter()
+        .flat_map(|&m| case.omega_rad_s.iter().map(move |&w| (m, w)))
+        .collect()
+}
+
+/// The coupled system of one model at one frequency of the case.
+pub fn system(case: &Case, model: Model, omega_rad_s: f64) -> Result<CoupledSystem> {
+    let coefficients = case.hydrodynamics.coefficients_at(omega_rad_s)?;
+    CoupledSystem::assemble(
+        &case.device,
+        &coefficients,
+        model,
+        case.environment.atmospheric_pressure_pa,
+    )
+    .ok_or_else(|| {
+        Error::invalid(
+            &case.path,
+            "solve.models",
+            format!("the table lacks a DOF of `{}`", model.name()),
+        )
+    })
+}
+
+/// Wave-dependent context of a row: k (rad/m) and the incident power over the width (W).
+fn wave_context(case: &Case, omega_rad_s: f64) -> (f64, f64) {
+    let env = &case.environment;
+    let k = waves::wavenumber(omega_rad_s, env.water_depth_m, env.gravity_m_s2);
+    let cg = waves::group_velocity(omega_rad_s, k, env.water_depth_m);
+    let incident = waves::incident_power(
+        case.wave_height_m,
+        case.reference_width_m,
+        env.water_density_kg_m3,
+        env.gravity_m_s2,
+        cg,
+    );
+    (k, incident)
+}
+
+/// Solves the frequency domain of every model of the case at every frequency.
+pub fn frequency_domain(case: &Case) -> Result<Vec<ResponseRow>> {
     let env = &case.environment;
     let chamber = &case.device.chamber;
-    let mut rows = Vec::with_capacity(case.models.len() * case.omega_rad_s.len());
-    for &model in &case.models {
-        for &omega in &case.omega_rad_s {
-            let coefficients = case.hydrodynamics.coefficients_at(omega)?;
-            let system = CoupledSystem::assemble(
-                &case.device,
-                &coefficients,
-                model,
-                env.atmospheric_pressure_pa,
-            )
-            .ok_or_else(|| {
-                Error::invalid(
-                    &case.path,
-                    "solve.models",
-                    format!("the table lacks a DOF of `{}`", model.name()),
-                )
-            })?;
+    tasks(case)
+        .into_iter()
+        .map(|(model, omega)| {
+            let system = system(case, model, omega)?;
             let response = frequency::solve(
                 &system,
                 case.wave_height_m / 2.0,
@@ -36,16 +87,8 @@ pub fn frequency_domain(case: &Case) -> Result<Vec<FrequencyDomainRow>> {
                 env.air_density_kg_m3,
                 &case.frequency_domain,
             )?;
-            let k = waves::wavenumber(omega, env.water_depth_m, env.gravity_m_s2);
-            let cg = waves::group_velocity(omega, k, env.water_depth_m);
-            let incident = waves::incident_power(
-                case.wave_height_m,
-                case.reference_width_m,
-                env.water_density_kg_m3,
-                env.gravity_m_s2,
-                cg,
-            );
-            rows.push(FrequencyDomainRow::new(
+            let (k, incident) = wave_context(case, omega);
+            Ok(ResponseRow::new(
                 &system,
                 &response,
                 k,
@@ -56,8 +99,84 @@ pub fn frequency_domain(case: &Case) -> Result<Vec<FrequencyDomainRow>> {
                 chamber.water_depth_m,
                 env.water_density_kg_m3,
                 env.gravity_m_s2,
-            ));
-        }
+            ))
+        })
+        .collect()
+}
+
+/// The physical inputs of a time-domain run of the case.
+pub fn time_domain_inputs(case: &Case) -> TimeDomainInputs {
+    let env = &case.environment;
+    TimeDomainInputs {
+        wave_amplitude_m: case.wave_height_m / 2.0,
+        power_take_off: case.device.power_take_off,
+        air_volume_m3: case.device.chamber.air_volume_m3,
+        adiabatic_index: case.device.chamber.adiabatic_index,
+        atmospheric_pressure_pa: env.atmospheric_pressure_pa,
+        air_density_kg_m3: env.air_density_kg_m3,
+        water_density_kg_m3: env.water_density_kg_m3,
+        gravity_m_s2: env.gravity_m_s2,
+        free_surface_area_m2: case.device.chamber.free_surface_area_m2,
     }
-    Ok(rows)
+}
+
+/// Runs the time domain of every model at every frequency of the case, in parallel;
+/// `progress` is called once per finished run (from any thread).
+pub fn time_domain(
+    case: &Case,
+    options: &TimeDomainOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<TimeDomainResults> {
+    let env = &case.environment;
+    let chamber = &case.device.chamber;
+    let inputs = time_domain_inputs(case);
+    let runs: Vec<(ResponseRow, Option<TimeSeries>)> = tasks(case)
+        .into_par_iter()
+        .map(|(model, omega)| {
+            let system = system(case, model, omega)?;
+            let record = case.time_series_omega_rad_s.contains(&omega);
+            let run: TimeDomainRun =
+                time_domain::simulate(&system, &inputs, options, &InitialState::default(), record)?;
+            let (k, incident) = wave_context(case, omega);
+            let row = ResponseRow::from_time_domain(
+                &system,
+                &run,
+                k,
+                env.water_depth_m,
+                case.wave_height_m,
+                incident,
+                chamber.free_surface_area_m2,
+                chamber.water_depth_m,
+                env.water_density_kg_m3,
+                env.gravity_m_s2,
+            );
+            progress();
+            Ok((
+                row,
+                run.samples.map(|samples| TimeSeries {
+                    model,
+                    omega_rad_s: omega,
+                    samples,
+                }),
+            ))
+        })
+        .collect::<Result<_>>()?;
+    let (rows, series): (Vec<_>, Vec<_>) = runs.into_iter().unzip();
+    Ok(TimeDomainResults {
+        rows,
+        series: series.into_iter().flatten().collect(),
+    })
+}
+
+/// Pairs frequency- and time-domain rows of the same model and frequency.
+pub fn compare(frequency_domain: &[ResponseRow], time_domain: &[ResponseRow]) -> Vec<ComparisonRow> {
+    frequency_domain
+        .iter()
+        .zip(time_domain)
+        .filter(|(f, t)| f.model == t.model && f.omega_rad_s == t.omega_rad_s)
+        .map(|(f, t)| ComparisonRow {
+            frequency_domain: f.clone(),
+            time_domain: t.clone(),
+        })
+        .collect()
 }

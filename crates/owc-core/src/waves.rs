@@ -40,16 +40,9 @@ pub fn wavenumber(omega_rad_s: f64, water_depth_m: f64, gravity_m_s2: f64) -> f6
 }
 
 /// The first `count` evanescent wavenumbers κ_n (rad/m), n = 1..=count, of ω² = −g κ tan(κh).
-pub fn evanescent_wavenumbers(
-    omega_rad_s: f64,
-    water_depth_m: f64,
-    gravity_m_s2: f64,
-    count: usize,
-) -> Vec<f64> {
+pub fn evanescent_wavenumbers(omega_rad_s: f64, water_depth_m: f64, gravity_m_s2: f64, count: usize) -> Vec<f64> {
     let y = omega_rad_s * omega_rad_s * water_depth_m / gravity_m_s2;
-    (1..=count)
-        .map(|n| evanescent_root(y, n) / water_depth_m)
-        .collect()
+    (1..=count).map(|n| evanescent_root(y, n) / water_depth_m).collect()
 }
 
 /// Group velocity c_g = (ω / 2k)(1 + 2kh / sinh 2kh), m/s.
@@ -72,13 +65,7 @@ pub fn incident_power(
     gravity_m_s2: f64,
     group_velocity_m_s: f64,
 ) -> f64 {
-    water_density_kg_m3
-        * gravity_m_s2
-        * wave_height_m
-        * wave_height_m
-        * width_m
-        * group_velocity_m_s
-        / 8.0
+    water_density_kg_m3 * gravity_m_s2 * wave_height_m * wave_height_m * width_m * group_velocity_m_s / 8.0
 }
 
 /// Root x > 0 of x tanh x = y (x = kh, y = ω²h/g).
@@ -132,9 +119,7 @@ fn safeguarded_newton(
         } else {
             0.5 * (lower + upper)
         };
-        if (next - x).abs() <= ROOT_TOLERANCE * next.abs()
-            || upper - lower <= ROOT_TOLERANCE * upper
-        {
+        if (next - x).abs() <= ROOT_TOLERANCE * next.abs() || upper - lower <= ROOT_TOLERANCE * upper {
             return next;
         }
         x = next;
@@ -159,10 +144,7 @@ mod tests {
                 // Smooth residual (tan is too steep near nπ to test): its slope is at most x + y,
                 // so a relative error 1e-12 in x moves it by at most 1e-12 x (x + y).
                 let residual = x * x.sin() + y * x.cos();
-                assert!(
-                    residual.abs() < 1e-12 * x * (x + y),
-                    "y = {y}, n = {n}: x = {x}"
-                );
+                assert!(residual.abs() < 1e-12 * x * (x + y), "y = {y}, n = {n}: x = {x}");
             }
         }
     }

@@ -1,12 +1,33 @@
 use std::io::Write;
 
+use owc_core::Column;
+
 use crate::CliError;
 
-/// Prints the column table of `frequency_domain.csv` as Markdown.
+/// Prints the column tables of every result file as Markdown.
 pub fn run(stdout: &mut dyn Write) -> Result<(), CliError> {
+    table(stdout, "frequency_domain.csv", &owc_core::frequency_domain_columns())?;
+    let shared = owc_core::frequency_domain_columns().len();
+    writeln!(stdout, "\n### time_domain.csv\n\nThe {shared} columns of frequency_domain.csv (first harmonics over the averaging window), then:\n")?;
+    rows(stdout, &owc_core::time_domain_columns()[shared..])?;
+    table(stdout, "comparison.csv", &owc_core::comparison_columns())?;
+    table(
+        stdout,
+        "time_series_<model>_omega_<ω>.csv",
+        &owc_core::time_series_columns(),
+    )?;
+    Ok(())
+}
+
+fn table<R>(stdout: &mut dyn Write, file: &str, columns: &[Column<R>]) -> Result<(), CliError> {
+    writeln!(stdout, "\n### {file}\n")?;
+    rows(stdout, columns)
+}
+
+fn rows<R>(stdout: &mut dyn Write, columns: &[Column<R>]) -> Result<(), CliError> {
     writeln!(stdout, "| column | unit | meaning |")?;
     writeln!(stdout, "|---|---|---|")?;
-    for column in owc_core::frequency_domain_columns() {
+    for column in columns {
         writeln!(
             stdout,
             "| `{}` | {} | {} |",

@@ -79,10 +79,7 @@ impl HydroDatabase {
         let invalid = |field: String, rule: String| Err(Error::invalid(origin, field, rule));
         let n = self.dofs.len();
         if n == 0 {
-            return invalid(
-                "dof_i".into(),
-                "the table names no degree of freedom".into(),
-            );
+            return invalid("dof_i".into(), "the table names no degree of freedom".into());
         }
         if self.dofs.windows(2).any(|w| w[0] >= w[1]) {
             return invalid(
@@ -115,10 +112,7 @@ impl HydroDatabase {
         if self.added_mass.len() != nw
             || self.radiation_damping.len() != nw
             || self.excitation.len() != nw
-            || self
-                .excitation_from_negative_x
-                .as_ref()
-                .is_some_and(|x| x.len() != nw)
+            || self.excitation_from_negative_x.as_ref().is_some_and(|x| x.len() != nw)
         {
             return invalid(
                 "omega_rad_s".into(),
@@ -126,16 +120,9 @@ impl HydroDatabase {
             );
         }
         let square = |m: &DMatrix<f64>| m.nrows() == n && m.ncols() == n;
-        if !self
-            .added_mass
-            .iter()
-            .chain(&self.radiation_damping)
-            .all(square)
+        if !self.added_mass.iter().chain(&self.radiation_damping).all(square)
             || !square(&self.hydrostatic_stiffness)
-            || self
-                .added_mass_infinite_frequency
-                .as_ref()
-                .is_some_and(|m| !square(m))
+            || self.added_mass_infinite_frequency.as_ref().is_some_and(|m| !square(m))
             || self
                 .excitation
                 .iter()
@@ -161,10 +148,7 @@ impl HydroDatabase {
                 }
                 self.check_symmetric(origin, name, m, Some(w), symmetry_tolerance)?;
             }
-            if !self.excitation[k]
-                .iter()
-                .all(|x| x.re.is_finite() && x.im.is_finite())
-            {
+            if !self.excitation[k].iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
                 return invalid(
                     format!("excitation at ω = {w} rad/s"),
                     "holds NaN or infinite values".into(),
@@ -185,10 +169,7 @@ impl HydroDatabase {
             }
         }
         if !finite_matrix(&self.hydrostatic_stiffness) {
-            return invalid(
-                "hydrostatic_stiffness".into(),
-                "holds NaN or infinite values".into(),
-            );
+            return invalid("hydrostatic_stiffness".into(), "holds NaN or infinite values".into());
         }
         if let Some(a) = &self.added_mass_infinite_frequency {
             if !finite_matrix(a) {
@@ -197,13 +178,7 @@ impl HydroDatabase {
                     "holds NaN or infinite values".into(),
                 );
             }
-            self.check_symmetric(
-                origin,
-                "added_mass_infinite_frequency",
-                a,
-                None,
-                symmetry_tolerance,
-            )?;
+            self.check_symmetric(origin, "added_mass_infinite_frequency", a, None, symmetry_tolerance)?;
         }
         Ok(())
     }
@@ -229,9 +204,7 @@ impl HydroDatabase {
                     .max(f64::MIN_POSITIVE);
                 let gap = (m[(i, j)] - m[(j, i)]).abs();
                 if gap > tolerance * scale {
-                    let at = omega
-                        .map(|w| format!(" at ω = {w} rad/s"))
-                        .unwrap_or_default();
+                    let at = omega.map(|w| format!(" at ω = {w} rad/s")).unwrap_or_default();
                     return Err(Error::invalid(
                         origin,
                         format!("{name}({}, {}){at}", self.dofs[i], self.dofs[j]),
@@ -254,10 +227,7 @@ impl HydroDatabase {
 
     /// Lowest and highest table frequency, rad/s.
     pub fn frequency_range(&self) -> (f64, f64) {
-        (
-            self.omega_rad_s[0],
-            self.omega_rad_s[self.omega_rad_s.len() - 1],
-        )
+        (self.omega_rad_s[0], self.omega_rad_s[self.omega_rad_s.len() - 1])
     }
 
     /// Coefficients at ω (rad/s), linear in ω between table points (real and imaginary parts
@@ -279,8 +249,7 @@ impl HydroDatabase {
             (
                 lo,
                 upper,
-                (omega_rad_s - self.omega_rad_s[lo])
-                    / (self.omega_rad_s[upper] - self.omega_rad_s[lo]),
+                (omega_rad_s - self.omega_rad_s[lo]) / (self.omega_rad_s[upper] - self.omega_rad_s[lo]),
             )
         };
         let blend = |a: &DMatrix<f64>, b: &DMatrix<f64>| a * (1.0 - t) + b * t;
@@ -289,8 +258,7 @@ impl HydroDatabase {
             omega_rad_s,
             added_mass: blend(&self.added_mass[lo], &self.added_mass[hi]),
             radiation_damping: blend(&self.radiation_damping[lo], &self.radiation_damping[hi]),
-            excitation: self.excitation[lo].map(|x| x * (1.0 - t))
-                + self.excitation[hi].map(|x| x * t),
+            excitation: self.excitation[lo].map(|x| x * (1.0 - t)) + self.excitation[hi].map(|x| x * t),
             hydrostatic_stiffness: self.hydrostatic_stiffness.clone(),
         })
     }
@@ -304,9 +272,7 @@ impl HydroCoefficients {
             .iter()
             .map(|d| self.dofs.iter().position(|e| e == d))
             .collect::<Option<_>>()?;
-        let pick = |m: &DMatrix<f64>| {
-            DMatrix::from_fn(index.len(), index.len(), |i, j| m[(index[i], index[j])])
-        };
+        let pick = |m: &DMatrix<f64>| DMatrix::from_fn(index.len(), index.len(), |i, j| m[(index[i], index[j])]);
         Some(HydroCoefficients {
             dofs: dofs.to_vec(),
             omega_rad_s: self.omega_rad_s,
@@ -319,12 +285,7 @@ impl HydroCoefficients {
 }
 
 /// B must be positive semi-definite: no energy may flow in from radiation.
-fn check_positive_semidefinite(
-    origin: &Path,
-    damping: &DMatrix<f64>,
-    omega: f64,
-    tolerance: f64,
-) -> Result<()> {
+fn check_positive_semidefinite(origin: &Path, damping: &DMatrix<f64>, omega: f64, tolerance: f64) -> Result<()> {
     let n = damping.nrows();
     // Scale by the diagonal so that DOFs of different units compare: D^{-1/2} B D^{-1/2}.
     let diagonal: Vec<f64> = (0..n).map(|i| damping[(i, i)]).collect();

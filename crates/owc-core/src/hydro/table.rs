@@ -65,10 +65,7 @@ impl Quantity {
         )
     }
     fn is_vector(self) -> bool {
-        matches!(
-            self,
-            Quantity::Excitation | Quantity::ExcitationFromNegativeX
-        )
+        matches!(self, Quantity::Excitation | Quantity::ExcitationFromNegativeX)
     }
 }
 
@@ -88,9 +85,8 @@ pub fn read_table(path: &Path, symmetry_tolerance: f64) -> Result<HydroDatabase>
 
 /// Parses table text; `origin` names the file in messages. Does not run [`HydroDatabase::check`].
 pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
-    let invalid = |line: usize, field: &str, rule: String| {
-        Error::invalid(origin, format!("line {line}: {field}"), rule)
-    };
+    let invalid =
+        |line: usize, field: &str, rule: String| Error::invalid(origin, format!("line {line}: {field}"), rule);
     let mut lines = text.lines();
     if lines.next().map(str::trim_end) != Some(MAGIC_LINE) {
         return Err(Error::Parse {
@@ -114,13 +110,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite() && *v > 0.0)
-                .ok_or_else(|| {
-                    invalid(
-                        k + 1,
-                        key,
-                        format!("must be a finite number > 0, got `{value}`"),
-                    )
-                })
+                .ok_or_else(|| invalid(k + 1, key, format!("must be a finite number > 0, got `{value}`")))
         };
         match key {
             "water_depth_m" => metadata.water_depth_m = Some(number()?),
@@ -135,11 +125,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
             message: "no CSV header row after the comments".into(),
         });
     }
-    let body: String = text
-        .lines()
-        .skip(header_line - 1)
-        .flat_map(|l| [l, "\n"])
-        .collect();
+    let body: String = text.lines().skip(header_line - 1).flat_map(|l| [l, "\n"]).collect();
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .trim(csv::Trim::All)
@@ -229,10 +215,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
                 invalid(
                     line,
                     name,
-                    format!(
-                        "unknown DOF `{}`; expected surge, heave, pitch or piston",
-                        field(i)
-                    ),
+                    format!("unknown DOF `{}`; expected surge, heave, pitch or piston", field(i)),
                 )
             })
         };
@@ -261,10 +244,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
         dofs_seen.insert(dof_i);
         dofs_seen.extend(dof_j);
         if entries
-            .insert(
-                (quantity, frequency_index, dof_i, dof_j),
-                Complex64::new(real, imag),
-            )
+            .insert((quantity, frequency_index, dof_i, dof_j), Complex64::new(real, imag))
             .is_some()
         {
             return Err(invalid(
@@ -343,8 +323,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
         );
         excitation_from_negative_x.extend(vector(Quantity::ExcitationFromNegativeX, k)?);
     }
-    let excitation_from_negative_x =
-        (!excitation_from_negative_x.is_empty()).then_some(excitation_from_negative_x);
+    let excitation_from_negative_x = (!excitation_from_negative_x.is_empty()).then_some(excitation_from_negative_x);
     let hydrostatic_stiffness =
         matrix(Quantity::HydrostaticStiffness, 0, false)?.unwrap_or_else(|| DMatrix::zeros(n, n));
     let added_mass_infinite_frequency = matrix(Quantity::AddedMassInfiniteFrequency, 0, false)?;
@@ -395,23 +374,13 @@ pub fn format_table(database: &HydroDatabase) -> String {
     };
     for (k, &w) in database.omega_rad_s.iter().enumerate() {
         write_matrix(&mut out, "added_mass", Some(w), &database.added_mass[k]);
-        write_matrix(
-            &mut out,
-            "radiation_damping",
-            Some(w),
-            &database.radiation_damping[k],
-        );
+        write_matrix(&mut out, "radiation_damping", Some(w), &database.radiation_damping[k]);
         write_vector(&mut out, "excitation", w, &database.excitation[k]);
         if let Some(x) = &database.excitation_from_negative_x {
             write_vector(&mut out, "excitation_from_negative_x", w, &x[k]);
         }
     }
-    write_matrix(
-        &mut out,
-        "hydrostatic_stiffness",
-        None,
-        &database.hydrostatic_stiffness,
-    );
+    write_matrix(&mut out, "hydrostatic_stiffness", None, &database.hydrostatic_stiffness);
     if let Some(a) = &database.added_mass_infinite_frequency {
         write_matrix(&mut out, "added_mass_infinite_frequency", None, a);
     }

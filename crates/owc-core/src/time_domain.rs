@@ -1,0 +1,543 @@
+//! Time-domain simulation of regular waves (PHYSICS.md §6, seed §2.5): Newmark-β average
+//! acceleration for the motions, the trapezoidal rule for the chamber pressure on the same step,
+//! and Newton's method with the analytic Jacobian for (ξ̈_{n+1}, p_{n+1}).
+//!
+//! The hydrodynamic coefficients are those of the wave frequency, held constant for the run.
+//! Every model is integrated as the four canonical DOFs; a DOF the model holds fixed gets unit
+//! inertia and nothing else, so its acceleration stays exactly zero and the step works on the
+//! stack with fixed 5×5 matrices (no allocation in the step loop).
+
+use std::f64::consts::PI;
+
+use nalgebra::{Matrix4, Matrix5, Vector4, Vector5};
+use num_complex::Complex64;
+
+use crate::assembly::CoupledSystem;
+use crate::device::PowerTakeOff;
+use crate::error::{Error, Result};
+
+/// Newmark's β (average acceleration).
+pub const NEWMARK_BETA: f64 = 0.25;
+/// Newmark's γ (average acceleration).
+pub const NEWMARK_GAMMA: f64 = 0.5;
+
+/// The chamber's pressure law (PHYSICS §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChamberLaw {
+    /// C_a dp/dt = −f_p·ξ̇ − Q, C_a = V0/(γ p_atm).
+    Linearized,
+    /// dp/dt = −γ (p_atm + p)/V (f_p·ξ̇ + Q ρ_out/ρ_c), V = V0 + f_p·ξ.
+    Isentropic,
+}
+
+/// How the time step is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeStep {
+    /// Δt = T / n.
+    StepsPerPeriod(usize),
+    /// Δt given, s.
+    Fixed(f64),
+}
+
+/// Options of a time-domain run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeDomainOptions {
+    /// The time step.
+    pub time_step: TimeStep,
+    /// Simulated duration, in wave periods.
+    pub periods: usize,
+    /// Length of the smooth excitation ramp, in wave periods.
+    pub ramp_periods: f64,
+    /// Whole periods at the end over which amplitudes and means are taken.
+    pub averaging_periods: usize,
+    /// Pressure law of the chamber (ignored when the air is incompressible).
+    pub chamber_law: ChamberLaw,
+    /// Newton converges when both scaled corrections are below this (seed: 1e-6).
+    pub newton_tolerance: f64,
+    /// Newton iteration cap per step.
+    pub maximum_newton_iterations: usize,
+    /// Quadratic drag coefficient C_D of the water column relative to the hull, on the area S_w
+    /// (force ½ ρ C_D S_w |u| u), dimensionless.
+    pub water_column_drag_coefficient: f64,
+}
+
+impl Default for TimeDomainOptions {
+    fn default() -> Self {
+        TimeDomainOptions {
+            time_step: TimeStep::StepsPerPeriod(200),
+            periods: 80,
+            ramp_periods: 5.0,
+            averaging_periods: 10,
+            chamber_law: ChamberLaw::Linearized,
+            newton_tolerance: 1e-6,
+            maximum_newton_iterations: 30,
+            water_column_drag_coefficient: 0.0,
+        }
+    }
+}
+
+/// Physical inputs of a run beyond the coupled system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeDomainInputs {
+    /// Incident wave amplitude a = H/2, m.
+    pub wave_amplitude_m: f64,
+    /// The turbine or orifice.
+    pub power_take_off: PowerTakeOff,
+    /// Mean air volume V0, m³.
+    pub air_volume_m3: f64,
+    /// Ratio of specific heats γ.
+    pub adiabatic_index: f64,
+    /// Atmospheric pressure, Pa.
+    pub atmospheric_pressure_pa: f64,
+    /// Air density ρ_air, kg/m³.
+    pub air_density_kg_m3: f64,
+    /// Water density ρ, kg/m³.
+    pub water_density_kg_m3: f64,
+    /// Gravity, m/s².
+    pub gravity_m_s2: f64,
+    /// Inner free-surface area S_w, m².
+    pub free_surface_area_m2: f64,
+}
+
+/// Initial state (canonical DOF order; fixed DOFs must be zero).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InitialState {
+    /// Displacements ξ(0), m or rad.
+    pub displacement: [f64; 4],
+    /// Velocities ξ̇(0), m/s or rad/s.
+    pub velocity: [f64; 4],
+    /// Chamber gauge pressure p(0), Pa.
+    pub pressure_pa: f64,
+}
+
+/// One recorded sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub time_s: f64,
+    /// Displacements (canonical order), m or rad.
+    pub displacement: [f64; 4],
+    /// Velocities, m/s or rad/s.
+    pub velocity: [f64; 4],
+    /// Chamber gauge pressure, Pa.
+    pub pressure_pa: f64,
+    /// Volume flux out through the turbine, m³/s.
+    pub volume_flux_m3_s: f64,
+    /// Instantaneous pneumatic power p Q, W.
+    pub pneumatic_power_w: f64,
+}
+
+/// Newton statistics of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct NewtonStatistics {
+    /// Time steps taken.
+    pub steps: usize,
+    /// Newton iterations over all steps.
+    pub iterations: usize,
+    /// Largest number of iterations of one step.
+    pub maximum_iterations_per_step: usize,
+}
+
+/// Means over whole periods of the steady state: the power balance terms.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EnergyBalance {
+    /// Mean power of the wave excitation F_exc·ξ̇, W.
+    pub excitation_w: f64,
+    /// Mean radiated power ξ̇ᵀ B ξ̇, W.
+    pub radiation_w: f64,
+    /// Mean pneumatic power p Q, W.
+    pub pneumatic_w: f64,
+    /// Mean drag dissipation, W.
+    pub drag_w: f64,
+}
+
+/// Result of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeDomainRun {
+    /// Wave frequency ω, rad/s.
+    pub omega_rad_s: f64,
+    /// Time step, s.
+    pub time_step_s: f64,
+    /// First harmonic of each DOF over the averaging window (canonical order; zero where fixed).
+    pub displacement: [Complex64; 4],
+    /// First harmonic of the chamber pressure, Pa.
+    pub pressure_pa: Complex64,
+    /// First harmonic of the volume flux, m³/s.
+    pub volume_flux_m3_s: Complex64,
+    /// Mean pneumatic power over the averaging window, W.
+    pub mean_power_w: f64,
+    /// Mean pneumatic power over the window before it, W (steady-state check).
+    pub previous_mean_power_w: f64,
+    /// Largest |p| over the averaging window, Pa.
+    pub peak_pressure_pa: f64,
+    /// Power balance over the averaging window.
+    pub energy: EnergyBalance,
+    /// Newton statistics.
+    pub newton: NewtonStatistics,
+    /// Every step, when recording was asked for.
+    pub samples: Option<Vec<Sample>>,
+}
+
+/// The fixed-size system integrated in time.
+struct Plant {
+    inertia: Matrix4<f64>,
+    damping: Matrix4<f64>,
+    stiffness: Matrix4<f64>,
+    excitation: Vector4<Complex64>,
+    pressure_force: Vector4<f64>,
+    compliance: f64,
+    compressible: bool,
+}
+
+impl Plant {
+    fn new(system: &CoupledSystem) -> Plant {
+        let mut plant = Plant {
+            inertia: Matrix4::identity(),
+            damping: Matrix4::zeros(),
+            stiffness: Matrix4::zeros(),
+            excitation: Vector4::zeros(),
+            pressure_force: Vector4::zeros(),
+            compliance: system.air_compliance_m3_pa,
+            compressible: system.air_compliance_m3_pa > 0.0,
+        };
+        let dofs = system.model.dofs();
+        for (i, di) in dofs.iter().enumerate() {
+            for (j, dj) in dofs.iter().enumerate() {
+                let (r, c) = (di.index(), dj.index());
+                plant.inertia[(r, c)] = system.mass[(i, j)] + system.added_mass[(i, j)];
+                plant.damping[(r, c)] = system.radiation_damping[(i, j)];
+                plant.stiffness[(r, c)] = system.stiffness[(i, j)];
+            }
+            plant.excitation[di.index()] = system.excitation[i];
+            plant.pressure_force[di.index()] = system.pressure_force[i];
+        }
+        plant
+    }
+}
+
+/// The pneumatic unknown of the Newton step and the PTO law in terms of it.
+///
+/// A linear turbine is solved for the pressure p (Q = G p). The orifice is solved for the flux
+/// Q: its law Q = k sign(p)√|p| has an infinite slope at p = 0, which makes Newton cycle when the
+/// pressure changes sign within a step, while its inverse p = K_q |Q| Q is smooth (slope 2K_q|Q|).
+/// So the exact orifice law is integrated with no regularization at all.
+#[derive(Debug, Clone, Copy)]
+enum Pneumatic {
+    Linear { conductance: f64 },
+    Orifice { loss_coefficient: f64 },
+}
+
+impl Pneumatic {
+    /// (p, dp/ds, Q, dQ/ds) of the unknown s.
+    fn pressure_and_flux(self, s: f64) -> (f64, f64, f64, f64) {
+        match self {
+            Pneumatic::Linear { conductance } => (s, 1.0, conductance * s, conductance),
+            Pneumatic::Orifice { loss_coefficient } => {
+                (loss_coefficient * s.abs() * s, 2.0 * loss_coefficient * s.abs(), s, 1.0)
+            }
+        }
+    }
+}
+
+/// The chamber pressure equation in the form the step needs.
+#[derive(Debug, Clone, Copy)]
+struct Chamber {
+    law: ChamberLaw,
+    compressible: bool,
+    compliance: f64,
+    air_volume: f64,
+    gamma: f64,
+    atmospheric: f64,
+}
+
+impl Chamber {
+    /// Density ratio ρ_out/ρ_c of the air crossing the turbine and its slope in p:
+    /// outflow carries chamber air (ratio 1), inflow atmospheric air (p_atm/(p_atm + p))^{1/γ}.
+    fn density_ratio(&self, flux: f64, p: f64) -> (f64, f64) {
+        if flux >= 0.0 {
+            (1.0, 0.0)
+        } else {
+            let absolute = self.atmospheric + p;
+            let ratio = (self.atmospheric / absolute).powf(1.0 / self.gamma);
+            (ratio, -ratio / (self.gamma * absolute))
+        }
+    }
+
+    /// dp/dt of the isentropic law and its partial derivatives (∂/∂(f_p·x), ∂/∂(f_p·v), ∂/∂p, ∂/∂Q).
+    fn isentropic_rate(&self, fp_x: f64, fp_v: f64, p: f64, flux: f64) -> (f64, f64, f64, f64, f64) {
+        let volume = self.air_volume + fp_x;
+        let absolute = self.atmospheric + p;
+        let (ratio, ratio_slope) = self.density_ratio(flux, p);
+        let outflow = fp_v + flux * ratio;
+        let rate = -self.gamma * absolute / volume * outflow;
+        let d_x = self.gamma * absolute * outflow / (volume * volume);
+        let d_v = -self.gamma * absolute / volume;
+        let d_p = -self.gamma / volume * outflow - self.gamma * absolute / volume * flux * ratio_slope;
+        let d_q = -self.gamma * absolute / volume * ratio;
+        (rate, d_x, d_v, d_p, d_q)
+    }
+}
+
+/// Simulates regular waves of frequency `system.omega_rad_s` from the initial state.
+pub fn simulate(
+    system: &CoupledSystem,
+    inputs: &TimeDomainInputs,
+    options: &TimeDomainOptions,
+    initial: &InitialState,
+    record: bool,
+) -> Result<TimeDomainRun> {
+    let omega = system.omega_rad_s;
+    let period = 2.0 * PI / omega;
+    let dt = match options.time_step {
+        TimeStep::StepsPerPeriod(n) => period / n as f64,
+        TimeStep::Fixed(dt) => dt,
+    };
+    let total_steps = (options.periods as f64 * period / dt).round() as usize;
+    let window_steps = ((options.averaging_periods as f64 * period / dt).round() as usize).clamp(1, total_steps.max(1));
+    let window_start = total_steps - window_steps;
+    let previous_start = window_start.saturating_sub(window_steps);
+    let ramp_time = options.ramp_periods * period;
+
+    let plant = Plant::new(system);
+    let a_wave = inputs.wave_amplitude_m;
+    let pneumatic = match inputs.power_take_off {
+        PowerTakeOff::LinearTurbine { conductance_m3_s_pa } => Pneumatic::Linear {
+            conductance: conductance_m3_s_pa,
+        },
+        PowerTakeOff::Orifice {
+            discharge_coefficient,
+            area_m2,
+        } => Pneumatic::Orifice {
+            loss_coefficient: PowerTakeOff::quadratic_loss_coefficient(
+                discharge_coefficient,
+                area_m2,
+                inputs.air_density_kg_m3,
+            ),
+        },
+    };
+    let chamber = Chamber {
+        law: options.chamber_law,
+        compressible: plant.compressible,
+        compliance: plant.compliance,
+        air_volume: inputs.air_volume_m3,
+        gamma: inputs.adiabatic_index,
+        atmospheric: inputs.atmospheric_pressure_pa,
+    };
+    // Scales of the scaled corrections: ω² a (acceleration), ρ g a (pressure), ω a S_w (flux).
+    let initial_amplitude = initial.displacement.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+    let amplitude_scale = a_wave.max(initial_amplitude).max(1e-12);
+    let acceleration_scale = omega * omega * amplitude_scale;
+    let pneumatic_scale = match pneumatic {
+        Pneumatic::Linear { .. } => inputs.water_density_kg_m3 * inputs.gravity_m_s2 * amplitude_scale,
+        Pneumatic::Orifice { .. } => omega * amplitude_scale * inputs.free_surface_area_m2,
+    };
+    // Drag on the stroke u = −f_p·ξ̇ / S_w: generalized force −c|u|u ∂u/∂ξ̇ = c|u|u f_p/S_w.
+    let drag = 0.5 * inputs.water_density_kg_m3 * options.water_column_drag_coefficient * inputs.free_surface_area_m2;
+    let stroke_direction = -plant.pressure_force / inputs.free_surface_area_m2;
+    let drag_force = |v: &Vector4<f64>| -> (Vector4<f64>, Matrix4<f64>, f64) {
+        if drag == 0.0 {
+            return (Vector4::zeros(), Matrix4::zeros(), 0.0);
+        }
+        let u = stroke_direction.dot(v);
+        let force = stroke_direction * (drag * u.abs() * u);
+        let jacobian = stroke_direction * stroke_direction.transpose() * (2.0 * drag * u.abs());
+        (force, jacobian, drag * u.abs() * u * u)
+    };
+    let excitation = |t: f64| -> Vector4<f64> {
+        let ramp = if t >= ramp_time || ramp_time <= 0.0 {
+            1.0
+        } else {
+            0.5 * (1.0 - (PI * t / ramp_time).cos())
+        };
+        let phase = Complex64::new(0.0, omega * t).exp();
+        plant.excitation.map(|x| (x * phase).re * a_wave * ramp)
+    };
+    let isentropic = chamber.compressible && chamber.law == ChamberLaw::Isentropic;
+    let fp = plant.pressure_force;
+
+    // State at t_n: ξ, ξ̇, ξ̈, the pneumatic unknown s and what the trapezoidal rule keeps.
+    let mut x = Vector4::from(initial.displacement);
+    let mut v = Vector4::from(initial.velocity);
+    let mut s = match pneumatic {
+        Pneumatic::Linear { .. } => initial.pressure_pa,
+        Pneumatic::Orifice { loss_coefficient } => {
+            initial.pressure_pa.signum() * (initial.pressure_pa.abs() / loss_coefficient).sqrt()
+        }
+    };
+    let (mut p, _, mut flux, _) = pneumatic.pressure_and_flux(s);
+    let (drag0, _, _) = drag_force(&v);
+    let mut a = plant
+        .inertia
+        .lu()
+        .solve(&(excitation(0.0) + fp * p - plant.damping * v - plant.stiffness * x - drag0))
+        .ok_or(Error::SingularSystem { omega_rad_s: omega })?;
+    let mut pressure_rate = if isentropic {
+        chamber.isentropic_rate(fp.dot(&x), fp.dot(&v), p, flux).0
+    } else {
+        0.0
+    };
+
+    let (beta, gamma) = (NEWMARK_BETA, NEWMARK_GAMMA);
+    let tolerance = options.newton_tolerance;
+    let mut newton = NewtonStatistics::default();
+    let mut samples = record.then(|| Vec::with_capacity(total_steps + 1));
+    let mut keep = |t: f64, x: &Vector4<f64>, v: &Vector4<f64>, p: f64, q: f64| {
+        if let Some(list) = samples.as_mut() {
+            list.push(Sample {
+                time_s: t,
+                displacement: (*x).into(),
+                velocity: (*v).into(),
+                pressure_pa: p,
+                volume_flux_m3_s: q,
+                pneumatic_power_w: p * q,
+            });
+        }
+    };
+    keep(0.0, &x, &v, p, flux);
+
+    let mut harmonic_x = Vector4::<Complex64>::zeros();
+    let mut harmonic_p = Complex64::new(0.0, 0.0);
+    let mut harmonic_q = Complex64::new(0.0, 0.0);
+    let mut energy = EnergyBalance::default();
+    let mut previous_power = 0.0;
+    let mut peak_pressure: f64 = 0.0;
+
+    for step in 1..=total_steps {
+        let t = step as f64 * dt;
+        let force = excitation(t);
+        let x_known = x + v * dt + a * ((0.5 - beta) * dt * dt);
+        let v_known = v + a * ((1.0 - gamma) * dt);
+        let previous_outflow = fp.dot(&v) + flux;
+        let mut a_new = a;
+        let mut s_new = s;
+        let mut iterations = 0;
+        loop {
+            iterations += 1;
+            let x_new = x_known + a_new * (beta * dt * dt);
+            let v_new = v_known + a_new * (gamma * dt);
+            let (drag_now, drag_jacobian, _) = drag_force(&v_new);
+            let (p_now, dp_ds, q_now, dq_ds) = pneumatic.pressure_and_flux(s_new);
+            let residual_motion =
+                plant.inertia * a_new + plant.damping * v_new + plant.stiffness * x_new - force - fp * p_now + drag_now;
+            // Pressure residual r(ξ̈, s) with its gradient: ∂r/∂ξ̈ (a column) and ∂r/∂s.
+            let (residual_pressure, d_a, d_s): (f64, Vector4<f64>, f64) = if !chamber.compressible {
+                // Incompressible: the constraint f_p·ξ̇ + Q = 0 at t_{n+1} (the trapezoidal rule
+                // on an algebraic equation would let its error alternate in sign).
+                (fp.dot(&v_new) + q_now, fp * (gamma * dt), dq_ds)
+            } else if isentropic {
+                let (rate, d_x, d_v, d_p, d_q) = chamber.isentropic_rate(fp.dot(&x_new), fp.dot(&v_new), p_now, q_now);
+                (
+                    (p_now - p) / dt - 0.5 * (pressure_rate + rate),
+                    fp * (-0.5 * (d_x * beta * dt * dt + d_v * gamma * dt)),
+                    dp_ds / dt - 0.5 * (d_p * dp_ds + d_q * dq_ds),
+                )
+            } else {
+                // Linearized: C_a (p_{n+1} − p_n)/Δt = −½ (f_p·ξ̇ + Q)_n − ½ (f_p·ξ̇ + Q)_{n+1}.
+                (
+                    chamber.compliance * (p_now - p) / dt + 0.5 * previous_outflow + 0.5 * (fp.dot(&v_new) + q_now),
+                    fp * (0.5 * gamma * dt),
+                    chamber.compliance * dp_ds / dt + 0.5 * dq_ds,
+                )
+            };
+            let motion_jacobian =
+                plant.inertia + (plant.damping + drag_jacobian) * (gamma * dt) + plant.stiffness * (beta * dt * dt);
+            let mut jacobian = Matrix5::<f64>::zeros();
+            jacobian.fixed_view_mut::<4, 4>(0, 0).copy_from(&motion_jacobian);
+            jacobian.fixed_view_mut::<4, 1>(0, 4).copy_from(&(-fp * dp_ds));
+            jacobian.fixed_view_mut::<1, 4>(4, 0).copy_from(&d_a.transpose());
+            jacobian[(4, 4)] = d_s;
+            let residual = Vector5::new(
+                residual_motion[0],
+                residual_motion[1],
+                residual_motion[2],
+                residual_motion[3],
+                residual_pressure,
+            );
+            let Some(correction) = jacobian.lu().solve(&residual) else {
+                return Err(Error::NewtonNotConverged {
+                    time_s: t,
+                    iterations,
+                    scaled_correction: f64::INFINITY,
+                });
+            };
+            a_new -= correction.fixed_rows::<4>(0);
+            s_new -= correction[4];
+            let scaled_motion = correction.fixed_rows::<4>(0).amax() / (a_new.amax() + acceleration_scale);
+            let scaled_pneumatic = correction[4].abs() / (s_new.abs() + pneumatic_scale);
+            let scaled = scaled_motion.max(scaled_pneumatic);
+            if !scaled.is_finite() {
+                return Err(Error::NewtonNotConverged {
+                    time_s: t,
+                    iterations,
+                    scaled_correction: scaled,
+                });
+            }
+            if scaled < tolerance {
+                break;
+            }
+            if iterations >= options.maximum_newton_iterations {
+                return Err(Error::NewtonNotConverged {
+                    time_s: t,
+                    iterations,
+                    scaled_correction: scaled,
+                });
+            }
+        }
+        newton.steps += 1;
+        newton.iterations += iterations;
+        newton.maximum_iterations_per_step = newton.maximum_iterations_per_step.max(iterations);
+
+        x = x_known + a_new * (beta * dt * dt);
+        v = v_known + a_new * (gamma * dt);
+        a = a_new;
+        s = s_new;
+        (p, _, flux, _) = pneumatic.pressure_and_flux(s);
+        if isentropic {
+            pressure_rate = chamber.isentropic_rate(fp.dot(&x), fp.dot(&v), p, flux).0;
+        }
+        keep(t, &x, &v, p, flux);
+
+        // Whole-period means: samples n = start + 1 ..= start + N (the trapezoidal rule for
+        // periodic data).
+        if step > previous_start && step <= window_start {
+            previous_power += p * flux;
+        }
+        if step > window_start {
+            let rotation = Complex64::new(0.0, -omega * t).exp();
+            harmonic_x += x.map(|xi| rotation * xi);
+            harmonic_p += rotation * p;
+            harmonic_q += rotation * flux;
+            let (_, _, drag_power) = drag_force(&v);
+            energy.excitation_w += force.dot(&v);
+            energy.radiation_w += v.dot(&(plant.damping * v));
+            energy.pneumatic_w += p * flux;
+            energy.drag_w += drag_power;
+            peak_pressure = peak_pressure.max(p.abs());
+        }
+    }
+    let n = window_steps as f64;
+    let harmonic = |sum: Complex64| sum * (2.0 / n);
+    energy.excitation_w /= n;
+    energy.radiation_w /= n;
+    energy.pneumatic_w /= n;
+    energy.drag_w /= n;
+    let previous_steps = (window_start - previous_start).max(1) as f64;
+    Ok(TimeDomainRun {
+        omega_rad_s: omega,
+        time_step_s: dt,
+        displacement: [
+            harmonic(harmonic_x[0]),
+            harmonic(harmonic_x[1]),
+            harmonic(harmonic_x[2]),
+            harmonic(harmonic_x[3]),
+        ],
+        pressure_pa: harmonic(harmonic_p),
+        volume_flux_m3_s: harmonic(harmonic_q),
+        mean_power_w: energy.pneumatic_w,
+        previous_mean_power_w: previous_power / previous_steps,
+        peak_pressure_pa: peak_pressure,
+        energy,
+        newton,
+        samples,
+    })
+}
