@@ -157,6 +157,7 @@ fn energy_balance_over_whole_periods() {
                     "{model:?} ω = {omega} C_D = {drag}: {e:?} residual {residual:e}"
                 );
                 assert_eq!(e.drag_w > 0.0, drag > 0.0);
+                eprintln!("energy balance {model:?} ω = {omega} C_D = {drag}: {residual:e}");
             }
         }
     }
@@ -349,4 +350,49 @@ fn recorded_series_match_the_summary() {
     assert!((harmonic - run.pressure_pa).norm() < 1e-9 * run.pressure_pa.norm());
     let mean_power = window.iter().map(|s| s.pneumatic_power_w).sum::<f64>() / 1000.0;
     assert!(relative_difference(mean_power, run.mean_power_w) < 1e-12);
+}
+
+#[test]
+fn the_orifice_law_holds_exactly_at_every_step() {
+    // No regularization near p = 0: the recorded (p, Q) obey Q = C_d A_o sign(p) √(2|p|/ρ_air)
+    // to rounding at every step, through every sign change of the pressure.
+    let case = default_case();
+    let PowerTakeOff::Orifice {
+        discharge_coefficient,
+        area_m2,
+    } = case.device.power_take_off
+    else {
+        panic!("the default case has an orifice")
+    };
+    let rho_air = case.environment.air_density_kg_m3;
+    for model in Model::ALL {
+        let system = sweep::system(&case, model, 4.8).expect("system");
+        let opts = options(200, 20, ChamberLaw::Isentropic);
+        let run = time_domain::simulate(
+            &system,
+            &inputs(&case, case.device.power_take_off, 0.05),
+            &opts,
+            &InitialState::default(),
+            true,
+        )
+        .expect("runs");
+        let samples = run.samples.expect("recorded");
+        let mut sign_changes = 0;
+        for pair in samples.windows(2) {
+            if pair[0].pressure_pa.signum() != pair[1].pressure_pa.signum() {
+                sign_changes += 1;
+            }
+        }
+        assert!(sign_changes >= 30, "{model:?}: {sign_changes} sign changes");
+        for s in &samples {
+            let law =
+                discharge_coefficient * area_m2 * s.pressure_pa.signum() * (2.0 * s.pressure_pa.abs() / rho_air).sqrt();
+            assert!(
+                (law - s.volume_flux_m3_s).abs() <= 1e-12 * (law.abs() + 1e-9),
+                "{model:?} t = {}: Q {} vs law {law}",
+                s.time_s,
+                s.volume_flux_m3_s
+            );
+        }
+    }
 }
