@@ -367,20 +367,125 @@ fn the_binary_reports_bad_input_with_exit_code_2() {
     assert_eq!(output.status.code(), Some(0));
 }
 
-/// `target/<profile>/owc`, built on demand (integration tests of this package do not build
-/// other packages' binaries).
+/// `target/debug/owc`, built (or found up to date) by cargo first: integration tests of this
+/// package do not build other packages' binaries, and a stale binary would test old code.
 fn owc_binary() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable");
     let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
-    let binary = profile_dir.join(format!("owc{}", std::env::consts::EXE_SUFFIX));
-    if !binary.exists() {
-        let release = profile_dir.file_name().is_some_and(|n| n == "release");
-        let mut build = Command::new(env!("CARGO"));
-        build.args(["build", "-p", "owc-cli", "--bin", "owc"]);
-        if release {
-            build.arg("--release");
-        }
-        assert!(build.status().expect("cargo runs").success());
+    let status = Command::new(env!("CARGO"))
+        .args(["build", "--quiet", "-p", "owc-cli", "--bin", "owc"])
+        .status();
+    assert!(status.expect("cargo runs").success());
+    profile_dir.join(format!("owc{}", std::env::consts::EXE_SUFFIX))
+}
+
+/// A copy of the shipped two-wall section case with `edit` applied.
+fn broken_section_case(edit: impl Fn(&str) -> String) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let text = std::fs::read_to_string(workspace().join("cases/two_wall_owc.toml")).expect("read case");
+    let path = write_file(dir.path(), "section.toml", &edit(&text));
+    (dir, path)
+}
+
+fn assert_section_rejected(edit: impl Fn(&str) -> String, needles: &[&str]) {
+    let (dir, case) = broken_section_case(edit);
+    let out = dir.path().join("hydro.csv");
+    let result = owc(&["hydro", path_str(&case), "--output", path_str(&out)]);
+    assert_eq!(result.code, 2, "exit code; stderr: {}", result.stderr);
+    for needle in needles {
+        assert!(
+            result.stderr.contains(needle),
+            "`{needle}` missing from: {}",
+            result.stderr
+        );
     }
-    binary
+    assert!(!out.exists());
+}
+
+const POLYGONS: &str = "[hydrodynamics.polygons]\npieces = [[[-0.29, -0.2], [-0.25, -0.2], [-0.25, 0.05], [-0.29, 0.05], [-0.29, -0.2]],\n          [[0.25, -0.2], [0.29, -0.2], [0.29, 0.05], [0.25, 0.05], [0.25, -0.2]]]\nchamber_free_surface_m = [-0.25, 0.25]\n";
+
+fn with_polygons(text: &str, polygons: &str) -> String {
+    let start = text.find("[hydrodynamics.two_wall]").expect("two_wall");
+    let end = start + text[start..].find("[body]").expect("body");
+    format!("{}{polygons}\n{}", &text[..start], &text[end..])
+}
+
+#[test]
+fn owc_hydro_writes_a_table_that_owc_run_can_read() {
+    let (dir, case) = broken_section_case(|t| with_polygons(t, POLYGONS));
+    let table = dir.path().join("hydro.csv");
+    let result = owc(&["hydro", path_str(&case), "--output", path_str(&table)]);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    let db = owc_core::hydro::table::read_table(&table, 0.05).expect("the written table loads");
+    assert_eq!(db.dofs.len(), 4);
+    // The polygons describe the shipped two_wall case's section, with the walls' tops lower:
+    // the wetted geometry, and so the coefficients, are the same.
+    let shipped = owc_core::Case::from_file(&workspace().join("cases/two_wall_owc.toml")).expect("loads");
+    for k in 0..db.omega_rad_s.len() {
+        assert!((&db.added_mass[k] - &shipped.hydrodynamics.added_mass[k]).norm() < 1e-9 * db.added_mass[k].norm());
+    }
+    let on_table = owc(&[
+        "hydro",
+        path_str(&workspace().join("cases/lab_buoy.toml")),
+        "--output",
+        path_str(&dir.path().join("x.csv")),
+    ]);
+    assert_eq!(on_table.code, 2);
+    assert!(on_table.stderr.contains("needs a section"), "{}", on_table.stderr);
+}
+
+#[test]
+fn bad_sections_are_rejected() {
+    let open = POLYGONS.replace(", [-0.29, -0.2]],", "],");
+    assert_section_rejected(
+        |t| with_polygons(t, &open),
+        &["hydrodynamics.polygons.pieces[0]", "open polygon"],
+    );
+    let crossed = POLYGONS.replace(
+        "[[-0.29, -0.2], [-0.25, -0.2], [-0.25, 0.05], [-0.29, 0.05]",
+        "[[-0.29, -0.2], [-0.25, 0.05], [-0.25, -0.2], [-0.29, 0.05]",
+    );
+    assert_section_rejected(|t| with_polygons(t, &crossed), &["pieces[0]", "self-intersecting"]);
+    let deep = POLYGONS
+        .replace("[-0.29, -0.2], [-0.25, -0.2]", "[-0.29, -0.8], [-0.25, -0.8]")
+        .replace("[-0.29, 0.05], [-0.29, -0.2]]", "[-0.29, 0.05], [-0.29, -0.8]]");
+    assert_section_rejected(|t| with_polygons(t, &deep), &["pieces[0]", "deeper than the water"]);
+    let no_surface = POLYGONS.replace(
+        "chamber_free_surface_m = [-0.25, 0.25]",
+        "chamber_free_surface_m = [0.25, 0.25]",
+    );
+    assert_section_rejected(
+        |t| with_polygons(t, &no_surface),
+        &["chamber_free_surface_m", "no free surface"],
+    );
+    let misplaced = POLYGONS.replace(
+        "chamber_free_surface_m = [-0.25, 0.25]",
+        "chamber_free_surface_m = [-0.2, 0.25]",
+    );
+    assert_section_rejected(
+        |t| with_polygons(t, &misplaced),
+        &["chamber_free_surface_m", "between two pieces"],
+    );
+    assert_section_rejected(
+        |t| set(t, "front_wall_thickness_m", "front_wall_thickness_m = 0.0"),
+        &["hydrodynamics.two_wall.front_wall_thickness_m", "zero thickness"],
+    );
+    assert_section_rejected(
+        |t| set(t, "rear_wall_draft_m", "rear_wall_draft_m = 0.9"),
+        &["hydrodynamics.two_wall.rear_wall_draft_m", "deeper than the water"],
+    );
+    assert_section_rejected(
+        |t| {
+            set(
+                t,
+                "width_m",
+                "width_m = 1.0\n[hydrodynamics.mesh]\npanels_per_wavelength = 4",
+            )
+        },
+        &["hydrodynamics.mesh.panels_per_wavelength", "too few panels"],
+    );
+    assert_section_rejected(
+        |t| set(t, "width_m", "width_m = 1.0\ntable = \"x.csv\""),
+        &["hydrodynamics", "exactly one"],
+    );
 }

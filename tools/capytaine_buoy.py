@@ -172,7 +172,7 @@ def main():
         for i, di in enumerate(dofs):
             for j, dj in enumerate(dofs):
                 rows.append(("radiation_damping", w, names[di], names[dj], b[j, i], 0.0))
-        for beta, label in ((0.0, "excitation"), (math.pi, "excitation_from_negative_x")):
+        for beta, label in ((0.0, "excitation"), (math.pi, "excitation_towards_negative_x")):
             x = ds["excitation_force"].sel(omega=w, wave_direction=beta).sel(influenced_dof=dofs).values
             for i, di in enumerate(dofs):
                 # Capytaine uses e^{-i omega t}: conjugate for owc's e^{+i omega t} (PHYSICS section 1).

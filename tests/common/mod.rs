@@ -76,7 +76,7 @@ pub fn synthetic_database(rng: &mut Rng, frequencies: &[f64]) -> HydroDatabase {
                 })
             })
             .collect(),
-        excitation_from_negative_x: Some(
+        excitation_towards_negative_x: Some(
             frequencies
                 .iter()
                 .map(|_| DVector::from_fn(n, |_, _| Complex64::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0))))

@@ -2,7 +2,8 @@
 //!
 //! A thin front end over `owc-core`: it parses arguments, calls the engine and writes CSV.
 //! `owc run` solves a case and writes results, `owc check` validates a case without solving,
-//! `owc columns` prints the table of CSV columns (name, unit, meaning).
+//! `owc hydro` writes the coefficients the built-in section solver computes, `owc columns` prints
+//! the table of CSV columns (name, unit, meaning).
 //!
 //! Exit codes: 0 success, 2 bad input (file, field, rule named), 1 solver or output failure.
 
@@ -37,6 +38,8 @@ pub enum Command {
     Run(commands::run::RunArgs),
     /// Validate a case and its hydrodynamic table without solving; say what is wrong.
     Check(commands::check::CheckArgs),
+    /// Compute a section's hydrodynamic coefficients with the built-in solver and write the table.
+    Hydro(commands::hydro::HydroArgs),
     /// Print the CSV columns with their units and meaning (Markdown table).
     Columns,
 }
@@ -75,6 +78,7 @@ pub fn run(cli: Cli, stdout: &mut dyn Write) -> Result<(), CliError> {
     match cli.command {
         Command::Run(args) => commands::run::run(&args, stdout),
         Command::Check(args) => commands::check::run(&args, stdout),
+        Command::Hydro(args) => commands::hydro::run(&args, stdout),
         Command::Columns => commands::columns::run(stdout),
     }
 }

@@ -13,6 +13,7 @@ use crate::environment::{self, Environment};
 use crate::error::{Error, Result};
 use crate::frequency::FrequencyDomainOptions;
 use crate::hydro::{table, HydroDatabase, DEFAULT_SYMMETRY_TOLERANCE};
+use crate::section::{self, geometry::Point, Section, SectionModel, TwoWall};
 use crate::time_domain::{ChamberLaw, TimeDomainOptions, TimeStep};
 use crate::waves;
 
@@ -93,9 +94,61 @@ pub struct WavesSection {
 #[serde(deny_unknown_fields)]
 pub struct HydrodynamicsSection {
     /// Path of the table file, relative to the case file.
-    pub table: String,
+    pub table: Option<String>,
     /// Tolerance of the A and B symmetry check, relative (default 0.05).
     pub symmetry_tolerance: Option<f64>,
+    /// Width of a 2D section along the crests, m (default 1: per unit width).
+    pub width_m: Option<f64>,
+    /// A classic floating two-wall OWC section, solved by the built-in solver.
+    pub two_wall: Option<TwoWallSection>,
+    /// A general polygonal section, solved by the built-in solver.
+    pub polygons: Option<PolygonSection>,
+    /// Mesh resolution of the built-in solver.
+    pub mesh: Option<MeshSection>,
+}
+
+/// `[hydrodynamics.two_wall]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwoWallSection {
+    /// Chamber width between the inner wall faces, m.
+    pub chamber_width_m: f64,
+    /// Front (upwave, −x) wall draft, m.
+    pub front_wall_draft_m: f64,
+    /// Front wall thickness, m.
+    pub front_wall_thickness_m: f64,
+    /// Rear (+x) wall draft, m.
+    pub rear_wall_draft_m: f64,
+    /// Rear wall thickness, m.
+    pub rear_wall_thickness_m: f64,
+    /// x of the chamber centre from the pitch axis, m (default 0).
+    pub chamber_centre_x_m: Option<f64>,
+}
+
+/// `[hydrodynamics.polygons]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonSection {
+    /// Solid pieces, each a closed polygon [[x, z], …] (last vertex = first), m.
+    pub pieces: Vec<Vec<[f64; 2]>>,
+    /// The chamber's free surface [x_start, x_end] at z = 0, m (omit for a plain hull).
+    pub chamber_free_surface_m: Option<[f64; 2]>,
+}
+
+/// `[hydrodynamics.mesh]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSection {
+    /// Panels per shortest wavelength (default 40, at least 10).
+    pub panels_per_wavelength: Option<f64>,
+    /// Panels across the smallest feature (default 1, at least 0.5).
+    pub panels_per_feature: Option<f64>,
+    /// Fewest panels on a straight edge (default 4, at least 2).
+    pub minimum_panels_per_edge: Option<usize>,
+    /// Distance from the body to each truncation boundary, m (default max(h/2, body length/4)).
+    pub truncation_distance_m: Option<f64>,
+    /// Richardson extrapolation from this mesh and one with halved panels (default true).
+    pub richardson_extrapolation: Option<bool>,
 }
 
 /// `[body]`.
@@ -212,6 +265,8 @@ pub struct Case {
     pub omega_rad_s: Vec<f64>,
     /// Hydrodynamic coefficients.
     pub hydrodynamics: HydroDatabase,
+    /// True when the built-in section solver computed them (false: read from a table).
+    pub hydrodynamics_computed: bool,
     /// The device.
     pub device: Device,
     /// Models to solve.
@@ -280,8 +335,36 @@ impl Case {
             hydro.symmetry_tolerance.unwrap_or(DEFAULT_SYMMETRY_TOLERANCE),
             "(relative)",
         )?;
-        let table_path = path.parent().unwrap_or(Path::new("")).join(&hydro.table);
-        let hydrodynamics = table::read_table(&table_path, symmetry_tolerance)?;
+        let sources = [
+            hydro.table.is_some(),
+            hydro.two_wall.is_some(),
+            hydro.polygons.is_some(),
+        ];
+        if sources.iter().filter(|&&s| s).count() != 1 {
+            return Err(check.invalid(
+                "hydrodynamics",
+                "give exactly one of `table`, `[hydrodynamics.two_wall]` or `[hydrodynamics.polygons]`".into(),
+            ));
+        }
+        let (hydrodynamics, table_path) = match &hydro.table {
+            Some(table) => {
+                if hydro.mesh.is_some() || hydro.width_m.is_some() {
+                    return Err(check.invalid(
+                        "hydrodynamics",
+                        "`mesh` and `width_m` belong to a section (`two_wall` or `polygons`), not to a table".into(),
+                    ));
+                }
+                let table_path = path.parent().unwrap_or(Path::new("")).join(table);
+                (table::read_table(&table_path, symmetry_tolerance)?, table_path)
+            }
+            None => {
+                let omega = check.frequencies(&file.waves, None)?;
+                let model = check.section_model(&file, &environment, &omega)?;
+                let database = model.database(&omega);
+                database.check(path, symmetry_tolerance)?;
+                (database, path.to_path_buf())
+            }
+        };
         for (field, case_value, table_value, unit) in [
             (
                 "environment.water_depth_m",
@@ -318,7 +401,7 @@ impl Case {
         let waves_section = &file.waves;
         let wave_height_m = check.positive("waves.height_m", waves_section.height_m, "m")?;
         let reference_width_m = check.positive("waves.reference_width_m", waves_section.reference_width_m, "m")?;
-        let omega_rad_s = check.frequencies(waves_section, &hydrodynamics)?;
+        let omega_rad_s = check.frequencies(waves_section, Some(&hydrodynamics))?;
 
         let models = match &file.solve.models {
             None => Model::ALL.to_vec(),
@@ -505,6 +588,7 @@ impl Case {
             wave_height_m,
             reference_width_m,
             omega_rad_s,
+            hydrodynamics_computed: hydro.table.is_none(),
             hydrodynamics,
             device: Device {
                 body,
@@ -675,7 +759,113 @@ impl Checker<'_> {
         ))
     }
 
-    fn frequencies(&self, waves_section: &WavesSection, hydro: &HydroDatabase) -> Result<Vec<f64>> {
+    fn section_model(&self, file: &CaseFile, environment: &Environment, omega: &[f64]) -> Result<SectionModel> {
+        let hydro = &file.hydrodynamics;
+        let depth = environment.water_depth_m;
+        let section = if let Some(w) = &hydro.two_wall {
+            let field = "hydrodynamics.two_wall";
+            let two_wall = TwoWall {
+                chamber_width_m: self.positive(&format!("{field}.chamber_width_m"), w.chamber_width_m, "m")?,
+                front_draft_m: self.positive(&format!("{field}.front_wall_draft_m"), w.front_wall_draft_m, "m")?,
+                front_thickness_m: self.positive(
+                    &format!("{field}.front_wall_thickness_m"),
+                    w.front_wall_thickness_m,
+                    "m (zero thickness cannot be meshed)",
+                )?,
+                rear_draft_m: self.positive(&format!("{field}.rear_wall_draft_m"), w.rear_wall_draft_m, "m")?,
+                rear_thickness_m: self.positive(
+                    &format!("{field}.rear_wall_thickness_m"),
+                    w.rear_wall_thickness_m,
+                    "m (zero thickness cannot be meshed)",
+                )?,
+                chamber_centre_x_m: self.finite(
+                    &format!("{field}.chamber_centre_x_m"),
+                    w.chamber_centre_x_m.unwrap_or(0.0),
+                    "m",
+                )?,
+                freeboard_m: 0.1 * depth,
+            };
+            for (name, draft) in [
+                ("front_wall_draft_m", two_wall.front_draft_m),
+                ("rear_wall_draft_m", two_wall.rear_draft_m),
+            ] {
+                if draft >= depth {
+                    return Err(self.invalid(
+                        &format!("{field}.{name}"),
+                        format!("{draft} m reaches the seabed at {depth} m: walls deeper than the water"),
+                    ));
+                }
+            }
+            let (pieces, chamber) = two_wall.pieces();
+            let closed: Vec<Vec<Point>> = pieces
+                .into_iter()
+                .map(|mut p| {
+                    p.push(p[0]);
+                    p
+                })
+                .collect();
+            Section::new(&closed, Some(chamber), depth, self.path, field)?
+        } else {
+            let field = "hydrodynamics.polygons";
+            let polygons = hydro.polygons.as_ref().expect("one source is present");
+            let chamber = polygons.chamber_free_surface_m.map(|[a, b]| (a, b));
+            Section::new(&polygons.pieces, chamber, depth, self.path, field)?
+        };
+        let longest_omega = omega.iter().copied().fold(0.0, f64::max);
+        let shortest_wavelength =
+            2.0 * std::f64::consts::PI / waves::wavenumber(longest_omega, depth, environment.gravity_m_s2);
+        let mut mesh = section::default_mesh_options(&section, shortest_wavelength);
+        if let Some(m) = &hydro.mesh {
+            if let Some(n) = m.panels_per_wavelength {
+                if !(n.is_finite() && n >= 10.0) {
+                    return Err(self.invalid(
+                        "hydrodynamics.mesh.panels_per_wavelength",
+                        format!("too few panels: must be ≥ 10, got {n}"),
+                    ));
+                }
+                mesh.panel_size_m = shortest_wavelength / n;
+                mesh.body_panel_size_m = mesh.panel_size_m;
+            }
+            let per_feature = m.panels_per_feature.unwrap_or(section::DEFAULT_PANELS_PER_FEATURE);
+            if !(per_feature.is_finite() && per_feature >= 0.5) {
+                return Err(self.invalid(
+                    "hydrodynamics.mesh.panels_per_feature",
+                    format!("too few panels: must be ≥ 0.5, got {per_feature}"),
+                ));
+            }
+            mesh.body_panel_size_m = mesh
+                .body_panel_size_m
+                .min(mesh.panel_size_m)
+                .min(section.smallest_feature_m() / per_feature);
+            if let Some(n) = m.minimum_panels_per_edge {
+                if n < 2 {
+                    return Err(self.invalid(
+                        "hydrodynamics.mesh.minimum_panels_per_edge",
+                        format!("too few panels: must be ≥ 2, got {n}"),
+                    ));
+                }
+                mesh.minimum_panels_per_edge = n;
+            }
+            if let Some(d) = m.truncation_distance_m {
+                mesh.truncation_distance_m = self.positive("hydrodynamics.mesh.truncation_distance_m", d, "m")?;
+            }
+            if let Some(r) = m.richardson_extrapolation {
+                mesh.richardson_extrapolation = r;
+            }
+        }
+        let body = &file.body;
+        Ok(SectionModel {
+            section,
+            width_m: self.positive("hydrodynamics.width_m", hydro.width_m.unwrap_or(1.0), "m")?,
+            mass_kg: self.positive("body.mass_kg", body.mass_kg, "kg")?,
+            centre_of_gravity_z_m: self.finite("body.centre_of_gravity_m", body.centre_of_gravity_m[1], "m")?,
+            mesh,
+            water_density_kg_m3: environment.water_density_kg_m3,
+            gravity_m_s2: environment.gravity_m_s2,
+        })
+    }
+
+    fn frequencies(&self, waves_section: &WavesSection, hydro: Option<&HydroDatabase>) -> Result<Vec<f64>> {
         let given = [
             waves_section.omega_rad_s.is_some(),
             waves_section.periods_s.is_some(),
@@ -692,7 +882,13 @@ impl Checker<'_> {
         } else if let Some(t) = &waves_section.periods_s {
             ("waves.periods_s", t.clone(), "s")
         } else {
-            return Ok(hydro.omega_rad_s.clone());
+            return match hydro {
+                Some(hydro) => Ok(hydro.omega_rad_s.clone()),
+                None => Err(self.invalid(
+                    "waves.table_frequencies",
+                    "a section has no table: give `omega_rad_s` or `periods_s`".into(),
+                )),
+            };
         };
         if values.is_empty() {
             return Err(self.invalid(field, "the list is empty".into()));
@@ -714,6 +910,7 @@ impl Checker<'_> {
         } else {
             values.clone()
         };
+        let Some(hydro) = hydro else { return Ok(omega) };
         let (lo, hi) = hydro.frequency_range();
         // Periods converted to ω may miss a table end by rounding; allow 1e-12 relative.
         let slack = 1e-12;

@@ -47,6 +47,8 @@ pub mod frequency;
 pub mod hydro;
 /// Result rows and the CSV column table.
 pub mod results;
+/// Built-in 2D section solver: geometry to hydrodynamic coefficients (boundary elements).
+pub mod section;
 /// Sweeps over the frequencies and models of a case.
 pub mod sweep;
 /// Time-domain integration: Newmark-β with Newton on the pressure–motion coupling.

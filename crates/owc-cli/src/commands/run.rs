@@ -153,3 +153,22 @@ pub fn write_csv_atomically<R>(path: &Path, columns: &[Column<R>], rows: &[R]) -
         }
     }
 }
+
+/// Writes a text file through a temporary sibling and a rename.
+pub fn write_text_atomically(path: &Path, text: &str) -> Result<(), CliError> {
+    let write_error = |source| CliError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    if let Some(parent) = path.parent() {
+        fs::create_dir_all(parent).map_err(write_error)?;
+    }
+    let temporary = path.with_extension("partial");
+    match fs::write(&temporary, text).and_then(|()| fs::rename(&temporary, path)) {
+        Ok(()) => Ok(()),
+        Err(source) => {
+            let _ = fs::remove_file(&temporary);
+            Err(write_error(source))
+        }
+    }
+}

@@ -34,7 +34,7 @@ pub struct HydroDatabase {
     /// Exciting force X(ω) per unit amplitude, waves towards +x (n, complex, e^{+iωt}).
     pub excitation: Vec<DVector<Complex64>>,
     /// Exciting force for waves towards −x, if the source computed it.
-    pub excitation_from_negative_x: Option<Vec<DVector<Complex64>>>,
+    pub excitation_towards_negative_x: Option<Vec<DVector<Complex64>>>,
     /// Hydrostatic stiffness C (n×n).
     pub hydrostatic_stiffness: DMatrix<f64>,
     /// Infinite-frequency added mass A∞ (n×n), if known.
@@ -112,7 +112,10 @@ impl HydroDatabase {
         if self.added_mass.len() != nw
             || self.radiation_damping.len() != nw
             || self.excitation.len() != nw
-            || self.excitation_from_negative_x.as_ref().is_some_and(|x| x.len() != nw)
+            || self
+                .excitation_towards_negative_x
+                .as_ref()
+                .is_some_and(|x| x.len() != nw)
         {
             return invalid(
                 "omega_rad_s".into(),
@@ -126,7 +129,7 @@ impl HydroDatabase {
             || self
                 .excitation
                 .iter()
-                .chain(self.excitation_from_negative_x.iter().flatten())
+                .chain(self.excitation_towards_negative_x.iter().flatten())
                 .any(|x| x.len() != n)
         {
             return invalid(
@@ -156,14 +159,14 @@ impl HydroDatabase {
             }
             check_positive_semidefinite(origin, &self.radiation_damping[k], w, symmetry_tolerance)?;
         }
-        if let Some(x) = &self.excitation_from_negative_x {
+        if let Some(x) = &self.excitation_towards_negative_x {
             if !x
                 .iter()
                 .flat_map(|v| v.iter())
                 .all(|x| x.re.is_finite() && x.im.is_finite())
             {
                 return invalid(
-                    "excitation_from_negative_x".into(),
+                    "excitation_towards_negative_x".into(),
                     "holds NaN or infinite values".into(),
                 );
             }

@@ -10,7 +10,7 @@
 //! hydrostatic_stiffness,,heave,heave,1037.3,0
 //! ```
 //! Quantities: `added_mass`, `radiation_damping` (real), `excitation`,
-//! `excitation_from_negative_x` (complex), per frequency; `hydrostatic_stiffness`,
+//! `excitation_towards_negative_x` (complex), per frequency; `hydrostatic_stiffness`,
 //! `added_mass_infinite_frequency` (real) without a frequency. Units: SI, per the DOFs.
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -34,7 +34,7 @@ enum Quantity {
     AddedMass,
     RadiationDamping,
     Excitation,
-    ExcitationFromNegativeX,
+    ExcitationTowardsNegativeX,
     HydrostaticStiffness,
     AddedMassInfiniteFrequency,
 }
@@ -44,7 +44,7 @@ impl Quantity {
         Quantity::AddedMass,
         Quantity::RadiationDamping,
         Quantity::Excitation,
-        Quantity::ExcitationFromNegativeX,
+        Quantity::ExcitationTowardsNegativeX,
         Quantity::HydrostaticStiffness,
         Quantity::AddedMassInfiniteFrequency,
     ];
@@ -53,7 +53,7 @@ impl Quantity {
             Quantity::AddedMass => "added_mass",
             Quantity::RadiationDamping => "radiation_damping",
             Quantity::Excitation => "excitation",
-            Quantity::ExcitationFromNegativeX => "excitation_from_negative_x",
+            Quantity::ExcitationTowardsNegativeX => "excitation_towards_negative_x",
             Quantity::HydrostaticStiffness => "hydrostatic_stiffness",
             Quantity::AddedMassInfiniteFrequency => "added_mass_infinite_frequency",
         }
@@ -65,7 +65,7 @@ impl Quantity {
         )
     }
     fn is_vector(self) -> bool {
-        matches!(self, Quantity::Excitation | Quantity::ExcitationFromNegativeX)
+        matches!(self, Quantity::Excitation | Quantity::ExcitationTowardsNegativeX)
     }
 }
 
@@ -313,7 +313,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
     let mut added_mass = Vec::new();
     let mut radiation_damping = Vec::new();
     let mut excitation = Vec::new();
-    let mut excitation_from_negative_x = Vec::new();
+    let mut excitation_towards_negative_x = Vec::new();
     for (k, &omega) in frequencies.iter().enumerate() {
         added_mass.extend(matrix(Quantity::AddedMass, k, true)?);
         radiation_damping.extend(matrix(Quantity::RadiationDamping, k, true)?);
@@ -321,9 +321,10 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
             vector(Quantity::Excitation, k)?
                 .ok_or_else(|| missing(Quantity::Excitation, Some(omega), dofs[0], None))?,
         );
-        excitation_from_negative_x.extend(vector(Quantity::ExcitationFromNegativeX, k)?);
+        excitation_towards_negative_x.extend(vector(Quantity::ExcitationTowardsNegativeX, k)?);
     }
-    let excitation_from_negative_x = (!excitation_from_negative_x.is_empty()).then_some(excitation_from_negative_x);
+    let excitation_towards_negative_x =
+        (!excitation_towards_negative_x.is_empty()).then_some(excitation_towards_negative_x);
     let hydrostatic_stiffness =
         matrix(Quantity::HydrostaticStiffness, 0, false)?.unwrap_or_else(|| DMatrix::zeros(n, n));
     let added_mass_infinite_frequency = matrix(Quantity::AddedMassInfiniteFrequency, 0, false)?;
@@ -333,7 +334,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
         added_mass,
         radiation_damping,
         excitation,
-        excitation_from_negative_x,
+        excitation_towards_negative_x,
         hydrostatic_stiffness,
         added_mass_infinite_frequency,
         metadata,
@@ -376,8 +377,8 @@ pub fn format_table(database: &HydroDatabase) -> String {
         write_matrix(&mut out, "added_mass", Some(w), &database.added_mass[k]);
         write_matrix(&mut out, "radiation_damping", Some(w), &database.radiation_damping[k]);
         write_vector(&mut out, "excitation", w, &database.excitation[k]);
-        if let Some(x) = &database.excitation_from_negative_x {
-            write_vector(&mut out, "excitation_from_negative_x", w, &x[k]);
+        if let Some(x) = &database.excitation_towards_negative_x {
+            write_vector(&mut out, "excitation_towards_negative_x", w, &x[k]);
         }
     }
     write_matrix(&mut out, "hydrostatic_stiffness", None, &database.hydrostatic_stiffness);

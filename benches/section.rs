@@ -1,0 +1,84 @@
+//! Built-in section solver speed: every radiation and diffraction problem of one frequency of the
+//! default two-wall OWC (both mesh levels of the Richardson default, and each level alone), and a
+//! 200-frequency sweep. Figures: docs/PERFORMANCE.md.
+
+use std::hint::black_box;
+use std::path::PathBuf;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use owc_core::section::{bem, MeshOptions, SectionModel};
+use owc_core::Case;
+
+fn section_model() -> SectionModel {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/two_wall_owc.toml");
+    let case = Case::from_file(&path).expect("the two-wall case loads");
+    let longest = case.omega_rad_s.iter().copied().fold(0.0, f64::max);
+    let lambda = 2.0 * std::f64::consts::PI / owc_core::waves::wavenumber(longest, 0.75, 9.81);
+    let owc = owc_core::section::TwoWall {
+        chamber_width_m: 0.5,
+        front_draft_m: 0.2,
+        front_thickness_m: 0.04,
+        rear_draft_m: 0.2,
+        rear_thickness_m: 0.04,
+        chamber_centre_x_m: 0.0,
+        freeboard_m: 0.075,
+    };
+    let (pieces, chamber) = owc.pieces();
+    let closed: Vec<_> = pieces
+        .into_iter()
+        .map(|mut p| {
+            p.push(p[0]);
+            p
+        })
+        .collect();
+    let section = owc_core::section::Section::new(&closed, Some(chamber), 0.75, &path, "bench").expect("valid");
+    let mesh = owc_core::section::default_mesh_options(&section, lambda);
+    SectionModel {
+        section,
+        width_m: 1.0,
+        mass_kg: 16.0,
+        centre_of_gravity_z_m: -0.05,
+        mesh,
+        water_density_kg_m3: 1000.0,
+        gravity_m_s2: 9.81,
+    }
+}
+
+fn benchmarks(c: &mut Criterion) {
+    let model = section_model();
+    let mut group = c.benchmark_group("section");
+    group.sample_size(20);
+    group.bench_function("one_frequency_default_richardson", |b| {
+        b.iter(|| model.database(black_box(&[5.0])))
+    });
+    for (name, options) in [
+        (
+            "one_frequency_coarse_level",
+            MeshOptions {
+                richardson_extrapolation: false,
+                ..model.mesh
+            },
+        ),
+        ("one_frequency_fine_level", model.mesh.refined()),
+    ] {
+        let level = SectionModel {
+            mesh: options,
+            ..model.clone()
+        };
+        let mesh = level.build_mesh();
+        let influence = bem::Influence::new(&mesh);
+        let normals = level.normal_velocities(&mesh);
+        group.bench_function(format!("{name}_{}_panels", mesh.panels.len()), |b| {
+            b.iter(|| level.coefficients(&mesh, &influence, &normals, black_box(5.0)))
+        });
+    }
+    group.sample_size(10);
+    let sweep: Vec<f64> = (0..200).map(|i| 2.5 + 5.5 * i as f64 / 199.0).collect();
+    group.bench_function("sweep_200_frequencies_parallel", |b| {
+        b.iter(|| model.database(black_box(&sweep)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, benchmarks);
+criterion_main!(benches);

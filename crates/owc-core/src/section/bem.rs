@@ -1,0 +1,446 @@
+//! Rankine-source boundary elements for the 2D (x, z) section in finite depth, with the seabed
+//! taken exactly by an image source and the far field by eigenfunction expansions
+//! (propagating and evanescent modes, PHYSICS §2) at the two truncation boundaries.
+//!
+//! Green's second identity with G = −(1/2π)(ln r + ln r′) (r′ from the image below z = −h):
+//!     ½ φ_i + Σ_j H_ij φ_j − Σ_j G_ij q_j = 0,    q = ∂φ/∂n, n out of the fluid,
+//! piecewise-constant panels, collocation at their midpoints, the panel integrals in closed form.
+//! Boundary conditions: hull and chamber lid (the rigid piston) q = n_j of the mode; free surface
+//! q = (ω²/g) φ; truncation q = T φ (+ the incident wave's part), T the Dirichlet-to-Neumann map of
+//! the outgoing modes. Direct Rankine formulation over the whole fluid boundary: no irregular
+//! frequencies. H and G do not depend on ω; each frequency costs one dense LU (faer).
+
+use std::f64::consts::PI;
+
+use faer::prelude::*;
+use num_complex::Complex64;
+
+use super::geometry::{Point, Section};
+use crate::waves;
+
+/// Role of a panel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PanelKind {
+    /// Open free surface, z = 0.
+    FreeSurface,
+    /// Wetted hull.
+    Hull,
+    /// Chamber free surface (the piston), z = 0.
+    Lid,
+    /// Truncation boundary at x = x_L (outward normal −x).
+    TruncationLeft,
+    /// Truncation boundary at x = x_R (outward normal +x).
+    TruncationRight,
+}
+
+/// Observed order of convergence of the panel method at the sections' sharp corners
+/// (errors fall by 2^1.5–2^1.8 per halving; docs/SECTION_SOLVER.md): the Richardson exponent.
+pub const RICHARDSON_ORDER: f64 = 1.5;
+
+/// A straight boundary panel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Panel {
+    /// First end, m.
+    pub start: Point,
+    /// Second end, m.
+    pub end: Point,
+    /// What boundary it belongs to.
+    pub kind: PanelKind,
+}
+
+impl Panel {
+    /// Length, m.
+    pub fn length(&self) -> f64 {
+        (self.end[0] - self.start[0]).hypot(self.end[1] - self.start[1])
+    }
+    /// Midpoint (the collocation point), m.
+    pub fn midpoint(&self) -> Point {
+        [0.5 * (self.start[0] + self.end[0]), 0.5 * (self.start[1] + self.end[1])]
+    }
+    /// Unit normal out of the fluid (the fluid lies to the left of start → end).
+    pub fn normal(&self) -> Point {
+        let l = self.length();
+        [(self.end[1] - self.start[1]) / l, -(self.end[0] - self.start[0]) / l]
+    }
+}
+
+/// Mesh resolution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshOptions {
+    /// Target panel size on the free surface and the truncation boundaries, m.
+    pub panel_size_m: f64,
+    /// Target panel size on the hull and the chamber lid, m.
+    pub body_panel_size_m: f64,
+    /// Distance from the body to each truncation boundary, m.
+    pub truncation_distance_m: f64,
+    /// Fewest panels on any straight edge.
+    pub minimum_panels_per_edge: usize,
+    /// Grading exponent q of the panels towards the ends of hull, lid and free-surface edges.
+    pub grading: f64,
+    /// Solve on this mesh and on one with every panel halved, and extrapolate (Richardson, order
+    /// [`RICHARDSON_ORDER`]).
+    pub richardson_extrapolation: bool,
+}
+
+/// The panels of a section, ordered along the fluid boundary.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    /// Panels.
+    pub panels: Vec<Panel>,
+    /// Water depth, m.
+    pub water_depth_m: f64,
+}
+
+fn split(start: Point, end: Point, count: usize, grading: f64, kind: PanelKind, out: &mut Vec<Panel>) {
+    // Grading exponent q ≥ 1 clusters panels at both ends (corners, where the flow is singular):
+    // s = ½ (2u)^q on the first half, mirrored on the second; q = 1 is uniform.
+    let at = |u: f64| {
+        let s = if u <= 0.5 {
+            0.5 * (2.0 * u).powf(grading)
+        } else {
+            1.0 - 0.5 * (2.0 * (1.0 - u)).powf(grading)
+        };
+        [start[0] + s * (end[0] - start[0]), start[1] + s * (end[1] - start[1])]
+    };
+    for i in 0..count {
+        out.push(Panel {
+            start: at(i as f64 / count as f64),
+            end: at((i + 1) as f64 / count as f64),
+            kind,
+        });
+    }
+}
+
+impl MeshOptions {
+    /// The same mesh with every panel halved.
+    pub fn refined(&self) -> MeshOptions {
+        MeshOptions {
+            panel_size_m: 0.5 * self.panel_size_m,
+            body_panel_size_m: 0.5 * self.body_panel_size_m,
+            minimum_panels_per_edge: 2 * self.minimum_panels_per_edge,
+            richardson_extrapolation: false,
+            ..*self
+        }
+    }
+}
+
+impl Mesh {
+    /// Meshes the fluid boundary of a section: left truncation (down), right truncation (up),
+    /// then the still water level from right to left with detours around the pieces.
+    pub fn new(section: &Section, options: &MeshOptions) -> Mesh {
+        let h = section.water_depth_m;
+        let (x_min, x_max) = section.x_range();
+        let (x_left, x_right) = (
+            x_min - options.truncation_distance_m,
+            x_max + options.truncation_distance_m,
+        );
+        let count = |a: Point, b: Point, graded: bool, kind: PanelKind| {
+            let size = match kind {
+                PanelKind::Hull | PanelKind::Lid => options.body_panel_size_m,
+                _ => options.panel_size_m,
+            };
+            let length = (b[0] - a[0]).hypot(b[1] - a[1]);
+            // Graded edges have middle panels q times longer than the mean.
+            let factor = if graded { options.grading } else { 1.0 };
+            ((factor * length / size).ceil() as usize).max(options.minimum_panels_per_edge)
+        };
+        let mut panels = Vec::new();
+        let edge = |a: Point, b: Point, graded: bool, kind: PanelKind, panels: &mut Vec<Panel>| {
+            split(
+                a,
+                b,
+                count(a, b, graded, kind),
+                if graded { options.grading } else { 1.0 },
+                kind,
+                panels,
+            );
+        };
+        edge(
+            [x_left, 0.0],
+            [x_left, -h],
+            false,
+            PanelKind::TruncationLeft,
+            &mut panels,
+        );
+        edge(
+            [x_right, -h],
+            [x_right, 0.0],
+            false,
+            PanelKind::TruncationRight,
+            &mut panels,
+        );
+        let lines = section.waterlines();
+        let mut x = x_right;
+        for (p, line) in lines.iter().rev() {
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs() + b.abs());
+            let is_lid = matches!(section.chamber, Some((s, e)) if close(s, line.end_x_m) && close(e, x));
+            let kind = if is_lid { PanelKind::Lid } else { PanelKind::FreeSurface };
+            edge([x, 0.0], [line.end_x_m, 0.0], true, kind, &mut panels);
+            for w in section.wetted_chain(*p).windows(2) {
+                edge(w[0], w[1], true, PanelKind::Hull, &mut panels);
+            }
+            x = line.start_x_m;
+        }
+        edge([x, 0.0], [x_left, 0.0], true, PanelKind::FreeSurface, &mut panels);
+        for p in 0..section.pieces.len() {
+            if section.waterline(p).ok().flatten().is_none() {
+                for w in section.wetted_chain(p).windows(2) {
+                    edge(w[0], w[1], true, PanelKind::Hull, &mut panels);
+                }
+            }
+        }
+        Mesh {
+            panels,
+            water_depth_m: h,
+        }
+    }
+
+    /// Indices of the panels of one kind.
+    pub fn indices(&self, kind: PanelKind) -> Vec<usize> {
+        (0..self.panels.len())
+            .filter(|&i| self.panels[i].kind == kind)
+            .collect()
+    }
+}
+
+/// ∫_panel ln r ds and ∫_panel ∂(ln r)/∂n_y ds from the point x (closed forms).
+fn log_integrals(x: Point, panel: &Panel) -> (f64, f64) {
+    let length = panel.length();
+    let t = [
+        (panel.end[0] - panel.start[0]) / length,
+        (panel.end[1] - panel.start[1]) / length,
+    ];
+    let n = panel.normal();
+    let d = [x[0] - panel.start[0], x[1] - panel.start[1]];
+    let xi = d[0] * t[0] + d[1] * t[1];
+    let eta = d[0] * n[0] + d[1] * n[1];
+    let (u1, u2) = (-xi, length - xi);
+    let primitive = |u: f64| {
+        let r2 = u * u + eta * eta;
+        let log_part = if r2 > 0.0 { 0.5 * u * r2.ln() } else { 0.0 };
+        log_part - u + if eta != 0.0 { eta * (u / eta).atan() } else { 0.0 }
+    };
+    let log_integral = primitive(u2) - primitive(u1);
+    // ∂ ln r/∂n_y = (y − x)·n / r² = −η / r²; its integral is −[atan(u/η)] = the angle seen from x.
+    let normal_integral = if eta == 0.0 {
+        0.0
+    } else {
+        -((u2 / eta).atan() - (u1 / eta).atan())
+    };
+    (log_integral, normal_integral)
+}
+
+/// The frequency-independent influence matrices (row-major N×N): G and H with the seabed image.
+#[derive(Debug, Clone)]
+pub struct Influence {
+    /// ∫ G over panel j from the midpoint of panel i.
+    pub single_layer: Mat<f64>,
+    /// ∫ ∂G/∂n over panel j from the midpoint of panel i.
+    pub double_layer: Mat<f64>,
+}
+
+impl Influence {
+    /// Builds G and H for the mesh.
+    pub fn new(mesh: &Mesh) -> Influence {
+        let n = mesh.panels.len();
+        let h = mesh.water_depth_m;
+        let mut single = Mat::<f64>::zeros(n, n);
+        let mut double = Mat::<f64>::zeros(n, n);
+        for i in 0..n {
+            let x = mesh.panels[i].midpoint();
+            let image = [x[0], -2.0 * h - x[1]];
+            for j in 0..n {
+                let panel = &mesh.panels[j];
+                let (g_direct, h_direct) = log_integrals(x, panel);
+                let (g_image, h_image) = log_integrals(image, panel);
+                single[(i, j)] = -(g_direct + g_image) / (2.0 * PI);
+                double[(i, j)] = -(h_direct + h_image) / (2.0 * PI);
+            }
+        }
+        Influence {
+            single_layer: single,
+            double_layer: double,
+        }
+    }
+}
+
+/// Vertical eigenfunctions of the truncation boundaries at one frequency.
+struct Modes {
+    /// λ_m: ik for the propagating mode, κ_n for the evanescent ones (∂/∂n = −λ outgoing).
+    lambda: Vec<Complex64>,
+    /// Panel integrals F_mj = ∫_panel f_m dz of the truncation panels (P panels).
+    integrals: Vec<Vec<f64>>,
+    /// ∫_{−h}^0 f_m² dz.
+    norms: Vec<f64>,
+}
+
+impl Modes {
+    fn new(k: f64, evanescent: &[f64], h: f64, panels: &[Panel]) -> Modes {
+        let mut lambda = vec![Complex64::new(0.0, k)];
+        let mut integrals = Vec::new();
+        let mut norms = Vec::new();
+        // f_0 = cosh k(z+h)/cosh kh, written with exponentials to stay finite for large kh.
+        let decay = (-2.0 * k * h).exp();
+        let primitive0 = |z: f64| ((k * z).exp() - (-k * (z + 2.0 * h)).exp()) / (k * (1.0 + decay));
+        integrals.push(
+            panels
+                .iter()
+                .map(|p| (primitive0(p.end[1]) - primitive0(p.start[1])).abs())
+                .collect(),
+        );
+        let c2 = (1.0 + decay) * (1.0 + decay);
+        norms.push(((1.0 - decay * decay) / (2.0 * k) + 2.0 * h * decay) / c2 * 1.0);
+        for &kappa in evanescent {
+            lambda.push(Complex64::new(kappa, 0.0));
+            let primitive = |z: f64| (kappa * (z + h)).sin() / kappa;
+            integrals.push(
+                panels
+                    .iter()
+                    .map(|p| {
+                        let (lo, hi) = if p.start[1] < p.end[1] {
+                            (p.start[1], p.end[1])
+                        } else {
+                            (p.end[1], p.start[1])
+                        };
+                        primitive(hi) - primitive(lo)
+                    })
+                    .collect(),
+            );
+            norms.push(0.5 * h + (2.0 * kappa * h).sin() / (4.0 * kappa));
+        }
+        Modes {
+            lambda,
+            integrals,
+            norms,
+        }
+    }
+
+    /// T_ij = −Σ_m λ_m (F_mi / L_i) F_mj / N_m.
+    fn dirichlet_to_neumann(&self, panels: &[Panel]) -> Mat<Complex64> {
+        let p = panels.len();
+        Mat::from_fn(p, p, |i, j| {
+            let mut sum = Complex64::new(0.0, 0.0);
+            for m in 0..self.lambda.len() {
+                sum -=
+                    self.lambda[m] * (self.integrals[m][i] / panels[i].length()) * self.integrals[m][j] / self.norms[m];
+            }
+            sum
+        })
+    }
+}
+
+/// Potentials of the radiation problems (one per mode column) and the two diffraction problems.
+pub struct Solution {
+    /// φ on every panel: columns are the modes given, then waves towards +x, then towards −x.
+    pub potential: Mat<Complex64>,
+    /// Propagating wavenumber, rad/m.
+    pub wavenumber_rad_m: f64,
+}
+
+/// Solves every radiation mode (`normal_velocity`: N×M, q on each panel for unit velocity of
+/// each mode; zero off the hull and lid) and the two diffraction problems at ω (rad/s).
+pub fn solve(
+    mesh: &Mesh,
+    influence: &Influence,
+    normal_velocity: &Mat<f64>,
+    omega_rad_s: f64,
+    gravity_m_s2: f64,
+) -> Solution {
+    let n = mesh.panels.len();
+    let h = mesh.water_depth_m;
+    let k = waves::wavenumber(omega_rad_s, h, gravity_m_s2);
+    let frequency_parameter = omega_rad_s * omega_rad_s / gravity_m_s2;
+    let left = mesh.indices(PanelKind::TruncationLeft);
+    let right = mesh.indices(PanelKind::TruncationRight);
+    let left_panels: Vec<Panel> = left.iter().map(|&i| mesh.panels[i]).collect();
+    let right_panels: Vec<Panel> = right.iter().map(|&i| mesh.panels[i]).collect();
+    let evanescent = waves::evanescent_wavenumbers(omega_rad_s, h, gravity_m_s2, left.len().max(right.len()));
+    let modes_left = Modes::new(k, &evanescent[..left.len().saturating_sub(1)], h, &left_panels);
+    let modes_right = Modes::new(k, &evanescent[..right.len().saturating_sub(1)], h, &right_panels);
+    let t_left = modes_left.dirichlet_to_neumann(&left_panels);
+    let t_right = modes_right.dirichlet_to_neumann(&right_panels);
+
+    let g = &influence.single_layer;
+    let mut matrix = Mat::<Complex64>::from_fn(n, n, |i, j| {
+        let mut value = Complex64::from(influence.double_layer[(i, j)]);
+        if i == j {
+            value += 0.5;
+        }
+        if mesh.panels[j].kind == PanelKind::FreeSurface {
+            value -= g[(i, j)] * frequency_parameter;
+        }
+        value
+    });
+    for (block, t) in [(&left, &t_left), (&right, &t_right)] {
+        for i in 0..n {
+            for (b, &j) in block.iter().enumerate() {
+                let mut sum = Complex64::new(0.0, 0.0);
+                for (c, &l) in block.iter().enumerate() {
+                    sum += g[(i, l)] * t[(c, b)];
+                }
+                matrix[(i, j)] -= sum;
+            }
+        }
+    }
+
+    // Right-hand sides: G q0 for the modes; G s for the incident waves, s = ∂φ_I/∂n − T φ_I on
+    // the boundary the wave comes in through.
+    let modes = normal_velocity.ncols();
+    let mut rhs = Mat::<Complex64>::zeros(n, modes + 2);
+    for m in 0..modes {
+        for i in 0..n {
+            let mut sum = 0.0;
+            for j in 0..n {
+                sum += g[(i, j)] * normal_velocity[(j, m)];
+            }
+            rhs[(i, m)] = Complex64::from(sum);
+        }
+    }
+    let incident = |x: f64, z: f64, direction: f64| -> Complex64 {
+        // φ_I = (i g/ω) cosh k(z+h)/cosh kh e^{−i k x direction}: unit elevation amplitude at x = 0.
+        let depth = ((k * z).exp() + (-k * (z + 2.0 * h)).exp()) / (1.0 + (-2.0 * k * h).exp());
+        Complex64::new(0.0, gravity_m_s2 / omega_rad_s) * depth * Complex64::new(0.0, -k * x * direction).exp()
+    };
+    for (column, direction, block, t, panels) in [
+        (modes, 1.0, &left, &t_left, &left_panels),
+        (modes + 1, -1.0, &right, &t_right, &right_panels),
+    ] {
+        // Panel averages of φ_I on the incoming boundary (exact in z through the mode integral).
+        let x_b = panels[0].start[0];
+        let average: Vec<Complex64> = panels
+            .iter()
+            .map(|p| {
+                let steps = 8;
+                (0..steps)
+                    .map(|s| {
+                        let u = (s as f64 + 0.5) / steps as f64;
+                        incident(x_b, p.start[1] + u * (p.end[1] - p.start[1]), direction)
+                    })
+                    .sum::<Complex64>()
+                    / steps as f64
+            })
+            .collect();
+        // Outward normal: −x on the left, +x on the right; ∂φ_I/∂n = i k φ_I on the incoming side.
+        let source: Vec<Complex64> = (0..block.len())
+            .map(|b| {
+                let mut t_phi = Complex64::new(0.0, 0.0);
+                for c in 0..block.len() {
+                    t_phi += t[(b, c)] * average[c];
+                }
+                Complex64::new(0.0, k) * average[b] - t_phi
+            })
+            .collect();
+        for i in 0..n {
+            let mut sum = Complex64::new(0.0, 0.0);
+            for (b, &j) in block.iter().enumerate() {
+                sum += g[(i, j)] * source[b];
+            }
+            rhs[(i, column)] = sum;
+        }
+    }
+    let potential = matrix.partial_piv_lu().solve(&rhs);
+    Solution {
+        potential,
+        wavenumber_rad_m: k,
+    }
+}

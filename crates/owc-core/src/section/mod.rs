@@ -1,0 +1,245 @@
+//! Built-in hydrodynamics of 2D floating OWC sections (issue 4): geometry → A(ω), B(ω), X(ω), C
+//! per unit width (times the section's width), for surge, heave, pitch about the origin and the
+//! chamber piston, by the boundary element method of [`bem`]. Method and verification:
+//! docs/SECTION_SOLVER.md.
+
+pub mod bem;
+pub mod geometry;
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+use rayon::prelude::*;
+
+use crate::dof::Dof;
+use crate::hydro::{HydroDatabase, TableMetadata};
+pub use bem::{Mesh, MeshOptions, PanelKind};
+pub use geometry::{Section, TwoWall};
+
+/// A(ω), B(ω), X(ω) towards +x and towards −x at one frequency.
+pub type Coefficients = (DMatrix<f64>, DMatrix<f64>, DVector<Complex64>, DVector<Complex64>);
+
+/// Default panels per shortest wavelength.
+pub const DEFAULT_PANELS_PER_WAVELENGTH: f64 = 40.0;
+/// Default panels across the smallest feature (wall thickness, edge, gap).
+pub const DEFAULT_PANELS_PER_FEATURE: f64 = 1.0;
+/// Default fewest panels on a straight edge.
+pub const DEFAULT_MINIMUM_PANELS_PER_EDGE: usize = 4;
+
+/// A section with everything needed to compute its coefficients.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionModel {
+    /// The geometry.
+    pub section: Section,
+    /// Width of the device along the crests, m (coefficients are per unit width × width).
+    pub width_m: f64,
+    /// Body mass for the hydrostatic pitch stiffness, kg (for the whole width).
+    pub mass_kg: f64,
+    /// Centre of gravity z_G for the hydrostatic pitch stiffness, m.
+    pub centre_of_gravity_z_m: f64,
+    /// Mesh resolution.
+    pub mesh: MeshOptions,
+    /// Water density, kg/m³.
+    pub water_density_kg_m3: f64,
+    /// Gravity, m/s².
+    pub gravity_m_s2: f64,
+}
+
+/// The default mesh of a section for the shortest wavelength λ_min (m) it will see.
+pub fn default_mesh_options(section: &Section, shortest_wavelength_m: f64) -> MeshOptions {
+    let (x_min, x_max) = section.x_range();
+    let far_field = shortest_wavelength_m / DEFAULT_PANELS_PER_WAVELENGTH;
+    MeshOptions {
+        panel_size_m: far_field,
+        body_panel_size_m: far_field.min(section.smallest_feature_m() / DEFAULT_PANELS_PER_FEATURE),
+        truncation_distance_m: (0.5 * section.water_depth_m).max(0.25 * (x_max - x_min)),
+        minimum_panels_per_edge: DEFAULT_MINIMUM_PANELS_PER_EDGE,
+        grading: 2.0,
+        richardson_extrapolation: true,
+    }
+}
+
+impl SectionModel {
+    /// The DOFs: surge, heave, pitch, and the piston when there is a chamber.
+    pub fn dofs(&self) -> Vec<Dof> {
+        if self.section.chamber.is_some() {
+            Dof::ALL.to_vec()
+        } else {
+            vec![Dof::Surge, Dof::Heave, Dof::Pitch]
+        }
+    }
+
+    /// Hydrostatic stiffness from the geometry (PHYSICS §3): heave ρ g L_wp on the outer
+    /// waterplane, heave–pitch −ρ g ∫x, pitch ρ g ∫x² + ρ g A z_B − m g z_G, piston ρ g S_w;
+    /// all per unit width times the width.
+    pub fn hydrostatic_stiffness(&self) -> DMatrix<f64> {
+        let rho_g = self.water_density_kg_m3 * self.gravity_m_s2;
+        let (mut length, mut first, mut second) = (0.0, 0.0, 0.0);
+        for (_, w) in self.section.waterlines() {
+            let (a, b) = (w.start_x_m, w.end_x_m);
+            length += b - a;
+            first += (b * b - a * a) / 2.0;
+            second += (b * b * b - a * a * a) / 3.0;
+        }
+        let (area, [_, z_b]) = self.section.displaced_area();
+        let dofs = self.dofs();
+        let mut c = DMatrix::zeros(dofs.len(), dofs.len());
+        c[(1, 1)] = rho_g * length * self.width_m;
+        c[(1, 2)] = -rho_g * first * self.width_m;
+        c[(2, 1)] = c[(1, 2)];
+        c[(2, 2)] = (rho_g * second + rho_g * area * z_b) * self.width_m
+            - self.mass_kg * self.gravity_m_s2 * self.centre_of_gravity_z_m;
+        if let Some((start, end)) = self.section.chamber {
+            c[(3, 3)] = rho_g * (end - start) * self.width_m;
+        }
+        c
+    }
+
+    /// The mesh of this model.
+    pub fn build_mesh(&self) -> Mesh {
+        Mesh::new(&self.section, &self.mesh)
+    }
+
+    /// Generalized normals n_j of every panel (N × n): surge n_x, heave n_z, pitch z n_x − x n_z
+    /// on the hull, 1 on the lid for the piston.
+    pub fn normal_velocities(&self, mesh: &Mesh) -> faer::Mat<f64> {
+        let dofs = self.dofs();
+        faer::Mat::from_fn(mesh.panels.len(), dofs.len(), |i, j| {
+            let panel = &mesh.panels[i];
+            let [nx, nz] = panel.normal();
+            let [x, z] = panel.midpoint();
+            match (panel.kind, dofs[j]) {
+                (PanelKind::Hull, Dof::Surge) => nx,
+                (PanelKind::Hull, Dof::Heave) => nz,
+                (PanelKind::Hull, Dof::Pitch) => z * nx - x * nz,
+                (PanelKind::Lid, Dof::Piston) => 1.0,
+                _ => 0.0,
+            }
+        })
+    }
+
+    /// Computes the database at the given frequencies (rad/s, increasing), in parallel over the
+    /// frequencies; with Richardson extrapolation, from this mesh and the one with halved panels.
+    pub fn database(&self, omega_rad_s: &[f64]) -> HydroDatabase {
+        let levels: Vec<MeshOptions> = if self.mesh.richardson_extrapolation {
+            vec![
+                MeshOptions {
+                    richardson_extrapolation: false,
+                    ..self.mesh
+                },
+                self.mesh.refined(),
+            ]
+        } else {
+            vec![self.mesh]
+        };
+        let mut results = Vec::new();
+        let mut panel_counts = Vec::new();
+        for options in &levels {
+            let mesh = Mesh::new(&self.section, options);
+            let influence = bem::Influence::new(&mesh);
+            let normals = self.normal_velocities(&mesh);
+            panel_counts.push(mesh.panels.len());
+            let per_frequency: Vec<Coefficients> = omega_rad_s
+                .par_iter()
+                .map(|&omega| self.coefficients(&mesh, &influence, &normals, omega))
+                .collect();
+            results.push(per_frequency);
+        }
+        let combined: Vec<Coefficients> = match results.as_slice() {
+            [single] => single.clone(),
+            [coarse, fine] => {
+                let factor = 1.0 / (2f64.powf(bem::RICHARDSON_ORDER) - 1.0);
+                coarse
+                    .iter()
+                    .zip(fine)
+                    .map(|(c, f)| {
+                        (
+                            &f.0 + (&f.0 - &c.0) * factor,
+                            &f.1 + (&f.1 - &c.1) * factor,
+                            &f.2 + (&f.2 - &c.2) * Complex64::from(factor),
+                            &f.3 + (&f.3 - &c.3) * Complex64::from(factor),
+                        )
+                    })
+                    .collect()
+            }
+            _ => unreachable!("one or two mesh levels"),
+        };
+        let resolution = if self.mesh.richardson_extrapolation {
+            format!(
+                "Richardson-extrapolated from {} and {} panels",
+                panel_counts[0], panel_counts[1]
+            )
+        } else {
+            format!("{} panels", panel_counts[0])
+        };
+        let mut database = HydroDatabase {
+            dofs: self.dofs(),
+            omega_rad_s: omega_rad_s.to_vec(),
+            added_mass: Vec::new(),
+            radiation_damping: Vec::new(),
+            excitation: Vec::new(),
+            excitation_towards_negative_x: Some(Vec::new()),
+            hydrostatic_stiffness: self.hydrostatic_stiffness(),
+            added_mass_infinite_frequency: None,
+            metadata: TableMetadata {
+                water_depth_m: Some(self.section.water_depth_m),
+                water_density_kg_m3: Some(self.water_density_kg_m3),
+                gravity_m_s2: Some(self.gravity_m_s2),
+                notes: vec![(
+                    "source".into(),
+                    format!(
+                        "owc built-in 2D section solver, {resolution} (panel size {:.4} m far, {:.4} m on the body), width {} m",
+                        self.mesh.panel_size_m, self.mesh.body_panel_size_m, self.width_m
+                    ),
+                )],
+            },
+        };
+        for (a, b, x_pos, x_neg) in combined {
+            database.added_mass.push(a);
+            database.radiation_damping.push(b);
+            database.excitation.push(x_pos);
+            if let Some(list) = database.excitation_towards_negative_x.as_mut() {
+                list.push(x_neg);
+            }
+        }
+        database
+    }
+
+    /// A(ω), B(ω) and X(ω) for waves towards +x and −x, at one frequency.
+    pub fn coefficients(
+        &self,
+        mesh: &Mesh,
+        influence: &bem::Influence,
+        normals: &faer::Mat<f64>,
+        omega: f64,
+    ) -> Coefficients {
+        let solution = bem::solve(mesh, influence, normals, omega, self.gravity_m_s2);
+        let n = normals.ncols();
+        let rho = self.water_density_kg_m3;
+        let width = self.width_m;
+        // ∫ φ n_i dS over the hull and lid, per unit width.
+        let integral = |column: usize, i: usize| -> Complex64 {
+            mesh.panels
+                .iter()
+                .enumerate()
+                .map(|(p, panel)| solution.potential[(p, column)] * normals[(p, i)] * panel.length())
+                .sum()
+        };
+        let mut added_mass = DMatrix::zeros(n, n);
+        let mut damping = DMatrix::zeros(n, n);
+        for j in 0..n {
+            for i in 0..n {
+                // F_i = ω² ρ ∫ φ_j n_i ξ_j = −(−ω² A_ij + iω B_ij) ξ_j  ⇒  A − iB/ω = ρ ∫ φ_j n_i.
+                let value = integral(j, i) * rho * width;
+                added_mass[(i, j)] = value.re;
+                damping[(i, j)] = -omega * value.im;
+            }
+        }
+        // X_i = −iωρ ∫ φ_D n_i dS per unit incident amplitude.
+        let force = |column: usize| {
+            DVector::from_fn(n, |i, _| {
+                Complex64::new(0.0, -omega * rho * width) * integral(column, i)
+            })
+        };
+        (added_mass, damping, force(n), force(n + 1))
+    }
+}

@@ -1,0 +1,245 @@
+//! The built-in 2D section solver (issue 4): reciprocity, the energy identity, symmetry,
+//! convergence, the long-wave and short-wave limits of a barge.
+
+mod common;
+
+use std::path::Path;
+
+use common::relative_difference;
+use owc_core::section::{self, MeshOptions, Section, SectionModel, TwoWall};
+use owc_core::{waves, HydroDatabase};
+
+const RHO: f64 = 1000.0;
+const G: f64 = 9.81;
+const DEPTH: f64 = 0.75;
+
+fn closed(pieces: Vec<Vec<[f64; 2]>>) -> Vec<Vec<[f64; 2]>> {
+    pieces
+        .into_iter()
+        .map(|mut p| {
+            p.push(p[0]);
+            p
+        })
+        .collect()
+}
+
+fn two_wall(front_draft: f64, rear_draft: f64) -> Section {
+    let owc = TwoWall {
+        chamber_width_m: 0.5,
+        front_draft_m: front_draft,
+        front_thickness_m: 0.04,
+        rear_draft_m: rear_draft,
+        rear_thickness_m: 0.04,
+        chamber_centre_x_m: 0.0,
+        freeboard_m: 0.1,
+    };
+    let (pieces, chamber) = owc.pieces();
+    Section::new(&closed(pieces), Some(chamber), DEPTH, Path::new("test"), "section").expect("valid")
+}
+
+fn model(section: Section, omegas: &[f64], refine: Option<usize>) -> SectionModel {
+    let k = waves::wavenumber(omegas.iter().copied().fold(0.0, f64::max), section.water_depth_m, G);
+    let mut mesh = section::default_mesh_options(&section, 2.0 * std::f64::consts::PI / k);
+    if let Some(level) = refine {
+        for _ in 0..level {
+            mesh = MeshOptions {
+                richardson_extrapolation: mesh.richardson_extrapolation,
+                ..mesh.refined()
+            };
+        }
+    }
+    let (area, _) = section.displaced_area();
+    SectionModel {
+        section,
+        width_m: 1.0,
+        mass_kg: RHO * area,
+        centre_of_gravity_z_m: -0.05,
+        mesh,
+        water_density_kg_m3: RHO,
+        gravity_m_s2: G,
+    }
+}
+
+fn omegas() -> Vec<f64> {
+    (0..12).map(|i| 2.5 + 0.5 * i as f64).collect()
+}
+
+fn group_velocity(omega: f64, depth: f64) -> f64 {
+    waves::group_velocity(omega, waves::wavenumber(omega, depth, G), depth)
+}
+
+/// Off-diagonal entries compared on √|M_ii M_jj|.
+fn asymmetry(m: &nalgebra::DMatrix<f64>) -> f64 {
+    let n = m.nrows();
+    let mut worst: f64 = 0.0;
+    for i in 0..n {
+        for j in (i + 1)..n {
+            worst = worst.max((m[(i, j)] - m[(j, i)]).abs() / (m[(i, i)] * m[(j, j)]).abs().sqrt());
+        }
+    }
+    worst
+}
+
+#[test]
+fn reciprocity_and_energy_identity_of_an_asymmetric_owc() {
+    // Front wall deeper than the rear: every coupling is present.
+    let db: HydroDatabase = model(two_wall(0.25, 0.15), &omegas(), None).database(&omegas());
+    let (mut worst_symmetry, mut worst_energy): (f64, f64) = (0.0, 0.0);
+    for (k, &omega) in db.omega_rad_s.iter().enumerate() {
+        // Reciprocity holds to the discretization error of the panel method (≈1e-3 here).
+        let symmetry = asymmetry(&db.added_mass[k]).max(asymmetry(&db.radiation_damping[k]));
+        assert!(symmetry < 5e-3, "ω = {omega}: asymmetry {symmetry:e}");
+        worst_symmetry = worst_symmetry.max(symmetry);
+        // 2D Haskind: B_jj = (|X_j⁺|² + |X_j⁻|²) / (4 ρ g c_g), every DOF including the piston.
+        let negative = &db.excitation_towards_negative_x.as_ref().expect("both directions")[k];
+        for j in 0..db.dofs.len() {
+            let haskind = (db.excitation[k][j].norm_sqr() + negative[j].norm_sqr())
+                / (4.0 * RHO * G * group_velocity(omega, DEPTH));
+            let error = relative_difference(db.radiation_damping[k][(j, j)], haskind);
+            assert!(
+                error < 0.01,
+                "ω = {omega} {}: B = {} vs Haskind {haskind}",
+                db.dofs[j],
+                db.radiation_damping[k][(j, j)]
+            );
+            worst_energy = worst_energy.max(error);
+        }
+        db.check(Path::new("test"), 0.01)
+            .expect("a computed table passes the load-time checks");
+    }
+    eprintln!("largest asymmetry {worst_symmetry:e}, largest energy-identity error {worst_energy:e}");
+}
+
+#[test]
+fn symmetric_section_decouples_and_mirrors() {
+    let db = model(two_wall(0.2, 0.2), &omegas(), None).database(&omegas());
+    // DOFs: surge 0, heave 1, pitch 2, piston 3. Even modes (heave, piston) do not couple with
+    // odd ones (surge, pitch).
+    for k in 0..db.omega_rad_s.len() {
+        for (matrix, name) in [(&db.added_mass[k], "A"), (&db.radiation_damping[k], "B")] {
+            for (odd, even) in [(0, 1), (0, 3), (2, 1), (2, 3)] {
+                let scale = (matrix[(odd, odd)] * matrix[(even, even)]).abs().sqrt();
+                assert!(
+                    matrix[(odd, even)].abs() < 1e-9 * scale,
+                    "{name}[{odd},{even}] = {}",
+                    matrix[(odd, even)]
+                );
+            }
+        }
+        let negative = &db.excitation_towards_negative_x.as_ref().expect("both")[k];
+        for (j, parity) in [(0, -1.0), (1, 1.0), (2, -1.0), (3, 1.0)] {
+            let mirrored = negative[j] * parity;
+            assert!((db.excitation[k][j] - mirrored).norm() < 1e-9 * db.excitation[k][j].norm().max(1e-12));
+        }
+    }
+}
+
+#[test]
+fn default_resolution_is_converged_to_half_a_percent() {
+    // Reference: Richardson extrapolation of meshes 8 and 16 times finer than the default's
+    // coarse level. Diagonal coefficients relative to themselves, couplings to √|M_ii M_jj|,
+    // excitation to its magnitude.
+    let frequencies = [3.0, 7.5];
+    let section = two_wall(0.25, 0.15);
+    let default = model(section.clone(), &frequencies, None).database(&frequencies);
+    let reference = model(section, &frequencies, Some(2)).database(&frequencies);
+    let mut worst: f64 = 0.0;
+    for (k, &omega) in frequencies.iter().enumerate() {
+        for (name, a, b) in [
+            ("added_mass", &default.added_mass[k], &reference.added_mass[k]),
+            (
+                "radiation_damping",
+                &default.radiation_damping[k],
+                &reference.radiation_damping[k],
+            ),
+        ] {
+            for i in 0..4 {
+                for j in 0..4 {
+                    let scale = (b[(i, i)] * b[(j, j)]).abs().sqrt();
+                    let error = (a[(i, j)] - b[(i, j)]).abs() / scale;
+                    assert!(
+                        error < 5e-3,
+                        "ω = {} {name}[{i},{j}]: {} vs {} ({error:e})",
+                        omega,
+                        a[(i, j)],
+                        b[(i, j)]
+                    );
+                    worst = worst.max(error);
+                }
+            }
+        }
+        for j in 0..4 {
+            let error =
+                (default.excitation[k][j] - reference.excitation[k][j]).norm() / reference.excitation[k][j].norm();
+            assert!(error < 5e-3, "ω = {} X[{j}]: {error:e}", omega);
+            worst = worst.max(error);
+        }
+    }
+    eprintln!("largest difference of the default resolution from the refined reference: {worst:e}");
+}
+
+fn barge(beam: f64, draft: f64, depth: f64) -> Section {
+    let h = 0.5 * beam;
+    let piece = vec![[-h, -draft], [h, -draft], [h, 0.1], [-h, 0.1], [-h, -draft]];
+    Section::new(&[piece], None, depth, Path::new("test"), "barge").expect("valid")
+}
+
+#[test]
+fn heaving_barge_long_wave_limit() {
+    // kh → 0: the displaced flux leaves as two long waves, B33 → ρ g b² / (2 √(g h)).
+    let (beam, draft) = (0.5, 0.1);
+    let limit = RHO * G * beam * beam / (2.0 * (G * DEPTH).sqrt());
+    let mut previous = f64::INFINITY;
+    for kh in [0.2, 0.1, 0.05] {
+        let omega = waves::omega_from_wavenumber(kh / DEPTH, DEPTH, G);
+        // A fixed mesh for every kh, so that only the physics changes along the limit.
+        let mut m = model(barge(beam, draft, DEPTH), &[omega], None);
+        m.mesh.panel_size_m = 0.025;
+        m.mesh.body_panel_size_m = 0.0125;
+        let db = m.database(&[omega]);
+        let error = relative_difference(db.radiation_damping[0][(1, 1)], limit);
+        eprintln!(
+            "kh = {kh}: B33 = {} vs long-wave limit {limit} ({error:e})",
+            db.radiation_damping[0][(1, 1)]
+        );
+        assert!(error < previous, "the long-wave limit must be approached as kh → 0");
+        previous = error;
+    }
+    assert!(previous < 0.03, "{previous}");
+}
+
+#[test]
+fn radiation_damping_vanishes_at_high_frequency() {
+    let (beam, draft) = (0.5, 0.1);
+    let values: Vec<f64> = [2.0, 5.0, 10.0, 20.0]
+        .iter()
+        .map(|&kh| {
+            let omega = waves::omega_from_wavenumber(kh / DEPTH, DEPTH, G);
+            model(barge(beam, draft, DEPTH), &[omega], None)
+                .database(&[omega])
+                .radiation_damping[0][(1, 1)]
+        })
+        .collect();
+    eprintln!("B33 at kh = 2, 5, 10, 20: {values:?}");
+    assert!(values.windows(2).all(|w| w[1] < w[0]), "{values:?}");
+    assert!(values[3] < 0.02 * values[0], "{values:?}");
+}
+
+#[test]
+fn hydrostatics_of_the_two_wall_section() {
+    let section = two_wall(0.2, 0.2);
+    let m = model(section, &[5.0], None);
+    let c = m.hydrostatic_stiffness();
+    // Waterplane: two 0.04 m walls at 0.25 ≤ |x| ≤ 0.29 m; piston ρ g × 0.5 m.
+    assert!(relative_difference(c[(1, 1)], RHO * G * 0.08) < 1e-12);
+    assert!(c[(1, 2)].abs() < 1e-9);
+    let second_moment = 2.0 * (0.29f64.powi(3) - 0.25f64.powi(3)) / 3.0;
+    let area = 2.0 * 0.04 * 0.2;
+    let expected = RHO * G * second_moment + RHO * G * area * (-0.1) - RHO * area * G * (-0.05);
+    assert!(
+        relative_difference(c[(2, 2)], expected) < 1e-12,
+        "{} vs {expected}",
+        c[(2, 2)]
+    );
+    assert!(relative_difference(c[(3, 3)], RHO * G * 0.5) < 1e-12);
+}
