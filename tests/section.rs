@@ -5,7 +5,10 @@ mod common;
 
 use std::path::Path;
 
+use std::f64::consts::PI;
+
 use common::relative_difference;
+use faer::prelude::*;
 use owc_core::section::{self, MeshOptions, Section, SectionModel, TwoWall};
 use owc_core::{waves, HydroDatabase};
 
@@ -242,4 +245,103 @@ fn hydrostatics_of_the_two_wall_section() {
         c[(2, 2)]
     );
     assert!(relative_difference(c[(3, 3)], RHO * G * 0.5) < 1e-12);
+}
+
+/// Heave of a rectangular barge (beam 2a, draft d) in depth h by eigenfunction matching — the
+/// classic semi-analytical solution (Mei, Stiassnie & Yue, *Theory and Applications of Ocean
+/// Surface Waves*, 2005, §7.x; Zheng, You & Shen, Ocean Eng. 31 (2004) 1063–1082), written here
+/// independently of the BEM: exterior modes f_n (PHYSICS §2) for x > a, and under the barge
+/// (−h < z < −d, s = h − d) the particular solution ((z+h)² − x²)/(2s) plus
+/// Σ B_m cos(mπ(z+h)/s) cosh(mπx/s). Returns (A33, B33) per unit width.
+fn barge_heave_by_eigenfunction_matching(a: f64, d: f64, h: f64, omega: f64, modes: usize) -> (f64, f64) {
+    use num_complex::Complex64 as C;
+    let s = h - d;
+    let k = waves::wavenumber(omega, h, G);
+    let kappa = waves::evanescent_wavenumbers(omega, h, G, modes);
+    // Exterior vertical modes and their x-derivatives at x = a (outgoing, e^{+iωt}).
+    let f = |n: usize, z: f64| -> f64 {
+        if n == 0 {
+            (k * (z + h)).cosh() / (k * h).cosh()
+        } else {
+            (kappa[n - 1] * (z + h)).cos() / (kappa[n - 1] * h).cos()
+        }
+    };
+    let lambda = |n: usize| -> C {
+        if n == 0 {
+            C::new(0.0, -k)
+        } else {
+            C::new(-kappa[n - 1], 0.0)
+        }
+    };
+    // Quadrature on [−h, 0] (Gauss–Legendre via composite midpoint, fine enough for smooth modes).
+    let quad = |lo: f64, hi: f64, g: &dyn Fn(f64) -> f64| -> f64 {
+        let n = 4000;
+        let w = (hi - lo) / n as f64;
+        (0..n).map(|i| g(lo + (i as f64 + 0.5) * w)).sum::<f64>() * w
+    };
+    let interior_mode = |m: usize, z: f64| (m as f64 * PI * (z + h) / s).cos();
+    let nm = modes + 1;
+    // Unknowns: A_0..A_modes (exterior), B_0..B_modes (interior). Matching at x = a:
+    // (1) φ_e = φ_i on (−h, −d), projected on the interior modes;
+    // (2) ∂φ_e/∂x = ∂φ_i/∂x on (−h, −d) and 0 on (−d, 0), projected on the exterior modes.
+    let size = 2 * nm;
+    let mut matrix = faer::Mat::<C>::zeros(size, size);
+    let mut rhs = faer::Mat::<C>::zeros(size, 1);
+    let particular = |x: f64, z: f64| ((z + h).powi(2) - x * x) / (2.0 * s);
+    for m in 0..nm {
+        let norm_m = if m == 0 { s } else { 0.5 * s };
+        for n in 0..nm {
+            matrix[(m, n)] = C::from(quad(-h, -d, &|z| f(n, z) * interior_mode(m, z)));
+        }
+        // interior: B_m cosh(mπa/s) ∫ cos² = B_m cosh · norm  (B_0 term: constant)
+        let cosh_m = if m == 0 { 1.0 } else { (m as f64 * PI * a / s).cosh() };
+        matrix[(m, nm + m)] = C::from(-cosh_m * norm_m);
+        rhs[(m, 0)] = C::from(quad(-h, -d, &|z| particular(a, z) * interior_mode(m, z)));
+    }
+    for n in 0..nm {
+        let norm_n = quad(-h, 0.0, &|z| f(n, z) * f(n, z));
+        let row = nm + n;
+        matrix[(row, n)] = lambda(n) * norm_n;
+        for m in 1..nm {
+            let q = m as f64 * PI / s;
+            let derivative = q * (q * a).sinh();
+            matrix[(row, nm + m)] = C::from(-derivative * quad(-h, -d, &|z| interior_mode(m, z) * f(n, z)));
+        }
+        // ∂φ_p/∂x = −x/s at x = a.
+        rhs[(row, 0)] = C::from(quad(-h, -d, &|z| -a / s * f(n, z)));
+    }
+    let solution = matrix.partial_piv_lu().solve(&rhs);
+    // Force on the bottom z = −d: ρ ∫_{−a}^{a} φ_i(x, −d) dx = A33 − i B33/ω.
+    let mut integral = C::from(2.0 * quad(0.0, a, &|x| particular(x, -d)));
+    integral += solution[(nm, 0)] * 2.0 * a;
+    for m in 1..nm {
+        let q = m as f64 * PI / s;
+        // ∫_{−a}^{a} cosh(qx) dx = 2 sinh(qa)/q; cos(mπ(−d+h)/s) = cos(mπ) = (−1)^m.
+        let sign = if m % 2 == 0 { 1.0 } else { -1.0 };
+        integral += solution[(nm + m, 0)] * sign * 2.0 * (q * a).sinh() / q;
+    }
+    (RHO * integral.re, -omega * RHO * integral.im)
+}
+
+#[test]
+fn barge_heave_matches_eigenfunction_matching_in_deep_water() {
+    // Deep water (h ≥ λ/2) for ω ≥ 6.4 rad/s at h = 0.75 m: beam 0.4 m, draft 0.1 m.
+    let (beam, draft) = (0.4, 0.1);
+    for omega in [7.0, 8.5, 10.0] {
+        let lambda = 2.0 * PI / waves::wavenumber(omega, DEPTH, G);
+        assert!(DEPTH >= 0.5 * lambda);
+        let (a_ref, b_ref) = barge_heave_by_eigenfunction_matching(0.5 * beam, draft, DEPTH, omega, 80);
+        let (a_ref_coarse, b_ref_coarse) = barge_heave_by_eigenfunction_matching(0.5 * beam, draft, DEPTH, omega, 40);
+        let db = model(barge(beam, draft, DEPTH), &[omega], None).database(&[omega]);
+        let (a, b) = (db.added_mass[0][(1, 1)], db.radiation_damping[0][(1, 1)]);
+        eprintln!(
+            "ω = {omega}: BEM A33 {a:.4} B33 {b:.4}; matching (80 modes) A33 {a_ref:.4} B33 {b_ref:.4}; (40 modes) {a_ref_coarse:.4} {b_ref_coarse:.4}"
+        );
+        // The matching series converges slowly at the corners (its own change from 40 to 80
+        // modes bounds its error); the BEM must agree within that plus 0.5 %.
+        let tolerance_a = 0.005 + 2.0 * relative_difference(a_ref, a_ref_coarse);
+        let tolerance_b = 0.005 + 2.0 * relative_difference(b_ref, b_ref_coarse);
+        assert!(relative_difference(a, a_ref) < tolerance_a, "A33 {a} vs {a_ref}");
+        assert!(relative_difference(b, b_ref) < tolerance_b, "B33 {b} vs {b_ref}");
+    }
 }
