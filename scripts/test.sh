@@ -19,4 +19,4 @@ fi
 .venv/bin/python -m pip install --quiet -r python/requirements-test.txt
 VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" \
     .venv/bin/maturin develop --quiet --release -m crates/owc-py/Cargo.toml
-.venv/bin/python -m pytest -q python/tests
+cd python/tests && ../../.venv/bin/python -m pytest -q .

@@ -302,6 +302,13 @@ impl Case {
 
     /// Validates a parsed document.
     pub fn from_case_file(file: CaseFile, path: &Path) -> Result<Case> {
+        Case::from_case_file_with_database(file, path, None)
+    }
+
+    /// Validates a parsed document whose coefficients come from `database` (built in memory,
+    /// e.g. from arrays or a Capytaine dataset) instead of the `[hydrodynamics]` sources, which
+    /// must then be absent. The database is checked like a table file.
+    pub fn from_case_file_with_database(file: CaseFile, path: &Path, database: Option<HydroDatabase>) -> Result<Case> {
         let check = Checker { path };
         let env = &file.environment;
         let environment = Environment {
@@ -340,14 +347,26 @@ impl Case {
             hydro.two_wall.is_some(),
             hydro.polygons.is_some(),
         ];
-        if sources.iter().filter(|&&s| s).count() != 1 {
+        let given = sources.iter().filter(|&&s| s).count();
+        if database.is_some() && given != 0 {
+            return Err(check.invalid(
+                "hydrodynamics",
+                "the coefficients are given as a database: leave out `table`, `two_wall` and `polygons`".into(),
+            ));
+        }
+        if database.is_none() && given != 1 {
             return Err(check.invalid(
                 "hydrodynamics",
                 "give exactly one of `table`, `[hydrodynamics.two_wall]` or `[hydrodynamics.polygons]`".into(),
             ));
         }
-        let (hydrodynamics, table_path) = match &hydro.table {
-            Some(table) => {
+        let injected = database.is_some();
+        let (hydrodynamics, table_path) = match (&hydro.table, database) {
+            (_, Some(database)) => {
+                database.check(path, symmetry_tolerance)?;
+                (database, path.to_path_buf())
+            }
+            (Some(table), None) => {
                 if hydro.mesh.is_some() || hydro.width_m.is_some() {
                     return Err(check.invalid(
                         "hydrodynamics",
@@ -357,7 +376,7 @@ impl Case {
                 let table_path = path.parent().unwrap_or(Path::new("")).join(table);
                 (table::read_table(&table_path, symmetry_tolerance)?, table_path)
             }
-            None => {
+            (None, None) => {
                 let omega = check.frequencies(&file.waves, None)?;
                 let model = check.section_model(&file, &environment, &omega)?;
                 let database = model.database(&omega);
@@ -588,7 +607,7 @@ impl Case {
             wave_height_m,
             reference_width_m,
             omega_rad_s,
-            hydrodynamics_computed: hydro.table.is_none(),
+            hydrodynamics_computed: hydro.table.is_none() && !injected,
             hydrodynamics,
             device: Device {
                 body,

@@ -1,36 +1,24 @@
-//! Python module `owc_py`: the owc engine from Python (filled by issue 5; for now the version
-//! and a frequency-domain run of a case file, so that the binding path is exercised).
+//! `owc_py._owc`: the compiled half of the Python package `owc_py` (the pure-Python half lives in
+//! `crates/owc-py/python/owc_py`). Thin by design: it converts and delegates to `owc-core`, mirroring
+//! its modules — [`case`] (cases and their solves), [`hydro`] (hydrodynamic databases),
+//! [`errors`] (the one error conversion), [`convert`] (the one place for numpy conversions).
 
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-/// Runs the frequency domain of a case file and returns the CSV columns as a dict of lists.
-#[pyfunction]
-fn run_frequency_domain(path: &str) -> PyResult<std::collections::BTreeMap<String, Vec<String>>> {
-    let case = owc_core::Case::from_file(std::path::Path::new(path)).map_err(to_py_error)?;
-    let rows = owc_core::sweep::frequency_domain(&case).map_err(to_py_error)?;
-    let mut out = std::collections::BTreeMap::new();
-    for column in owc_core::frequency_domain_columns() {
-        out.insert(
-            column.name.to_string(),
-            rows.iter().map(|r| (column.value)(r).render()).collect(),
-        );
-    }
-    Ok(out)
-}
-
-fn to_py_error(error: owc_core::Error) -> PyErr {
-    if error.is_input_error() {
-        PyValueError::new_err(error.to_string())
-    } else {
-        PyRuntimeError::new_err(error.to_string())
-    }
-}
+pub mod case;
+pub mod convert;
+pub mod errors;
+pub mod hydro;
 
 /// The compiled module.
 #[pymodule]
-fn owc_py(module: &Bound<'_, PyModule>) -> PyResult<()> {
+fn _owc(module: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = module.py();
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    module.add_function(wrap_pyfunction!(run_frequency_domain, module)?)?;
+    module.add_class::<case::Case>()?;
+    module.add_class::<hydro::HydroDatabase>()?;
+    module.add_function(wrap_pyfunction!(case::columns, module)?)?;
+    module.add("SolverError", py.get_type::<errors::SolverError>())?;
+    module.add("NewtonError", py.get_type::<errors::NewtonError>())?;
     Ok(())
 }

@@ -1,0 +1,27 @@
+"""owc_py — the owc engine (floating oscillating-water-column wave energy converters) from Python.
+
+The same engine as the ``owc`` command: SI units everywhere, time factor e^{+iωt}, DOF order
+surge, heave, pitch, piston (PHYSICS.md of the project).
+
+    >>> import owc_py
+    >>> case = owc_py.Case.from_toml("cases/lab_buoy.toml")
+    >>> fd = case.run_frequency_domain()          # {column: numpy array}, columns as in the CSV
+    >>> fd["capture_width_ratio"].max()
+
+Results as an ``xarray.Dataset`` (when xarray is installed): :func:`to_dataset`. Coefficients from
+Capytaine: :func:`hydro_from_capytaine`.
+"""
+from ._owc import Case, HydroDatabase, NewtonError, SolverError, __version__, columns
+from .capytaine import hydro_from_capytaine
+from .datasets import to_dataset
+
+__all__ = [
+    "Case",
+    "HydroDatabase",
+    "NewtonError",
+    "SolverError",
+    "columns",
+    "hydro_from_capytaine",
+    "to_dataset",
+    "__version__",
+]

@@ -1,0 +1,82 @@
+"""Type stubs of the compiled module. Units: SI; complex amplitudes e^{+iωt}."""
+from os import PathLike
+from typing import Any, Optional, Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class SolverError(RuntimeError):
+    """A solve of the owc engine failed."""
+
+class NewtonError(SolverError):
+    """Newton did not converge on a time step."""
+    time_s: float
+    iterations: int
+    scaled_correction: float
+
+class HydroDatabase:
+    """Added mass, radiation damping, excitation and hydrostatics of a set of DOFs."""
+    @staticmethod
+    def from_arrays(
+        dofs: Sequence[str],
+        omega: npt.NDArray[np.float64],
+        added_mass: npt.NDArray[np.float64],
+        radiation_damping: npt.NDArray[np.float64],
+        excitation: npt.NDArray[np.complex128],
+        hydrostatic_stiffness: npt.NDArray[np.float64],
+        *,
+        excitation_towards_negative_x: Optional[npt.NDArray[np.complex128]] = None,
+        water_depth: Optional[float] = None,
+        rho: Optional[float] = None,
+        g: Optional[float] = None,
+        source: Optional[str] = None,
+        symmetry_tolerance: float = 0.05,
+    ) -> HydroDatabase: ...
+    @staticmethod
+    def read_table(path: str | PathLike[str], symmetry_tolerance: float = 0.05) -> HydroDatabase: ...
+    @staticmethod
+    def from_table_string(text: str, symmetry_tolerance: float = 0.05) -> HydroDatabase: ...
+    def write_table(self, path: str | PathLike[str]) -> None: ...
+    def to_table_string(self) -> str: ...
+    @property
+    def dofs(self) -> list[str]: ...
+    @property
+    def omega(self) -> npt.NDArray[np.float64]: """rad/s"""
+    @property
+    def added_mass(self) -> npt.NDArray[np.float64]: """(nw, n, n): kg, kg·m, kg·m²"""
+    @property
+    def radiation_damping(self) -> npt.NDArray[np.float64]: """(nw, n, n): N·s/m, N·s, N·m·s/rad"""
+    @property
+    def excitation(self) -> npt.NDArray[np.complex128]: """(nw, n) per unit amplitude, towards +x"""
+    @property
+    def excitation_towards_negative_x(self) -> Optional[npt.NDArray[np.complex128]]: ...
+    @property
+    def hydrostatic_stiffness(self) -> npt.NDArray[np.float64]: """(n, n): N/m, N, N·m/rad"""
+    @property
+    def water_depth(self) -> Optional[float]: """m"""
+    @property
+    def notes(self) -> dict[str, str]: ...
+
+class Case:
+    """A validated floating-OWC case (docs/CASE_FORMAT.md)."""
+    @staticmethod
+    def from_toml(path: str | PathLike[str]) -> Case: ...
+    @staticmethod
+    def from_dict(data: dict[str, Any], base_dir: Optional[str | PathLike[str]] = None, hydrodynamics: Optional[HydroDatabase] = None) -> Case: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def omega(self) -> npt.NDArray[np.float64]: """rad/s"""
+    @property
+    def models(self) -> list[str]: ...
+    @property
+    def hydrodynamics(self) -> HydroDatabase: ...
+    def run_frequency_domain(self) -> dict[str, Any]:
+        """{column: array}, the columns of frequency_domain.csv (owc_py.columns("frequency_domain"))."""
+    def run_time_domain(self) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+        """(rows like time_domain.csv, [{"model", "omega_rad_s", "series": {column: array}}])."""
+
+def columns(kind: str) -> list[tuple[str, str, str]]:
+    """(name, unit, description) of the columns of "frequency_domain", "time_domain", "comparison" or "time_series"."""

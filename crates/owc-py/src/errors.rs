@@ -1,0 +1,35 @@
+//! The one conversion of engine errors into Python exceptions: bad input → `ValueError` with the
+//! message the CLI prints; solver failures → `SolverError` (a `RuntimeError`), Newton failures →
+//! `NewtonError` (a `SolverError`) carrying `time_s`, `iterations` and `scaled_correction`.
+
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+pyo3::create_exception!(owc_py, SolverError, PyRuntimeError, "A solve of the owc engine failed.");
+pyo3::create_exception!(
+    owc_py,
+    NewtonError,
+    SolverError,
+    "Newton's method did not converge on a time step (attributes time_s, iterations, scaled_correction)."
+);
+
+/// Converts an engine error.
+pub fn to_py(error: owc_core::Error) -> PyErr {
+    let message = error.to_string();
+    match error {
+        owc_core::Error::NewtonNotConverged {
+            time_s,
+            iterations,
+            scaled_correction,
+        } => Python::attach(|py| {
+            let err = NewtonError::new_err(message);
+            let value = err.value(py);
+            let _ = value.setattr("time_s", time_s);
+            let _ = value.setattr("iterations", iterations);
+            let _ = value.setattr("scaled_correction", scaled_correction);
+            err
+        }),
+        e if e.is_input_error() => PyValueError::new_err(message),
+        _ => SolverError::new_err(message),
+    }
+}
