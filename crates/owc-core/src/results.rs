@@ -66,21 +66,40 @@ pub struct TimeDomainSummary {
     pub newton: NewtonStatistics,
 }
 
+/// What a row needs besides the system and its response: the wave and the scales.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowContext {
+    /// Propagating wavenumber k, rad/m.
+    pub wavenumber_rad_m: f64,
+    /// Water depth h, m.
+    pub water_depth_m: f64,
+    /// Regular wave height H, m.
+    pub wave_height_m: f64,
+    /// Incident wave power over the reference width, W.
+    pub incident_power_w: f64,
+    /// Inner free-surface area S_w, m².
+    pub free_surface_area_m2: f64,
+    /// Chamber water depth l, m.
+    pub chamber_water_depth_m: f64,
+    /// Water density ρ, kg/m³.
+    pub water_density_kg_m3: f64,
+    /// Gravity g, m/s².
+    pub gravity_m_s2: f64,
+}
+
 impl ResponseRow {
     /// Collects the reported quantities of a solved system.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        system: &CoupledSystem,
-        response: &FrequencyResponse,
-        wavenumber_rad_m: f64,
-        water_depth_m: f64,
-        wave_height_m: f64,
-        incident_power_w: f64,
-        free_surface_area_m2: f64,
-        chamber_water_depth_m: f64,
-        water_density_kg_m3: f64,
-        gravity_m_s2: f64,
-    ) -> Self {
+    pub fn new(system: &CoupledSystem, response: &FrequencyResponse, context: &RowContext) -> Self {
+        let RowContext {
+            wavenumber_rad_m,
+            water_depth_m,
+            wave_height_m,
+            incident_power_w,
+            free_surface_area_m2,
+            chamber_water_depth_m,
+            water_density_kg_m3,
+            gravity_m_s2,
+        } = *context;
         let mut displacement = [None; 4];
         let mut added_mass = [None; 4];
         let mut radiation_damping = [None; 4];
@@ -119,19 +138,7 @@ impl ResponseRow {
     }
 
     /// A row from the first harmonics of a time-domain run of `system`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn from_time_domain(
-        system: &CoupledSystem,
-        run: &TimeDomainRun,
-        wavenumber_rad_m: f64,
-        water_depth_m: f64,
-        wave_height_m: f64,
-        incident_power_w: f64,
-        free_surface_area_m2: f64,
-        chamber_water_depth_m: f64,
-        water_density_kg_m3: f64,
-        gravity_m_s2: f64,
-    ) -> Self {
+    pub fn from_time_domain(system: &CoupledSystem, run: &TimeDomainRun, context: &RowContext) -> Self {
         let dofs = system.model.dofs();
         let displacement = nalgebra::DVector::from_fn(dofs.len(), |i, _| run.displacement[dofs[i].index()]);
         let pressure = run.pressure_pa.norm();
@@ -147,18 +154,7 @@ impl ResponseRow {
             mean_power_w: run.mean_power_w,
             describing_function_iterations: 0,
         };
-        let mut row = ResponseRow::new(
-            system,
-            &response,
-            wavenumber_rad_m,
-            water_depth_m,
-            wave_height_m,
-            incident_power_w,
-            free_surface_area_m2,
-            chamber_water_depth_m,
-            water_density_kg_m3,
-            gravity_m_s2,
-        );
+        let mut row = ResponseRow::new(system, &response, context);
         let e = run.energy;
         row.time_domain = Some(TimeDomainSummary {
             peak_pressure_pa: run.peak_pressure_pa,

@@ -7,7 +7,7 @@ use crate::assembly::{CoupledSystem, Model};
 use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::frequency;
-use crate::results::{ComparisonRow, ResponseRow};
+use crate::results::{ComparisonRow, ResponseRow, RowContext};
 use crate::time_domain::{self, InitialState, Sample, TimeDomainInputs, TimeDomainOptions, TimeDomainRun};
 use crate::waves;
 
@@ -57,25 +57,32 @@ pub fn system(case: &Case, model: Model, omega_rad_s: f64) -> Result<CoupledSyst
     })
 }
 
-/// Wave-dependent context of a row: k (rad/m) and the incident power over the width (W).
-fn wave_context(case: &Case, omega_rad_s: f64) -> (f64, f64) {
+/// What the rows of a case at one frequency share: the wave and the scales.
+fn row_context(case: &Case, omega_rad_s: f64) -> RowContext {
     let env = &case.environment;
     let k = waves::wavenumber(omega_rad_s, env.water_depth_m, env.gravity_m_s2);
     let cg = waves::group_velocity(omega_rad_s, k, env.water_depth_m);
-    let incident = waves::incident_power(
-        case.wave_height_m,
-        case.reference_width_m,
-        env.water_density_kg_m3,
-        env.gravity_m_s2,
-        cg,
-    );
-    (k, incident)
+    RowContext {
+        wavenumber_rad_m: k,
+        water_depth_m: env.water_depth_m,
+        wave_height_m: case.wave_height_m,
+        incident_power_w: waves::incident_power(
+            case.wave_height_m,
+            case.reference_width_m,
+            env.water_density_kg_m3,
+            env.gravity_m_s2,
+            cg,
+        ),
+        free_surface_area_m2: case.device.chamber.free_surface_area_m2,
+        chamber_water_depth_m: case.device.chamber.water_depth_m,
+        water_density_kg_m3: env.water_density_kg_m3,
+        gravity_m_s2: env.gravity_m_s2,
+    }
 }
 
 /// Solves the frequency domain of every model of the case at every frequency.
 pub fn frequency_domain(case: &Case) -> Result<Vec<ResponseRow>> {
     let env = &case.environment;
-    let chamber = &case.device.chamber;
     tasks(case)
         .into_iter()
         .map(|(model, omega)| {
@@ -87,19 +94,7 @@ pub fn frequency_domain(case: &Case) -> Result<Vec<ResponseRow>> {
                 env.air_density_kg_m3,
                 &case.frequency_domain,
             )?;
-            let (k, incident) = wave_context(case, omega);
-            Ok(ResponseRow::new(
-                &system,
-                &response,
-                k,
-                env.water_depth_m,
-                case.wave_height_m,
-                incident,
-                chamber.free_surface_area_m2,
-                chamber.water_depth_m,
-                env.water_density_kg_m3,
-                env.gravity_m_s2,
-            ))
+            Ok(ResponseRow::new(&system, &response, &row_context(case, omega)))
         })
         .collect()
 }
@@ -127,8 +122,6 @@ pub fn time_domain(
     options: &TimeDomainOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<TimeDomainResults> {
-    let env = &case.environment;
-    let chamber = &case.device.chamber;
     let inputs = time_domain_inputs(case);
     let runs: Vec<(ResponseRow, Option<TimeSeries>)> = tasks(case)
         .into_par_iter()
@@ -137,19 +130,7 @@ pub fn time_domain(
             let record = case.time_series_omega_rad_s.contains(&omega);
             let run: TimeDomainRun =
                 time_domain::simulate(&system, &inputs, options, &InitialState::default(), record)?;
-            let (k, incident) = wave_context(case, omega);
-            let row = ResponseRow::from_time_domain(
-                &system,
-                &run,
-                k,
-                env.water_depth_m,
-                case.wave_height_m,
-                incident,
-                chamber.free_surface_area_m2,
-                chamber.water_depth_m,
-                env.water_density_kg_m3,
-                env.gravity_m_s2,
-            );
+            let row = ResponseRow::from_time_domain(&system, &run, &row_context(case, omega));
             progress();
             Ok((
                 row,

@@ -125,37 +125,26 @@ fn summary(stdout: &mut dyn Write, label: &str, model: Model, best: &ResponseRow
     Ok(())
 }
 
-/// Writes a CSV file through a temporary sibling and a rename, so that a failure leaves no
-/// half-written result behind.
+/// Writes a CSV file atomically (see [`write_atomically`]).
 pub fn write_csv_atomically<R>(path: &Path, columns: &[Column<R>], rows: &[R]) -> Result<(), CliError> {
-    let write_error = |source| CliError::Write {
-        path: path.to_path_buf(),
-        source,
-    };
-    if let Some(parent) = path.parent() {
-        fs::create_dir_all(parent).map_err(write_error)?;
-    }
-    let temporary = path.with_extension("csv.partial");
-    let result = (|| -> std::io::Result<()> {
-        let mut writer = csv::Writer::from_path(&temporary)?;
+    write_atomically(path, |temporary| {
+        let mut writer = csv::Writer::from_path(temporary)?;
         writer.write_record(columns.iter().map(|c| c.name))?;
         for row in rows {
             writer.write_record(columns.iter().map(|c| (c.value)(row).render()))?;
         }
-        writer.flush()?;
-        Ok(())
-    })();
-    match result.and_then(|()| fs::rename(&temporary, path)) {
-        Ok(()) => Ok(()),
-        Err(source) => {
-            let _ = fs::remove_file(&temporary);
-            Err(write_error(source))
-        }
-    }
+        writer.flush()
+    })
 }
 
-/// Writes a text file through a temporary sibling and a rename.
+/// Writes a text file atomically (see [`write_atomically`]).
 pub fn write_text_atomically(path: &Path, text: &str) -> Result<(), CliError> {
+    write_atomically(path, |temporary| fs::write(temporary, text))
+}
+
+/// Writes through a temporary sibling and a rename, so that a failure leaves no half-written
+/// result behind.
+fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> std::io::Result<()>) -> Result<(), CliError> {
     let write_error = |source| CliError::Write {
         path: path.to_path_buf(),
         source,
@@ -163,8 +152,10 @@ pub fn write_text_atomically(path: &Path, text: &str) -> Result<(), CliError> {
     if let Some(parent) = path.parent() {
         fs::create_dir_all(parent).map_err(write_error)?;
     }
-    let temporary = path.with_extension("partial");
-    match fs::write(&temporary, text).and_then(|()| fs::rename(&temporary, path)) {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    let temporary = path.with_file_name(name);
+    match write(&temporary).and_then(|()| fs::rename(&temporary, path)) {
         Ok(()) => Ok(()),
         Err(source) => {
             let _ = fs::remove_file(&temporary);
