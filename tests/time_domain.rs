@@ -36,6 +36,13 @@ fn run(case: &Case, model: Model, omega: f64, inputs: &TimeDomainInputs, options
     time_domain::simulate(&system, inputs, options, &InitialState::default(), false).expect("converges")
 }
 
+/// A run of the default case's orifice at a = 0.05 m from rest, with every step recorded.
+fn recorded(case: &Case, model: Model, omega: f64, options: &TimeDomainOptions) -> TimeDomainRun {
+    let system = sweep::system(case, model, omega).expect("system");
+    let inputs = inputs(case, case.device.power_take_off, 0.05);
+    time_domain::simulate(&system, &inputs, options, &InitialState::default(), true).expect("runs")
+}
+
 #[test]
 fn linear_pto_steady_state_equals_frequency_domain() {
     // Newmark's steady state is the exact one at a warped frequency, off by (ωΔt)²/12 ≈ 8e-7 at
@@ -329,16 +336,7 @@ fn newton_failure_is_a_typed_error() {
 fn recorded_series_match_the_summary() {
     // The first harmonic of the recorded pressure over the last whole periods is the summary's.
     let case = default_case();
-    let system = sweep::system(&case, Model::Sdof, 5.0).expect("system");
-    let opts = options(100, 30, ChamberLaw::Isentropic);
-    let run = time_domain::simulate(
-        &system,
-        &inputs(&case, case.device.power_take_off, 0.05),
-        &opts,
-        &InitialState::default(),
-        true,
-    )
-    .expect("runs");
+    let run = recorded(&case, Model::Sdof, 5.0, &options(100, 30, ChamberLaw::Isentropic));
     let samples = run.samples.as_ref().expect("recorded");
     assert_eq!(samples.len(), run.newton.steps + 1);
     let window = &samples[samples.len() - 1000..];
@@ -366,16 +364,7 @@ fn the_orifice_law_holds_exactly_at_every_step() {
     };
     let rho_air = case.environment.air_density_kg_m3;
     for model in Model::ALL {
-        let system = sweep::system(&case, model, 4.8).expect("system");
-        let opts = options(200, 20, ChamberLaw::Isentropic);
-        let run = time_domain::simulate(
-            &system,
-            &inputs(&case, case.device.power_take_off, 0.05),
-            &opts,
-            &InitialState::default(),
-            true,
-        )
-        .expect("runs");
+        let run = recorded(&case, model, 4.8, &options(200, 20, ChamberLaw::Isentropic));
         let samples = run.samples.expect("recorded");
         let mut sign_changes = 0;
         for pair in samples.windows(2) {
