@@ -345,3 +345,30 @@ fn barge_heave_matches_eigenfunction_matching_in_deep_water() {
         assert!(relative_difference(b, b_ref) < tolerance_b, "B33 {b} vs {b_ref}");
     }
 }
+
+#[test]
+fn mirror_symmetric_solve_equals_the_full_solve() {
+    // The even/odd half-size systems are an exact rewriting of the full one.
+    let frequencies = [3.0, 6.0];
+    let symmetric = model(two_wall(0.2, 0.2), &frequencies, None);
+    let mesh = symmetric.build_mesh();
+    assert!(
+        owc_core::section::bem::mirror_map(&mesh).is_some(),
+        "the symmetric OWC has a mirror-symmetric mesh"
+    );
+    let fast = symmetric.database(&frequencies);
+    let mut full = symmetric.clone();
+    full.mesh.exploit_symmetry = false;
+    let slow = full.database(&frequencies);
+    for k in 0..frequencies.len() {
+        assert!((&fast.added_mass[k] - &slow.added_mass[k]).norm() < 1e-9 * slow.added_mass[k].norm());
+        assert!(
+            (&fast.radiation_damping[k] - &slow.radiation_damping[k]).norm() < 1e-9 * slow.radiation_damping[k].norm()
+        );
+        assert!((&fast.excitation[k] - &slow.excitation[k]).norm() < 1e-9 * slow.excitation[k].norm());
+    }
+    // An asymmetric section has no mirror map and takes the full solve.
+    assert!(
+        owc_core::section::bem::mirror_map(&model(two_wall(0.25, 0.15), &frequencies, None).build_mesh()).is_none()
+    );
+}

@@ -80,6 +80,9 @@ pub struct MeshOptions {
     /// Solve on this mesh and on one with every panel halved, and extrapolate (Richardson, order
     /// [`RICHARDSON_ORDER`]).
     pub richardson_extrapolation: bool,
+    /// Split a mirror-symmetric mesh into even and odd half-size systems (same answer, a quarter
+    /// of the LU work).
+    pub exploit_symmetry: bool,
 }
 
 /// The panels of a section, ordered along the fluid boundary.
@@ -142,7 +145,15 @@ impl Mesh {
             let length = (b[0] - a[0]).hypot(b[1] - a[1]);
             // Graded edges have middle panels q times longer than the mean.
             let factor = if graded { options.grading } else { 1.0 };
-            ((factor * length / size).ceil() as usize).max(options.minimum_panels_per_edge)
+            let count = ((factor * length / size).ceil() as usize).max(options.minimum_panels_per_edge);
+            // An edge that is its own mirror image (x → −x) gets an even count, so that no panel
+            // straddles x = 0 and a symmetric section has a mirror-symmetric mesh.
+            let self_mirrored = (a[0] + b[0]).abs() < 1e-12 * (1.0 + a[0].abs()) && (a[1] - b[1]).abs() < 1e-12;
+            if self_mirrored {
+                count + count % 2
+            } else {
+                count
+            }
         };
         let mut panels = Vec::new();
         let edge = |a: Point, b: Point, graded: bool, kind: PanelKind, panels: &mut Vec<Panel>| {
@@ -237,6 +248,8 @@ pub struct Influence {
     pub single_layer: Mat<f64>,
     /// ∫ ∂G/∂n over panel j from the midpoint of panel i.
     pub double_layer: Mat<f64>,
+    /// Mirror partner of every panel when the mesh is symmetric about x = 0.
+    pub mirror: Option<Vec<usize>>,
 }
 
 impl Influence {
@@ -260,6 +273,7 @@ impl Influence {
         Influence {
             single_layer: single,
             double_layer: double,
+            mirror: mirror_map(mesh),
         }
     }
 }
@@ -345,6 +359,7 @@ pub fn solve(
     normal_velocity: &Mat<f64>,
     omega_rad_s: f64,
     gravity_m_s2: f64,
+    exploit_symmetry: bool,
 ) -> Solution {
     let n = mesh.panels.len();
     let h = mesh.water_depth_m;
@@ -371,14 +386,13 @@ pub fn solve(
         }
         value
     });
+    // −G_block T: one dense product per truncation boundary.
     for (block, t) in [(&left, &t_left), (&right, &t_right)] {
+        let g_block = Mat::<Complex64>::from_fn(n, block.len(), |i, c| Complex64::from(g[(i, block[c])]));
+        let product = &g_block * t;
         for i in 0..n {
             for (b, &j) in block.iter().enumerate() {
-                let mut sum = Complex64::new(0.0, 0.0);
-                for (c, &l) in block.iter().enumerate() {
-                    sum += g[(i, l)] * t[(c, b)];
-                }
-                matrix[(i, j)] -= sum;
+                matrix[(i, j)] -= product[(i, b)];
             }
         }
     }
@@ -387,13 +401,10 @@ pub fn solve(
     // the boundary the wave comes in through.
     let modes = normal_velocity.ncols();
     let mut rhs = Mat::<Complex64>::zeros(n, modes + 2);
+    let radiation = g * normal_velocity;
     for m in 0..modes {
         for i in 0..n {
-            let mut sum = 0.0;
-            for j in 0..n {
-                sum += g[(i, j)] * normal_velocity[(j, m)];
-            }
-            rhs[(i, m)] = Complex64::from(sum);
+            rhs[(i, m)] = Complex64::from(radiation[(i, m)]);
         }
     }
     let incident = |x: f64, z: f64, direction: f64| -> Complex64 {
@@ -438,9 +449,72 @@ pub fn solve(
             rhs[(i, column)] = sum;
         }
     }
-    let potential = matrix.partial_piv_lu().solve(&rhs);
+    let mirror = if exploit_symmetry {
+        influence.mirror.as_deref()
+    } else {
+        None
+    };
+    let potential = match mirror {
+        Some(mirror) => solve_by_symmetry(&matrix, &rhs, mirror),
+        None => matrix.partial_piv_lu().solve(&rhs),
+    };
     Solution {
         potential,
         wavenumber_rad_m: k,
     }
+}
+
+/// For a mesh symmetric about x = 0 with no panel on the axis: the mirror partner of every
+/// panel (same length, midpoint x → −x), or `None`.
+pub fn mirror_map(mesh: &Mesh) -> Option<Vec<usize>> {
+    let n = mesh.panels.len();
+    let scale = mesh.panels.iter().map(|p| p.length()).fold(0.0, f64::max);
+    let tolerance = 1e-9 * (1.0 + scale);
+    let mut partner = Vec::with_capacity(n);
+    for panel in &mesh.panels {
+        let [x, z] = panel.midpoint();
+        if x.abs() <= tolerance {
+            return None;
+        }
+        let length = panel.length();
+        let j = mesh.panels.iter().position(|other| {
+            let [xj, zj] = other.midpoint();
+            (xj + x).abs() <= tolerance && (zj - z).abs() <= tolerance && (other.length() - length).abs() <= tolerance
+        })?;
+        partner.push(j);
+    }
+    Some(partner)
+}
+
+/// Solves M φ = b for a mirror-symmetric M (M[P i, P j] = M[i, j]) as two half-size systems,
+/// even φ_e = (φ + Pφ)/2 and odd φ_o = (φ − Pφ)/2 on the panels with x > 0: a quarter of the
+/// LU work, the same answer.
+fn solve_by_symmetry(matrix: &Mat<Complex64>, rhs: &Mat<Complex64>, mirror: &[usize]) -> Mat<Complex64> {
+    let half: Vec<usize> = (0..mirror.len()).filter(|&i| mesh_side(i, mirror)).collect();
+    let m = half.len();
+    let columns = rhs.ncols();
+    let mut solution = Mat::<Complex64>::zeros(mirror.len(), columns);
+    for sign in [1.0, -1.0] {
+        let reduced = Mat::<Complex64>::from_fn(m, m, |a, b| {
+            let (i, j) = (half[a], half[b]);
+            matrix[(i, j)] + matrix[(i, mirror[j])] * sign
+        });
+        let reduced_rhs = Mat::<Complex64>::from_fn(m, columns, |a, c| {
+            let i = half[a];
+            (rhs[(i, c)] + rhs[(mirror[i], c)] * sign) * 0.5
+        });
+        let part = reduced.partial_piv_lu().solve(&reduced_rhs);
+        for (a, &i) in half.iter().enumerate() {
+            for c in 0..columns {
+                solution[(i, c)] += part[(a, c)];
+                solution[(mirror[i], c)] += part[(a, c)] * sign;
+            }
+        }
+    }
+    solution
+}
+
+/// One panel of each mirror pair (the one with the lower index).
+fn mesh_side(i: usize, mirror: &[usize]) -> bool {
+    i < mirror[i]
 }

@@ -55,6 +55,7 @@ pub fn default_mesh_options(section: &Section, shortest_wavelength_m: f64) -> Me
         minimum_panels_per_edge: DEFAULT_MINIMUM_PANELS_PER_EDGE,
         grading: 2.0,
         richardson_extrapolation: true,
+        exploit_symmetry: true,
     }
 }
 
@@ -212,7 +213,14 @@ impl SectionModel {
         normals: &faer::Mat<f64>,
         omega: f64,
     ) -> Coefficients {
-        let solution = bem::solve(mesh, influence, normals, omega, self.gravity_m_s2);
+        let solution = bem::solve(
+            mesh,
+            influence,
+            normals,
+            omega,
+            self.gravity_m_s2,
+            self.mesh.exploit_symmetry,
+        );
         let n = normals.ncols();
         let rho = self.water_density_kg_m3;
         let width = self.width_m;
