@@ -160,15 +160,12 @@ impl CoupledSystem {
         })
     }
 
-    /// Volume-rate of the chamber air displaced by the motion, −iω f_p·ξ̂ (m³/s): the flux the
-    /// turbine and the compressing air share.
-    pub fn displaced_flux(&self, displacement: &DVector<Complex64>) -> Complex64 {
-        let fp_xi: Complex64 = self
-            .pressure_force
+    /// Complex amplitude of the chamber volume change f_p·ξ̂ (m³): V = V0 + f_p·ξ (PHYSICS §4).
+    pub fn volume_change(&self, displacement: &DVector<Complex64>) -> Complex64 {
+        self.pressure_force
             .iter()
             .zip(displacement.iter())
             .map(|(f, x)| x * *f)
-            .sum();
-        Complex64::new(0.0, -self.omega_rad_s) * fp_xi
+            .sum()
     }
 }

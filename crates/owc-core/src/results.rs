@@ -108,12 +108,7 @@ impl ResponseRow {
             added_mass[dof.index()] = Some(system.added_mass[(i, i)]);
             radiation_damping[dof.index()] = Some(system.radiation_damping[(i, i)]);
         }
-        let fp_xi: Complex64 = system
-            .pressure_force
-            .iter()
-            .zip(response.displacement.iter())
-            .map(|(f, x)| x * *f)
-            .sum();
+        let volume_change = system.volume_change(&response.displacement);
         ResponseRow {
             model: system.model,
             omega_rad_s: system.omega_rad_s,
@@ -121,7 +116,7 @@ impl ResponseRow {
             water_depth_m,
             wave_height_m,
             displacement,
-            relative_stroke_m: -fp_xi / free_surface_area_m2,
+            relative_stroke_m: -volume_change / free_surface_area_m2,
             pressure_pa: response.pressure_pa,
             volume_flux_m3_s: response.volume_flux_m3_s,
             conductance_m3_s_pa: response.conductance_m3_s_pa,

@@ -9,7 +9,7 @@
 
 pub mod table;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -324,9 +324,4 @@ fn check_positive_semidefinite(origin: &Path, damping: &DMatrix<f64>, omega: f64
         ));
     }
     Ok(())
-}
-
-/// A path for data built in memory rather than read from a file.
-pub fn memory_origin() -> PathBuf {
-    PathBuf::from("<memory>")
 }

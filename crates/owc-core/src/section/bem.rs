@@ -490,7 +490,8 @@ pub fn mirror_map(mesh: &Mesh) -> Option<Vec<usize>> {
 /// even φ_e = (φ + Pφ)/2 and odd φ_o = (φ − Pφ)/2 on the panels with x > 0: a quarter of the
 /// LU work, the same answer.
 fn solve_by_symmetry(matrix: &Mat<Complex64>, rhs: &Mat<Complex64>, mirror: &[usize]) -> Mat<Complex64> {
-    let half: Vec<usize> = (0..mirror.len()).filter(|&i| mesh_side(i, mirror)).collect();
+    // One panel of each mirror pair: the one with the lower index.
+    let half: Vec<usize> = (0..mirror.len()).filter(|&i| i < mirror[i]).collect();
     let m = half.len();
     let columns = rhs.ncols();
     let mut solution = Mat::<Complex64>::zeros(mirror.len(), columns);
@@ -512,9 +513,4 @@ fn solve_by_symmetry(matrix: &Mat<Complex64>, rhs: &Mat<Complex64>, mirror: &[us
         }
     }
     solution
-}
-
-/// One panel of each mirror pair (the one with the lower index).
-fn mesh_side(i: usize, mirror: &[usize]) -> bool {
-    i < mirror[i]
 }
