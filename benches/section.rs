@@ -6,7 +6,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use owc_core::section::{bem, MeshOptions, SectionModel};
+use owc_core::section::{MeshOptions, SectionModel};
 use owc_core::Case;
 
 fn section_model() -> SectionModel {
@@ -46,32 +46,62 @@ fn section_model() -> SectionModel {
 
 fn benchmarks(c: &mut Criterion) {
     let model = section_model();
+    // One-core figures: faer's own threading off for the single-frequency benchmarks.
+    faer::set_global_parallelism(faer::Par::Seq);
     let mut group = c.benchmark_group("section");
     group.sample_size(20);
     group.bench_function("one_frequency_default_richardson", |b| {
         b.iter(|| model.database(black_box(&[5.0])))
     });
-    for (name, options) in [
+    let levels: Vec<(&str, SectionModel)> = [
         (
-            "one_frequency_coarse_level",
+            "coarse_level",
             MeshOptions {
                 richardson_extrapolation: false,
                 ..model.mesh
             },
         ),
-        ("one_frequency_fine_level", model.mesh.refined()),
-    ] {
-        let level = SectionModel {
-            mesh: options,
-            ..model.clone()
-        };
-        let mesh = level.build_mesh();
-        let influence = bem::Influence::new(&mesh);
-        let normals = level.normal_velocities(&mesh);
-        group.bench_function(format!("{name}_{}_panels", mesh.panels.len()), |b| {
-            b.iter(|| level.coefficients(&mesh, &influence, &normals, black_box(5.0)))
+        ("fine_level", model.mesh.refined()),
+    ]
+    .into_iter()
+    .map(|(name, options)| {
+        (
+            name,
+            SectionModel {
+                mesh: options,
+                ..model.clone()
+            },
+        )
+    })
+    .collect();
+    let prepared: Vec<_> = levels
+        .iter()
+        .map(|(name, level)| {
+            let mesh = level.build_mesh();
+            let solver = level.solver(&mesh);
+            (*name, level, mesh, solver)
+        })
+        .collect();
+    for (name, level, mesh, solver) in &prepared {
+        group.bench_function(format!("one_frequency_{name}_{}_panels", mesh.panels.len()), |b| {
+            b.iter(|| level.coefficients(mesh, solver, black_box(5.0)))
+        });
+        group.bench_function(format!("factorization_{name}_{}_panels", mesh.panels.len()), |b| {
+            b.iter(|| level.solver(black_box(mesh)))
         });
     }
+    // The measure: every problem of one frequency at the 0.5 %-converged default, both
+    // Richardson levels, once the frequency-independent factorizations exist.
+    group.bench_function("one_frequency_default_both_levels", |b| {
+        b.iter(|| {
+            prepared
+                .iter()
+                .map(|(_, level, mesh, solver)| level.coefficients(mesh, solver, black_box(5.0)))
+                .collect::<Vec<_>>()
+        })
+    });
+    // The sweep uses both cores (rayon over frequencies; faer back to its default).
+    faer::set_global_parallelism(faer::Par::rayon(0));
     group.sample_size(10);
     let sweep: Vec<f64> = (0..200).map(|i| 2.5 + 5.5 * i as f64 / 199.0).collect();
     group.bench_function("sweep_200_frequencies_parallel", |b| {

@@ -372,3 +372,30 @@ fn mirror_symmetric_solve_equals_the_full_solve() {
         owc_core::section::bem::mirror_map(&model(two_wall(0.25, 0.15), &frequencies, None).build_mesh()).is_none()
     );
 }
+
+#[test]
+fn reduced_solve_equals_the_dense_solve() {
+    // The Woodbury reduction to the free-surface and truncation panels is an exact rewriting of
+    // the dense boundary-element system: equal to rounding, with and without the mirror split,
+    // for a symmetric and an asymmetric section, at long and short waves.
+    for (section, symmetric) in [(two_wall(0.2, 0.2), true), (two_wall(0.25, 0.15), false)] {
+        for exploit_symmetry in [true, false] {
+            let mut m = model(section.clone(), &[8.0], None);
+            m.mesh.exploit_symmetry = exploit_symmetry;
+            let mesh = m.build_mesh();
+            let solver = m.solver(&mesh);
+            for omega in [1.0, 4.0, 8.0, 12.0] {
+                let (a, b, x_pos, x_neg) = m.coefficients(&mesh, &solver, omega);
+                let (a_ref, b_ref, x_pos_ref, x_neg_ref) = m.coefficients_by_dense_solve(&mesh, omega);
+                let errors = [
+                    (&a - &a_ref).norm() / a_ref.norm(),
+                    (&b - &b_ref).norm() / b_ref.norm(),
+                    (&x_pos - &x_pos_ref).norm() / x_pos_ref.norm(),
+                    (&x_neg - &x_neg_ref).norm() / x_neg_ref.norm(),
+                ];
+                eprintln!("symmetric {symmetric}, split {exploit_symmetry}, ω = {omega}: {errors:?}");
+                assert!(errors.iter().all(|&e| e < 1e-9), "{errors:?}");
+            }
+        }
+    }
+}

@@ -8,12 +8,14 @@
 //! Boundary conditions: hull and chamber lid (the rigid piston) q = n_j of the mode; free surface
 //! q = (ω²/g) φ; truncation q = T φ (+ the incident wave's part), T the Dirichlet-to-Neumann map of
 //! the outgoing modes. Direct Rankine formulation over the whole fluid boundary: no irregular
-//! frequencies. H and G do not depend on ω; each frequency costs one dense LU (faer).
+//! frequencies. H and G do not depend on ω; [`super::solver`] factors what does not depend on ω
+//! once per mesh, so each frequency costs one LU of about half the panels' size.
 
 use std::f64::consts::PI;
 
 use faer::prelude::*;
 use num_complex::Complex64;
+use rayon::prelude::*;
 
 use super::geometry::{Point, Section};
 use crate::waves;
@@ -257,19 +259,24 @@ impl Influence {
     pub fn new(mesh: &Mesh) -> Influence {
         let n = mesh.panels.len();
         let h = mesh.water_depth_m;
-        let mut single = Mat::<f64>::zeros(n, n);
-        let mut double = Mat::<f64>::zeros(n, n);
-        for i in 0..n {
-            let x = mesh.panels[i].midpoint();
-            let image = [x[0], -2.0 * h - x[1]];
-            for j in 0..n {
-                let panel = &mesh.panels[j];
-                let (g_direct, h_direct) = log_integrals(x, panel);
-                let (g_image, h_image) = log_integrals(image, panel);
-                single[(i, j)] = -(g_direct + g_image) / (2.0 * PI);
-                double[(i, j)] = -(h_direct + h_image) / (2.0 * PI);
-            }
-        }
+        // Rows in parallel (rayon): every entry is two closed-form panel integrals.
+        let rows: Vec<Vec<(f64, f64)>> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let x = mesh.panels[i].midpoint();
+                let image = [x[0], -2.0 * h - x[1]];
+                mesh.panels
+                    .iter()
+                    .map(|panel| {
+                        let (g_direct, h_direct) = log_integrals(x, panel);
+                        let (g_image, h_image) = log_integrals(image, panel);
+                        (-(g_direct + g_image) / (2.0 * PI), -(h_direct + h_image) / (2.0 * PI))
+                    })
+                    .collect()
+            })
+            .collect();
+        let single = Mat::<f64>::from_fn(n, n, |i, j| rows[i][j].0);
+        let double = Mat::<f64>::from_fn(n, n, |i, j| rows[i][j].1);
         Influence {
             single_layer: single,
             double_layer: double,
@@ -329,17 +336,100 @@ impl Modes {
         }
     }
 
-    /// T_ij = −Σ_m λ_m (F_mi / L_i) F_mj / N_m.
+    /// T_ij = −Σ_m λ_m (F_mi / L_i) F_mj / N_m: the evanescent (real) part as one real product,
+    /// the propagating mode (λ_0 = ik) as a rank-one imaginary part.
     fn dirichlet_to_neumann(&self, panels: &[Panel]) -> Mat<Complex64> {
         let p = panels.len();
+        let evanescent = self.lambda.len() - 1;
+        let scaled = Mat::<f64>::from_fn(p, evanescent, |i, m| {
+            self.lambda[m + 1].re * self.integrals[m + 1][i] / (self.norms[m + 1] * panels[i].length())
+        });
+        let plain = Mat::<f64>::from_fn(evanescent, p, |m, j| self.integrals[m + 1][j]);
+        let real = &scaled * &plain;
         Mat::from_fn(p, p, |i, j| {
-            let mut sum = Complex64::new(0.0, 0.0);
-            for m in 0..self.lambda.len() {
-                sum -=
-                    self.lambda[m] * (self.integrals[m][i] / panels[i].length()) * self.integrals[m][j] / self.norms[m];
-            }
-            sum
+            let propagating =
+                self.lambda[0] * (self.integrals[0][i] / panels[i].length()) * self.integrals[0][j] / self.norms[0];
+            -(Complex64::from(real[(i, j)]) + propagating)
         })
+    }
+}
+
+/// The frequency-dependent boundary data at one ω: wavenumber, free-surface parameter, the
+/// Dirichlet-to-Neumann maps of both truncations, and the incident waves' sources.
+pub(crate) struct FarField {
+    /// Propagating wavenumber k, rad/m.
+    pub wavenumber_rad_m: f64,
+    /// K = ω²/g, 1/m.
+    pub frequency_parameter: f64,
+    /// Panel indices of the left and right truncation boundaries.
+    pub left: Vec<usize>,
+    pub right: Vec<usize>,
+    /// T on the left and right truncation panels (q = T φ for outgoing waves), 1/m.
+    pub t_left: Mat<Complex64>,
+    pub t_right: Mat<Complex64>,
+    /// ∂φ_I/∂n − T φ_I on the left panels for the wave towards +x, and on the right panels for
+    /// the wave towards −x (unit elevation amplitude at x = 0), m/s.
+    pub source_towards_positive_x: Vec<Complex64>,
+    pub source_towards_negative_x: Vec<Complex64>,
+}
+
+impl FarField {
+    pub(crate) fn new(mesh: &Mesh, omega_rad_s: f64, gravity_m_s2: f64) -> FarField {
+        let h = mesh.water_depth_m;
+        let k = waves::wavenumber(omega_rad_s, h, gravity_m_s2);
+        let left = mesh.indices(PanelKind::TruncationLeft);
+        let right = mesh.indices(PanelKind::TruncationRight);
+        let left_panels: Vec<Panel> = left.iter().map(|&i| mesh.panels[i]).collect();
+        let right_panels: Vec<Panel> = right.iter().map(|&i| mesh.panels[i]).collect();
+        let evanescent = waves::evanescent_wavenumbers(omega_rad_s, h, gravity_m_s2, left.len().max(right.len()));
+        let modes_left = Modes::new(k, &evanescent[..left.len().saturating_sub(1)], h, &left_panels);
+        let modes_right = Modes::new(k, &evanescent[..right.len().saturating_sub(1)], h, &right_panels);
+        let t_left = modes_left.dirichlet_to_neumann(&left_panels);
+        let t_right = modes_right.dirichlet_to_neumann(&right_panels);
+        let incident = |x: f64, z: f64, direction: f64| -> Complex64 {
+            // φ_I = (i g/ω) cosh k(z+h)/cosh kh e^{−i k x direction}: unit elevation amplitude at x = 0.
+            let depth = ((k * z).exp() + (-k * (z + 2.0 * h)).exp()) / (1.0 + (-2.0 * k * h).exp());
+            Complex64::new(0.0, gravity_m_s2 / omega_rad_s) * depth * Complex64::new(0.0, -k * x * direction).exp()
+        };
+        let source = |direction: f64, t: &Mat<Complex64>, panels: &[Panel]| -> Vec<Complex64> {
+            // Panel averages of φ_I on the incoming boundary.
+            let x_b = panels[0].start[0];
+            let average: Vec<Complex64> = panels
+                .iter()
+                .map(|p| {
+                    let steps = 8;
+                    (0..steps)
+                        .map(|s| {
+                            let u = (s as f64 + 0.5) / steps as f64;
+                            incident(x_b, p.start[1] + u * (p.end[1] - p.start[1]), direction)
+                        })
+                        .sum::<Complex64>()
+                        / steps as f64
+                })
+                .collect();
+            // Outward normal: −x on the left, +x on the right; ∂φ_I/∂n = i k φ_I on the incoming side.
+            (0..panels.len())
+                .map(|b| {
+                    let mut t_phi = Complex64::new(0.0, 0.0);
+                    for c in 0..panels.len() {
+                        t_phi += t[(b, c)] * average[c];
+                    }
+                    Complex64::new(0.0, k) * average[b] - t_phi
+                })
+                .collect()
+        };
+        let source_towards_positive_x = source(1.0, &t_left, &left_panels);
+        let source_towards_negative_x = source(-1.0, &t_right, &right_panels);
+        FarField {
+            wavenumber_rad_m: k,
+            frequency_parameter: omega_rad_s * omega_rad_s / gravity_m_s2,
+            left,
+            right,
+            t_left,
+            t_right,
+            source_towards_positive_x,
+            source_towards_negative_x,
+        }
     }
 }
 
@@ -352,7 +442,9 @@ pub struct Solution {
 }
 
 /// Solves every radiation mode (`normal_velocity`: N×M, q on each panel for unit velocity of
-/// each mode; zero off the hull and lid) and the two diffraction problems at ω (rad/s).
+/// each mode; zero off the hull and lid) and the two diffraction problems at ω (rad/s) with one
+/// dense LU of the whole boundary (or of its even and odd halves): the reference for the reduced
+/// [`super::solver::Solver`], which is what the section model uses.
 pub fn solve(
     mesh: &Mesh,
     influence: &Influence,
@@ -362,19 +454,7 @@ pub fn solve(
     exploit_symmetry: bool,
 ) -> Solution {
     let n = mesh.panels.len();
-    let h = mesh.water_depth_m;
-    let k = waves::wavenumber(omega_rad_s, h, gravity_m_s2);
-    let frequency_parameter = omega_rad_s * omega_rad_s / gravity_m_s2;
-    let left = mesh.indices(PanelKind::TruncationLeft);
-    let right = mesh.indices(PanelKind::TruncationRight);
-    let left_panels: Vec<Panel> = left.iter().map(|&i| mesh.panels[i]).collect();
-    let right_panels: Vec<Panel> = right.iter().map(|&i| mesh.panels[i]).collect();
-    let evanescent = waves::evanescent_wavenumbers(omega_rad_s, h, gravity_m_s2, left.len().max(right.len()));
-    let modes_left = Modes::new(k, &evanescent[..left.len().saturating_sub(1)], h, &left_panels);
-    let modes_right = Modes::new(k, &evanescent[..right.len().saturating_sub(1)], h, &right_panels);
-    let t_left = modes_left.dirichlet_to_neumann(&left_panels);
-    let t_right = modes_right.dirichlet_to_neumann(&right_panels);
-
+    let far = FarField::new(mesh, omega_rad_s, gravity_m_s2);
     let g = &influence.single_layer;
     let mut matrix = Mat::<Complex64>::from_fn(n, n, |i, j| {
         let mut value = Complex64::from(influence.double_layer[(i, j)]);
@@ -382,12 +462,12 @@ pub fn solve(
             value += 0.5;
         }
         if mesh.panels[j].kind == PanelKind::FreeSurface {
-            value -= g[(i, j)] * frequency_parameter;
+            value -= g[(i, j)] * far.frequency_parameter;
         }
         value
     });
     // −G_block T: one dense product per truncation boundary.
-    for (block, t) in [(&left, &t_left), (&right, &t_right)] {
+    for (block, t) in [(&far.left, &far.t_left), (&far.right, &far.t_right)] {
         let g_block = Mat::<Complex64>::from_fn(n, block.len(), |i, c| Complex64::from(g[(i, block[c])]));
         let product = &g_block * t;
         for i in 0..n {
@@ -407,40 +487,10 @@ pub fn solve(
             rhs[(i, m)] = Complex64::from(radiation[(i, m)]);
         }
     }
-    let incident = |x: f64, z: f64, direction: f64| -> Complex64 {
-        // φ_I = (i g/ω) cosh k(z+h)/cosh kh e^{−i k x direction}: unit elevation amplitude at x = 0.
-        let depth = ((k * z).exp() + (-k * (z + 2.0 * h)).exp()) / (1.0 + (-2.0 * k * h).exp());
-        Complex64::new(0.0, gravity_m_s2 / omega_rad_s) * depth * Complex64::new(0.0, -k * x * direction).exp()
-    };
-    for (column, direction, block, t, panels) in [
-        (modes, 1.0, &left, &t_left, &left_panels),
-        (modes + 1, -1.0, &right, &t_right, &right_panels),
+    for (column, block, source) in [
+        (modes, &far.left, &far.source_towards_positive_x),
+        (modes + 1, &far.right, &far.source_towards_negative_x),
     ] {
-        // Panel averages of φ_I on the incoming boundary (exact in z through the mode integral).
-        let x_b = panels[0].start[0];
-        let average: Vec<Complex64> = panels
-            .iter()
-            .map(|p| {
-                let steps = 8;
-                (0..steps)
-                    .map(|s| {
-                        let u = (s as f64 + 0.5) / steps as f64;
-                        incident(x_b, p.start[1] + u * (p.end[1] - p.start[1]), direction)
-                    })
-                    .sum::<Complex64>()
-                    / steps as f64
-            })
-            .collect();
-        // Outward normal: −x on the left, +x on the right; ∂φ_I/∂n = i k φ_I on the incoming side.
-        let source: Vec<Complex64> = (0..block.len())
-            .map(|b| {
-                let mut t_phi = Complex64::new(0.0, 0.0);
-                for c in 0..block.len() {
-                    t_phi += t[(b, c)] * average[c];
-                }
-                Complex64::new(0.0, k) * average[b] - t_phi
-            })
-            .collect();
         for i in 0..n {
             let mut sum = Complex64::new(0.0, 0.0);
             for (b, &j) in block.iter().enumerate() {
@@ -460,7 +510,7 @@ pub fn solve(
     };
     Solution {
         potential,
-        wavenumber_rad_m: k,
+        wavenumber_rad_m: far.wavenumber_rad_m,
     }
 }
 

@@ -5,6 +5,7 @@
 
 pub mod bem;
 pub mod geometry;
+pub mod solver;
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -136,12 +137,11 @@ impl SectionModel {
         let mut panel_counts = Vec::new();
         for options in &levels {
             let mesh = Mesh::new(&self.section, options);
-            let influence = bem::Influence::new(&mesh);
-            let normals = self.normal_velocities(&mesh);
+            let solver = self.solver(&mesh);
             panel_counts.push(mesh.panels.len());
             let per_frequency: Vec<Coefficients> = omega_rad_s
                 .par_iter()
-                .map(|&omega| self.coefficients(&mesh, &influence, &normals, omega))
+                .map(|&omega| self.coefficients(&mesh, &solver, omega))
                 .collect();
             results.push(per_frequency);
         }
@@ -205,39 +205,60 @@ impl SectionModel {
         database
     }
 
-    /// A(ω), B(ω) and X(ω) for waves towards +x and −x, at one frequency.
-    pub fn coefficients(
-        &self,
-        mesh: &Mesh,
-        influence: &bem::Influence,
-        normals: &faer::Mat<f64>,
-        omega: f64,
-    ) -> Coefficients {
+    /// The frequency-independent factorization of a mesh of this model (influence matrices,
+    /// the reduction of [`solver`]).
+    pub fn solver(&self, mesh: &Mesh) -> solver::Solver {
+        let influence = bem::Influence::new(mesh);
+        solver::Solver::new(
+            mesh,
+            &influence,
+            &self.normal_velocities(mesh),
+            self.mesh.exploit_symmetry,
+        )
+    }
+
+    /// A(ω), B(ω) and X(ω) for waves towards +x and −x, at one frequency (rad/s).
+    pub fn coefficients(&self, mesh: &Mesh, solver: &solver::Solver, omega: f64) -> Coefficients {
+        let (integrals, _) = solver.body_integrals(mesh, omega, self.gravity_m_s2);
+        self.coefficients_from_integrals(&integrals, omega)
+    }
+
+    /// The same by one dense solve of the whole boundary ([`bem::solve`]): the reference the
+    /// reduced solve is tested against.
+    pub fn coefficients_by_dense_solve(&self, mesh: &Mesh, omega: f64) -> Coefficients {
+        let influence = bem::Influence::new(mesh);
+        let normals = self.normal_velocities(mesh);
         let solution = bem::solve(
             mesh,
-            influence,
-            normals,
+            &influence,
+            &normals,
             omega,
             self.gravity_m_s2,
             self.mesh.exploit_symmetry,
         );
-        let n = normals.ncols();
-        let rho = self.water_density_kg_m3;
-        let width = self.width_m;
-        // ∫ φ n_i dS over the hull and lid, per unit width.
-        let integral = |column: usize, i: usize| -> Complex64 {
+        // ∫ φ n_i ds over the hull and lid, per unit width.
+        let integrals = faer::Mat::<Complex64>::from_fn(normals.ncols(), solution.potential.ncols(), |i, column| {
             mesh.panels
                 .iter()
                 .enumerate()
                 .map(|(p, panel)| solution.potential[(p, column)] * normals[(p, i)] * panel.length())
                 .sum()
-        };
+        });
+        self.coefficients_from_integrals(&integrals, omega)
+    }
+
+    /// A, B, X from the body integrals ∫ φ n_i ds (modes × (modes + 2): radiation modes, then the
+    /// diffraction potentials towards +x and −x).
+    fn coefficients_from_integrals(&self, integrals: &faer::Mat<Complex64>, omega: f64) -> Coefficients {
+        let n = integrals.nrows();
+        let rho = self.water_density_kg_m3;
+        let width = self.width_m;
         let mut added_mass = DMatrix::zeros(n, n);
         let mut damping = DMatrix::zeros(n, n);
         for j in 0..n {
             for i in 0..n {
                 // F_i = ω² ρ ∫ φ_j n_i ξ_j = −(−ω² A_ij + iω B_ij) ξ_j  ⇒  A − iB/ω = ρ ∫ φ_j n_i.
-                let value = integral(j, i) * rho * width;
+                let value = integrals[(i, j)] * rho * width;
                 added_mass[(i, j)] = value.re;
                 damping[(i, j)] = -omega * value.im;
             }
@@ -245,7 +266,7 @@ impl SectionModel {
         // X_i = −iωρ ∫ φ_D n_i dS per unit incident amplitude.
         let force = |column: usize| {
             DVector::from_fn(n, |i, _| {
-                Complex64::new(0.0, -omega * rho * width) * integral(column, i)
+                Complex64::new(0.0, -omega * rho * width) * integrals[(i, column)]
             })
         };
         (added_mass, damping, force(n), force(n + 1))
