@@ -79,6 +79,11 @@ fn benchmarks(c: &mut Criterion) {
         .map(|(name, level)| {
             let mesh = level.build_mesh();
             let solver = level.solver(&mesh);
+            eprintln!(
+                "{name}: {} panels, blocks (rows, per-frequency system size) {:?}",
+                mesh.panels.len(),
+                solver.block_sizes()
+            );
             (*name, level, mesh, solver)
         })
         .collect();

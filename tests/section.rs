@@ -384,6 +384,19 @@ fn reduced_solve_equals_the_dense_solve() {
             m.mesh.exploit_symmetry = exploit_symmetry;
             let mesh = m.build_mesh();
             let solver = m.solver(&mesh);
+            let sizes = solver.block_sizes();
+            eprintln!(
+                "{} panels; blocks (rows, per-frequency size): {sizes:?}",
+                mesh.panels.len()
+            );
+            assert_eq!(sizes.len(), if symmetric && exploit_symmetry { 2 } else { 1 });
+            let on_free_surface_or_truncation = mesh
+                .panels
+                .iter()
+                .filter(|p| !matches!(p.kind, section::PanelKind::Hull | section::PanelKind::Lid))
+                .count();
+            let total: usize = sizes.iter().map(|s| s.1).sum();
+            assert_eq!(total, on_free_surface_or_truncation, "the blocks' systems cover C once");
             for omega in [1.0, 4.0, 8.0, 12.0] {
                 let (a, b, x_pos, x_neg) = m.coefficients(&mesh, &solver, omega);
                 let (a_ref, b_ref, x_pos_ref, x_neg_ref) = m.coefficients_by_dense_solve(&mesh, omega);

@@ -18,6 +18,7 @@
 
 use faer::prelude::*;
 use num_complex::Complex64;
+use rayon::prelude::*;
 
 use super::bem::{FarField, Influence, Mesh, PanelKind};
 
@@ -104,8 +105,9 @@ impl Solver {
             }
             None => vec![((0..n).collect(), None)],
         };
+        // The even and odd blocks in parallel (rayon).
         let blocks = splits
-            .into_iter()
+            .into_par_iter()
             .map(|(rows, mirror)| {
                 // Reduced entry of a full operator f: f(i, j) + s f(i, P j) on a symmetric half.
                 let reduce = |f: &dyn Fn(usize, usize) -> f64, a: usize, b: usize| -> f64 {
@@ -169,6 +171,15 @@ impl Solver {
             modes,
             absorption_1_m: sigma,
         }
+    }
+
+    /// (rows, size of the per-frequency system) of every block: the panels of the block, and its
+    /// free-surface plus truncation panels.
+    pub fn block_sizes(&self) -> Vec<(usize, usize)> {
+        self.blocks
+            .iter()
+            .map(|b| (b.rows.len(), b.free_surface.len() + b.truncation.len()))
+            .collect()
     }
 
     /// ∫ φ n_i ds over the hull and lid (per unit width) of every radiation mode (columns
