@@ -412,3 +412,35 @@ fn reduced_solve_equals_the_dense_solve() {
         }
     }
 }
+
+#[test]
+fn barge_heave_added_mass_at_infinite_frequency_matches_the_published_double_body_values() {
+    // As ω → ∞ the free surface becomes φ = 0, and the heave added mass of a floating rectangle
+    // (beam B, draft T) is half that of the double body — a 2a × 2b rectangle with a = B/2,
+    // b = T — moving broadside in unbounded fluid: A33∞ = ½ C_A ρ π a². C_A from the classic
+    // conformal-mapping table (Patton 1965, reproduced in DNV-RP-H103 (2011) Table A-1 and
+    // DNV-RP-C205): a/b = 1 → 1.51, 2 → 1.36, 5 → 1.21, given to three digits (≤ 0.4 %).
+    // Here ω = 1000 rad/s (KT ≈ 10⁴) and h = 4 m = 10 beams: the seabed still adds 0.1–0.2 %
+    // (measured against h = 8 m). Bound: the table's rounding + the 0.5 % convergence criterion.
+    let depth = 4.0;
+    let omega = 1000.0;
+    for (beam, draft, table_coefficient) in [(0.4, 0.2, 1.51), (0.4, 0.1, 1.36), (0.4, 0.04, 1.21)] {
+        let a = 0.5 * beam;
+        let mut m = model(barge(beam, draft, depth), &[omega], None);
+        // No wave is resolved at this frequency: size the mesh from a 1 m wavelength instead.
+        m.mesh = section::default_mesh_options(&m.section, 1.0);
+        let db = m.database(&[omega]);
+        let expected = 0.5 * table_coefficient * RHO * PI * a * a;
+        let (added_mass, damping) = (db.added_mass[0][(1, 1)], db.radiation_damping[0][(1, 1)]);
+        let error = relative_difference(added_mass, expected);
+        eprintln!(
+            "a/b = {}: A33 = {added_mass:.3} kg/m vs {expected:.3} ({error:e}); B33 = {damping:.2e}",
+            a / draft
+        );
+        assert!(error < 0.01, "A33 {added_mass} vs {expected}");
+        assert!(
+            damping.abs() < 1e-6 * omega * added_mass,
+            "no wave radiated: B33 {damping}"
+        );
+    }
+}
