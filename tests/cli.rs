@@ -446,6 +446,26 @@ fn bad_sections_are_rejected() {
         "[[-0.29, -0.2], [-0.25, 0.05], [-0.25, -0.2], [-0.29, 0.05]",
     );
     assert_section_rejected(|t| with_polygons(t, &crossed), &["pieces[0]", "self-intersecting"]);
+    // A third, submerged piece touching the bottom of wall 0, and one inside wall 0.
+    let third = |piece: &str| POLYGONS.replace("]]]\n", &format!("]],\n          {piece}]\n"));
+    assert_section_rejected(
+        |t| {
+            with_polygons(
+                t,
+                &third("[[-0.29, -0.3], [-0.25, -0.3], [-0.25, -0.2], [-0.29, -0.2], [-0.29, -0.3]]"),
+            )
+        },
+        &["hydrodynamics.polygons", "pieces 0 and 2 touch"],
+    );
+    assert_section_rejected(
+        |t| {
+            with_polygons(
+                t,
+                &third("[[-0.28, -0.1], [-0.26, -0.1], [-0.26, -0.05], [-0.28, -0.05], [-0.28, -0.1]]"),
+            )
+        },
+        &["hydrodynamics.polygons", "piece 2 lies inside piece 0"],
+    );
     let deep = POLYGONS
         .replace("[-0.29, -0.2], [-0.25, -0.2]", "[-0.29, -0.8], [-0.25, -0.8]")
         .replace("[-0.29, 0.05], [-0.29, -0.2]]", "[-0.29, 0.05], [-0.29, -0.8]]");

@@ -78,6 +78,30 @@ fn segments_cross(a: Point, b: Point, c: Point, d: Point) -> bool {
     (d1 * d2 < 0.0) && (d3 * d4 < 0.0)
 }
 
+/// Distance from p to the segment ab, m.
+fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
+    let (ab, ap) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+    let length2 = ab[0] * ab[0] + ab[1] * ab[1];
+    let t = ((ap[0] * ab[0] + ap[1] * ab[1]) / length2).clamp(0.0, 1.0);
+    (ap[0] - t * ab[0]).hypot(ap[1] - t * ab[1])
+}
+
+/// Whether p lies strictly inside the polygon (even-odd rule; vertices in order, not repeated).
+fn inside(p: Point, polygon: &[Point]) -> bool {
+    let n = polygon.len();
+    let mut crossings = 0;
+    for i in 0..n {
+        let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if x > p[0] {
+                crossings += 1;
+            }
+        }
+    }
+    crossings % 2 == 1
+}
+
 impl Section {
     /// Validates pieces given as closed polygons (the last vertex repeats the first) and an
     /// optional chamber interval; `field` names the case field in messages.
@@ -233,6 +257,31 @@ impl Section {
                 });
                 if crossing {
                     return Err(invalid(String::new(), format!("pieces {p} and {q} intersect")));
+                }
+                // Pieces that touch leave no water between them at the contact (a sealed pocket,
+                // coincident panels); one inside the other is no fluid boundary at all.
+                let scale = piece.iter().chain(other).flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+                let gap = (0..piece.len())
+                    .flat_map(|i| (0..other.len()).map(move |j| (i, j)))
+                    .map(|(i, j)| {
+                        let (a, b) = (piece[i], piece[(i + 1) % piece.len()]);
+                        let (c, d) = (other[j], other[(j + 1) % other.len()]);
+                        point_segment_distance(a, c, d)
+                            .min(point_segment_distance(b, c, d))
+                            .min(point_segment_distance(c, a, b))
+                            .min(point_segment_distance(d, a, b))
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                if gap <= 1e-9 * (1.0 + scale) {
+                    return Err(invalid(
+                        String::new(),
+                        format!("pieces {p} and {q} touch: there must be water between the pieces of a section"),
+                    ));
+                }
+                for (inner, outer, a, b) in [(other, piece, q, p), (piece, other, p, q)] {
+                    if inside(inner[0], outer) {
+                        return Err(invalid(String::new(), format!("piece {a} lies inside piece {b}")));
+                    }
                 }
             }
         }
