@@ -10,6 +10,9 @@
 //! ```text
 //! case.toml ──► case::Case::from_file ──► validated Case
 //!                 │  reads the table file  ─► hydro::table::read_table ─► hydro::HydroDatabase
+//!                 │  or a 2D section       ─► section::SectionModel::database ─► HydroDatabase
+//!                 │       per mesh level: bem::Mesh, bem::Influence, solver::Solver (once),
+//!                 │       then per ω solver::Solver::body_integrals (rayon over ω)
 //!                 ▼
 //! sweep::frequency_domain(case)
 //!   for every model (SDOF, MDOF) and wave frequency ω:

@@ -1,6 +1,7 @@
 //! Built-in hydrodynamics of 2D floating OWC sections (issue 4): geometry → A(ω), B(ω), X(ω), C
 //! per unit width (times the section's width), for surge, heave, pitch about the origin and the
-//! chamber piston, by the boundary element method of [`bem`]. Method and verification:
+//! chamber piston, by the boundary element method of [`bem`](crate::section::bem), reduced per
+//! frequency by [`solver`](crate::section::solver). Method and verification:
 //! docs/SECTION_SOLVER.md.
 
 pub mod bem;
