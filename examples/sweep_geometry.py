@@ -4,7 +4,7 @@
     .venv/bin/python examples/sweep_geometry.py        # writes output/sweep_geometry.png
 
 Every geometry gets its own hydrodynamic database from owc's built-in 2D section solver
-(docs/SECTION_SOLVER.md): about 30 ms of per-mesh work plus 2 ms per frequency, so a sweep over
+(docs/SECTION_SOLVER.md): about 15 ms of per-mesh work plus 2 ms per frequency, so a sweep over
 geometry costs about what a sweep over frequency does. The geometries are independent, so they
 fan out over threads (owc releases the GIL while it solves).
 """

@@ -216,31 +216,56 @@ impl Mesh {
     }
 }
 
-/// ∫_panel ln r ds and ∫_panel ∂(ln r)/∂n_y ds from the point x (closed forms).
-fn log_integrals(x: Point, panel: &Panel) -> (f64, f64) {
-    let length = panel.length();
-    let t = [
-        (panel.end[0] - panel.start[0]) / length,
-        (panel.end[1] - panel.start[1]) / length,
-    ];
-    let n = panel.normal();
-    let d = [x[0] - panel.start[0], x[1] - panel.start[1]];
-    let xi = d[0] * t[0] + d[1] * t[1];
-    let eta = d[0] * n[0] + d[1] * n[1];
-    let (u1, u2) = (-xi, length - xi);
-    let primitive = |u: f64| {
-        let r2 = u * u + eta * eta;
-        let log_part = if r2 > 0.0 { 0.5 * u * r2.ln() } else { 0.0 };
-        log_part - u + if eta != 0.0 { eta * (u / eta).atan() } else { 0.0 }
-    };
-    let log_integral = primitive(u2) - primitive(u1);
-    // ∂ ln r/∂n_y = (y − x)·n / r² = −η / r²; its integral is −[atan(u/η)] = the angle seen from x.
-    let normal_integral = if eta == 0.0 {
-        0.0
-    } else {
-        -((u2 / eta).atan() - (u1 / eta).atan())
-    };
-    (log_integral, normal_integral)
+/// A panel's frame for the closed-form integrals: start point, unit tangent and normal, length.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    start: Point,
+    tangent: Point,
+    normal: Point,
+    length: f64,
+}
+
+impl Frame {
+    fn new(panel: &Panel) -> Frame {
+        let length = panel.length();
+        Frame {
+            start: panel.start,
+            tangent: [
+                (panel.end[0] - panel.start[0]) / length,
+                (panel.end[1] - panel.start[1]) / length,
+            ],
+            normal: panel.normal(),
+            length,
+        }
+    }
+
+    /// ∫_panel ln r ds and ∫_panel ∂(ln r)/∂n_y ds from the point x (closed forms). In the
+    /// panel's frame (u along it from x's foot, η the normal offset) the primitive of ln r is
+    /// ½ u ln(u² + η²) − u + η atan(u/η), and the normal integral is −Δ, Δ = atan(u₂/η) − atan(u₁/η)
+    /// the angle the panel subtends at x — one atan2, since |Δ| < π off the panel.
+    fn log_integrals(&self, x: Point) -> (f64, f64) {
+        let d = [x[0] - self.start[0], x[1] - self.start[1]];
+        let xi = d[0] * self.tangent[0] + d[1] * self.tangent[1];
+        let eta = d[0] * self.normal[0] + d[1] * self.normal[1];
+        let (u1, u2) = (-xi, self.length - xi);
+        let log_term = |u: f64| {
+            let r2 = u * u + eta * eta;
+            if r2 > 0.0 {
+                0.5 * u * r2.ln()
+            } else {
+                0.0
+            }
+        };
+        // On the panel's own line (η = 0) the angle term vanishes (the ½ of the jump is added
+        // separately for the panel itself).
+        let angle = if eta == 0.0 {
+            0.0
+        } else {
+            (eta * (u2 - u1)).atan2(eta * eta + u1 * u2)
+        };
+        let log_integral = log_term(u2) - log_term(u1) - self.length + eta * angle;
+        (log_integral, -angle)
+    }
 }
 
 /// The frequency-independent influence matrices (row-major N×N): G and H with the seabed image.
@@ -255,32 +280,51 @@ pub struct Influence {
 }
 
 impl Influence {
-    /// Builds G and H for the mesh.
+    /// Builds G and H for the mesh. On a mirror-symmetric mesh only one row of each mirror pair
+    /// is integrated: G[P i, P j] = G[i, j], and likewise H.
     pub fn new(mesh: &Mesh) -> Influence {
         let n = mesh.panels.len();
         let h = mesh.water_depth_m;
+        let mirror = mirror_map(mesh);
+        let integrated: Vec<usize> = match &mirror {
+            Some(m) => (0..n).filter(|&i| i < m[i]).collect(),
+            None => (0..n).collect(),
+        };
         // Rows in parallel (rayon): every entry is two closed-form panel integrals.
-        let rows: Vec<Vec<(f64, f64)>> = (0..n)
-            .into_par_iter()
-            .map(|i| {
+        let frames: Vec<Frame> = mesh.panels.iter().map(Frame::new).collect();
+        let rows: Vec<Vec<(f64, f64)>> = integrated
+            .par_iter()
+            .map(|&i| {
                 let x = mesh.panels[i].midpoint();
                 let image = [x[0], -2.0 * h - x[1]];
-                mesh.panels
+                frames
                     .iter()
-                    .map(|panel| {
-                        let (g_direct, h_direct) = log_integrals(x, panel);
-                        let (g_image, h_image) = log_integrals(image, panel);
+                    .map(|frame| {
+                        let (g_direct, h_direct) = frame.log_integrals(x);
+                        let (g_image, h_image) = frame.log_integrals(image);
                         (-(g_direct + g_image) / (2.0 * PI), -(h_direct + h_image) / (2.0 * PI))
                     })
                     .collect()
             })
             .collect();
-        let single = Mat::<f64>::from_fn(n, n, |i, j| rows[i][j].0);
-        let double = Mat::<f64>::from_fn(n, n, |i, j| rows[i][j].1);
+        // Where each row comes from: (integrated row, mirrored?).
+        let mut source = vec![(0, false); n];
+        for (r, &i) in integrated.iter().enumerate() {
+            source[i] = (r, false);
+            if let Some(m) = &mirror {
+                source[m[i]] = (r, true);
+            }
+        }
+        let entry = |i: usize, j: usize| -> (f64, f64) {
+            match (source[i], &mirror) {
+                ((r, true), Some(m)) => rows[r][m[j]],
+                ((r, _), _) => rows[r][j],
+            }
+        };
         Influence {
-            single_layer: single,
-            double_layer: double,
-            mirror: mirror_map(mesh),
+            single_layer: Mat::<f64>::from_fn(n, n, |i, j| entry(i, j).0),
+            double_layer: Mat::<f64>::from_fn(n, n, |i, j| entry(i, j).1),
+            mirror,
         }
     }
 }
