@@ -444,3 +444,46 @@ fn barge_heave_added_mass_at_infinite_frequency_matches_the_published_double_bod
         );
     }
 }
+
+#[test]
+fn backward_bent_duct_with_slanted_faces_satisfies_reciprocity_and_the_energy_identity() {
+    // A BBDB-like section of polygons: an L-shaped front piece (a slanted bow face, the chamber's
+    // front wall, and a bottom plate running aft under the chamber) and a vertical rear wall;
+    // the chamber's water column reaches the sea through the duct between the plate and the
+    // rear wall, opening backward. Slanted edges put collocation points where rounding leaves a
+    // tiny normal offset from their own panel (the principal value must still be taken).
+    let front = vec![
+        [-0.45, 0.1],
+        [-0.50, -0.05],
+        [-0.45, -0.35],
+        [0.45, -0.35],
+        [0.45, -0.30],
+        [-0.25, -0.30],
+        [-0.25, 0.1],
+        [-0.45, 0.1],
+    ];
+    let rear = vec![[0.25, -0.18], [0.30, -0.18], [0.30, 0.1], [0.25, 0.1], [0.25, -0.18]];
+    let section = Section::new(&[front, rear], Some((-0.25, 0.25)), DEPTH, Path::new("test"), "bbdb").expect("valid");
+    let frequencies = [3.0, 4.5, 6.0, 7.5];
+    let db = model(section, &frequencies, None).database(&frequencies);
+    let (mut worst_symmetry, mut worst_energy): (f64, f64) = (0.0, 0.0);
+    for (k, &omega) in frequencies.iter().enumerate() {
+        let symmetry = asymmetry(&db.added_mass[k]).max(asymmetry(&db.radiation_damping[k]));
+        assert!(symmetry < 5e-3, "ω = {omega}: asymmetry {symmetry:e}");
+        worst_symmetry = worst_symmetry.max(symmetry);
+        let negative = &db.excitation_towards_negative_x.as_ref().expect("both directions")[k];
+        for j in 0..db.dofs.len() {
+            let haskind = (db.excitation[k][j].norm_sqr() + negative[j].norm_sqr())
+                / (4.0 * RHO * G * group_velocity(omega, DEPTH));
+            let error = relative_difference(db.radiation_damping[k][(j, j)], haskind);
+            assert!(
+                error < 0.01,
+                "ω = {omega} {}: B = {} vs Haskind {haskind}",
+                db.dofs[j],
+                db.radiation_damping[k][(j, j)]
+            );
+            worst_energy = worst_energy.max(error);
+        }
+    }
+    eprintln!("BBDB: largest asymmetry {worst_symmetry:e}, largest energy-identity error {worst_energy:e}");
+}

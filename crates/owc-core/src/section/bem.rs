@@ -242,11 +242,17 @@ impl Frame {
     /// ∫_panel ln r ds and ∫_panel ∂(ln r)/∂n_y ds from the point x (closed forms). In the
     /// panel's frame (u along it from x's foot, η the normal offset) the primitive of ln r is
     /// ½ u ln(u² + η²) − u + η atan(u/η), and the normal integral is −Δ, Δ = atan(u₂/η) − atan(u₁/η)
-    /// the angle the panel subtends at x — one atan2, since |Δ| < π off the panel.
-    fn log_integrals(&self, x: Point) -> (f64, f64) {
+    /// the angle the panel subtends at x — one atan2, since |Δ| < π off the panel. `on_panel`:
+    /// x is the panel's own midpoint, where η = 0 exactly (rounding would otherwise leave a tiny
+    /// η on a slanted panel and turn the principal value 0 of the angle into ±π).
+    fn log_integrals(&self, x: Point, on_panel: bool) -> (f64, f64) {
         let d = [x[0] - self.start[0], x[1] - self.start[1]];
         let xi = d[0] * self.tangent[0] + d[1] * self.tangent[1];
-        let eta = d[0] * self.normal[0] + d[1] * self.normal[1];
+        let eta = if on_panel {
+            0.0
+        } else {
+            d[0] * self.normal[0] + d[1] * self.normal[1]
+        };
         let (u1, u2) = (-xi, self.length - xi);
         let log_term = |u: f64| {
             let r2 = u * u + eta * eta;
@@ -299,9 +305,10 @@ impl Influence {
                 let image = [x[0], -2.0 * h - x[1]];
                 frames
                     .iter()
-                    .map(|frame| {
-                        let (g_direct, h_direct) = frame.log_integrals(x);
-                        let (g_image, h_image) = frame.log_integrals(image);
+                    .enumerate()
+                    .map(|(j, frame)| {
+                        let (g_direct, h_direct) = frame.log_integrals(x, j == i);
+                        let (g_image, h_image) = frame.log_integrals(image, false);
                         (-(g_direct + g_image) / (2.0 * PI), -(h_direct + h_image) / (2.0 * PI))
                     })
                     .collect()
