@@ -83,17 +83,16 @@ fn asymmetry(m: &nalgebra::DMatrix<f64>) -> f64 {
     worst
 }
 
-#[test]
-fn reciprocity_and_energy_identity_of_an_asymmetric_owc() {
-    // Front wall deeper than the rear: every coupling is present.
-    let db: HydroDatabase = model(two_wall(0.25, 0.15), &omegas(), None).database(&omegas());
+/// Reciprocity (A, B symmetric to the discretization error of the panel method, bound 5e-3)
+/// and the 2D energy identity B_jj = (|X_j⁺|² + |X_j⁻|²) / (4 ρ g c_g) within 1 % for every DOF,
+/// at every frequency of `db`; the computed table also passes the load-time checks. Returns the
+/// largest asymmetry and energy-identity error.
+fn assert_reciprocity_and_energy_identity(db: &HydroDatabase) -> (f64, f64) {
     let (mut worst_symmetry, mut worst_energy): (f64, f64) = (0.0, 0.0);
     for (k, &omega) in db.omega_rad_s.iter().enumerate() {
-        // Reciprocity holds to the discretization error of the panel method (≈1e-3 here).
         let symmetry = asymmetry(&db.added_mass[k]).max(asymmetry(&db.radiation_damping[k]));
         assert!(symmetry < 5e-3, "ω = {omega}: asymmetry {symmetry:e}");
         worst_symmetry = worst_symmetry.max(symmetry);
-        // 2D Haskind: B_jj = (|X_j⁺|² + |X_j⁻|²) / (4 ρ g c_g), every DOF including the piston.
         let negative = &db.excitation_towards_negative_x.as_ref().expect("both directions")[k];
         for j in 0..db.dofs.len() {
             let haskind = (db.excitation[k][j].norm_sqr() + negative[j].norm_sqr())
@@ -110,6 +109,15 @@ fn reciprocity_and_energy_identity_of_an_asymmetric_owc() {
         db.check(Path::new("test"), 0.01)
             .expect("a computed table passes the load-time checks");
     }
+    (worst_symmetry, worst_energy)
+}
+
+#[test]
+fn reciprocity_and_energy_identity_of_an_asymmetric_owc() {
+    // Front wall deeper than the rear: every coupling is present. Reciprocity holds to the
+    // discretization error (≈1e-3 here), the energy identity for every DOF including the piston.
+    let db: HydroDatabase = model(two_wall(0.25, 0.15), &omegas(), None).database(&omegas());
+    let (worst_symmetry, worst_energy) = assert_reciprocity_and_energy_identity(&db);
     eprintln!("largest asymmetry {worst_symmetry:e}, largest energy-identity error {worst_energy:e}");
 }
 
@@ -466,24 +474,19 @@ fn backward_bent_duct_with_slanted_faces_satisfies_reciprocity_and_the_energy_id
     let section = Section::new(&[front, rear], Some((-0.25, 0.25)), DEPTH, Path::new("test"), "bbdb").expect("valid");
     let frequencies = [3.0, 4.5, 6.0, 7.5];
     let db = model(section, &frequencies, None).database(&frequencies);
-    let (mut worst_symmetry, mut worst_energy): (f64, f64) = (0.0, 0.0);
-    for (k, &omega) in frequencies.iter().enumerate() {
-        let symmetry = asymmetry(&db.added_mass[k]).max(asymmetry(&db.radiation_damping[k]));
-        assert!(symmetry < 5e-3, "ω = {omega}: asymmetry {symmetry:e}");
-        worst_symmetry = worst_symmetry.max(symmetry);
-        let negative = &db.excitation_towards_negative_x.as_ref().expect("both directions")[k];
-        for j in 0..db.dofs.len() {
-            let haskind = (db.excitation[k][j].norm_sqr() + negative[j].norm_sqr())
-                / (4.0 * RHO * G * group_velocity(omega, DEPTH));
-            let error = relative_difference(db.radiation_damping[k][(j, j)], haskind);
-            assert!(
-                error < 0.01,
-                "ω = {omega} {}: B = {} vs Haskind {haskind}",
-                db.dofs[j],
-                db.radiation_damping[k][(j, j)]
-            );
-            worst_energy = worst_energy.max(error);
-        }
-    }
+    let (worst_symmetry, worst_energy) = assert_reciprocity_and_energy_identity(&db);
     eprintln!("BBDB: largest asymmetry {worst_symmetry:e}, largest energy-identity error {worst_energy:e}");
+}
+
+#[test]
+fn hull_with_a_fully_submerged_piece_satisfies_reciprocity_and_the_energy_identity() {
+    // A barge with a submerged plate below it (one rigid hull): the plate's panels run the
+    // other way round (fluid outside), and the gap between the two carries a strong flow.
+    let barge = vec![[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1], [-0.2, -0.1]];
+    let plate = vec![[-0.3, -0.3], [0.35, -0.3], [0.35, -0.25], [-0.3, -0.25], [-0.3, -0.3]];
+    let section = Section::new(&[barge, plate], None, DEPTH, Path::new("test"), "plate").expect("valid");
+    let frequencies = [3.0, 5.0, 7.0];
+    let db = model(section, &frequencies, None).database(&frequencies);
+    let (worst_symmetry, worst_energy) = assert_reciprocity_and_energy_identity(&db);
+    eprintln!("submerged plate: largest asymmetry {worst_symmetry:e}, largest energy-identity error {worst_energy:e}");
 }
