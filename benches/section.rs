@@ -89,7 +89,7 @@ fn benchmarks(c: &mut Criterion) {
         .collect();
     for (name, level, mesh, solver) in &prepared {
         group.bench_function(format!("one_frequency_{name}_{}_panels", mesh.panels.len()), |b| {
-            b.iter(|| level.coefficients(mesh, solver, black_box(5.0)))
+            b.iter(|| level.coefficients(solver, black_box(5.0)))
         });
         group.bench_function(format!("factorization_{name}_{}_panels", mesh.panels.len()), |b| {
             b.iter(|| level.solver(black_box(mesh)))
@@ -101,7 +101,7 @@ fn benchmarks(c: &mut Criterion) {
         b.iter(|| {
             prepared
                 .iter()
-                .map(|(_, level, mesh, solver)| level.coefficients(mesh, solver, black_box(5.0)))
+                .map(|(_, level, _, solver)| level.coefficients(solver, black_box(5.0)))
                 .collect::<Vec<_>>()
         })
     });

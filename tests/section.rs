@@ -406,7 +406,7 @@ fn reduced_solve_equals_the_dense_solve() {
             let total: usize = sizes.iter().map(|s| s.1).sum();
             assert_eq!(total, on_free_surface_or_truncation, "the blocks' systems cover C once");
             for omega in [1.0, 4.0, 8.0, 12.0] {
-                let (a, b, x_pos, x_neg) = m.coefficients(&mesh, &solver, omega);
+                let (a, b, x_pos, x_neg) = m.coefficients(&solver, omega);
                 let (a_ref, b_ref, x_pos_ref, x_neg_ref) = m.coefficients_by_dense_solve(&mesh, omega);
                 let errors = [
                     (&a - &a_ref).norm() / a_ref.norm(),

@@ -142,7 +142,7 @@ impl SectionModel {
             panel_counts.push(mesh.panels.len());
             let per_frequency: Vec<Coefficients> = omega_rad_s
                 .par_iter()
-                .map(|&omega| self.coefficients(&mesh, &solver, omega))
+                .map(|&omega| self.coefficients(&solver, omega))
                 .collect();
             results.push(per_frequency);
         }
@@ -219,8 +219,8 @@ impl SectionModel {
     }
 
     /// A(ω), B(ω) and X(ω) for waves towards +x and −x, at one frequency (rad/s).
-    pub fn coefficients(&self, mesh: &Mesh, solver: &solver::Solver, omega: f64) -> Coefficients {
-        let (integrals, _) = solver.body_integrals(mesh, omega, self.gravity_m_s2);
+    pub fn coefficients(&self, solver: &solver::Solver, omega: f64) -> Coefficients {
+        let (integrals, _) = solver.body_integrals(omega, self.gravity_m_s2);
         self.coefficients_from_integrals(&integrals, omega)
     }
 

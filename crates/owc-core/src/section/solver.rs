@@ -53,6 +53,8 @@ struct Block {
 /// The frequency-independent part of the solve of one mesh: build once, then
 /// [`Solver::body_integrals`] at every frequency.
 pub struct Solver {
+    /// The mesh it was built for (the truncation panels and the depth are needed per frequency).
+    mesh: Mesh,
     blocks: Vec<Block>,
     /// Position of every panel on its truncation boundary: (left?, index along it).
     truncation_position: Vec<Option<(bool, usize)>>,
@@ -166,6 +168,7 @@ impl Solver {
             }
         }
         Solver {
+            mesh: mesh.clone(),
             blocks,
             truncation_position,
             modes,
@@ -185,8 +188,8 @@ impl Solver {
     /// ∫ φ n_i ds over the hull and lid (per unit width) of every radiation mode (columns
     /// 0..modes) and of the total diffraction potential for waves towards +x and −x (the last two
     /// columns), at ω (rad/s): modes × (modes + 2). Also returns the wavenumber k, rad/m.
-    pub fn body_integrals(&self, mesh: &Mesh, omega_rad_s: f64, gravity_m_s2: f64) -> (Mat<Complex64>, f64) {
-        let far = FarField::new(mesh, omega_rad_s, gravity_m_s2);
+    pub fn body_integrals(&self, omega_rad_s: f64, gravity_m_s2: f64) -> (Mat<Complex64>, f64) {
+        let far = FarField::new(&self.mesh, omega_rad_s, gravity_m_s2);
         let modes = self.modes;
         let columns = modes + 2;
         let mut integrals = Mat::<Complex64>::zeros(modes, columns);
