@@ -39,15 +39,20 @@ struct Block {
     /// panels.
     free_surface: Vec<usize>,
     truncation: Vec<usize>,
-    /// P = E_Cᵀ A₀′⁻¹ G_C, |C|×|C|; its truncation columns separately (|C|×|T|).
+    /// P = E_Cᵀ A₀′⁻¹ G_C, |C|×|C|.
     coupling: Mat<f64>,
-    coupling_truncation: Mat<f64>,
-    /// Qᵀ A₀′⁻¹ G_C (modes × |C|) and its truncation columns.
+    /// Qᵀ A₀′⁻¹ G_C, modes × |C|.
     body_coupling: Mat<f64>,
-    body_coupling_truncation: Mat<f64>,
     /// E_Cᵀ y and Qᵀ y of the radiation right-hand sides (|C| × modes, modes × modes).
     radiation_reduced: Mat<f64>,
     radiation_body: Mat<f64>,
+}
+
+impl Block {
+    /// The truncation columns (the last |T| of the reduced space) of P or QᵀW.
+    fn truncation_columns<'a>(&self, matrix: &'a Mat<f64>) -> MatRef<'a, f64> {
+        matrix.as_ref().subcols(self.free_surface.len(), self.truncation.len())
+    }
 }
 
 /// The frequency-independent part of the solve of one mesh: build once, then
@@ -141,12 +146,6 @@ impl Solver {
                 let y = lu.solve(&rhs);
                 let coupling = Mat::<f64>::from_fn(coupled.len(), coupled.len(), |c, d| w[(coupled[c], d)]);
                 let body_coupling = weights.transpose() * &w;
-                let first_truncation = free_surface.len();
-                let coupling_truncation = coupling.as_ref().subcols(first_truncation, truncation.len()).to_owned();
-                let body_coupling_truncation = body_coupling
-                    .as_ref()
-                    .subcols(first_truncation, truncation.len())
-                    .to_owned();
                 Block {
                     radiation_reduced: Mat::from_fn(coupled.len(), modes, |c, m| y[(coupled[c], m)]),
                     radiation_body: weights.transpose() * &y,
@@ -155,9 +154,7 @@ impl Solver {
                     free_surface,
                     truncation,
                     coupling,
-                    coupling_truncation,
                     body_coupling,
-                    body_coupling_truncation,
                 }
             })
             .collect();
@@ -241,8 +238,9 @@ impl Solver {
             // S = I − P D: free-surface columns −K P, truncation columns −P_T D_T.
             let d_real = Mat::<f64>::from_fn(t_count, t_count, |c, d| d_truncation[(c, d)].re);
             let d_imaginary = Mat::<f64>::from_fn(t_count, t_count, |c, d| d_truncation[(c, d)].im);
-            let product_real = &block.coupling_truncation * &d_real;
-            let product_imaginary = &block.coupling_truncation * &d_imaginary;
+            let coupling_truncation = block.truncation_columns(&block.coupling);
+            let product_real = coupling_truncation * &d_real;
+            let product_imaginary = coupling_truncation * &d_imaginary;
             let system = Mat::<Complex64>::from_fn(c_count, c_count, |r, c| {
                 let identity = if r == c { 1.0 } else { 0.0 };
                 if c < f_count {
@@ -253,7 +251,7 @@ impl Solver {
                 }
             });
             // Right-hand sides E_Cᵀ y: radiation (precomputed) and P_T s for the waves.
-            let wave_reduced = real_times_complex(&block.coupling_truncation, &reduced_source);
+            let wave_reduced = real_times_complex(coupling_truncation, &reduced_source);
             let rhs = Mat::<Complex64>::from_fn(c_count, columns, |r, column| {
                 if column < modes {
                     Complex64::from(block.radiation_reduced[(r, column)])
@@ -271,8 +269,8 @@ impl Solver {
                     d_z_truncation[(r - f_count, column)]
                 }
             });
-            let correction = real_times_complex(&block.body_coupling, &d_z);
-            let wave_body = real_times_complex(&block.body_coupling_truncation, &reduced_source);
+            let correction = real_times_complex(block.body_coupling.as_ref(), &d_z);
+            let wave_body = real_times_complex(block.truncation_columns(&block.body_coupling), &reduced_source);
             for i in 0..modes {
                 for column in 0..columns {
                     let direct = if column < modes {
@@ -289,7 +287,7 @@ impl Solver {
 }
 
 /// Real matrix times complex matrix, as two real products.
-fn real_times_complex(real: &Mat<f64>, complex: &Mat<Complex64>) -> Mat<Complex64> {
+fn real_times_complex(real: MatRef<'_, f64>, complex: &Mat<Complex64>) -> Mat<Complex64> {
     let (rows, columns) = (complex.nrows(), complex.ncols());
     let re = Mat::<f64>::from_fn(rows, columns, |i, j| complex[(i, j)].re);
     let im = Mat::<f64>::from_fn(rows, columns, |i, j| complex[(i, j)].im);
