@@ -94,3 +94,36 @@ impl Error {
 
 /// Result with the engine's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// A number as messages print it: Rust's shortest round-trip form, in scientific notation
+/// outside 1e-4 ≤ |x| < 1e6, so that 1e300 reads `1e300`, not a 301-digit integer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Number(pub f64);
+
+impl std::fmt::Display for Number {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        let magnitude = x.abs();
+        if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&magnitude) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Number;
+
+    #[test]
+    fn numbers_print_compactly() {
+        assert_eq!(Number(1e300).to_string(), "1e300");
+        assert_eq!(Number(-2.5e-7).to_string(), "-2.5e-7");
+        assert_eq!(Number(0.75).to_string(), "0.75");
+        assert_eq!(Number(123456.5).to_string(), "123456.5");
+        assert_eq!(Number(1e6).to_string(), "1e6");
+        assert_eq!(Number(f64::NAN).to_string(), "NaN");
+        assert_eq!(Number(0.0).to_string(), "0");
+    }
+}

@@ -64,7 +64,7 @@ pub use case::Case;
 pub use device::{Body, Chamber, Device, PowerTakeOff};
 pub use dof::Dof;
 pub use environment::Environment;
-pub use error::{Error, Result};
+pub use error::{Error, Number, Result};
 pub use frequency::{FrequencyDomainOptions, FrequencyResponse};
 pub use hydro::{HydroCoefficients, HydroDatabase, TableMetadata};
 pub use results::{
