@@ -65,6 +65,14 @@ pub enum Error {
         /// Largest scaled correction of the last iteration, dimensionless.
         scaled_correction: f64,
     },
+    /// Memory for a buffer whose size comes from the input could not be had.
+    #[error("cannot allocate {} of memory for the {what}", crate::case::limits::Bytes(*bytes))]
+    Allocation {
+        /// What the memory was for.
+        what: String,
+        /// How much was asked for, bytes.
+        bytes: f64,
+    },
     /// The coupled (n+1)×(n+1) frequency-domain system could not be solved.
     #[error("the coupled frequency-domain system is singular at ω = {omega_rad_s} rad/s")]
     SingularSystem {

@@ -60,7 +60,7 @@ pub mod time_domain;
 pub mod waves;
 
 pub use assembly::{CoupledSystem, LinearResponse, Model};
-pub use case::Case;
+pub use case::{Case, CheckedCase};
 pub use device::{Body, Chamber, Device, PowerTakeOff};
 pub use dof::Dof;
 pub use environment::Environment;

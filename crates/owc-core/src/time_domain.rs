@@ -380,7 +380,17 @@ pub fn simulate(
     let (beta, gamma) = (NEWMARK_BETA, NEWMARK_GAMMA);
     let tolerance = options.newton_tolerance;
     let mut newton = NewtonStatistics::default();
-    let mut samples = record.then(|| Vec::with_capacity(total_steps + 1));
+    let mut samples = if record {
+        let mut list = Vec::new();
+        list.try_reserve_exact(total_steps.saturating_add(1))
+            .map_err(|_| Error::Allocation {
+                what: "time-series samples".into(),
+                bytes: (total_steps as f64 + 1.0) * std::mem::size_of::<Sample>() as f64,
+            })?;
+        Some(list)
+    } else {
+        None
+    };
     let mut keep = |t: f64, x: &Vector4<f64>, v: &Vector4<f64>, p: f64, q: f64| {
         if let Some(list) = samples.as_mut() {
             list.push(Sample {

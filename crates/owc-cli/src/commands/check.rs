@@ -2,6 +2,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
+use owc_core::case::CoefficientSource;
 
 use crate::CliError;
 
@@ -12,24 +13,38 @@ pub struct CheckArgs {
     pub case: PathBuf,
 }
 
-/// Validates the case and its table; prints a one-paragraph summary when it is sound.
+/// Validates the case and its table and estimates its work, solving nothing; prints a summary
+/// when it is sound.
 pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
-    let case = owc_core::Case::from_file(&args.case)?;
-    let (lo, hi) = case.hydrodynamics.frequency_range();
+    let case = owc_core::CheckedCase::from_file(&args.case)?;
     let models: Vec<&str> = case.models.iter().map(|m| m.name()).collect();
+    let source = match &case.source {
+        CoefficientSource::Section(model) => {
+            format!("section solved at the case frequencies, {} DOFs", model.dofs().len())
+        }
+        CoefficientSource::Table { database, .. } | CoefficientSource::Database(database) => {
+            let (lo, hi) = database.frequency_range();
+            format!("table {lo:.4}–{hi:.4} rad/s, {} DOFs", database.dofs.len())
+        }
+    };
     writeln!(
         stdout,
-        "{}: valid case `{}`: {} wave frequencies from {:.4} to {:.4} rad/s (table {:.4}–{:.4} rad/s, {} DOFs), H = {} m, models {}",
+        "{}: valid case `{}`: {} wave frequencies from {:.4} to {:.4} rad/s ({source}), H = {} m, models {}",
         args.case.display(),
         case.name,
         case.omega_rad_s.len(),
         case.omega_rad_s[0],
         case.omega_rad_s[case.omega_rad_s.len() - 1],
-        lo,
-        hi,
-        case.hydrodynamics.dofs.len(),
-        case.wave_height_m,
+        owc_core::Number(case.wave_height_m),
         models.join(", ")
+    )?;
+    writeln!(stdout, "  work: {}", case.work)?;
+    writeln!(
+        stdout,
+        "  limits: {} panels per mesh, {} time steps, {} of memory ([limits] raises them)",
+        case.limits.maximum_panels_per_mesh,
+        owc_core::Number(case.limits.maximum_time_steps),
+        owc_core::case::limits::Bytes(case.limits.maximum_memory_bytes)
     )?;
     Ok(())
 }

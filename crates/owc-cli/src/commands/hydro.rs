@@ -8,7 +8,8 @@ use crate::CliError;
 /// Arguments of `owc hydro`.
 #[derive(Debug, Args)]
 pub struct HydroArgs {
-    /// The case file (TOML) describing a section (`[hydrodynamics.two_wall]` or `.polygons`).
+    /// The case file (TOML) describing a section (`[hydrodynamics.two_wall]` or `.polygons`);
+    /// `[chamber]` and `[pto]` are not needed (a plain hull has no piston).
     pub case: PathBuf,
     /// Where to write the table [default: output/<case file stem>/hydro.csv].
     #[arg(short, long, value_name = "FILE")]
@@ -17,31 +18,20 @@ pub struct HydroArgs {
 
 /// Computes the section's coefficients at the case frequencies and writes them as a table.
 pub fn run(args: &HydroArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
-    let case = owc_core::Case::from_file(&args.case)?;
-    if !case.hydrodynamics_computed {
-        return Err(CliError::Engine(owc_core::Error::invalid(
-            &args.case,
-            "hydrodynamics",
-            "the case reads its coefficients from a table; `owc hydro` needs a section (`two_wall` or `polygons`)",
-        )));
-    }
+    let case = owc_core::case::SectionCase::from_file(&args.case)?;
+    let database = case.solve()?;
     let path = args
         .output
         .clone()
         .unwrap_or_else(|| crate::default_output_directory(&args.case).join("hydro.csv"));
-    crate::commands::run::write_text_atomically(&path, &owc_core::hydro::table::format_table(&case.hydrodynamics))?;
+    crate::commands::run::write_text_atomically(&path, &owc_core::hydro::table::format_table(&database))?;
     writeln!(
         stdout,
         "{}: wrote {} ({} frequencies, DOFs {})",
         case.name,
         path.display(),
-        case.hydrodynamics.omega_rad_s.len(),
-        case.hydrodynamics
-            .dofs
-            .iter()
-            .map(|d| d.name())
-            .collect::<Vec<_>>()
-            .join(", ")
+        database.omega_rad_s.len(),
+        database.dofs.iter().map(|d| d.name()).collect::<Vec<_>>().join(", ")
     )?;
     Ok(())
 }

@@ -1,0 +1,250 @@
+//! The case file as written: a serde mirror of the TOML (docs/CASE_FORMAT.md), nothing checked
+//! beyond the TOML types. Arrays whose length is a rule (a point, a 3×3 matrix) are read as
+//! lists and their shape is checked in [`super::checks`], so that a longer list is refused with
+//! its field named instead of being cut.
+
+use serde::Deserialize;
+
+/// The TOML document as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// Name and description.
+    #[serde(default)]
+    pub case: CaseSection,
+    /// Water and air.
+    pub environment: EnvironmentSection,
+    /// Regular waves.
+    pub waves: WavesSection,
+    /// Where the coefficients come from.
+    pub hydrodynamics: HydrodynamicsSection,
+    /// The hull.
+    pub body: BodySection,
+    /// The air chamber (required by `owc run`; a plain hull for `owc hydro` may leave it out).
+    pub chamber: Option<ChamberSection>,
+    /// The turbine or orifice (required by `owc run`).
+    pub pto: Option<PtoSection>,
+    /// What to solve.
+    #[serde(default)]
+    pub solve: SolveSection,
+    /// Time-domain settings.
+    #[serde(default)]
+    pub time_domain: TimeDomainSection,
+    /// Work and memory limits (raise them on purpose for very large cases).
+    #[serde(default)]
+    pub limits: LimitsSection,
+}
+
+/// `[case]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSection {
+    /// Short name of the case.
+    pub name: Option<String>,
+    /// Where the numbers come from.
+    pub description: Option<String>,
+}
+
+/// `[environment]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSection {
+    /// Water depth h, m.
+    pub water_depth_m: f64,
+    /// Water density ρ, kg/m³ (default 1000).
+    pub water_density_kg_m3: Option<f64>,
+    /// Gravity g, m/s² (default 9.81).
+    pub gravity_m_s2: Option<f64>,
+    /// Air density ρ_air, kg/m³ (default 1.225).
+    pub air_density_kg_m3: Option<f64>,
+    /// Atmospheric pressure p_atm, Pa (default 101325).
+    pub atmospheric_pressure_pa: Option<f64>,
+}
+
+/// `[waves]`: exactly one of `omega_rad_s`, `periods_s`, `table_frequencies`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WavesSection {
+    /// Regular wave height H, m.
+    pub height_m: f64,
+    /// Reference width B of the device for the incident power, m.
+    pub reference_width_m: f64,
+    /// Wave frequencies ω, rad/s, strictly increasing.
+    pub omega_rad_s: Option<Vec<f64>>,
+    /// Wave periods T, s, strictly increasing.
+    pub periods_s: Option<Vec<f64>>,
+    /// Use every frequency of the hydrodynamic table.
+    pub table_frequencies: Option<bool>,
+}
+
+/// `[hydrodynamics]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydrodynamicsSection {
+    /// Path of the table file, relative to the case file.
+    pub table: Option<String>,
+    /// Tolerance of the A and B symmetry check, relative (default 0.05).
+    pub symmetry_tolerance: Option<f64>,
+    /// Width of a 2D section along the crests, m (default 1: per unit width).
+    pub width_m: Option<f64>,
+    /// A classic floating two-wall OWC section, solved by the built-in solver.
+    pub two_wall: Option<TwoWallSection>,
+    /// A general polygonal section, solved by the built-in solver.
+    pub polygons: Option<PolygonSection>,
+    /// Mesh resolution of the built-in solver.
+    pub mesh: Option<MeshSection>,
+}
+
+/// `[hydrodynamics.two_wall]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwoWallSection {
+    /// Chamber width between the inner wall faces, m.
+    pub chamber_width_m: f64,
+    /// Front (upwave, −x) wall draft, m.
+    pub front_wall_draft_m: f64,
+    /// Front wall thickness, m.
+    pub front_wall_thickness_m: f64,
+    /// Rear (+x) wall draft, m.
+    pub rear_wall_draft_m: f64,
+    /// Rear wall thickness, m.
+    pub rear_wall_thickness_m: f64,
+    /// x of the chamber centre from the pitch axis, m (default 0).
+    pub chamber_centre_x_m: Option<f64>,
+}
+
+/// `[hydrodynamics.polygons]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonSection {
+    /// Solid pieces, each a closed polygon [[x, z], …] (last vertex = first), m.
+    pub pieces: Vec<Vec<Vec<f64>>>,
+    /// The chamber's free surface [x_start, x_end] at z = 0, m (omit for a plain hull).
+    pub chamber_free_surface_m: Option<Vec<f64>>,
+}
+
+/// `[hydrodynamics.mesh]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSection {
+    /// Panels per shortest wavelength (default 40, at least 10).
+    pub panels_per_wavelength: Option<f64>,
+    /// Panels across the smallest feature (default 1, at least 0.5).
+    pub panels_per_feature: Option<f64>,
+    /// Fewest panels on a straight edge (default 4, at least 2).
+    pub minimum_panels_per_edge: Option<u64>,
+    /// Distance from the body to each truncation boundary, m (default max(h/2, body length/4)).
+    pub truncation_distance_m: Option<f64>,
+    /// Richardson extrapolation from this mesh and finer ones (default true).
+    pub richardson_extrapolation: Option<bool>,
+}
+
+/// `[body]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySection {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Centre of gravity [x, z], m.
+    pub centre_of_gravity_m: Vec<f64>,
+    /// Pitch moment of inertia about the centre of gravity, kg·m².
+    pub pitch_inertia_kg_m2: f64,
+    /// Mooring stiffness 3×3 on (surge, heave, pitch), SI (default zero).
+    pub mooring_stiffness: Option<Vec<Vec<f64>>>,
+}
+
+/// `[chamber]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChamberSection {
+    /// Inner free-surface area S_w, m².
+    pub free_surface_area_m2: f64,
+    /// x of the free-surface centroid, m (default 0).
+    pub centroid_x_m: Option<f64>,
+    /// Mean air volume V0, m³.
+    pub air_volume_m3: f64,
+    /// Chamber water depth l for the seed's coefficients, m.
+    pub water_depth_m: f64,
+    /// Compressible air (default true).
+    pub compressible: Option<bool>,
+    /// Ratio of specific heats γ (default 1.4).
+    pub adiabatic_index: Option<f64>,
+    /// Force per unit pressure f_p on (surge, heave, pitch, piston), m², m², m³, m²
+    /// (default S_w (0, 1, −x_c, −1)).
+    pub pressure_force_vector_m2: Option<Vec<f64>>,
+}
+
+/// `[pto]`.
+#[derive(Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PtoSection {
+    /// Q = G p.
+    LinearTurbine {
+        /// G, m³/(s·Pa).
+        conductance_m3_s_pa: f64,
+    },
+    /// Q = C_d A_o sign(p) √(2|p|/ρ_air).
+    Orifice {
+        /// C_d, dimensionless.
+        discharge_coefficient: f64,
+        /// A_o, m².
+        area_m2: f64,
+    },
+}
+
+/// `[solve]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolveSection {
+    /// Models to solve, `sdof` and/or `mdof` (default both).
+    pub models: Option<Vec<String>>,
+    /// Fixed-point tolerance of the orifice describing function (default 1e-10).
+    pub describing_function_tolerance: Option<f64>,
+    /// Iteration cap of the describing function (default 200).
+    pub maximum_describing_function_iterations: Option<u64>,
+    /// Solve the frequency domain (default true).
+    pub frequency_domain: Option<bool>,
+    /// Solve the time domain (default false).
+    pub time_domain: Option<bool>,
+}
+
+/// `[time_domain]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeDomainSection {
+    /// Time steps per wave period (default 200); exclusive with `time_step_s`.
+    pub steps_per_period: Option<u64>,
+    /// Fixed time step, s.
+    pub time_step_s: Option<f64>,
+    /// Simulated duration in wave periods (default 80).
+    pub periods: Option<u64>,
+    /// Excitation ramp length in wave periods (default 5).
+    pub ramp_periods: Option<f64>,
+    /// Whole periods averaged at the end (default 10).
+    pub averaging_periods: Option<u64>,
+    /// `linearized` (default) or `isentropic`.
+    pub chamber_law: Option<String>,
+    /// Newton tolerance on the scaled corrections (default 1e-6, the seed's).
+    pub newton_tolerance: Option<f64>,
+    /// Newton iteration cap per step (default 30).
+    pub maximum_newton_iterations: Option<u64>,
+    /// Quadratic drag coefficient of the water column on S_w (default 0: off).
+    pub water_column_drag_coefficient: Option<f64>,
+    /// Periods whose time series are written, s (each one of the case's).
+    pub time_series_periods_s: Option<Vec<f64>>,
+    /// Frequencies whose time series are written, rad/s (each one of the case's).
+    pub time_series_omega_rad_s: Option<Vec<f64>>,
+}
+
+/// `[limits]`: the work and memory a case may ask for before anything is allocated
+/// (docs/RELIABILITY.md). Raise them on purpose for a case known to be large.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSection {
+    /// Largest estimated peak memory of the run, bytes (default 4e9).
+    pub maximum_memory_bytes: Option<f64>,
+    /// Most panels on one mesh level of the section solver (default 10 000).
+    pub maximum_panels_per_mesh: Option<u64>,
+    /// Most time steps over all time-domain runs of the case (default 1e9).
+    pub maximum_time_steps: Option<f64>,
+}

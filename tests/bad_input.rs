@@ -1,0 +1,746 @@
+//! Bad input, class by class (issue 9): every case here must stop `owc check` and `owc run` with
+//! exit code 2, a message naming the case file and the full field path, and nothing written.
+//! Each is a shipped case with one or two fields changed, so the rest of the case is sound.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::workspace;
+use toml::Value;
+
+struct Outcome {
+    code: u8,
+    stdout: String,
+    stderr: String,
+}
+
+fn owc(args: &[&str]) -> Outcome {
+    let mut stdout = Vec::new();
+    let mut stderr = Vec::new();
+    let all: Vec<&str> = std::iter::once("owc").chain(args.iter().copied()).collect();
+    let code = owc_cli::main_with_args(all, &mut stdout, &mut stderr);
+    Outcome {
+        code,
+        stdout: String::from_utf8_lossy(&stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&stderr).into_owned(),
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Base {
+    /// cases/lab_buoy.toml: a table, the orifice, frequency and time domain.
+    LabBuoy,
+    /// cases/two_wall_owc.toml: a two-wall section, a linear turbine.
+    TwoWall,
+    /// cases/bbdb_section.toml: polygons, the orifice, time domain.
+    Bbdb,
+}
+
+/// One edit of the base case: a dotted path set to a TOML value (given as TOML text), or
+/// removed (`None`).
+type Edit = (&'static str, Option<&'static str>);
+
+struct Bad {
+    what: &'static str,
+    base: Base,
+    edits: Vec<Edit>,
+    /// What stderr must name (the field path, or the offending token for parse errors).
+    names: &'static str,
+}
+
+fn bad(what: &'static str, base: Base, edits: &[Edit], names: &'static str) -> Bad {
+    Bad {
+        what,
+        base,
+        edits: edits.to_vec(),
+        names,
+    }
+}
+
+fn base_document(base: Base) -> toml::Table {
+    let file = match base {
+        Base::LabBuoy => "cases/lab_buoy.toml",
+        Base::TwoWall => "cases/two_wall_owc.toml",
+        Base::Bbdb => "cases/bbdb_section.toml",
+    };
+    let text = std::fs::read_to_string(workspace().join(file)).expect("shipped case");
+    let mut document: toml::Table = text.parse().expect("shipped case parses");
+    if let Some(Value::Table(hydro)) = document.get_mut("hydrodynamics") {
+        if let Some(Value::String(table)) = hydro.get_mut("table") {
+            *table = workspace().join("cases").join(&*table).display().to_string();
+        }
+    }
+    document
+}
+
+fn value(text: &str) -> Value {
+    let document: toml::Table = format!("v = {text}").parse().expect("test value is TOML");
+    document["v"].clone()
+}
+
+fn apply(document: &mut toml::Table, path: &str, new: Option<&str>) {
+    let keys: Vec<&str> = path.split('.').collect();
+    let mut table = document;
+    for key in &keys[..keys.len() - 1] {
+        table = table
+            .entry(key.to_string())
+            .or_insert_with(|| Value::Table(toml::Table::new()))
+            .as_table_mut()
+            .expect("a table on the path");
+    }
+    let last = keys[keys.len() - 1];
+    match new {
+        Some(text) => {
+            table.insert(last.to_string(), value(text));
+        }
+        None => {
+            table.remove(last);
+        }
+    }
+}
+
+fn write_case(dir: &Path, base: Base, edits: &[Edit]) -> PathBuf {
+    let mut document = base_document(base);
+    for (path, new) in edits {
+        apply(&mut document, path, *new);
+    }
+    let path = dir.join("case.toml");
+    std::fs::write(&path, toml::to_string(&document).expect("serializes")).expect("write case");
+    path
+}
+
+fn catalogue() -> Vec<Bad> {
+    use Base::*;
+    let td = ("solve.time_domain", Some("true"));
+    vec![
+        // Unbounded work: refused from the estimate, before anything is allocated.
+        bad(
+            "a billion panels per edge",
+            TwoWall,
+            &[("hydrodynamics.mesh.minimum_panels_per_edge", Some("1000000000"))],
+            "hydrodynamics.mesh",
+        ),
+        bad(
+            "1e12 panels per wavelength",
+            TwoWall,
+            &[("hydrodynamics.mesh.panels_per_wavelength", Some("1e12"))],
+            "hydrodynamics.mesh",
+        ),
+        bad(
+            "truncation 1e9 m away",
+            TwoWall,
+            &[("hydrodynamics.mesh.truncation_distance_m", Some("1e9"))],
+            "hydrodynamics.mesh",
+        ),
+        bad(
+            "a section at ω = 1000 rad/s",
+            TwoWall,
+            &[
+                ("waves.height_m", Some("1e-9")),
+                ("waves.omega_rad_s", Some("[1000.0]")),
+            ],
+            "hydrodynamics.mesh",
+        ),
+        bad(
+            "a chamber 1e5 m wide",
+            TwoWall,
+            &[
+                ("hydrodynamics.two_wall.chamber_width_m", Some("1e5")),
+                ("chamber.free_surface_area_m2", Some("1e5")),
+            ],
+            "hydrodynamics.mesh",
+        ),
+        bad(
+            "1e12 periods",
+            LabBuoy,
+            &[("time_domain.periods", Some("1000000000000"))],
+            "time_domain",
+        ),
+        bad(
+            "1e9 periods",
+            LabBuoy,
+            &[("time_domain.periods", Some("1000000000"))],
+            "time_domain",
+        ),
+        bad(
+            "1e15 steps per period",
+            LabBuoy,
+            &[("time_domain.steps_per_period", Some("1000000000000000"))],
+            "time_domain",
+        ),
+        bad(
+            "Δt = 5e-324 s",
+            LabBuoy,
+            &[
+                ("time_domain.steps_per_period", None),
+                ("time_domain.time_step_s", Some("5e-324")),
+            ],
+            "time_domain",
+        ),
+        bad(
+            "a tiny memory limit",
+            LabBuoy,
+            &[("limits.maximum_memory_bytes", Some("1000.0"))],
+            "limits.maximum_memory_bytes",
+        ),
+        bad(
+            "a tiny panel limit",
+            TwoWall,
+            &[("limits.maximum_panels_per_mesh", Some("10"))],
+            "limits.maximum_panels_per_mesh",
+        ),
+        // Silent truncation: longer (or shorter) arrays are refused.
+        bad(
+            "centre of gravity with 3 entries",
+            LabBuoy,
+            &[("body.centre_of_gravity_m", Some("[0.0, -0.2, 7.0]"))],
+            "body.centre_of_gravity_m",
+        ),
+        bad(
+            "centre of gravity with 1 entry",
+            LabBuoy,
+            &[("body.centre_of_gravity_m", Some("[0.0]"))],
+            "body.centre_of_gravity_m",
+        ),
+        bad(
+            "a 4-row mooring matrix",
+            LabBuoy,
+            &[(
+                "body.mooring_stiffness",
+                Some("[[1.0,0.0,0.0],[0.0,0.0,0.0],[0.0,0.0,0.0],[0.0,0.0,0.0]]"),
+            )],
+            "body.mooring_stiffness",
+        ),
+        bad(
+            "a mooring row of 4",
+            LabBuoy,
+            &[(
+                "body.mooring_stiffness",
+                Some("[[1.0,0.0,0.0],[0.0,0.0,0.0,9.0],[0.0,0.0,0.0]]"),
+            )],
+            "body.mooring_stiffness[1]",
+        ),
+        bad(
+            "a 5-entry pressure-force vector",
+            LabBuoy,
+            &[(
+                "chamber.pressure_force_vector_m2",
+                Some("[0.0, 0.1257, 0.0, -0.1257, 1.0]"),
+            )],
+            "chamber.pressure_force_vector_m2",
+        ),
+        bad(
+            "a 3-entry chamber interval",
+            Bbdb,
+            &[(
+                "hydrodynamics.polygons.chamber_free_surface_m",
+                Some("[-0.25, 0.25, 1.0]"),
+            )],
+            "hydrodynamics.polygons.chamber_free_surface_m",
+        ),
+        bad(
+            "[x, z, y] vertices",
+            Bbdb,
+            &[(
+                "hydrodynamics.polygons.pieces",
+                Some("[[[-0.3, 0.1, 0.0], [-0.3, -0.2, 0.0], [-0.2, -0.2, 0.0], [-0.3, 0.1, 0.0]]]"),
+            )],
+            "hydrodynamics.polygons.pieces[0][0]",
+        ),
+        // Nonsense accepted before, or found only by the solver.
+        bad(
+            "H = 2 m in 0.75 m of water",
+            LabBuoy,
+            &[("waves.height_m", Some("2.0"))],
+            "waves.height_m",
+        ),
+        bad(
+            "H/L ≈ 0.5",
+            LabBuoy,
+            &[("waves.height_m", Some("0.5"))],
+            "waves.height_m",
+        ),
+        bad(
+            "H/L above Miche at the shortest period only",
+            LabBuoy,
+            &[("waves.height_m", Some("0.16"))],
+            "waves.height_m",
+        ),
+        bad(
+            "symmetry tolerance 1e300",
+            LabBuoy,
+            &[("hydrodynamics.symmetry_tolerance", Some("1e300"))],
+            "hydrodynamics.symmetry_tolerance",
+        ),
+        bad(
+            "symmetry tolerance NaN",
+            LabBuoy,
+            &[("hydrodynamics.symmetry_tolerance", Some("nan"))],
+            "hydrodynamics.symmetry_tolerance",
+        ),
+        bad(
+            "Newton tolerance 1e300",
+            LabBuoy,
+            &[td, ("time_domain.newton_tolerance", Some("1e300"))],
+            "time_domain.newton_tolerance",
+        ),
+        bad(
+            "Newton tolerance NaN",
+            LabBuoy,
+            &[td, ("time_domain.newton_tolerance", Some("nan"))],
+            "time_domain.newton_tolerance",
+        ),
+        bad(
+            "Newton tolerance 1e-300",
+            LabBuoy,
+            &[td, ("time_domain.newton_tolerance", Some("1e-300"))],
+            "time_domain.newton_tolerance",
+        ),
+        bad(
+            "describing-function tolerance 1e300",
+            LabBuoy,
+            &[("solve.describing_function_tolerance", Some("1e300"))],
+            "solve.describing_function_tolerance",
+        ),
+        bad(
+            "describing-function tolerance NaN",
+            LabBuoy,
+            &[("solve.describing_function_tolerance", Some("nan"))],
+            "solve.describing_function_tolerance",
+        ),
+        bad(
+            "describing-function tolerance 0",
+            LabBuoy,
+            &[("solve.describing_function_tolerance", Some("0.0"))],
+            "solve.describing_function_tolerance",
+        ),
+        bad(
+            "centre of gravity below the seabed",
+            LabBuoy,
+            &[("body.centre_of_gravity_m", Some("[0.0, -1.0]"))],
+            "body.centre_of_gravity_m[1]",
+        ),
+        bad(
+            "centre of gravity outside the section",
+            TwoWall,
+            &[("body.centre_of_gravity_m", Some("[5.0, -0.05]"))],
+            "body.centre_of_gravity_m",
+        ),
+        bad(
+            "no Newton iteration",
+            LabBuoy,
+            &[td, ("time_domain.maximum_newton_iterations", Some("0"))],
+            "time_domain.maximum_newton_iterations",
+        ),
+        bad(
+            "1e12 Newton iterations",
+            LabBuoy,
+            &[td, ("time_domain.maximum_newton_iterations", Some("1000000000000"))],
+            "time_domain.maximum_newton_iterations",
+        ),
+        bad(
+            "no describing-function iteration",
+            LabBuoy,
+            &[("solve.maximum_describing_function_iterations", Some("0"))],
+            "solve.maximum_describing_function_iterations",
+        ),
+        bad(
+            "γ = 0.5",
+            LabBuoy,
+            &[("chamber.adiabatic_index", Some("0.5"))],
+            "chamber.adiabatic_index",
+        ),
+        bad(
+            "γ = 1e300",
+            LabBuoy,
+            &[("chamber.adiabatic_index", Some("1e300"))],
+            "chamber.adiabatic_index",
+        ),
+        // Ordinary bad values.
+        bad(
+            "negative mass",
+            LabBuoy,
+            &[("body.mass_kg", Some("-31.0"))],
+            "body.mass_kg",
+        ),
+        bad("NaN mass", LabBuoy, &[("body.mass_kg", Some("nan"))], "body.mass_kg"),
+        bad(
+            "infinite mass",
+            LabBuoy,
+            &[("body.mass_kg", Some("inf"))],
+            "body.mass_kg",
+        ),
+        bad("a boolean mass", LabBuoy, &[("body.mass_kg", Some("true"))], "mass_kg"),
+        bad(
+            "zero pitch inertia",
+            LabBuoy,
+            &[("body.pitch_inertia_kg_m2", Some("0.0"))],
+            "body.pitch_inertia_kg_m2",
+        ),
+        bad(
+            "negative depth",
+            LabBuoy,
+            &[("environment.water_depth_m", Some("-1.0"))],
+            "environment.water_depth_m",
+        ),
+        bad(
+            "depth not the table's",
+            LabBuoy,
+            &[("environment.water_depth_m", Some("0.8"))],
+            "environment.water_depth_m",
+        ),
+        bad(
+            "zero gravity",
+            LabBuoy,
+            &[("environment.gravity_m_s2", Some("0.0"))],
+            "environment.gravity_m_s2",
+        ),
+        bad(
+            "NaN air density",
+            LabBuoy,
+            &[("environment.air_density_kg_m3", Some("nan"))],
+            "environment.air_density_kg_m3",
+        ),
+        bad(
+            "unsorted periods",
+            LabBuoy,
+            &[("waves.periods_s", Some("[1.0, 0.9]"))],
+            "waves.periods_s[1]",
+        ),
+        bad(
+            "duplicated periods",
+            LabBuoy,
+            &[("waves.periods_s", Some("[1.0, 1.0]"))],
+            "waves.periods_s[1]",
+        ),
+        bad(
+            "no periods",
+            LabBuoy,
+            &[("waves.periods_s", Some("[]"))],
+            "waves.periods_s",
+        ),
+        bad(
+            "a period outside the table",
+            LabBuoy,
+            &[("waves.periods_s", Some("[0.5]"))],
+            "waves.periods_s[0]",
+        ),
+        bad(
+            "periods and frequencies",
+            LabBuoy,
+            &[("waves.omega_rad_s", Some("[3.0]"))],
+            "waves",
+        ),
+        bad(
+            "a negative frequency",
+            TwoWall,
+            &[("waves.omega_rad_s", Some("[-3.0, 4.0]"))],
+            "waves.omega_rad_s[0]",
+        ),
+        bad(
+            "table frequencies for a section",
+            TwoWall,
+            &[("waves.omega_rad_s", None), ("waves.table_frequencies", Some("true"))],
+            "waves.table_frequencies",
+        ),
+        bad(
+            "zero reference width",
+            LabBuoy,
+            &[("waves.reference_width_m", Some("0.0"))],
+            "waves.reference_width_m",
+        ),
+        bad(
+            "C_d = 1.5",
+            LabBuoy,
+            &[("pto.discharge_coefficient", Some("1.5"))],
+            "pto.discharge_coefficient",
+        ),
+        bad(
+            "orifice area 0",
+            LabBuoy,
+            &[("pto.area_m2", Some("0.0"))],
+            "pto.area_m2",
+        ),
+        bad(
+            "negative conductance",
+            TwoWall,
+            &[("pto.conductance_m3_s_pa", Some("-1.0"))],
+            "pto.conductance_m3_s_pa",
+        ),
+        bad("an unknown PTO", LabBuoy, &[("pto.type", Some("\"flap\""))], "flap"),
+        bad("a misspelt key", LabBuoy, &[("body.mas_kg", Some("31.0"))], "mas_kg"),
+        bad("no chamber", LabBuoy, &[("chamber", None)], "chamber"),
+        bad("no PTO", LabBuoy, &[("pto", None)], "pto"),
+        bad(
+            "an unknown model",
+            LabBuoy,
+            &[("solve.models", Some("[\"xdof\"]"))],
+            "solve.models[0]",
+        ),
+        bad(
+            "a model twice",
+            LabBuoy,
+            &[("solve.models", Some("[\"sdof\", \"sdof\"]"))],
+            "solve.models[1]",
+        ),
+        bad("no model", LabBuoy, &[("solve.models", Some("[]"))], "solve.models"),
+        bad(
+            "nothing to solve",
+            LabBuoy,
+            &[
+                ("solve.frequency_domain", Some("false")),
+                ("solve.time_domain", Some("false")),
+            ],
+            "solve",
+        ),
+        bad(
+            "a time series at no case period",
+            LabBuoy,
+            &[td, ("time_domain.time_series_periods_s", Some("[1.26]"))],
+            "time_domain.time_series_periods_s[0]",
+        ),
+        bad(
+            "a time series twice",
+            LabBuoy,
+            &[td, ("time_domain.time_series_periods_s", Some("[1.25, 1.25]"))],
+            "time_domain.time_series_periods_s[1]",
+        ),
+        bad(
+            "a ramp of 1e300 periods",
+            LabBuoy,
+            &[td, ("time_domain.ramp_periods", Some("1e300"))],
+            "time_domain.periods",
+        ),
+        bad(
+            "no averaging period",
+            LabBuoy,
+            &[td, ("time_domain.averaging_periods", Some("0"))],
+            "time_domain.averaging_periods",
+        ),
+        bad(
+            "4 steps per period",
+            LabBuoy,
+            &[td, ("time_domain.steps_per_period", Some("4"))],
+            "time_domain.steps_per_period",
+        ),
+        bad(
+            "steps and a time step",
+            LabBuoy,
+            &[td, ("time_domain.time_step_s", Some("0.001"))],
+            "time_domain",
+        ),
+        bad(
+            "an unknown chamber law",
+            LabBuoy,
+            &[td, ("time_domain.chamber_law", Some("\"adiabatic\""))],
+            "time_domain.chamber_law",
+        ),
+        bad(
+            "a negative memory limit",
+            LabBuoy,
+            &[("limits.maximum_memory_bytes", Some("-1.0"))],
+            "limits.maximum_memory_bytes",
+        ),
+        bad(
+            "a zero panel limit",
+            TwoWall,
+            &[("limits.maximum_panels_per_mesh", Some("0"))],
+            "limits.maximum_panels_per_mesh",
+        ),
+        bad(
+            "zero section width",
+            TwoWall,
+            &[("hydrodynamics.width_m", Some("0.0"))],
+            "hydrodynamics.width_m",
+        ),
+        bad(
+            "a wall to the seabed",
+            TwoWall,
+            &[("hydrodynamics.two_wall.front_wall_draft_m", Some("0.75"))],
+            "hydrodynamics.two_wall.front_wall_draft_m",
+        ),
+        bad(
+            "an open polygon",
+            Bbdb,
+            &[(
+                "hydrodynamics.polygons.pieces",
+                Some("[[[-0.3, 0.1], [-0.3, -0.2], [-0.2, -0.2], [-0.2, 0.1]]]"),
+            )],
+            "hydrodynamics.polygons.pieces[0]",
+        ),
+        bad(
+            "a vertex below the seabed",
+            Bbdb,
+            &[(
+                "hydrodynamics.polygons.pieces",
+                Some("[[[-0.3, 0.1], [-0.3, -0.9], [-0.2, -0.9], [-0.2, 0.1], [-0.3, 0.1]]]"),
+            )],
+            "hydrodynamics.polygons.pieces[0]",
+        ),
+        bad(
+            "a missing table",
+            LabBuoy,
+            &[("hydrodynamics.table", Some("\"no_such_table.csv\""))],
+            "no_such_table.csv",
+        ),
+        bad(
+            "S_w not the table's",
+            LabBuoy,
+            &[("chamber.free_surface_area_m2", Some("0.2"))],
+            "chamber.free_surface_area_m2",
+        ),
+        bad(
+            "a pressure force pulling up",
+            LabBuoy,
+            &[("chamber.pressure_force_vector_m2", Some("[0.0, 0.1257, 0.0, 0.1257]"))],
+            "chamber.pressure_force_vector_m2[3]",
+        ),
+        bad(
+            "negative mooring stiffness",
+            LabBuoy,
+            &[(
+                "body.mooring_stiffness",
+                Some("[[-1.0,0.0,0.0],[0.0,0.0,0.0],[0.0,0.0,0.0]]"),
+            )],
+            "body.mooring_stiffness[0][0]",
+        ),
+        bad(
+            "5 panels per wavelength",
+            TwoWall,
+            &[("hydrodynamics.mesh.panels_per_wavelength", Some("5.0"))],
+            "hydrodynamics.mesh.panels_per_wavelength",
+        ),
+        bad(
+            "a mesh for a table",
+            LabBuoy,
+            &[("hydrodynamics.mesh.panels_per_wavelength", Some("40.0"))],
+            "hydrodynamics",
+        ),
+        bad(
+            "a table and a section",
+            TwoWall,
+            &[("hydrodynamics.table", Some("\"lab_buoy_hydro.csv\""))],
+            "hydrodynamics",
+        ),
+    ]
+}
+
+#[test]
+fn every_bad_case_stops_with_exit_2_naming_file_and_field_and_writes_nothing() {
+    let catalogue = catalogue();
+    assert!(catalogue.len() >= 60, "the issue asks for at least 60 bad-input cases");
+    let mut failures = Vec::new();
+    for case in &catalogue {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = write_case(dir.path(), case.base, &case.edits);
+        let path_text = path.display().to_string();
+        let output = dir.path().join("out");
+        let output_text = output.display().to_string();
+        for args in [
+            vec!["check", path_text.as_str()],
+            vec!["run", path_text.as_str(), "--output", output_text.as_str(), "--quiet"],
+        ] {
+            let result = owc(&args);
+            let problems = [
+                (result.code != 2, format!("exit code {}", result.code)),
+                (
+                    !result.stderr.contains(&path_text),
+                    "the case file is not named".to_string(),
+                ),
+                (
+                    !result.stderr.contains(case.names),
+                    format!("`{}` is not named", case.names),
+                ),
+                (output.exists(), "output was written".to_string()),
+                (result.stderr.contains("panicked"), "a panic".to_string()),
+            ];
+            for (failed, why) in problems {
+                if failed {
+                    failures.push(format!(
+                        "{} (`owc {}`): {why}; stderr: {}",
+                        case.what,
+                        args[0],
+                        result.stderr.trim()
+                    ));
+                }
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn numbers_in_messages_are_compact() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = write_case(dir.path(), Base::LabBuoy, &[("body.mass_kg", Some("-1e300"))]);
+    let result = owc(&["check", path.to_str().expect("utf-8")]);
+    assert_eq!(result.code, 2);
+    assert!(result.stderr.contains("got -1e300"), "{}", result.stderr);
+}
+
+#[test]
+fn check_prints_the_work_estimate_and_the_limits() {
+    for (base, expect) in [(Base::LabBuoy, "time steps"), (Base::TwoWall, "section mesh levels of")] {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = write_case(dir.path(), base, &[]);
+        let result = owc(&["check", path.to_str().expect("utf-8")]);
+        assert_eq!(result.code, 0, "{}", result.stderr);
+        assert!(result.stdout.contains("work: "), "{}", result.stdout);
+        assert!(result.stdout.contains(expect), "{}", result.stdout);
+        assert!(result.stdout.contains("peak memory"), "{}", result.stdout);
+    }
+}
+
+#[test]
+fn limits_can_be_raised_on_purpose() {
+    // 1e7 periods × 200 steps × 2 models × 18 periods is beyond the default 1e9 steps …
+    let long = [
+        ("time_domain.periods", Some("10000000")),
+        ("time_domain.time_series_periods_s", None),
+    ];
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = write_case(dir.path(), Base::LabBuoy, &long);
+    assert_eq!(owc(&["check", path.to_str().expect("utf-8")]).code, 2);
+    // … and accepted (by `check`: nothing is run) when the case raises the limit.
+    let raised = [long[0], long[1], ("limits.maximum_time_steps", Some("1e12"))];
+    let path = write_case(dir.path(), Base::LabBuoy, &raised);
+    let result = owc(&["check", path.to_str().expect("utf-8")]);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+}
+
+#[test]
+fn owc_hydro_solves_a_plain_hull_without_chamber_or_pto() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let hull = "[[[-0.5, 0.1], [-0.5, -0.2], [0.5, -0.2], [0.5, 0.1], [-0.5, 0.1]]]";
+    let path = write_case(
+        dir.path(),
+        Base::Bbdb,
+        &[
+            ("hydrodynamics.polygons.pieces", Some(hull)),
+            ("hydrodynamics.polygons.chamber_free_surface_m", None),
+            ("chamber", None),
+            ("pto", None),
+            ("body.centre_of_gravity_m", Some("[0.0, -0.05]")),
+        ],
+    );
+    let table = dir.path().join("hull.csv");
+    let result = owc(&[
+        "hydro",
+        path.to_str().expect("utf-8"),
+        "--output",
+        table.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    assert!(result.stdout.contains("DOFs surge, heave, pitch"), "{}", result.stdout);
+    let database = owc_core::hydro::table::read_table(&table, 0.05).expect("the written table reads back");
+    assert_eq!(database.dofs.len(), 3);
+    // A 1 m wide box, 0.2 m draft: heave stiffness ρ g B per metre.
+    let heave = database.hydrostatic_stiffness[(1, 1)];
+    assert!((heave - 1000.0 * 9.81 * 1.0).abs() < 1e-6 * heave, "{heave}");
+}
