@@ -1,12 +1,12 @@
 //! Built-in section solver speed: every radiation and diffraction problem of one frequency of the
-//! default two-wall OWC (both mesh levels of the Richardson default, and each level alone), and a
-//! 200-frequency sweep. Figures: docs/PERFORMANCE.md.
+//! default two-wall OWC (the three mesh levels of the Richardson default together, and each level
+//! alone), and a 200-frequency sweep. Figures: docs/PERFORMANCE.md.
 
 use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use owc_core::section::{MeshOptions, SectionModel};
+use owc_core::section::SectionModel;
 use owc_core::Case;
 
 fn section_model() -> SectionModel {
@@ -50,30 +50,25 @@ fn benchmarks(c: &mut Criterion) {
     faer::set_global_parallelism(faer::Par::Seq);
     let mut group = c.benchmark_group("section");
     group.sample_size(20);
+    group.bench_function("work_estimate_200_frequencies", |b| {
+        b.iter(|| model.work_estimate(black_box(200)))
+    });
     group.bench_function("one_frequency_default_richardson", |b| {
         b.iter(|| model.database(black_box(&[5.0])))
     });
-    let levels: Vec<(&str, SectionModel)> = [
-        (
-            "coarse_level",
-            MeshOptions {
-                richardson_extrapolation: false,
-                ..model.mesh
-            },
-        ),
-        ("fine_level", model.mesh.refined()),
-    ]
-    .into_iter()
-    .map(|(name, options)| {
-        (
-            name,
-            SectionModel {
-                mesh: options,
-                ..model.clone()
-            },
-        )
-    })
-    .collect();
+    let levels: Vec<(&str, SectionModel)> = ["coarse_level", "fine_level", "finest_level"]
+        .into_iter()
+        .zip(model.mesh.levels())
+        .map(|(name, options)| {
+            (
+                name,
+                SectionModel {
+                    mesh: options,
+                    ..model.clone()
+                },
+            )
+        })
+        .collect();
     let prepared: Vec<_> = levels
         .iter()
         .map(|(name, level)| {
@@ -95,9 +90,9 @@ fn benchmarks(c: &mut Criterion) {
             b.iter(|| level.solver(black_box(mesh)))
         });
     }
-    // The measure: every problem of one frequency at the 0.5 %-converged default, both
-    // Richardson levels, once the frequency-independent factorizations exist.
-    group.bench_function("one_frequency_default_both_levels", |b| {
+    // The measure: every problem of one frequency at the 0.5 %-converged default, all
+    // three Richardson levels, once the frequency-independent factorizations exist.
+    group.bench_function("one_frequency_default_all_levels", |b| {
         b.iter(|| {
             prepared
                 .iter()

@@ -9,7 +9,8 @@ use std::f64::consts::PI;
 
 use common::relative_difference;
 use faer::prelude::*;
-use owc_core::section::{self, MeshOptions, Section, SectionModel, TwoWall};
+use num_complex::Complex64;
+use owc_core::section::{self, Mesh, MeshOptions, Section, SectionModel, TwoWall};
 use owc_core::{waves, HydroDatabase};
 
 const RHO: f64 = 1000.0;
@@ -145,48 +146,413 @@ fn symmetric_section_decouples_and_mirrors() {
     }
 }
 
-#[test]
-fn default_resolution_is_converged_to_half_a_percent() {
-    // Reference: Richardson extrapolation of meshes 8 and 16 times finer than the default's
-    // coarse level. Diagonal coefficients relative to themselves, couplings to √|M_ii M_jj|,
-    // excitation to its magnitude.
-    let frequencies = [3.0, 7.5];
-    let section = two_wall(0.25, 0.15);
-    let default = model(section.clone(), &frequencies, None).database(&frequencies);
-    let reference = model(section, &frequencies, Some(2)).database(&frequencies);
-    let mut worst: f64 = 0.0;
-    for (k, &omega) in frequencies.iter().enumerate() {
-        for (name, a, b) in [
-            ("added_mass", &default.added_mass[k], &reference.added_mass[k]),
-            (
-                "radiation_damping",
-                &default.radiation_damping[k],
-                &reference.radiation_damping[k],
-            ),
-        ] {
-            for i in 0..4 {
-                for j in 0..4 {
-                    let scale = (b[(i, i)] * b[(j, j)]).abs().sqrt();
-                    let error = (a[(i, j)] - b[(i, j)]).abs() / scale;
-                    assert!(
-                        error < 5e-3,
-                        "ω = {} {name}[{i},{j}]: {} vs {} ({error:e})",
-                        omega,
-                        a[(i, j)],
-                        b[(i, j)]
-                    );
-                    worst = worst.max(error);
-                }
+/// Entries that count for the accuracy criterion: larger than 1 % of the same entry's largest
+/// magnitude over the frequencies, and not zero by symmetry (below 1e-7 of the pair's scale).
+fn significant(values: &[f64], scales: &[f64]) -> Vec<bool> {
+    let largest = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    values
+        .iter()
+        .zip(scales)
+        .map(|(v, s)| v.abs() > 0.01 * largest && largest > 1e-7 * s)
+        .collect()
+}
+
+/// X, its reference, their error estimates.
+type ForceRow = (Complex64, Complex64, f64, f64);
+
+/// Every entry of `db` (A, B, X both ways) against `reference`, over the frequencies: the
+/// largest relative error of the significant entries, and the entries where the actual error
+/// exceeds the estimate of `db` plus that of the reference.
+fn compare_with_reference(
+    label: &str,
+    db: &HydroDatabase,
+    error: &section::ErrorEstimate,
+    reference: &HydroDatabase,
+    reference_error: &section::ErrorEstimate,
+) -> (f64, Vec<String>) {
+    let n = db.dofs.len();
+    let frequencies = db.omega_rad_s.len();
+    let negative = |d: &HydroDatabase, k: usize| d.excitation_towards_negative_x.as_ref().expect("both")[k].clone();
+    // (name, value, reference, estimate, reference estimate, scale) per entry and frequency.
+    let mut entries: Vec<(String, Vec<[f64; 5]>)> = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            for (q, get, get_error) in [
+                (
+                    "A",
+                    (|d: &HydroDatabase, k: usize, i: usize, j: usize| d.added_mass[k][(i, j)])
+                        as fn(&HydroDatabase, usize, usize, usize) -> f64,
+                    (|e: &section::ErrorEstimate, k: usize, i: usize, j: usize| e.added_mass[k][(i, j)])
+                        as fn(&section::ErrorEstimate, usize, usize, usize) -> f64,
+                ),
+                (
+                    "B",
+                    |d: &HydroDatabase, k: usize, i: usize, j: usize| d.radiation_damping[k][(i, j)],
+                    |e: &section::ErrorEstimate, k: usize, i: usize, j: usize| e.radiation_damping[k][(i, j)],
+                ),
+            ] {
+                let rows = (0..frequencies)
+                    .map(|k| {
+                        let scale = (get(reference, k, i, i) * get(reference, k, j, j)).abs().sqrt();
+                        [
+                            get(db, k, i, j),
+                            get(reference, k, i, j),
+                            get_error(error, k, i, j),
+                            get_error(reference_error, k, i, j),
+                            scale,
+                        ]
+                    })
+                    .collect();
+                entries.push((format!("{q}[{i},{j}]"), rows));
             }
         }
-        for j in 0..4 {
-            let error =
-                (default.excitation[k][j] - reference.excitation[k][j]).norm() / reference.excitation[k][j].norm();
-            assert!(error < 5e-3, "ω = {} X[{j}]: {error:e}", omega);
-            worst = worst.max(error);
+    }
+    let mut forces: Vec<(String, Vec<ForceRow>)> = Vec::new();
+    for j in 0..n {
+        forces.push((
+            format!("X+[{j}]"),
+            (0..frequencies)
+                .map(|k| {
+                    (
+                        db.excitation[k][j],
+                        reference.excitation[k][j],
+                        error.excitation[k][j],
+                        reference_error.excitation[k][j],
+                    )
+                })
+                .collect(),
+        ));
+        forces.push((
+            format!("X-[{j}]"),
+            (0..frequencies)
+                .map(|k| {
+                    (
+                        negative(db, k)[j],
+                        negative(reference, k)[j],
+                        error.excitation_towards_negative_x[k][j],
+                        reference_error.excitation_towards_negative_x[k][j],
+                    )
+                })
+                .collect(),
+        ));
+    }
+    let mut worst: f64 = 0.0;
+    let mut unbounded = Vec::new();
+    let mut check = |name: &str, k: usize, actual: f64, magnitude: f64, estimate: f64, reference_estimate: f64| {
+        let relative = actual / magnitude;
+        worst = worst.max(relative);
+        eprintln!(
+            "{label} ω = {} {name}: error {:.4} %, estimated {:.4} % (reference ± {:.4} %)",
+            db.omega_rad_s[k],
+            100.0 * relative,
+            100.0 * estimate / magnitude,
+            100.0 * reference_estimate / magnitude
+        );
+        if actual > estimate + reference_estimate {
+            unbounded.push(format!(
+                "ω = {} {name}: error {actual:e} > estimate {estimate:e} + {reference_estimate:e}",
+                db.omega_rad_s[k]
+            ));
+        }
+    };
+    for (name, rows) in &entries {
+        let values: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+        let scales: Vec<f64> = rows.iter().map(|r| r[4]).collect();
+        for (k, keep) in significant(&values, &scales).into_iter().enumerate() {
+            if keep {
+                let r = rows[k];
+                check(name, k, (r[0] - r[1]).abs(), r[1].abs(), r[2], r[3]);
+            }
         }
     }
-    eprintln!("largest difference of the default resolution from the refined reference: {worst:e}");
+    for (name, rows) in &forces {
+        let values: Vec<f64> = rows.iter().map(|r| r.1.norm()).collect();
+        let scales: Vec<f64> = values.clone();
+        for (k, keep) in significant(&values, &scales).into_iter().enumerate() {
+            if keep {
+                let r = rows[k];
+                check(name, k, (r.0 - r.1).norm(), r.1.norm(), r.2, r.3);
+            }
+        }
+    }
+    (worst, unbounded)
+}
+
+#[test]
+fn default_resolution_is_within_half_a_percent_and_its_error_estimate_bounds_the_error() {
+    // The default (Richardson from the levels h, h/2, h/4 with the observed order per entry)
+    // against an independent, much finer reference: the same extrapolation from the levels h/4,
+    // h/8, h/16 (3936 panels). Every entry larger than 1 % of its largest magnitude over the
+    // frequencies must be within 0.5 % (the documented accuracy), and within the reported
+    // error estimate plus the reference's own. The high-frequency end, where the panels per
+    // wavelength are fewest: the shipped two-wall section (mesh sized for its 8 rad/s) and an
+    // asymmetric one, whose heave–pitch damping passes through zero near 6.5 rad/s (an entry at
+    // 3.5 % of its largest magnitude there).
+    for (label, section, frequencies) in [
+        ("two-wall", two_wall(0.2, 0.2), vec![2.5, 5.0, 8.0]),
+        ("asymmetric", two_wall(0.25, 0.15), vec![5.0, 6.5, 8.0]),
+    ] {
+        let m = model(section.clone(), &frequencies, None);
+        let (db, error) = m.database_with_error(&frequencies).expect("solves");
+        let error = error.expect("Richardson gives an estimate");
+        let mut fine = m.clone();
+        fine.mesh.subdivisions = 4;
+        let (reference, reference_error) = fine.database_with_error(&frequencies).expect("solves");
+        let reference_error = reference_error.expect("an estimate");
+        let (worst, unbounded) = compare_with_reference(label, &db, &error, &reference, &reference_error);
+        eprintln!("{label}: largest error of a significant entry {:.3} %", 100.0 * worst);
+        assert!(worst < 0.005, "{label}: {worst:e}");
+        assert!(
+            unbounded.is_empty(),
+            "{label}: the estimate does not bound the error: {unbounded:#?}"
+        );
+        let notes = &db.metadata.notes;
+        assert!(
+            notes
+                .iter()
+                .any(|(key, value)| key == "discretization_error" && value.contains('%')),
+            "{notes:?}"
+        );
+    }
+}
+
+#[test]
+fn error_estimate_bounds_the_error_against_eigenfunction_matching() {
+    // Independent of the BEM: the heaving barge in deep water at 8.5 and 10 rad/s (the
+    // matching series' own change from 40 to 80 modes bounds its error).
+    let (beam, draft) = (0.4, 0.1);
+    let frequencies = [8.5, 10.0];
+    let m = model(barge(beam, draft, DEPTH), &frequencies, None);
+    let (db, error) = m.database_with_error(&frequencies).expect("solves");
+    let error = error.expect("an estimate");
+    for (k, &omega) in frequencies.iter().enumerate() {
+        let (a_ref, b_ref) = barge_heave_by_eigenfunction_matching(0.5 * beam, draft, DEPTH, omega, 80);
+        let (a_coarse, b_coarse) = barge_heave_by_eigenfunction_matching(0.5 * beam, draft, DEPTH, omega, 40);
+        for (name, value, estimate, reference, reference_uncertainty) in [
+            (
+                "A33",
+                db.added_mass[k][(1, 1)],
+                error.added_mass[k][(1, 1)],
+                a_ref,
+                (a_ref - a_coarse).abs(),
+            ),
+            (
+                "B33",
+                db.radiation_damping[k][(1, 1)],
+                error.radiation_damping[k][(1, 1)],
+                b_ref,
+                (b_ref - b_coarse).abs(),
+            ),
+        ] {
+            let actual = (value - reference).abs();
+            eprintln!(
+                "ω = {omega} {name}: BEM {value:.4} vs matching {reference:.4}: error {:.3} %, estimated {:.3} % + matching ± {:.3} %",
+                100.0 * actual / reference.abs(),
+                100.0 * estimate / reference.abs(),
+                100.0 * reference_uncertainty / reference.abs()
+            );
+            assert!(actual <= estimate + 2.0 * reference_uncertainty, "{name} at {omega}");
+            assert!(actual / reference.abs() < 0.005 + 2.0 * reference_uncertainty / reference.abs());
+        }
+    }
+}
+
+/// The shipped two-wall section (cases/two_wall_owc.toml) and the BBDB section
+/// (cases/bbdb_section.toml), with their case's shortest wavelength (8 rad/s).
+fn shipped_sections() -> Vec<(&'static str, Section)> {
+    vec![("two_wall_owc", two_wall(0.2, 0.2)), ("bbdb_section", bbdb_section())]
+}
+
+fn bbdb_section() -> Section {
+    let front = vec![
+        [-0.45, 0.1],
+        [-0.50, -0.05],
+        [-0.45, -0.35],
+        [0.45, -0.35],
+        [0.45, -0.30],
+        [-0.25, -0.30],
+        [-0.25, 0.1],
+        [-0.45, 0.1],
+    ];
+    let rear = vec![[0.25, -0.18], [0.30, -0.18], [0.30, 0.1], [0.25, 0.1], [0.25, -0.18]];
+    Section::new(&[front, rear], Some((-0.25, 0.25)), DEPTH, Path::new("test"), "bbdb").expect("valid")
+}
+
+/// The two-wall section with a vertex 1 mm below the waterline on the front wall's outer face
+/// (the same body: the vertex lies on the face, making a 1 mm edge).
+fn two_wall_with_a_tiny_edge() -> Section {
+    let front = vec![
+        [-0.29, -0.2],
+        [-0.25, -0.2],
+        [-0.25, 0.1],
+        [-0.29, 0.1],
+        [-0.29, -0.001],
+        [-0.29, -0.2],
+    ];
+    let rear = vec![[0.25, -0.2], [0.29, -0.2], [0.29, 0.1], [0.25, 0.1], [0.25, -0.2]];
+    Section::new(&[front, rear], Some((-0.25, 0.25)), DEPTH, Path::new("test"), "tiny").expect("valid")
+}
+
+#[test]
+fn work_estimate_gives_the_panel_count_of_every_level_before_meshing() {
+    let mut sections = shipped_sections();
+    sections.push(("asymmetric", two_wall(0.25, 0.15)));
+    sections.push(("barge", barge(0.4, 0.1, DEPTH)));
+    sections.push(("tiny edge", two_wall_with_a_tiny_edge()));
+    for (name, section) in sections {
+        let base = model(section.clone(), &[8.0], None).mesh;
+        for options in [
+            base,
+            MeshOptions {
+                minimum_panels_per_edge: 7,
+                panels_per_feature: 2.5,
+                exploit_symmetry: false,
+                ..base
+            },
+            MeshOptions {
+                richardson_extrapolation: false,
+                panel_size_m: 0.5 * base.panel_size_m,
+                ..base
+            },
+        ] {
+            let estimate = section::work_estimate(&section, &options, 200);
+            let built: Vec<usize> = options
+                .levels()
+                .iter()
+                .map(|level| Mesh::new(&section, level).panels.len())
+                .collect();
+            eprintln!(
+                "{name}: estimated {:?}, built {built:?}; {estimate:?}",
+                estimate.panels_per_level
+            );
+            assert_eq!(estimate.panels_per_level, built, "{name}");
+            let finest = Mesh::new(&section, options.levels().last().expect("a level"));
+            let symmetric = options.exploit_symmetry && section::bem::mirror_map(&finest).is_some();
+            assert_eq!(estimate.mirror_symmetric, symmetric, "{name}");
+            // At least the two N×N influence matrices of the finest level are held at once.
+            let n = *built.last().expect("a level") as f64;
+            assert!(estimate.peak_memory_bytes as f64 >= 16.0 * n * n, "{name}");
+        }
+    }
+}
+
+#[test]
+fn work_estimate_of_absurd_meshes_saturates_without_overflow() {
+    let section = two_wall(0.2, 0.2);
+    let base = model(section.clone(), &[8.0], None).mesh;
+    for options in [
+        MeshOptions {
+            panel_size_m: 1e-12,
+            body_panel_size_m: 1e-12,
+            ..base
+        },
+        MeshOptions {
+            truncation_distance_m: 1e9,
+            ..base
+        },
+        MeshOptions {
+            minimum_panels_per_edge: 1_000_000_000,
+            ..base
+        },
+        MeshOptions {
+            panels_per_feature: 1e300,
+            ..base
+        },
+    ] {
+        let estimate = section::work_estimate(&section, &options, usize::MAX);
+        eprintln!("{options:?}: {estimate:?}");
+        assert!(
+            estimate.panels_per_level.iter().all(|&n| n > 10_000_000),
+            "{estimate:?}"
+        );
+        assert!(estimate.peak_memory_bytes > 1 << 40, "{estimate:?}");
+        assert!(estimate.total_flops.is_finite() || estimate.total_flops == f64::INFINITY);
+        assert!(estimate.total_flops > 1e18);
+    }
+}
+
+#[test]
+fn a_tiny_edge_refines_only_its_neighbourhood() {
+    // A vertex 1 mm below the waterline used to make the whole hull 1 mm fine; now the 1 mm edge
+    // costs a few panels, and the coefficients are those of the same body without the vertex,
+    // within the 0.5 % accuracy.
+    let frequencies = [3.0, 5.5, 8.0];
+    let plain = model(two_wall(0.2, 0.2), &frequencies, None);
+    let tiny = model(two_wall_with_a_tiny_edge(), &frequencies, None);
+    let (plain_panels, tiny_panels) = (plain.build_mesh().panels.len(), tiny.build_mesh().panels.len());
+    eprintln!("panels: {plain_panels} without the vertex, {tiny_panels} with it");
+    assert!(tiny_panels <= plain_panels + 30, "{tiny_panels} vs {plain_panels}");
+    // The old rule (the smallest feature's size on the whole body), for the record.
+    let old_rule = MeshOptions {
+        body_panel_size_m: tiny.mesh.body_panel_size_m.min(tiny.section.smallest_feature_m()),
+        ..tiny.mesh
+    };
+    let old = section::work_estimate(&tiny.section, &old_rule, 200);
+    eprintln!(
+        "the old global rule: {:?} panels, {:.2e} bytes; now {:?} panels, {:.2e} bytes",
+        old.panels_per_level,
+        old.peak_memory_bytes as f64,
+        tiny.work_estimate(200).panels_per_level,
+        tiny.work_estimate(200).peak_memory_bytes as f64
+    );
+    let (a, _) = plain.database_with_error(&frequencies).expect("solves");
+    let (b, _) = tiny.database_with_error(&frequencies).expect("solves");
+    let mut worst: f64 = 0.0;
+    for (k, omega) in frequencies.iter().enumerate() {
+        for i in 0..4 {
+            for j in 0..4 {
+                for (name, x, y) in [
+                    ("A", &a.added_mass[k], &b.added_mass[k]),
+                    ("B", &a.radiation_damping[k], &b.radiation_damping[k]),
+                ] {
+                    let scale = (x[(i, i)] * x[(j, j)]).abs().sqrt();
+                    let difference = (x[(i, j)] - y[(i, j)]).abs() / scale;
+                    assert!(difference < 5e-3, "ω = {omega} {name}[{i},{j}]: {difference:e}");
+                    worst = worst.max(difference);
+                }
+            }
+            let difference = (a.excitation[k][i] - b.excitation[k][i]).norm() / a.excitation[k][i].norm();
+            assert!(difference < 5e-3, "ω = {omega} X[{i}]: {difference:e}");
+            worst = worst.max(difference);
+        }
+    }
+    eprintln!("largest difference with and without the vertex: {worst:e}");
+}
+
+#[test]
+fn geometry_errors_name_the_file_and_the_full_field() {
+    // A piece crossing the still water level four times (a W-shaped bottom poking up through it).
+    let w = vec![
+        [-0.3, -0.2],
+        [0.3, -0.2],
+        [0.3, 0.1],
+        [0.1, 0.1],
+        [0.0, -0.1],
+        [-0.1, 0.1],
+        [-0.3, 0.1],
+        [-0.3, -0.2],
+    ];
+    let message = Section::new(&[w], None, DEPTH, Path::new("cases/w.toml"), "hydrodynamics.polygons")
+        .expect_err("four crossings")
+        .to_string();
+    eprintln!("{message}");
+    assert!(message.contains("cases/w.toml"), "{message}");
+    assert!(message.contains("hydrodynamics.polygons.pieces[0]"), "{message}");
+    assert!(message.contains("4 times"), "{message}");
+    // Numbers print compactly: a vertex at z = −1e300 m.
+    let deep = vec![[-0.3, -1e300], [0.3, -0.2], [0.3, 0.1], [-0.3, 0.1], [-0.3, -1e300]];
+    let message = Section::new(
+        &[deep],
+        None,
+        DEPTH,
+        Path::new("cases/deep.toml"),
+        "hydrodynamics.polygons",
+    )
+    .expect_err("below the seabed")
+    .to_string();
+    eprintln!("{message}");
+    assert!(message.contains("cases/deep.toml") && message.contains("hydrodynamics.polygons.pieces[0]"));
+    assert!(message.contains("-1e300") && message.len() < 300, "{message}");
 }
 
 fn barge(beam: f64, draft: f64, depth: f64) -> Section {
@@ -489,4 +855,75 @@ fn hull_with_a_fully_submerged_piece_satisfies_reciprocity_and_the_energy_identi
     let db = model(section, &frequencies, None).database(&frequencies);
     let (worst_symmetry, worst_energy) = assert_reciprocity_and_energy_identity(&db);
     eprintln!("submerged plate: largest asymmetry {worst_symmetry:e}, largest energy-identity error {worst_energy:e}");
+}
+
+#[test]
+#[ignore = "experiment"]
+fn experiment_levels() {
+    use std::io::Write;
+    let bbdb = {
+        let front = vec![
+            [-0.45, 0.1],
+            [-0.50, -0.05],
+            [-0.45, -0.35],
+            [0.45, -0.35],
+            [0.45, -0.30],
+            [-0.25, -0.30],
+            [-0.25, 0.1],
+            [-0.45, 0.1],
+        ];
+        let rear = vec![[0.25, -0.18], [0.30, -0.18], [0.30, 0.1], [0.25, 0.1], [0.25, -0.18]];
+        Section::new(&[front, rear], Some((-0.25, 0.25)), DEPTH, Path::new("test"), "bbdb").expect("valid")
+    };
+    let cases: Vec<(&str, Section, Vec<f64>, f64)> = vec![
+        ("sym", two_wall(0.2, 0.2), vec![2.5, 4.0, 5.0, 6.5, 8.0], 8.0),
+        ("asym", two_wall(0.25, 0.15), vec![2.5, 4.0, 5.0, 6.5, 8.0], 8.0),
+        ("sym10", two_wall(0.2, 0.2), vec![8.0, 9.0, 10.0], 10.0),
+        ("bbdb", bbdb, vec![2.0, 4.5, 8.0], 8.0),
+    ];
+    let max_level: usize = std::env::var("MAX_LEVEL")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(16);
+    let coarse = std::env::var("FAMILY").is_ok_and(|f| f == "coarse");
+    let mut out = std::fs::File::create(if coarse {
+        "/tmp/levels_coarse.jsonl"
+    } else {
+        "/tmp/levels.jsonl"
+    })
+    .expect("file");
+    for (name, section, omegas, omega_max) in cases {
+        let mut m = model(section, &[omega_max], None);
+        m.mesh.richardson_extrapolation = false;
+        if coarse {
+            m.mesh.panel_size_m *= 2.0;
+            m.mesh.body_panel_size_m *= 2.0;
+            m.mesh.panels_per_feature *= 0.5;
+            m.mesh.minimum_panels_per_edge = 2;
+        }
+        let mut s = 1;
+        while s <= max_level {
+            m.mesh.subdivisions = s;
+            let start = std::time::Instant::now();
+            let db = m.database(&omegas);
+            let panels = m.build_mesh().panels.len();
+            for (k, &omega) in omegas.iter().enumerate() {
+                let a: Vec<f64> = db.added_mass[k].iter().copied().collect();
+                let b: Vec<f64> = db.radiation_damping[k].iter().copied().collect();
+                let xp: Vec<[f64; 2]> = db.excitation[k].iter().map(|x| [x.re, x.im]).collect();
+                let xn: Vec<[f64; 2]> = db.excitation_towards_negative_x.as_ref().unwrap()[k]
+                    .iter()
+                    .map(|x| [x.re, x.im])
+                    .collect();
+                writeln!(
+                    out,
+                    "{{\"case\":\"{name}\",\"s\":{s},\"panels\":{panels},\"omega\":{omega},\"A\":{a:?},\"B\":{b:?},\"Xp\":{xp:?},\"Xn\":{xn:?}}}"
+                )
+                .unwrap();
+            }
+            out.flush().unwrap();
+            eprintln!("{name} s={s} panels={panels} {:.2?}", start.elapsed());
+            s *= 2;
+        }
+    }
 }

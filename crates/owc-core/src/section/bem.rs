@@ -18,6 +18,7 @@ use num_complex::Complex64;
 use rayon::prelude::*;
 
 use super::geometry::{Point, Section};
+use crate::error::{Error, Number, Result};
 use crate::waves;
 
 /// Role of a panel.
@@ -35,9 +36,11 @@ pub enum PanelKind {
     TruncationRight,
 }
 
-/// Observed order of convergence of the panel method at the sections' sharp corners
-/// (errors fall by 2^1.5–2^1.8 per halving; docs/SECTION_SOLVER.md): the Richardson exponent.
-pub const RICHARDSON_ORDER: f64 = 1.5;
+/// Order of convergence of the panel method on the graded meshes, as measured between the
+/// levels h/4, h/8, h/16 (median 1.86–1.89 over four sections; docs/SECTION_SOLVER.md): the
+/// Richardson exponent where an entry's own observed order is not meaningful
+/// ([`super::richardson`]).
+pub const RICHARDSON_ORDER: f64 = 1.9;
 
 /// A straight boundary panel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,7 +74,8 @@ impl Panel {
 pub struct MeshOptions {
     /// Target panel size on the free surface and the truncation boundaries, m.
     pub panel_size_m: f64,
-    /// Target panel size on the hull and the chamber lid, m.
+    /// Largest panel size on the hull and the chamber lid, m (near small features the panels
+    /// are smaller: `panels_per_feature`).
     pub body_panel_size_m: f64,
     /// Distance from the body to each truncation boundary, m.
     pub truncation_distance_m: f64,
@@ -79,8 +83,15 @@ pub struct MeshOptions {
     pub minimum_panels_per_edge: usize,
     /// Grading exponent q of the panels towards the ends of hull, lid and free-surface edges.
     pub grading: f64,
-    /// Solve on this mesh and on one with every panel halved, and extrapolate (Richardson, order
-    /// [`RICHARDSON_ORDER`]).
+    /// Panels across each local feature of an edge (its own length, the wall thickness or gap it
+    /// faces), and no end panel larger than a neighbouring edge's feature size (the local
+    /// grading rule, docs/SECTION_SOLVER.md).
+    pub panels_per_feature: f64,
+    /// Every panel of the base mesh split into this many (1: the base mesh; [`Self::refined`]
+    /// doubles it, so successive levels are nested).
+    pub subdivisions: usize,
+    /// Solve on this mesh and on the ones with every panel halved and quartered, and extrapolate
+    /// (Richardson with the observed order per entry, docs/SECTION_SOLVER.md).
     pub richardson_extrapolation: bool,
     /// Split a mirror-symmetric mesh into even and odd half-size systems (same answer, a quarter
     /// of the LU work).
@@ -96,116 +107,258 @@ pub struct Mesh {
     pub water_depth_m: f64,
 }
 
-fn split(start: Point, end: Point, count: usize, grading: f64, kind: PanelKind, out: &mut Vec<Panel>) {
+/// The node of `count` panels graded with exponent q at parameter u = i / count.
+fn graded_point(start: Point, end: Point, u: f64, grading: f64) -> Point {
     // Grading exponent q ≥ 1 clusters panels at both ends (corners, where the flow is singular):
     // s = ½ (2u)^q on the first half, mirrored on the second; q = 1 is uniform.
-    let at = |u: f64| {
-        let s = if u <= 0.5 {
-            0.5 * (2.0 * u).powf(grading)
-        } else {
-            1.0 - 0.5 * (2.0 * (1.0 - u)).powf(grading)
-        };
-        [start[0] + s * (end[0] - start[0]), start[1] + s * (end[1] - start[1])]
+    let s = if u <= 0.5 {
+        0.5 * (2.0 * u).powf(grading)
+    } else {
+        1.0 - 0.5 * (2.0 * (1.0 - u)).powf(grading)
     };
-    for i in 0..count {
-        out.push(Panel {
-            start: at(i as f64 / count as f64),
-            end: at((i + 1) as f64 / count as f64),
-            kind,
-        });
-    }
+    [start[0] + s * (end[0] - start[0]), start[1] + s * (end[1] - start[1])]
 }
 
+/// One straight edge of the fluid boundary and its panel count (before any allocation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannedEdge {
+    /// First end, m.
+    pub start: Point,
+    /// Second end, m.
+    pub end: Point,
+    /// What boundary it belongs to.
+    pub kind: PanelKind,
+    /// Whether its panels are graded towards both ends.
+    pub graded: bool,
+    /// Panels on it (saturating: absurd options give `usize::MAX`, never an overflow).
+    pub panels: usize,
+}
+
+/// Closest distance from p to the segment ab, m.
+fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
+    let (ab, ap) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+    let length2 = ab[0] * ab[0] + ab[1] * ab[1];
+    let t = if length2 > 0.0 {
+        ((ap[0] * ab[0] + ap[1] * ab[1]) / length2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (ap[0] - t * ab[0]).hypot(ap[1] - t * ab[1])
+}
+
+/// Points along an edge at which the gap it faces is measured.
+const FACING_SAMPLES: usize = 16;
+
 impl MeshOptions {
-    /// The same mesh with every panel halved.
+    /// The same mesh with every panel halved (nested: every node of this mesh is a node of the
+    /// refined one).
     pub fn refined(&self) -> MeshOptions {
         MeshOptions {
-            panel_size_m: 0.5 * self.panel_size_m,
-            body_panel_size_m: 0.5 * self.body_panel_size_m,
-            minimum_panels_per_edge: 2 * self.minimum_panels_per_edge,
+            subdivisions: self.subdivisions.saturating_mul(2),
             richardson_extrapolation: false,
             ..*self
         }
     }
+
+    /// The mesh levels [`crate::section::SectionModel::database`] solves on: this mesh alone, or
+    /// with Richardson extrapolation this mesh, the one with every panel halved and the one with
+    /// every panel quartered.
+    pub fn levels(&self) -> Vec<MeshOptions> {
+        let base = MeshOptions {
+            richardson_extrapolation: false,
+            ..*self
+        };
+        if self.richardson_extrapolation {
+            let fine = base.refined();
+            vec![base, fine, fine.refined()]
+        } else {
+            vec![base]
+        }
+    }
 }
 
-impl Mesh {
-    /// Meshes the fluid boundary of a section: left truncation (down), right truncation (up),
-    /// then the still water level from right to left with detours around the pieces.
-    pub fn new(section: &Section, options: &MeshOptions) -> Mesh {
-        let h = section.water_depth_m;
-        let (x_min, x_max) = section.x_range();
-        let (x_left, x_right) = (
-            x_min - options.truncation_distance_m,
-            x_max + options.truncation_distance_m,
-        );
-        let count = |a: Point, b: Point, graded: bool, kind: PanelKind| {
-            let size = match kind {
-                PanelKind::Hull | PanelKind::Lid => options.body_panel_size_m,
-                _ => options.panel_size_m,
-            };
-            let length = (b[0] - a[0]).hypot(b[1] - a[1]);
-            // Graded edges have middle panels q times longer than the mean.
-            let factor = if graded { options.grading } else { 1.0 };
-            let count = ((factor * length / size).ceil() as usize).max(options.minimum_panels_per_edge);
-            // An edge that is its own mirror image (x → −x) gets an even count, so that no panel
-            // straddles x = 0 and a symmetric section has a mirror-symmetric mesh.
-            let self_mirrored = (a[0] + b[0]).abs() < 1e-12 * (1.0 + a[0].abs()) && (a[1] - b[1]).abs() < 1e-12;
-            if self_mirrored {
-                count + count % 2
-            } else {
-                count
-            }
-        };
-        let mut panels = Vec::new();
-        let edge = |a: Point, b: Point, graded: bool, kind: PanelKind, panels: &mut Vec<Panel>| {
-            split(
-                a,
-                b,
-                count(a, b, graded, kind),
-                if graded { options.grading } else { 1.0 },
-                kind,
-                panels,
-            );
-        };
-        edge(
-            [x_left, 0.0],
-            [x_left, -h],
-            false,
-            PanelKind::TruncationLeft,
-            &mut panels,
-        );
-        edge(
-            [x_right, -h],
-            [x_right, 0.0],
-            false,
-            PanelKind::TruncationRight,
-            &mut panels,
-        );
-        let lines = section.waterlines();
-        let mut x = x_right;
-        for (p, line) in lines.iter().rev() {
-            let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs() + b.abs());
-            let is_lid = matches!(section.chamber, Some((s, e)) if close(s, line.end_x_m) && close(e, x));
-            let kind = if is_lid { PanelKind::Lid } else { PanelKind::FreeSurface };
-            edge([x, 0.0], [line.end_x_m, 0.0], true, kind, &mut panels);
-            for w in section.wetted_chain(*p).windows(2) {
-                edge(w[0], w[1], true, PanelKind::Hull, &mut panels);
-            }
-            x = line.start_x_m;
+/// The edges of the fluid boundary of `section` in the order [`Mesh::new`] meshes them, with
+/// their panel counts: left truncation (down), right truncation (up), the still water level from
+/// right to left with detours around the pieces, then the fully submerged pieces. Nothing is
+/// allocated per panel, so this is how the work of a mesh is known before it is built.
+///
+/// Panel size of an edge (the local grading rule): its feature length ℓ is the smaller of its
+/// own length and the gap it faces (the nearest boundary that is closer to a point of the edge
+/// than the edge's own ends are: a wall's thickness, the water between two pieces), and its
+/// middle panels are at most min(cap, ℓ / panels_per_feature), cap the far-field size (free
+/// surface) or the body size (hull, lid). Its end panels — ½(2/n)^q of its length for n panels
+/// graded with exponent q — are at most the feature size of the edge they meet, so a tiny edge
+/// refines only the ends of its neighbours, by a count that grows as √(L/ℓ) for q = 2.
+pub fn plan_edges(section: &Section, options: &MeshOptions) -> Vec<PlannedEdge> {
+    let h = section.water_depth_m;
+    let (x_min, x_max) = section.x_range();
+    let (x_left, x_right) = (
+        x_min - options.truncation_distance_m,
+        x_max + options.truncation_distance_m,
+    );
+    // Loops of (start, end, kind, graded): the outer boundary, then each submerged piece.
+    let mut loops: Vec<Vec<(Point, Point, PanelKind, bool)>> = Vec::new();
+    let mut outer = vec![
+        ([x_left, 0.0], [x_left, -h], PanelKind::TruncationLeft, false),
+        ([x_right, -h], [x_right, 0.0], PanelKind::TruncationRight, false),
+    ];
+    let lines = section.waterlines();
+    let mut x = x_right;
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs() + b.abs());
+    for (p, line) in lines.iter().rev() {
+        let is_lid = matches!(section.chamber, Some((s, e)) if close(s, line.end_x_m) && close(e, x));
+        let kind = if is_lid { PanelKind::Lid } else { PanelKind::FreeSurface };
+        outer.push(([x, 0.0], [line.end_x_m, 0.0], kind, true));
+        for w in section.wetted_chain(*p).windows(2) {
+            outer.push((w[0], w[1], PanelKind::Hull, true));
         }
-        edge([x, 0.0], [x_left, 0.0], true, PanelKind::FreeSurface, &mut panels);
-        for p in 0..section.pieces.len() {
-            if section.waterline(p).ok().flatten().is_none() {
-                for w in section.wetted_chain(p).windows(2) {
-                    edge(w[0], w[1], true, PanelKind::Hull, &mut panels);
+        x = line.start_x_m;
+    }
+    outer.push(([x, 0.0], [x_left, 0.0], PanelKind::FreeSurface, true));
+    loops.push(outer);
+    for p in 0..section.pieces.len() {
+        if section.waterline(p).ok().flatten().is_none() {
+            let chain = section.wetted_chain(p);
+            loops.push(chain.windows(2).map(|w| (w[0], w[1], PanelKind::Hull, true)).collect());
+        }
+    }
+    // Every edge with its loop and position, for neighbours and facing gaps.
+    let edges: Vec<(usize, usize)> = loops
+        .iter()
+        .enumerate()
+        .flat_map(|(l, edges)| (0..edges.len()).map(move |i| (l, i)))
+        .collect();
+    let get = |(l, i): (usize, usize)| loops[l][i];
+    let is_truncation = |kind: PanelKind| matches!(kind, PanelKind::TruncationLeft | PanelKind::TruncationRight);
+    let neighbours = |(l, i): (usize, usize)| {
+        let n = loops[l].len();
+        [(l, (i + n - 1) % n), (l, (i + 1) % n)]
+    };
+    let length = |(a, b, _, _): (Point, Point, PanelKind, bool)| (b[0] - a[0]).hypot(b[1] - a[1]);
+    // The gap edge e faces: the nearest other (non-truncation, non-adjacent) edge at a sample
+    // point of e that is closer than e's own nearer end (so a corner is not a gap).
+    let facing_gap = |e: (usize, usize)| -> f64 {
+        let (a, b, kind, _) = get(e);
+        if is_truncation(kind) {
+            return f64::INFINITY;
+        }
+        let adjacent = neighbours(e);
+        let l = length(get(e));
+        let mut gap = f64::INFINITY;
+        for s in 0..FACING_SAMPLES {
+            let u = (s as f64 + 0.5) / FACING_SAMPLES as f64;
+            let x = [a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])];
+            let to_end = u.min(1.0 - u) * l;
+            for &f in &edges {
+                let (c, d, other_kind, _) = get(f);
+                if f == e || adjacent.contains(&f) || is_truncation(other_kind) {
+                    continue;
+                }
+                let distance = point_segment_distance(x, c, d);
+                if distance < to_end {
+                    gap = gap.min(distance);
                 }
             }
         }
-        Mesh {
-            panels,
-            water_depth_m: h,
+        gap
+    };
+    // Middle panel size of every edge, m.
+    let feature_size = |e: (usize, usize)| -> f64 {
+        let edge = get(e);
+        let cap = match edge.2 {
+            PanelKind::Hull | PanelKind::Lid => options.body_panel_size_m,
+            _ => options.panel_size_m,
+        };
+        if is_truncation(edge.2) {
+            cap
+        } else {
+            cap.min(length(edge).min(facing_gap(e)) / options.panels_per_feature)
         }
+    };
+    let sizes: Vec<f64> = edges.iter().map(|&e| feature_size(e)).collect();
+    let index_of = |e: (usize, usize)| edges.iter().position(|&f| f == e).unwrap_or(0);
+    let subdivisions = options.subdivisions.max(1) as f64;
+    edges
+        .iter()
+        .enumerate()
+        .map(|(k, &e)| {
+            let (start, end, kind, graded) = get(e);
+            let l = length(get(e));
+            let q = if graded { options.grading } else { 1.0 };
+            // Graded edges have middle panels q times longer than the mean.
+            let mut base = (q * l / sizes[k]).ceil();
+            // End panels (L/2)(2/n)^q no larger than the neighbours' feature size.
+            if graded {
+                for f in neighbours(e) {
+                    let size = sizes[index_of(f)];
+                    base = base.max((2.0 * (0.5 * l / size).powf(1.0 / q)).ceil());
+                }
+            }
+            let base = base.max(options.minimum_panels_per_edge as f64);
+            let mut count = base * subdivisions;
+            // An edge that is its own mirror image (x → −x) gets an even count, so that no panel
+            // straddles x = 0 and a symmetric section has a mirror-symmetric mesh.
+            let self_mirrored =
+                (start[0] + end[0]).abs() < 1e-12 * (1.0 + start[0].abs()) && (start[1] - end[1]).abs() < 1e-12;
+            if self_mirrored && count % 2.0 == 1.0 {
+                count += 1.0;
+            }
+            PlannedEdge {
+                start,
+                end,
+                kind,
+                graded,
+                // `as` saturates (and NaN, from meaningless options, gives 0 → the minimum).
+                panels: (count as usize).max(options.minimum_panels_per_edge.max(1)),
+            }
+        })
+        .collect()
+}
+
+impl Mesh {
+    /// Meshes the fluid boundary of a section ([`plan_edges`]).
+    ///
+    /// # Panics
+    /// When the panels cannot be allocated (absurd mesh options): check
+    /// [`crate::section::work_estimate`] first, or use [`Mesh::try_new`].
+    pub fn new(section: &Section, options: &MeshOptions) -> Mesh {
+        match Mesh::try_new(section, options) {
+            Ok(mesh) => mesh,
+            Err(error) => panic!("{error}"),
+        }
+    }
+
+    /// [`Mesh::new`], with an allocation failure returned as an error naming the section's file.
+    pub fn try_new(section: &Section, options: &MeshOptions) -> Result<Mesh> {
+        let plan = plan_edges(section, options);
+        let total = plan.iter().fold(0usize, |sum, e| sum.saturating_add(e.panels));
+        let mut panels = Vec::new();
+        panels.try_reserve_exact(total).map_err(|_| {
+            Error::invalid(
+                &section.origin,
+                section.field.clone(),
+                format!(
+                    "the mesh of {} panels cannot be allocated ({} bytes): coarsen the mesh options",
+                    Number(total as f64),
+                    Number(total as f64 * std::mem::size_of::<Panel>() as f64)
+                ),
+            )
+        })?;
+        for edge in &plan {
+            let q = if edge.graded { options.grading } else { 1.0 };
+            let count = edge.panels;
+            for i in 0..count {
+                panels.push(Panel {
+                    start: graded_point(edge.start, edge.end, i as f64 / count as f64, q),
+                    end: graded_point(edge.start, edge.end, (i + 1) as f64 / count as f64, q),
+                    kind: edge.kind,
+                });
+            }
+        }
+        Ok(Mesh {
+            panels,
+            water_depth_m: section.water_depth_m,
+        })
     }
 
     /// Indices of the panels of one kind.

@@ -1,9 +1,9 @@
 //! Cross-sections of floating OWCs: solid pieces (closed polygons, rigidly joined above water)
 //! and the chamber's internal free surface between two of them (PHYSICS.md §1, §3).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Number, Result};
 
 /// A point (x, z), m.
 pub type Point = [f64; 2];
@@ -17,6 +17,15 @@ pub struct Section {
     pub chamber: Option<(f64, f64)>,
     /// Water depth h, m.
     pub water_depth_m: f64,
+    /// The file the section was read from (named in messages).
+    pub origin: PathBuf,
+    /// The case field of the section, e.g. `hydrodynamics.polygons` (named in messages).
+    pub field: String,
+}
+
+/// A point as messages print it: `(x, z)` with compact numbers.
+fn point_text(p: Point) -> String {
+    format!("({}, {})", Number(p[0]), Number(p[1]))
 }
 
 /// Where a piece meets the still water level.
@@ -115,7 +124,7 @@ impl Section {
         let invalid = |what: String, rule: String| Error::invalid(origin, format!("{field}{what}"), rule);
         if closed_polygons.is_empty() {
             return Err(invalid(
-                String::new(),
+                ".pieces".into(),
                 "the section needs at least one solid piece".into(),
             ));
         }
@@ -135,9 +144,9 @@ impl Section {
                 return Err(invalid(
                     name,
                     format!(
-                        "open polygon: the last vertex {:?} must repeat the first {:?}",
-                        polygon[polygon.len() - 1],
-                        polygon[0]
+                        "open polygon: the last vertex {} must repeat the first {} (m)",
+                        point_text(polygon[polygon.len() - 1]),
+                        point_text(polygon[0])
                     ),
                 ));
             }
@@ -173,7 +182,9 @@ impl Section {
                 return Err(invalid(
                     name,
                     format!(
-                        "vertex {v:?} lies at or below the seabed z = −{water_depth_m} m: walls deeper than the water"
+                        "vertex {} lies at or below the seabed z = −{} m: walls deeper than the water",
+                        point_text(*v),
+                        Number(water_depth_m)
                     ),
                 ));
             }
@@ -186,6 +197,8 @@ impl Section {
             pieces,
             chamber,
             water_depth_m,
+            origin: origin.to_path_buf(),
+            field: field.to_string(),
         };
         let mut waterlines = Vec::new();
         for (p, piece) in section.pieces.iter().enumerate() {
@@ -204,7 +217,7 @@ impl Section {
         for pair in waterlines.windows(2) {
             if pair[1].0.start_x_m <= pair[0].0.end_x_m {
                 return Err(invalid(
-                    String::new(),
+                    ".pieces".into(),
                     format!(
                         "pieces {} and {} overlap at the still water level",
                         pair[0].1, pair[1].1
@@ -214,7 +227,7 @@ impl Section {
         }
         if waterlines.is_empty() {
             return Err(invalid(
-                String::new(),
+                ".pieces".into(),
                 "no piece pierces the still water level: the body cannot float".into(),
             ));
         }
@@ -222,7 +235,11 @@ impl Section {
             if !(start.is_finite() && end.is_finite() && end > start) {
                 return Err(invalid(
                     ".chamber_free_surface_m".into(),
-                    format!("a chamber with no free surface: [{start}, {end}] m must have end > start"),
+                    format!(
+                        "a chamber with no free surface: [{}, {}] m must have end > start",
+                        Number(start),
+                        Number(end)
+                    ),
                 ));
             }
             let scale = 1e-9 * (1.0 + start.abs() + end.abs());
@@ -233,10 +250,12 @@ impl Section {
                 return Err(invalid(
                     ".chamber_free_surface_m".into(),
                     format!(
-                        "[{start}, {end}] m must be exactly the free surface between two pieces' waterlines ({})",
+                        "[{}, {}] m must be exactly the free surface between two pieces' waterlines ({})",
+                        Number(start),
+                        Number(end),
                         waterlines
                             .iter()
-                            .map(|(w, _)| format!("[{}, {}]", w.start_x_m, w.end_x_m))
+                            .map(|(w, _)| format!("[{}, {}]", Number(w.start_x_m), Number(w.end_x_m)))
                             .collect::<Vec<_>>()
                             .join(", ")
                     ),
@@ -256,7 +275,7 @@ impl Section {
                     })
                 });
                 if crossing {
-                    return Err(invalid(String::new(), format!("pieces {p} and {q} intersect")));
+                    return Err(invalid(".pieces".into(), format!("pieces {p} and {q} intersect")));
                 }
                 // Pieces that touch leave no water between them at the contact (a sealed pocket,
                 // coincident panels); one inside the other is no fluid boundary at all.
@@ -274,13 +293,13 @@ impl Section {
                     .fold(f64::INFINITY, f64::min);
                 if gap <= 1e-9 * (1.0 + scale) {
                     return Err(invalid(
-                        String::new(),
+                        ".pieces".into(),
                         format!("pieces {p} and {q} touch: there must be water between the pieces of a section"),
                     ));
                 }
                 for (inner, outer, a, b) in [(other, piece, q, p), (piece, other, p, q)] {
                     if inside(inner[0], outer) {
-                        return Err(invalid(String::new(), format!("piece {a} lies inside piece {b}")));
+                        return Err(invalid(".pieces".into(), format!("piece {a} lies inside piece {b}")));
                     }
                 }
             }
@@ -309,8 +328,8 @@ impl Section {
                 end_x_m: crossings[0].max(crossings[1]),
             })),
             k => Err(Error::invalid(
-                "<section>",
-                format!("pieces[{p}]"),
+                &self.origin,
+                format!("{}.pieces[{p}]", self.field),
                 format!("crosses the still water level {k} times; a piece must cross it exactly twice"),
             )),
         }

@@ -5,7 +5,9 @@
 //! docs/SECTION_SOLVER.md.
 
 pub mod bem;
+pub mod estimate;
 pub mod geometry;
+pub mod richardson;
 pub mod solver;
 
 use nalgebra::{DMatrix, DVector};
@@ -13,16 +15,19 @@ use num_complex::Complex64;
 use rayon::prelude::*;
 
 use crate::dof::Dof;
+use crate::error::{Error, Number, Result};
 use crate::hydro::{HydroDatabase, TableMetadata};
 pub use bem::{Mesh, MeshOptions, PanelKind};
+pub use estimate::{work_estimate, WorkEstimate};
 pub use geometry::{Section, TwoWall};
+pub use richardson::ErrorEstimate;
 
 /// A(ω), B(ω), X(ω) towards +x and towards −x at one frequency.
 pub type Coefficients = (DMatrix<f64>, DMatrix<f64>, DVector<Complex64>, DVector<Complex64>);
 
 /// Default panels per shortest wavelength.
 pub const DEFAULT_PANELS_PER_WAVELENGTH: f64 = 40.0;
-/// Default panels across the smallest feature (wall thickness, edge, gap).
+/// Default panels across each local feature (edge length, wall thickness, gap).
 pub const DEFAULT_PANELS_PER_FEATURE: f64 = 1.0;
 /// Default fewest panels on a straight edge.
 pub const DEFAULT_MINIMUM_PANELS_PER_EDGE: usize = 4;
@@ -52,10 +57,13 @@ pub fn default_mesh_options(section: &Section, shortest_wavelength_m: f64) -> Me
     let far_field = shortest_wavelength_m / DEFAULT_PANELS_PER_WAVELENGTH;
     MeshOptions {
         panel_size_m: far_field,
-        body_panel_size_m: far_field.min(section.smallest_feature_m() / DEFAULT_PANELS_PER_FEATURE),
+        // Small features refine the mesh locally (bem::plan_edges), not the whole hull.
+        body_panel_size_m: far_field,
         truncation_distance_m: (0.5 * section.water_depth_m).max(0.25 * (x_max - x_min)),
         minimum_panels_per_edge: DEFAULT_MINIMUM_PANELS_PER_EDGE,
         grading: 2.0,
+        panels_per_feature: DEFAULT_PANELS_PER_FEATURE,
+        subdivisions: 1,
         richardson_extrapolation: true,
         exploit_symmetry: true,
     }
@@ -120,59 +128,96 @@ impl SectionModel {
         })
     }
 
+    /// The work of [`Self::database`] for `frequencies` frequencies, from the geometry and the
+    /// mesh options alone (nothing is built).
+    pub fn work_estimate(&self, frequencies: usize) -> WorkEstimate {
+        estimate::work_estimate(&self.section, &self.mesh, frequencies)
+    }
+
     /// Computes the database at the given frequencies (rad/s, increasing), in parallel over the
-    /// frequencies; with Richardson extrapolation, from this mesh and the one with halved panels.
+    /// frequencies; with Richardson extrapolation from three nested mesh levels (docs/SECTION_SOLVER.md).
+    ///
+    /// # Panics
+    /// When memory for the meshes runs out (absurd mesh options): check
+    /// [`Self::work_estimate`] first, or call [`Self::database_with_error`].
     pub fn database(&self, omega_rad_s: &[f64]) -> HydroDatabase {
-        let levels: Vec<MeshOptions> = if self.mesh.richardson_extrapolation {
-            vec![
-                MeshOptions {
-                    richardson_extrapolation: false,
-                    ..self.mesh
-                },
-                self.mesh.refined(),
-            ]
-        } else {
-            vec![self.mesh]
+        match self.database_with_error(omega_rad_s) {
+            Ok((database, _)) => database,
+            Err(error) => panic!("{error}"),
+        }
+    }
+
+    /// [`Self::database`] with the estimated discretization error of every entry (absolute,
+    /// same units and shape as A, B and X; `None` without Richardson extrapolation, where one
+    /// mesh level gives no estimate). The worst relative error is summarized in the database's
+    /// notes. Allocation failures of the per-panel and per-frequency buffers are errors naming
+    /// the section's file; the dense N×N matrices (faer `Mat`) are not fallible — the case
+    /// checker bounds them with [`Self::work_estimate`] first.
+    pub fn database_with_error(&self, omega_rad_s: &[f64]) -> Result<(HydroDatabase, Option<ErrorEstimate>)> {
+        let levels = self.mesh.levels();
+        let allocation_error = |what: &str, count: usize| {
+            Error::invalid(
+                &self.section.origin,
+                self.section.field.clone(),
+                format!("cannot allocate {what} ({} entries)", Number(count as f64)),
+            )
         };
-        let mut results = Vec::new();
+        let mut results: Vec<Vec<Coefficients>> = Vec::new();
+        results
+            .try_reserve_exact(levels.len())
+            .map_err(|_| allocation_error("the mesh levels", levels.len()))?;
         let mut panel_counts = Vec::new();
         for options in &levels {
-            let mesh = Mesh::new(&self.section, options);
+            let mesh = Mesh::try_new(&self.section, options)?;
             let solver = self.solver(&mesh);
             panel_counts.push(mesh.panels.len());
-            let per_frequency: Vec<Coefficients> = omega_rad_s
+            let mut per_frequency: Vec<Coefficients> = Vec::new();
+            per_frequency
+                .try_reserve_exact(omega_rad_s.len())
+                .map_err(|_| allocation_error("the coefficients of every frequency", omega_rad_s.len()))?;
+            omega_rad_s
                 .par_iter()
                 .map(|&omega| self.coefficients(&solver, omega))
-                .collect();
+                .collect_into_vec(&mut per_frequency);
             results.push(per_frequency);
         }
-        let combined: Vec<Coefficients> = match results.as_slice() {
-            [single] => single.clone(),
-            [coarse, fine] => {
-                let factor = 1.0 / (2f64.powf(bem::RICHARDSON_ORDER) - 1.0);
-                coarse
-                    .iter()
-                    .zip(fine)
-                    .map(|(c, f)| {
-                        (
-                            &f.0 + (&f.0 - &c.0) * factor,
-                            &f.1 + (&f.1 - &c.1) * factor,
-                            &f.2 + (&f.2 - &c.2) * Complex64::from(factor),
-                            &f.3 + (&f.3 - &c.3) * Complex64::from(factor),
-                        )
-                    })
-                    .collect()
+        let (combined, error) = match results.as_slice() {
+            [single] => (single.clone(), None),
+            [coarse, fine, finest] => {
+                let (values, error) = richardson::extrapolate(coarse, fine, finest);
+                (values, Some(error))
             }
-            _ => unreachable!("one or two mesh levels"),
+            _ => unreachable!("MeshOptions::levels gives one or three levels"),
         };
-        let resolution = if self.mesh.richardson_extrapolation {
+        let resolution = match panel_counts.as_slice() {
+            [single] => format!("{single} panels"),
+            counts => format!(
+                "Richardson-extrapolated from {} panels (observed order per entry)",
+                counts.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", ")
+            ),
+        };
+        let mut notes = vec![(
+            "source".into(),
             format!(
-                "Richardson-extrapolated from {} and {} panels",
-                panel_counts[0], panel_counts[1]
-            )
-        } else {
-            format!("{} panels", panel_counts[0])
-        };
+                "owc built-in 2D section solver, {resolution} (panel size {} m far, at most {} m on the body, {} per feature), width {} m",
+                Number(self.mesh.panel_size_m),
+                Number(self.mesh.body_panel_size_m),
+                Number(self.mesh.panels_per_feature),
+                Number(self.width_m)
+            ),
+        )];
+        if let Some(error) = &error {
+            let [a, b, x] = error.worst_relative_errors(&combined);
+            notes.push((
+                "discretization_error".into(),
+                format!(
+                    "estimated worst relative error of the entries above 1 % of their largest magnitude over the frequencies: A {:.2} %, B {:.2} %, X {:.2} %",
+                    100.0 * a,
+                    100.0 * b,
+                    100.0 * x
+                ),
+            ));
+        }
         let mut database = HydroDatabase {
             dofs: self.dofs(),
             omega_rad_s: omega_rad_s.to_vec(),
@@ -186,13 +231,7 @@ impl SectionModel {
                 water_depth_m: Some(self.section.water_depth_m),
                 water_density_kg_m3: Some(self.water_density_kg_m3),
                 gravity_m_s2: Some(self.gravity_m_s2),
-                notes: vec![(
-                    "source".into(),
-                    format!(
-                        "owc built-in 2D section solver, {resolution} (panel size {:.4} m far, {:.4} m on the body), width {} m",
-                        self.mesh.panel_size_m, self.mesh.body_panel_size_m, self.width_m
-                    ),
-                )],
+                notes,
             },
         };
         for (a, b, x_pos, x_neg) in combined {
@@ -203,7 +242,7 @@ impl SectionModel {
                 list.push(x_neg);
             }
         }
-        database
+        Ok((database, error))
     }
 
     /// The frequency-independent factorization of a mesh of this model (influence matrices,
