@@ -60,3 +60,102 @@ def test_capytaine_round_trip(dataset, tmp_path):
     from_file = owc_py.hydro_from_capytaine(path, piston="piston__Heave", symmetry_tolerance=0.2)
     np.testing.assert_allclose(from_file.excitation, db.excitation, rtol=1e-12)
     np.testing.assert_allclose(from_file.radiation_damping, db.radiation_damping, rtol=1e-12)
+
+
+def test_unmoved_rotation_centre_imports_capytaine_values_bit_for_bit(dataset):
+    """About the origin nothing is transformed: the database holds Capytaine's numbers exactly."""
+    db = owc_py.hydro_from_capytaine(dataset, piston="piston__Heave", symmetry_tolerance=0.2)
+    names = ["hull__Surge", "hull__Heave", "hull__Pitch", "piston__Heave"]
+    a = dataset["added_mass"].sel(influenced_dof=names, radiating_dof=names).transpose("omega", "influenced_dof", "radiating_dof")
+    b = dataset["radiation_damping"].sel(influenced_dof=names, radiating_dof=names).transpose("omega", "influenced_dof", "radiating_dof")
+    x = dataset["excitation_force"].sel(influenced_dof=names, wave_direction=0.0).transpose("omega", "influenced_dof")
+    np.testing.assert_array_equal(db.added_mass, a.values)
+    np.testing.assert_array_equal(db.radiation_damping, b.values)
+    np.testing.assert_array_equal(db.excitation, np.conj(x.values))
+
+
+@pytest.fixture(scope="module")
+def rotation_centre_datasets():
+    """The coarse OWC (hull + piston disc) solved three times, pitch about three points.
+
+    One BEMSolver serves all three: Capytaine's finite-depth Green function fits a Prony series
+    at randomized points (capytaine.tools.prony_decomposition, unseeded), cached per solver, so
+    separate solvers differ by ~1e-5 relative from run to run; within one solver the three runs
+    share the Green function and differ only by round-off."""
+    tool = load_tool()
+    hull, piston, _ = tool.build_bodies(n_theta=16, n_wall=4, n_bottom=2, n_disc_r=3)
+    solver = cpt.BEMSolver(method="direct")
+    out = {}
+    for centre in [(0.0, 0.0, 0.0), (0.0, 0.0, -0.25), (0.1, 0.0, -0.25)]:
+        moved = cpt.FloatingBody(
+            mesh=hull.mesh,
+            dofs=cpt.rigid_body_dofs(only=["Surge", "Heave", "Pitch"], rotation_center=centre),
+            center_of_mass=(0, 0, tool.Z_COG),
+            name="hull",
+        )
+        body = cpt.Multibody([moved, piston], name="owc")
+        test_matrix = xr.Dataset(coords={
+            "omega": [3.0, 4.5, 6.0],
+            "wave_direction": [0.0, math.pi],
+            "radiating_dof": list(body.dofs),
+            "water_depth": [0.75],
+            "rho": [1000.0],
+            "g": [9.81],
+        })
+        out[centre] = solver.fill_dataset(test_matrix, body, progress_bar=False, hydrostatics=False)
+    return out
+
+
+def _scaled_difference(a, b):
+    """max |a − b| / sqrt(s_i s_j), s_i the largest |diagonal| of b over frequencies."""
+    s = np.abs(np.diagonal(b, axis1=1, axis2=2)).max(axis=0)
+    return float((np.abs(a - b) / np.sqrt(np.outer(s, s))).max())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("centre", [(0.0, 0.0, -0.25), (0.1, 0.0, -0.25)])
+def test_rotation_centre_is_moved_to_the_reference_point(rotation_centre_datasets, centre):
+    """Pitch about (x, 0, z) imported = pitch about the origin, to round-off (PHYSICS §10).
+
+    The same mesh and Green function make the two BEM solves the same linear system with
+    different right-hand sides (the pitch normal velocity is linear in the centre), so after the
+    exact change of coordinates A, B, X agree to the LU round-off (measured ~1e-15 relative);
+    1e-10 leaves room for it and is 1e8 times below the correction itself."""
+    reference = rotation_centre_datasets[(0.0, 0.0, 0.0)]
+    moved = rotation_centre_datasets[centre]
+    assert moved["rotation_center"].sel(body="hull").values.tolist() == list(centre)
+    db0 = owc_py.hydro_from_capytaine(reference, piston="piston__Heave", symmetry_tolerance=0.2)
+    dbc = owc_py.hydro_from_capytaine(moved, piston="piston__Heave", symmetry_tolerance=0.2)
+    # The raw coefficients differ a lot (pitch–surge by more than its own size), so the
+    # comparison below tests the transformation, not a no-op.
+    raw0 = reference["added_mass"].sel(influenced_dof="hull__Pitch", radiating_dof="hull__Surge").values
+    rawc = moved["added_mass"].sel(influenced_dof="hull__Pitch", radiating_dof="hull__Surge").values
+    assert np.all(np.abs(rawc - raw0) > 0.5 * np.abs(raw0))
+    assert _scaled_difference(dbc.added_mass, db0.added_mass) < 1e-10
+    assert _scaled_difference(dbc.radiation_damping, db0.radiation_damping) < 1e-10
+    for x0, xc in [(db0.excitation, dbc.excitation), (db0.excitation_towards_negative_x, dbc.excitation_towards_negative_x)]:
+        scale = np.abs(x0).max(axis=0)
+        assert float((np.abs(xc - x0) / scale).max()) < 1e-10
+
+
+def test_netcdf4_and_netcdf3_exports_read_back_exactly(dataset, tmp_path):
+    """Capytaine's own export: NetCDF4 (HDF5) where the netCDF4 package is installed (a test
+    requirement), complex values split along `complex` ("re", "im") by separate_complex_values;
+    and NetCDF3 as scipy writes it."""
+    direct = owc_py.hydro_from_capytaine(dataset, piston="piston__Heave", symmetry_tolerance=0.2)
+    netcdf4 = tmp_path / "owc4.nc"
+    cpt.export_dataset(str(netcdf4), dataset)
+    assert netcdf4.read_bytes()[:4] == b"\x89HDF"  # NetCDF4 is HDF5 inside
+    netcdf3 = tmp_path / "owc3.nc"
+    split = cpt.io.xarray.separate_complex_values(dataset)
+    split["radiating_dof"] = split["radiating_dof"].astype(str)
+    split["influenced_dof"] = split["influenced_dof"].astype(str)
+    split.to_netcdf(netcdf3, engine="scipy", format="NETCDF3_64BIT")
+    assert netcdf3.read_bytes()[:3] == b"CDF"
+    for path in (netcdf4, netcdf3):
+        read = owc_py.hydro_from_capytaine(path, piston="piston__Heave", symmetry_tolerance=0.2)
+        np.testing.assert_array_equal(read.added_mass, direct.added_mass)
+        np.testing.assert_array_equal(read.radiation_damping, direct.radiation_damping)
+        np.testing.assert_array_equal(read.excitation, direct.excitation)
+        np.testing.assert_array_equal(read.excitation_towards_negative_x, direct.excitation_towards_negative_x)
+        assert read.water_depth == 0.75

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::hydro::HydroDatabase;
-use crate::{convert, errors};
+use crate::{convert, dict, errors};
 
 /// A floating-OWC case (docs/CASE_FORMAT.md), validated by the engine.
 #[pyclass(name = "Case", module = "owc_py._owc", frozen)]
@@ -39,7 +39,11 @@ impl Case {
 
     /// Validates a dict with the fields of a case file. Relative table paths are resolved
     /// against `base_dir` (default: the working directory). `hydrodynamics` gives the
-    /// coefficients as a HydroDatabase instead of a `[hydrodynamics]` source.
+    /// coefficients as a HydroDatabase instead of a `[hydrodynamics]` source. numpy arrays and
+    /// scalars are taken as lists and numbers. A value of the wrong kind (a bool or text where a
+    /// number is expected, a float for a count, …) raises TypeError; a wrong value (out of range,
+    /// wrong length, unknown or missing field, or an engine rule) ValueError; both name the full
+    /// field path, e.g. `body.mass_kg` or `hydrodynamics.polygons.pieces[0][2]`.
     #[staticmethod]
     #[pyo3(signature = (data, base_dir=None, hydrodynamics=None))]
     fn from_dict(
@@ -50,8 +54,7 @@ impl Case {
     ) -> PyResult<Self> {
         let base = base_dir.clone().unwrap_or_else(|| PathBuf::from("."));
         let path = base.join("<dict>");
-        let file: owc_core::case::CaseFile =
-            pythonize::depythonize(data).map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+        let file = dict::case_file(data).map_err(|fault| fault.into_py(&path.display().to_string()))?;
         let database = hydrodynamics.as_ref().map(|h| h.inner.clone());
         let inner = py
             .detach(|| owc_core::Case::from_case_file_with_database(file, &path, database))

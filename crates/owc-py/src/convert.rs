@@ -5,8 +5,9 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use owc_core::{Cell, Column};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBool, PyDict, PyString};
 
 /// Columns of rows as a dict {name: array}: numbers as float64 (NaN where the CSV is empty),
 /// counts as int64, text as a list of str.
@@ -91,4 +92,128 @@ pub fn matrix_to_numpy<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyA
         .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
         .collect();
     PyArray2::from_vec2(py, &data).unwrap_or_else(|_| PyArray2::zeros(py, [0, 0], false))
+}
+
+/// The element type an array argument must hold.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Element {
+    /// Real numbers (float64; integers convert).
+    Real,
+    /// Complex numbers (complex128; reals and integers convert).
+    Complex,
+}
+
+/// An array-like argument (numpy array, nested lists) as a contiguous numpy array, checked:
+/// numbers only (`TypeError` for bools, text, objects, or complex where real is expected), the
+/// expected shape, each axis named as in `shape` (`ValueError` saying expected and got), and
+/// every value finite (`ValueError` naming the first bad index). Messages start with `origin`.
+pub fn checked_array<'py>(
+    value: &Bound<'py, PyAny>,
+    origin: &str,
+    argument: &str,
+    element: Element,
+    shape: &[(&str, usize)],
+) -> PyResult<Bound<'py, PyAny>> {
+    let py = value.py();
+    let numpy = py.import("numpy")?;
+    let raw = numpy
+        .call_method1("asarray", (value,))
+        .map_err(|e| PyTypeError::new_err(format!("{origin}: `{argument}`: expected an array of numbers: {e}")))?;
+    let dtype = raw.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    let wrong_type = |what: String| PyTypeError::new_err(format!("{origin}: `{argument}`: {what}"));
+    match (kind.as_str(), element) {
+        ("i" | "u" | "f", _) | ("c", Element::Complex) => {}
+        ("b", _) => return Err(wrong_type("expected numbers, got booleans".into())),
+        ("c", Element::Real) => return Err(wrong_type("expected real numbers, got complex ones".into())),
+        _ => return Err(wrong_type(format!("expected an array of numbers, got dtype {dtype}"))),
+    }
+    let target = if element == Element::Real {
+        "float64"
+    } else {
+        "complex128"
+    };
+    let array = numpy.call_method1("ascontiguousarray", (raw, target))?;
+    let got: Vec<usize> = array.getattr("shape")?.extract()?;
+    let expected: Vec<usize> = shape.iter().map(|(_, n)| *n).collect();
+    if got != expected {
+        let names: Vec<&str> = shape.iter().map(|(name, _)| *name).collect();
+        let sizes: Vec<String> = expected.iter().map(|n| n.to_string()).collect();
+        let got: Vec<String> = got.iter().map(|n| n.to_string()).collect();
+        return Err(PyValueError::new_err(format!(
+            "{origin}: `{argument}`: expected shape ({}) = ({}), got ({})",
+            names.join(", "),
+            sizes.join(", "),
+            got.join(", ")
+        )));
+    }
+    let finite = numpy.call_method1("isfinite", (&array,))?;
+    if !finite.call_method0("all")?.is_truthy()? {
+        let bad = numpy.call_method1("argwhere", (finite.call_method0("__invert__")?,))?;
+        let index: Vec<usize> = bad.get_item(0)?.call_method0("tolist")?.extract()?;
+        let value = array.get_item(pyo3::types::PyTuple::new(py, &index)?)?;
+        let index: Vec<String> = index.iter().map(|i| i.to_string()).collect();
+        return Err(PyValueError::new_err(format!(
+            "{origin}: `{argument}`[{}] = {}: every value must be finite",
+            index.join(", "),
+            value.str()?
+        )));
+    }
+    Ok(array)
+}
+
+/// True for a Python or numpy bool (which Python would silently take as 0 or 1).
+pub fn is_bool(value: &Bound<'_, PyAny>) -> PyResult<bool> {
+    if value.is_instance_of::<PyBool>() {
+        return Ok(true);
+    }
+    let numpy_bool = value.py().import("numpy")?.getattr("bool_")?;
+    value.is_instance(&numpy_bool)
+}
+
+/// An optional number argument: `TypeError` for a bool, text or other non-number.
+pub fn optional_number(value: Option<&Bound<'_, PyAny>>, origin: &str, argument: &str) -> PyResult<Option<f64>> {
+    let Some(value) = value.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let type_name = || value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+    if is_bool(value)? || value.is_instance_of::<PyString>() {
+        return Err(PyTypeError::new_err(format!(
+            "{origin}: `{argument}`: expected a number, got {} {}",
+            type_name(),
+            value.repr()?
+        )));
+    }
+    value.extract::<f64>().map(Some).map_err(|e| {
+        if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(value.py()) {
+            PyValueError::new_err(format!(
+                "{origin}: `{argument}`: {} is too large for a float",
+                value.repr().map(|r| r.to_string()).unwrap_or_default()
+            ))
+        } else {
+            PyTypeError::new_err(format!(
+                "{origin}: `{argument}`: expected a number, got {}",
+                type_name()
+            ))
+        }
+    })
+}
+
+/// A required number that must be finite and > 0 (or ≥ 0 with `allow_zero`), with its unit.
+pub fn positive(value: f64, origin: &str, argument: &str, unit: &str, allow_zero: bool) -> PyResult<f64> {
+    let ok = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
+    if ok {
+        Ok(value)
+    } else {
+        let rule = if allow_zero {
+            "finite and ≥ 0"
+        } else {
+            "finite and > 0"
+        };
+        Err(PyValueError::new_err(format!(
+            "{origin}: `{argument}` must be {rule}{}{unit}, got {}",
+            if unit.is_empty() { "" } else { " " },
+            owc_core::Number(value)
+        )))
+    }
 }

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use num_complex::Complex64;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use owc_core::{Dof, TableMetadata};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyDict, PyString, PyTuple};
 
 use crate::{convert, errors};
 
@@ -24,66 +24,168 @@ fn memory() -> PathBuf {
     PathBuf::from("<arrays>")
 }
 
+/// The DOF names of `from_arrays`: a sequence of distinct known names.
+fn dof_names(dofs: &Bound<'_, PyAny>) -> PyResult<Vec<Dof>> {
+    let names: Vec<String> = if dofs.is_instance_of::<PyString>() {
+        Err(PyTypeError::new_err(format!(
+            "<arrays>: `dofs`: expected a list of DOF names, got the str {}",
+            dofs.repr()?
+        )))
+    } else {
+        dofs.extract().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "<arrays>: `dofs`: expected a list of DOF names (str), got {}",
+                dofs.repr().map(|r| r.to_string()).unwrap_or_default()
+            ))
+        })
+    }?;
+    let mut parsed = Vec::with_capacity(names.len());
+    for name in &names {
+        let dof = Dof::from_name(name).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "<arrays>: `dofs`: unknown DOF `{name}`; expected surge, heave, pitch or piston"
+            ))
+        })?;
+        if parsed.contains(&dof) {
+            return Err(PyValueError::new_err(format!(
+                "<arrays>: `dofs`: `{name}` appears twice"
+            )));
+        }
+        parsed.push(dof);
+    }
+    if parsed.is_empty() {
+        return Err(PyValueError::new_err("<arrays>: `dofs`: no DOF given"));
+    }
+    Ok(parsed)
+}
+
+/// The number of frequencies: the length of the one-dimensional `omega`.
+fn omega_length(omega: &Bound<'_, PyAny>) -> PyResult<usize> {
+    let array = omega.py().import("numpy")?.call_method1("asarray", (omega,))?;
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    match shape.as_slice() {
+        [0] => Err(PyValueError::new_err("<arrays>: `omega`: no frequency given")),
+        [nw] => Ok(*nw),
+        _ => Err(PyValueError::new_err(format!(
+            "<arrays>: `omega`: expected shape (nw,), got {shape:?}"
+        ))),
+    }
+}
+
+/// Frequencies > 0 and strictly increasing, naming the first that is not.
+fn check_frequencies(omega: &[f64]) -> PyResult<()> {
+    for (k, &w) in omega.iter().enumerate() {
+        if w <= 0.0 {
+            return Err(PyValueError::new_err(format!(
+                "<arrays>: `omega`[{k}] = {} rad/s: frequencies must be > 0",
+                owc_core::Number(w)
+            )));
+        }
+        if k > 0 && w <= omega[k - 1] {
+            return Err(PyValueError::new_err(format!(
+                "<arrays>: `omega`[{k}] = {} rad/s after {} rad/s: frequencies must be strictly increasing",
+                owc_core::Number(w),
+                owc_core::Number(omega[k - 1])
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The relative symmetry tolerance: a finite number ≥ 0 (default when None).
+fn symmetry_tolerance_argument(value: Option<&Bound<'_, PyAny>>, default: f64) -> PyResult<f64> {
+    let origin = "<arguments>";
+    let value = convert::optional_number(value, origin, "symmetry_tolerance")?.unwrap_or(default);
+    convert::positive(value, origin, "symmetry_tolerance", "", true)
+}
+
 #[pymethods]
 impl HydroDatabase {
-    /// Builds and checks a database from arrays.
+    /// Builds and checks a database from arrays (numpy arrays or nested lists).
     ///
     /// dofs: names among "surge", "heave", "pitch", "piston" (any order; stored canonically);
-    /// omega: (nw,) rad/s increasing; added_mass, radiation_damping: (nw, n, n) SI (row = force
-    /// DOF); excitation: (nw, n) complex per unit wave amplitude, waves towards +x, e^{+iωt};
-    /// hydrostatic_stiffness: (n, n). Raises ValueError with the rule broken.
+    /// omega: (nw,) rad/s, > 0, strictly increasing; added_mass, radiation_damping: (nw, n, n)
+    /// SI (row = force DOF); excitation: (nw, n) complex per unit wave amplitude, waves towards
+    /// +x, e^{+iωt}; hydrostatic_stiffness: (n, n); water_depth (m), rho (kg/m³), g (m/s²):
+    /// finite and > 0, or None. Raises TypeError for the wrong kind of value (a bool, text,
+    /// complex where real is expected) and ValueError for a wrong shape (expected and got),
+    /// a non-finite value (its index) or a rule of the table checks, each naming the argument.
     #[staticmethod]
     #[pyo3(signature = (dofs, omega, added_mass, radiation_damping, excitation, hydrostatic_stiffness, *,
-        excitation_towards_negative_x=None, water_depth=None, rho=None, g=None, source=None, symmetry_tolerance=0.05))]
+        excitation_towards_negative_x=None, water_depth=None, rho=None, g=None, source=None, symmetry_tolerance=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_arrays(
-        dofs: Vec<String>,
-        omega: PyReadonlyArray1<'_, f64>,
-        added_mass: PyReadonlyArray3<'_, f64>,
-        radiation_damping: PyReadonlyArray3<'_, f64>,
-        excitation: PyReadonlyArray2<'_, Complex64>,
-        hydrostatic_stiffness: PyReadonlyArray2<'_, f64>,
-        excitation_towards_negative_x: Option<PyReadonlyArray2<'_, Complex64>>,
-        water_depth: Option<f64>,
-        rho: Option<f64>,
-        g: Option<f64>,
+        dofs: &Bound<'_, PyAny>,
+        omega: &Bound<'_, PyAny>,
+        added_mass: &Bound<'_, PyAny>,
+        radiation_damping: &Bound<'_, PyAny>,
+        excitation: &Bound<'_, PyAny>,
+        hydrostatic_stiffness: &Bound<'_, PyAny>,
+        excitation_towards_negative_x: Option<&Bound<'_, PyAny>>,
+        water_depth: Option<&Bound<'_, PyAny>>,
+        rho: Option<&Bound<'_, PyAny>>,
+        g: Option<&Bound<'_, PyAny>>,
         source: Option<String>,
-        symmetry_tolerance: f64,
+        symmetry_tolerance: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let parsed: Vec<Dof> = dofs
-            .iter()
-            .map(|name| {
-                Dof::from_name(name).ok_or_else(|| {
-                    PyValueError::new_err(format!(
-                        "<arrays>: field `dofs`: unknown DOF `{name}`; expected surge, heave, pitch or piston"
-                    ))
-                })
+        let origin = "<arrays>";
+        let parsed = dof_names(dofs)?;
+        let (n, nw) = (parsed.len(), omega_length(omega)?);
+        let real = convert::Element::Real;
+        let complex = convert::Element::Complex;
+        let stack = [("nw", nw), ("n", n), ("n", n)];
+        let omega = convert::checked_array(omega, origin, "omega", real, &[("nw", nw)])?;
+        let omega: Vec<f64> = omega.extract::<PyReadonlyArray1<'_, f64>>()?.as_array().to_vec();
+        check_frequencies(&omega)?;
+        let added_mass = convert::checked_array(added_mass, origin, "added_mass", real, &stack)?;
+        let radiation_damping = convert::checked_array(radiation_damping, origin, "radiation_damping", real, &stack)?;
+        let excitation = convert::checked_array(excitation, origin, "excitation", complex, &[("nw", nw), ("n", n)])?;
+        let stiffness = convert::checked_array(
+            hydrostatic_stiffness,
+            origin,
+            "hydrostatic_stiffness",
+            real,
+            &[("n", n), ("n", n)],
+        )?;
+        let negative = excitation_towards_negative_x
+            .filter(|x| !x.is_none())
+            .map(|x| {
+                convert::checked_array(
+                    x,
+                    origin,
+                    "excitation_towards_negative_x",
+                    complex,
+                    &[("nw", nw), ("n", n)],
+                )
             })
-            .collect::<PyResult<_>>()?;
+            .transpose()?;
+        let metadata = |value, argument, unit| -> PyResult<Option<f64>> {
+            convert::optional_number(value, origin, argument)?
+                .map(|v| convert::positive(v, origin, argument, unit, false))
+                .transpose()
+        };
+        let water_depth = metadata(water_depth, "water_depth", "m")?;
+        let rho = metadata(rho, "rho", "kg/m³")?;
+        let g = metadata(g, "g", "m/s²")?;
+        let symmetry_tolerance =
+            symmetry_tolerance_argument(symmetry_tolerance, owc_core::hydro::DEFAULT_SYMMETRY_TOLERANCE)?;
         // Canonical order: permute every array.
-        let mut order: Vec<usize> = (0..parsed.len()).collect();
+        let mut order: Vec<usize> = (0..n).collect();
         order.sort_by_key(|&i| parsed[i]);
         let permute_matrix = |m: &nalgebra::DMatrix<f64>| {
             nalgebra::DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(order[i], order[j])])
         };
         let permute_vector = |v: &nalgebra::DVector<Complex64>| nalgebra::DVector::from_fn(v.len(), |i, _| v[order[i]]);
-        let n = parsed.len();
-        let shape_error = || PyValueError::new_err(format!("<arrays>: every array must match {n} DOFs"));
-        let added_mass = convert::matrices(added_mass);
-        let radiation_damping = convert::matrices(radiation_damping);
-        let excitation = convert::vectors(excitation);
-        let stiffness = convert::matrix(hydrostatic_stiffness);
-        let negative = excitation_towards_negative_x.map(convert::vectors);
-        let square = |m: &nalgebra::DMatrix<f64>| m.nrows() == n && m.ncols() == n;
-        if !added_mass.iter().chain(&radiation_damping).all(square)
-            || !square(&stiffness)
-            || excitation.iter().chain(negative.iter().flatten()).any(|v| v.len() != n)
-        {
-            return Err(shape_error());
-        }
+        let added_mass = convert::matrices(added_mass.extract::<PyReadonlyArray3<'_, f64>>()?);
+        let radiation_damping = convert::matrices(radiation_damping.extract::<PyReadonlyArray3<'_, f64>>()?);
+        let excitation = convert::vectors(excitation.extract::<PyReadonlyArray2<'_, Complex64>>()?);
+        let stiffness = convert::matrix(stiffness.extract::<PyReadonlyArray2<'_, f64>>()?);
+        let negative = negative
+            .map(|x| x.extract::<PyReadonlyArray2<'_, Complex64>>().map(convert::vectors))
+            .transpose()?;
         let inner = owc_core::HydroDatabase {
             dofs: order.iter().map(|&i| parsed[i]).collect(),
-            omega_rad_s: convert::vector(omega),
+            omega_rad_s: omega,
             added_mass: added_mass.iter().map(permute_matrix).collect(),
             radiation_damping: radiation_damping.iter().map(permute_matrix).collect(),
             excitation: excitation.iter().map(permute_vector).collect(),
@@ -103,8 +205,10 @@ impl HydroDatabase {
 
     /// Reads and checks an owc table file (docs/HYDRO_TABLE.md).
     #[staticmethod]
-    #[pyo3(signature = (path, symmetry_tolerance=0.05))]
-    fn read_table(path: PathBuf, symmetry_tolerance: f64) -> PyResult<Self> {
+    #[pyo3(signature = (path, symmetry_tolerance=None))]
+    fn read_table(path: PathBuf, symmetry_tolerance: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let symmetry_tolerance =
+            symmetry_tolerance_argument(symmetry_tolerance, owc_core::hydro::DEFAULT_SYMMETRY_TOLERANCE)?;
         owc_core::hydro::table::read_table(&path, symmetry_tolerance)
             .map(|inner| HydroDatabase { inner })
             .map_err(errors::to_py)
@@ -174,8 +278,10 @@ impl HydroDatabase {
 
     /// Rebuilds a database from `to_table_string()` (exact: numbers round-trip).
     #[staticmethod]
-    #[pyo3(signature = (text, symmetry_tolerance=0.05))]
-    fn from_table_string(text: &str, symmetry_tolerance: f64) -> PyResult<Self> {
+    #[pyo3(signature = (text, symmetry_tolerance=None))]
+    fn from_table_string(text: &str, symmetry_tolerance: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let symmetry_tolerance =
+            symmetry_tolerance_argument(symmetry_tolerance, owc_core::hydro::DEFAULT_SYMMETRY_TOLERANCE)?;
         let origin = PathBuf::from("<table string>");
         let inner = owc_core::hydro::table::parse_table(text, &origin).map_err(errors::to_py)?;
         inner.check(&origin, symmetry_tolerance).map_err(errors::to_py)?;

@@ -1,12 +1,15 @@
 //! `owc_py._owc`: the compiled half of the Python package `owc_py` (the pure-Python half lives in
 //! `crates/owc-py/python/owc_py`). Thin by design: it converts and delegates to `owc-core`, mirroring
 //! its modules — [`case`] (cases and their solves), [`hydro`] (hydrodynamic databases),
-//! [`errors`] (the one error conversion), [`convert`] (the one place for numpy conversions).
+//! [`errors`] (the one error conversion), [`convert`] (the one place for numpy conversions),
+//! [`dict`] (case dicts to the engine's case-file mirror, with field paths in every error).
 
 use pyo3::prelude::*;
 
 pub mod case;
 pub mod convert;
+/// Case dicts to the engine's case-file mirror: strict types, numpy accepted, field paths.
+pub mod dict;
 pub mod errors;
 pub mod hydro;
 

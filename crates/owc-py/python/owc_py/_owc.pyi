@@ -21,23 +21,27 @@ class HydroDatabase:
     @staticmethod
     def from_arrays(
         dofs: Sequence[str],
-        omega: npt.NDArray[np.float64],
-        added_mass: npt.NDArray[np.float64],
-        radiation_damping: npt.NDArray[np.float64],
-        excitation: npt.NDArray[np.complex128],
-        hydrostatic_stiffness: npt.NDArray[np.float64],
+        omega: npt.ArrayLike,
+        added_mass: npt.ArrayLike,
+        radiation_damping: npt.ArrayLike,
+        excitation: npt.ArrayLike,
+        hydrostatic_stiffness: npt.ArrayLike,
         *,
-        excitation_towards_negative_x: Optional[npt.NDArray[np.complex128]] = None,
+        excitation_towards_negative_x: Optional[npt.ArrayLike] = None,
         water_depth: Optional[float] = None,
         rho: Optional[float] = None,
         g: Optional[float] = None,
         source: Optional[str] = None,
-        symmetry_tolerance: float = 0.05,
-    ) -> HydroDatabase: ...
+        symmetry_tolerance: Optional[float] = 0.05,
+    ) -> HydroDatabase:
+        """omega (nw,) rad/s; added_mass (nw, n, n) kg, kg·m, kg·m²; radiation_damping (nw, n, n)
+        N·s/m, N·s, N·m·s/rad; excitation (nw, n) complex N/m, N·m/m, e^{+iωt}; hydrostatic_stiffness
+        (n, n) N/m, N, N·m/rad; water_depth m, rho kg/m³, g m/s². TypeError for the wrong kind of
+        value, ValueError for a wrong shape, a non-finite value or a broken rule (argument named)."""
     @staticmethod
-    def read_table(path: str | PathLike[str], symmetry_tolerance: float = 0.05) -> HydroDatabase: ...
+    def read_table(path: str | PathLike[str], symmetry_tolerance: Optional[float] = 0.05) -> HydroDatabase: ...
     @staticmethod
-    def from_table_string(text: str, symmetry_tolerance: float = 0.05) -> HydroDatabase: ...
+    def from_table_string(text: str, symmetry_tolerance: Optional[float] = 0.05) -> HydroDatabase: ...
     def write_table(self, path: str | PathLike[str]) -> None: ...
     def to_table_string(self) -> str: ...
     @property
@@ -64,7 +68,9 @@ class Case:
     @staticmethod
     def from_toml(path: str | PathLike[str]) -> Case: ...
     @staticmethod
-    def from_dict(data: dict[str, Any], base_dir: Optional[str | PathLike[str]] = None, hydrodynamics: Optional[HydroDatabase] = None) -> Case: ...
+    def from_dict(data: dict[str, Any], base_dir: Optional[str | PathLike[str]] = None, hydrodynamics: Optional[HydroDatabase] = None) -> Case:
+        """numpy arrays and scalars accepted; TypeError (wrong kind of value) or ValueError
+        (wrong value), each naming the field path, e.g. `body.mass_kg`."""
     @property
     def name(self) -> str: ...
     @property
