@@ -102,7 +102,14 @@ def rotation_centre_datasets():
             "rho": [1000.0],
             "g": [9.81],
         })
-        out[centre] = solver.fill_dataset(test_matrix, body, progress_bar=False, hydrostatics=False)
+        ds = solver.fill_dataset(test_matrix, body, progress_bar=False, hydrostatics=False)
+        # Hydrostatics about the same centre: Capytaine's for the hull (free floating: mass =
+        # displaced mass, so the body is in equilibrium), ρ g S_w for the piston.
+        stiffness = np.zeros((4, 4))
+        stiffness[:3, :3] = moved.compute_hydrostatic_stiffness(rho=1000.0, g=9.81).values
+        stiffness[3, 3] = 1000.0 * 9.81 * math.pi * tool.R_IN**2
+        ds["hydrostatic_stiffness"] = (("influenced_dof", "radiating_dof"), stiffness)
+        out[centre] = ds
     return out
 
 
@@ -136,6 +143,10 @@ def test_rotation_centre_is_moved_to_the_reference_point(rotation_centre_dataset
     for x0, xc in [(db0.excitation, dbc.excitation), (db0.excitation_towards_negative_x, dbc.excitation_towards_negative_x)]:
         scale = np.abs(x0).max(axis=0)
         assert float((np.abs(xc - x0) / scale).max()) < 1e-10
+    # The dataset's hydrostatic stiffness moves the same way (C_0 = Tᵀ C_c T, exact at equilibrium).
+    c0 = db0.hydrostatic_stiffness
+    assert np.abs(dbc.hydrostatic_stiffness - c0).max() < 1e-10 * np.abs(c0).max()
+    assert abs(db0.hydrostatic_stiffness[1, 2]) < 1e-9 * db0.hydrostatic_stiffness[1, 1]  # axisymmetric about the origin
 
 
 def test_netcdf4_and_netcdf3_exports_read_back_exactly(dataset, tmp_path):
