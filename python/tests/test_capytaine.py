@@ -170,3 +170,34 @@ def test_netcdf4_and_netcdf3_exports_read_back_exactly(dataset, tmp_path):
         np.testing.assert_array_equal(read.excitation, direct.excitation)
         np.testing.assert_array_equal(read.excitation_towards_negative_x, direct.excitation_towards_negative_x)
         assert read.water_depth == 0.75
+
+
+@pytest.mark.slow
+def test_single_body_rotation_centre_with_capytaine_hydrostatics():
+    """A single FloatingBody (rotation_center over space_coordinate only, dofs Surge, Heave,
+    Pitch), deep water, Capytaine's own hydrostatics: about (0.1, 0, −0.25) m and about the
+    origin import to the same A, X and C (one solver: same Green function, round-off only)."""
+    tool = load_tool()
+    hull, _, _ = tool.build_bodies(n_theta=16, n_wall=4, n_bottom=2, n_disc_r=3)
+    solver = cpt.BEMSolver(method="direct")
+    databases = []
+    for centre in [(0.0, 0.0, 0.0), (0.1, 0.0, -0.25)]:
+        body = cpt.FloatingBody(
+            mesh=hull.mesh,
+            dofs=cpt.rigid_body_dofs(only=["Surge", "Heave", "Pitch"], rotation_center=centre),
+            center_of_mass=(0, 0, tool.Z_COG),
+            name="hull",
+        )
+        test_matrix = xr.Dataset(coords={
+            "omega": [3.0, 6.0], "wave_direction": [0.0], "radiating_dof": list(body.dofs), "water_depth": [np.inf],
+        })
+        ds = solver.fill_dataset(test_matrix, body, progress_bar=False, hydrostatics=True)
+        assert ds["rotation_center"].dims == ("space_coordinate",)
+        databases.append(owc_py.hydro_from_capytaine(ds, symmetry_tolerance=0.2))
+    db0, dbc = databases
+    assert db0.dofs == ["surge", "heave", "pitch"] and db0.water_depth is None  # inf: deep water
+    assert _scaled_difference(dbc.added_mass, db0.added_mass) < 1e-10
+    assert _scaled_difference(dbc.radiation_damping, db0.radiation_damping) < 1e-10
+    assert float((np.abs(dbc.excitation - db0.excitation) / np.abs(db0.excitation).max(axis=0)).max()) < 1e-10
+    c0 = db0.hydrostatic_stiffness
+    assert np.abs(dbc.hydrostatic_stiffness - c0).max() < 1e-10 * np.abs(c0).max()
