@@ -184,3 +184,141 @@ fn rejects_a_file_without_the_format_line_or_header() {
         &["header"],
     );
 }
+
+/// The 1-based physical line of the first line of `text` that starts with `prefix`.
+fn line_of(text: &str, prefix: &str) -> usize {
+    1 + text
+        .split('\n')
+        .position(|l| l.starts_with(prefix))
+        .expect("the line is in the text")
+}
+
+/// Blank lines and `#` comment lines inserted after line `after` (1-based).
+fn with_filler(text: &str, after: usize) -> String {
+    let mut lines: Vec<&str> = text.split('\n').collect();
+    for (k, filler) in ["", "# a comment", "   ", "#", ""].into_iter().enumerate() {
+        lines.insert(after + k, filler);
+    }
+    lines.join("\n")
+}
+
+#[test]
+fn blank_and_comment_lines_are_allowed_anywhere_and_counted_in_line_numbers() {
+    let text = format_table(&database());
+    let header = line_of(&text, "quantity,");
+    // Filler before the header and after it: the table still loads, unchanged.
+    let padded = with_filler(&with_filler(&text, header), 1);
+    assert_eq!(load(&padded).expect("filler lines are allowed"), database());
+    // An error after the filler names its physical line.
+    let bad = replace_line(
+        &padded,
+        "added_mass,1.5,heave,heave",
+        "added_mass,1.5,heave,heave,abc,0",
+    );
+    let line = line_of(&bad, "added_mass,1.5,heave,heave");
+    assert!(line > header + 10, "the bad line lies after both fillers");
+    rejects(&bad, &[&format!("line {line}: real"), "`abc` is not a number"]);
+    // CRLF line ends count the same.
+    let crlf = bad.replace('\n', "\r\n");
+    rejects(&crlf, &[&format!("line {line}: real"), "abc"]);
+    // A header row after filler is found, and a bad one named by its line.
+    let bad_header = replace_line(&padded, "quantity,", "quantity,omega,dof_i,dof_j,real,imag");
+    rejects(
+        &bad_header,
+        &[&format!("line {}", line_of(&bad_header, "quantity,")), "header must be"],
+    );
+}
+
+#[test]
+fn a_byte_order_mark_at_the_start_is_ignored() {
+    let text = format_table(&database());
+    let marked = format!("\u{feff}{text}");
+    assert_eq!(load(&marked).expect("a BOM is accepted"), database());
+    // Through a file, as a spreadsheet program writes it.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("table.csv");
+    std::fs::write(&path, marked.as_bytes()).expect("write");
+    let db = owc_core::hydro::table::read_table(&path, 0.05).expect("a BOM file loads");
+    assert_eq!(db, database());
+    // Line numbers after a BOM are unchanged.
+    let bad = replace_line(&marked, "added_mass,1.0,surge,surge", "added_mass,1.0,surge,surge,x,0");
+    rejects(
+        &bad,
+        &[&format!("line {}: real", line_of(&bad, "added_mass,1.0,surge,surge"))],
+    );
+    // A BOM elsewhere is not silently part of a name: it is refused, and said so on line 1.
+    rejects(&format!("\u{feff}{marked}"), &["line 1", "byte-order mark"]);
+}
+
+#[test]
+fn rows_with_too_many_or_too_few_fields_are_refused() {
+    let text = format_table(&database());
+    let long = replace_line(
+        &text,
+        "added_mass,1.0,surge,surge",
+        "added_mass,1.0,surge,surge,1.0,0,7.5",
+    );
+    let line = line_of(&long, "added_mass,1.0,surge,surge");
+    rejects(&long, &[&format!("line {line}: 7 fields, expected 6"), "`7.5`"]);
+    // An extra empty field is still a field.
+    rejects(
+        &replace_line(&text, "added_mass,1.0,surge,surge", "added_mass,1.0,surge,surge,1.0,0,"),
+        &[&format!("line {line}: 7 fields")],
+    );
+    rejects(
+        &replace_line(&text, "added_mass,1.0,surge,surge", "added_mass,1.0,surge,surge,1.0"),
+        &[&format!("line {line}: 5 fields, expected 6")],
+    );
+    let header = line_of(&text, "quantity,");
+    rejects(
+        &replace_line(&text, "quantity,", "quantity,omega_rad_s,dof_i,dof_j,real,imag,extra"),
+        &[&format!("line {header}"), "header must be"],
+    );
+}
+
+#[test]
+fn numbers_in_messages_print_compactly() {
+    let text = format_table(&database());
+    let no_long_numbers = |message: &str| {
+        let longest = message
+            .split(|c: char| !c.is_ascii_digit())
+            .map(str::len)
+            .max()
+            .unwrap_or(0);
+        assert!(longest < 20, "a number printed in full: {message}");
+    };
+    // A frequency of 1e300 rad/s with only one entry: every other entry is missing there.
+    let extra = format!("{text}added_mass,1e300,surge,surge,1,0\n");
+    let error = load(&extra).expect_err("missing entries at 1e300");
+    let message = error.to_string();
+    assert!(message.contains("at ω = 1e300 rad/s"), "{message}");
+    no_long_numbers(&message);
+    // Then a lower frequency after it.
+    let after = format!("{extra}added_mass,2e299,surge,surge,1,0\n");
+    let error = load(&after).expect_err("not increasing");
+    let message = error.to_string();
+    assert!(message.contains("2e299 rad/s after 1e300 rad/s"), "{message}");
+    no_long_numbers(&message);
+    // A real quantity with an imaginary part of -1e300, and a value beyond f64.
+    let imaginary = replace_line(
+        &text,
+        "added_mass,1.0,surge,surge",
+        "added_mass,1.0,surge,surge,1,-1e300",
+    );
+    let error = load(&imaginary).expect_err("imag on a real quantity");
+    assert!(error.to_string().contains("got -1e300"), "{error}");
+    let overflow = replace_line(
+        &text,
+        "added_mass,1.0,surge,surge",
+        "added_mass,1.0,surge,surge,1e309,0",
+    );
+    rejects(
+        &overflow,
+        &[
+            "line",
+            "real",
+            "added_mass(surge, surge) at ω = 1 rad/s",
+            "must be finite, got inf",
+        ],
+    );
+}

@@ -22,7 +22,7 @@ use num_complex::Complex64;
 
 use super::{HydroDatabase, TableMetadata};
 use crate::dof::Dof;
-use crate::error::{Error, Result};
+use crate::error::{Error, Number, Result};
 
 /// First line of every table file.
 pub const MAGIC_LINE: &str = "# owc hydrodynamic table, format 1";
@@ -83,23 +83,76 @@ pub fn read_table(path: &Path, symmetry_tolerance: f64) -> Result<HydroDatabase>
     Ok(database)
 }
 
-/// Parses table text; `origin` names the file in messages. Does not run [`HydroDatabase::check`].
-pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
-    let invalid =
-        |line: usize, field: &str, rule: String| Error::invalid(origin, format!("line {line}: {field}"), rule);
-    let mut lines = text.lines();
-    if lines.next().map(str::trim_end) != Some(MAGIC_LINE) {
-        return Err(Error::Parse {
-            file: origin.to_path_buf(),
-            message: format!("line 1: a hydrodynamic table starts with `{MAGIC_LINE}`"),
-        });
+/// A UTF-8 byte-order mark, as some spreadsheet programs write at the start of a file.
+const BYTE_ORDER_MARK: char = '\u{feff}';
+
+/// The physical lines of a table: 1-based number and text without the line end (`\n` or `\r\n`);
+/// a byte-order mark at the start of the file is dropped.
+fn physical_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let text = text.strip_prefix(BYTE_ORDER_MARK).unwrap_or(text);
+    text.split('\n')
+        .map(|line| line.strip_suffix('\r').unwrap_or(line))
+        .enumerate()
+        .map(|(k, line)| (k + 1, line))
+}
+
+/// True for lines that carry no data: blank (whitespace only) or a `#` comment.
+fn is_blank_or_comment(line: &str) -> bool {
+    let trimmed = line.trim();
+    trimmed.is_empty() || trimmed.starts_with('#')
+}
+
+/// Text from the file as messages quote it: at most 40 characters, so that a pasted blob does not
+/// flood the terminal.
+fn excerpt(text: &str) -> String {
+    const LIMIT: usize = 40;
+    match text.char_indices().nth(LIMIT) {
+        Some((end, _)) => format!("{}…", &text[..end]),
+        None => text.to_string(),
+    }
+}
+
+fn parse_error(origin: &Path, line: usize, message: String) -> Error {
+    Error::Parse {
+        file: origin.to_path_buf(),
+        message: format!("line {line}: {message}"),
+    }
+}
+
+fn invalid(origin: &Path, line: usize, field: &str, rule: String) -> Error {
+    Error::invalid(origin, format!("line {line}: {field}"), rule)
+}
+
+/// Reads the `# key = value` lines before the header row; returns the metadata and the header's
+/// line number.
+fn parse_preamble<'a>(
+    lines: &mut impl Iterator<Item = (usize, &'a str)>,
+    origin: &Path,
+) -> Result<(TableMetadata, usize, &'a str)> {
+    match lines.next() {
+        Some((_, first)) if first.trim_end() == MAGIC_LINE => {}
+        Some((_, first)) if first.contains(BYTE_ORDER_MARK) => {
+            return Err(parse_error(
+                origin,
+                1,
+                format!("a byte-order mark is allowed only at the very start of the file; the first line must be `{MAGIC_LINE}`"),
+            ))
+        }
+        _ => {
+            return Err(parse_error(
+                origin,
+                1,
+                format!("a hydrodynamic table starts with `{MAGIC_LINE}`"),
+            ))
+        }
     }
     let mut metadata = TableMetadata::default();
-    let mut header_line = 0;
-    for (k, line) in text.lines().enumerate().skip(1) {
-        let Some(comment) = line.strip_prefix('#') else {
-            header_line = k + 1;
-            break;
+    for (line, text) in lines.by_ref() {
+        if text.trim().is_empty() {
+            continue;
+        }
+        let Some(comment) = text.trim_start().strip_prefix('#') else {
+            return Ok((metadata, line, text));
         };
         let Some((key, value)) = comment.split_once('=') else {
             continue;
@@ -110,7 +163,14 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite() && *v > 0.0)
-                .ok_or_else(|| invalid(k + 1, key, format!("must be a finite number > 0, got `{value}`")))
+                .ok_or_else(|| {
+                    invalid(
+                        origin,
+                        line,
+                        key,
+                        format!("must be a finite number > 0, got `{}`", excerpt(value)),
+                    )
+                })
         };
         match key {
             "water_depth_m" => metadata.water_depth_m = Some(number()?),
@@ -119,67 +179,85 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
             _ => metadata.notes.push((key.to_string(), value.to_string())),
         }
     }
-    if header_line == 0 {
-        return Err(Error::Parse {
-            file: origin.to_path_buf(),
-            message: "no CSV header row after the comments".into(),
-        });
-    }
-    let body: String = text.lines().skip(header_line - 1).flat_map(|l| [l, "\n"]).collect();
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .trim(csv::Trim::All)
-        .from_reader(body.as_bytes());
-    let header = reader.headers().map_err(|e| Error::Parse {
+    Err(Error::Parse {
         file: origin.to_path_buf(),
-        message: format!("line {header_line}: {e}"),
-    })?;
-    if header.iter().collect::<Vec<_>>() != HEADER {
-        return Err(Error::Parse {
-            file: origin.to_path_buf(),
-            message: format!("line {header_line}: header must be `{}`", HEADER.join(",")),
-        });
+        message: format!("no CSV header row `{}` after the comments", HEADER.join(",")),
+    })
+}
+
+/// The fields of one data row, trimmed; exactly as many as [`HEADER`] has columns.
+fn split_row<'a>(origin: &Path, line: usize, text: &'a str) -> Result<[&'a str; 6]> {
+    let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+    <[&str; 6]>::try_from(fields.as_slice()).map_err(|_| {
+        parse_error(
+            origin,
+            line,
+            format!(
+                "{} fields, expected {} (`{}`){}",
+                fields.len(),
+                HEADER.len(),
+                HEADER.join(","),
+                if fields.len() > HEADER.len() {
+                    format!("; the first extra field is `{}`", excerpt(fields[HEADER.len()]))
+                } else {
+                    String::new()
+                }
+            ),
+        )
+    })
+}
+
+/// Parses table text; `origin` names the file in messages. Does not run [`HydroDatabase::check`].
+///
+/// Blank lines and `#` comment lines may appear anywhere; line numbers in messages are physical
+/// lines of the file (1-based), and a byte-order mark at the start is ignored.
+pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
+    let mut lines = physical_lines(text);
+    let (metadata, header_line, header_text) = parse_preamble(&mut lines, origin)?;
+    if header_text.split(',').map(str::trim).ne(HEADER) {
+        return Err(parse_error(
+            origin,
+            header_line,
+            format!("header must be `{}`", HEADER.join(",")),
+        ));
     }
 
     let mut frequencies: Vec<f64> = Vec::new();
     let mut entries: BTreeMap<EntryKey, Complex64> = BTreeMap::new();
     let mut dofs_seen: BTreeSet<Dof> = BTreeSet::new();
-    for (k, record) in reader.records().enumerate() {
-        let line = header_line + 1 + k;
-        let record = record.map_err(|e| Error::Parse {
-            file: origin.to_path_buf(),
-            message: format!("line {line}: {e}"),
-        })?;
-        let field = |i: usize| record.get(i).unwrap_or("");
+    for (line, text) in lines {
+        if is_blank_or_comment(text) {
+            continue;
+        }
+        let fields = split_row(origin, line, text)?;
+        let invalid = |field: &str, rule: String| invalid(origin, line, field, rule);
         let quantity = Quantity::ALL
             .into_iter()
-            .find(|q| q.name() == field(0))
+            .find(|q| q.name() == fields[0])
             .ok_or_else(|| {
                 invalid(
-                    line,
                     "quantity",
                     format!(
                         "unknown quantity `{}`; expected one of {}",
-                        field(0),
+                        excerpt(fields[0]),
                         Quantity::ALL.map(Quantity::name).join(", ")
                     ),
                 )
             })?;
-        let number = |i: usize, name: &str| -> Result<f64> {
-            let text = field(i);
+        let number = |i: usize| -> Result<f64> {
+            let text = fields[i];
             if text.is_empty() && i == 5 {
                 return Ok(0.0);
             }
             text.parse::<f64>()
-                .map_err(|_| invalid(line, name, format!("`{text}` is not a number")))
+                .map_err(|_| invalid(HEADER[i], format!("`{}` is not a number", excerpt(text))))
         };
         let frequency_index = if quantity.per_frequency() {
-            let omega = number(1, "omega_rad_s")?;
+            let omega = number(1)?;
             if !(omega.is_finite() && omega > 0.0) {
                 return Err(invalid(
-                    line,
                     "omega_rad_s",
-                    format!("frequencies must be finite and > 0 rad/s, got {omega}"),
+                    format!("frequencies must be finite and > 0 rad/s, got {}", Number(omega)),
                 ));
             }
             match frequencies.iter().position(|&w| w == omega) {
@@ -188,10 +266,11 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
                     if let Some(&last) = frequencies.last() {
                         if omega <= last {
                             return Err(invalid(
-                                line,
                                 "omega_rad_s",
                                 format!(
-                                    "frequencies must appear in strictly increasing order: {omega} rad/s after {last} rad/s"
+                                    "frequencies must appear in strictly increasing order: {} rad/s after {} rad/s",
+                                    Number(omega),
+                                    Number(last)
                                 ),
                             ));
                         }
@@ -201,44 +280,66 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
                 }
             }
         } else {
-            if !field(1).is_empty() {
+            if !fields[1].is_empty() {
                 return Err(invalid(
-                    line,
                     "omega_rad_s",
                     format!("{} takes no frequency", quantity.name()),
                 ));
             }
             0
         };
-        let dof = |i: usize, name: &str| -> Result<Dof> {
-            Dof::from_name(field(i)).ok_or_else(|| {
+        let dof = |i: usize| -> Result<Dof> {
+            Dof::from_name(fields[i]).ok_or_else(|| {
                 invalid(
-                    line,
-                    name,
-                    format!("unknown DOF `{}`; expected surge, heave, pitch or piston", field(i)),
+                    HEADER[i],
+                    format!(
+                        "unknown DOF `{}`; expected surge, heave, pitch or piston",
+                        excerpt(fields[i])
+                    ),
                 )
             })
         };
-        let dof_i = dof(2, "dof_i")?;
+        let dof_i = dof(2)?;
         let dof_j = if quantity.is_vector() {
-            if !field(3).is_empty() {
+            if !fields[3].is_empty() {
                 return Err(invalid(
-                    line,
                     "dof_j",
                     format!("{} is a vector: leave dof_j empty", quantity.name()),
                 ));
             }
             None
         } else {
-            Some(dof(3, "dof_j")?)
+            Some(dof(3)?)
         };
-        let real = number(4, "real")?;
-        let imag = number(5, "imag")?;
+        let entry = || {
+            format!(
+                "{}({dof_i}{}){}",
+                quantity.name(),
+                dof_j.map(|d| format!(", {d}")).unwrap_or_default(),
+                if quantity.per_frequency() {
+                    format!(" at ω = {} rad/s", Number(frequencies[frequency_index]))
+                } else {
+                    String::new()
+                }
+            )
+        };
+        let finite = |i: usize| -> Result<f64> {
+            let value = number(i)?;
+            if value.is_finite() {
+                Ok(value)
+            } else {
+                Err(invalid(
+                    HEADER[i],
+                    format!("{} must be finite, got {}", entry(), Number(value)),
+                ))
+            }
+        };
+        let real = finite(4)?;
+        let imag = finite(5)?;
         if !quantity.is_vector() && imag != 0.0 {
             return Err(invalid(
-                line,
                 "imag",
-                format!("{} is real: imag must be 0 or empty", quantity.name()),
+                format!("{} is real: imag must be 0 or empty, got {}", entry(), Number(imag)),
             ));
         }
         dofs_seen.insert(dof_i);
@@ -247,15 +348,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
             .insert((quantity, frequency_index, dof_i, dof_j), Complex64::new(real, imag))
             .is_some()
         {
-            return Err(invalid(
-                line,
-                "quantity",
-                format!(
-                    "duplicate entry for {} ({dof_i}{})",
-                    quantity.name(),
-                    dof_j.map(|d| format!(", {d}")).unwrap_or_default()
-                ),
-            ));
+            return Err(invalid("quantity", format!("duplicate entry for {}", entry())));
         }
     }
 
@@ -268,7 +361,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
                 "{}({i}{}){}",
                 quantity.name(),
                 j.map(|d| format!(", {d}")).unwrap_or_default(),
-                w.map(|w| format!(" at ω = {w} rad/s")).unwrap_or_default()
+                w.map(|w| format!(" at ω = {} rad/s", Number(w))).unwrap_or_default()
             ),
             "missing entry: every DOF pair needs a value at every frequency".to_string(),
         )
