@@ -96,6 +96,91 @@ fn every_shipped_case_runs_and_writes_every_column() {
             "quiet and not a terminal: no progress bar: {}",
             result.stderr
         );
+        let mut planned = owc_cli::commands::run::planned_files(&loaded);
+        planned.sort();
+        assert_eq!(
+            listing(out.path()),
+            planned,
+            "exactly the planned files, no staging folder"
+        );
+        assert_every_cell_is_finite_or_empty(out.path());
+    }
+}
+
+/// The names in a folder, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("read_dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// No cell of any CSV file in `dir` is NaN or infinite (empty cells are allowed).
+fn assert_every_cell_is_finite_or_empty(dir: &Path) {
+    let files = listing(dir);
+    assert!(!files.is_empty(), "{}: no results", dir.display());
+    for name in files {
+        let text = std::fs::read_to_string(dir.join(&name)).expect("read");
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+        for (k, line) in lines.enumerate() {
+            for (column, cell) in header.iter().zip(line.split(',')) {
+                let bad = cell.parse::<f64>().is_ok_and(|v| !v.is_finite());
+                assert!(!bad, "{name}, row {}, column {column}: `{cell}`", k + 1);
+            }
+        }
+    }
+}
+
+/// A closed chamber — a linear turbine with G = 0 — in the frequency and the time domain, with
+/// a compressible and an incompressible chamber: no power, no flux, and no NaN or infinite cell.
+#[test]
+fn a_closed_chamber_writes_no_nan_or_infinite_cell() {
+    for compressible in [true, false] {
+        let (dir, case) = broken_section_case(|t| {
+            let t = set(t, "conductance_m3_s_pa", "conductance_m3_s_pa = 0.0");
+            let t = set(
+                &t,
+                "water_depth_m = 0.20",
+                &format!("water_depth_m = 0.20\ncompressible = {compressible}"),
+            );
+            format!(
+                "{t}\nfrequency_domain = true\ntime_domain = true\n\n[time_domain]\ntime_series_omega_rad_s = [4.0]\n"
+            )
+        });
+        let out = dir.path().join("out");
+        let result = owc(&["run", path_str(&case), "--output", path_str(&out), "--quiet"]);
+        assert_eq!(result.code, 0, "compressible = {compressible}: {}", result.stderr);
+        assert_every_cell_is_finite_or_empty(&out);
+        for file in ["frequency_domain.csv", "time_domain.csv"] {
+            let text = std::fs::read_to_string(out.join(file)).expect("read");
+            let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
+            let power = header
+                .iter()
+                .position(|c| *c == "mean_pneumatic_power_w")
+                .expect("column");
+            let flux = header
+                .iter()
+                .position(|c| *c == "volume_flux_amplitude_m3_s")
+                .expect("column");
+            for row in text.lines().skip(1) {
+                let cells: Vec<&str> = row.split(',').collect();
+                let value = |k: usize| cells[k].parse::<f64>().expect("a number");
+                assert_eq!(value(power), 0.0, "{file}: a closed chamber takes no power: {row}");
+                assert_eq!(value(flux), 0.0, "{file}: no flux through a closed turbine: {row}");
+            }
+        }
+        let comparison = std::fs::read_to_string(out.join("comparison.csv")).expect("read");
+        let header: Vec<&str> = comparison.lines().next().expect("header").split(',').collect();
+        let difference = header
+            .iter()
+            .position(|c| *c == "power_relative_difference")
+            .expect("column");
+        for row in comparison.lines().skip(1) {
+            assert_eq!(row.split(',').nth(difference), Some("0.0"), "0 W against 0 W: {row}");
+        }
     }
 }
 
@@ -367,13 +452,14 @@ fn the_binary_reports_bad_input_with_exit_code_2() {
     assert_eq!(output.status.code(), Some(0));
 }
 
-/// `target/debug/owc`, built (or found up to date) by cargo first: integration tests of this
+/// `target/debug/owc` (the test profile), built (or found up to date) by cargo first: integration tests of this
 /// package do not build other packages' binaries, and a stale binary would test old code.
 fn owc_binary() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable");
     let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
+    // The test profile (opt-level 3, as these tests are built): its dependencies are built already.
     let status = Command::new(env!("CARGO"))
-        .args(["build", "--quiet", "-p", "owc-cli", "--bin", "owc"])
+        .args(["build", "--quiet", "--profile", "test", "-p", "owc-cli", "--bin", "owc"])
         .status();
     assert!(status.expect("cargo runs").success());
     profile_dir.join(format!("owc{}", std::env::consts::EXE_SUFFIX))
@@ -508,4 +594,191 @@ fn bad_sections_are_rejected() {
         |t| set(t, "width_m", "width_m = 1.0\ntable = \"x.csv\""),
         &["hydrodynamics", "exactly one"],
     );
+}
+
+/// An output folder that cannot be used is refused with exit code 2, naming `--output` and the
+/// path, before anything is solved — shown with a case whose solve would fail with exit code 1 —
+/// and nothing appears anywhere.
+#[test]
+fn an_unusable_output_folder_is_refused_before_solving() {
+    let (dir, case) = broken_case(|t| {
+        set(
+            t,
+            "steps_per_period",
+            "steps_per_period = 200\nmaximum_newton_iterations = 1",
+        )
+    });
+    let before = listing(dir.path());
+    let file = write_file(dir.path(), "results", "a file, not a folder\n");
+    let through_file = file.join("deeper");
+    let in_proc = PathBuf::from(format!("/proc/owc-test-{}", std::process::id()));
+    let cases: [(&Path, &str); 3] = [
+        (&file, "a file is in the way"),
+        (&through_file, "cannot create it"),
+        (&in_proc, "cannot create it"),
+    ];
+    for (output, reason) in cases {
+        let result = owc(&["run", path_str(&case), "--output", path_str(output)]);
+        assert_eq!(result.code, 2, "{}: {}", output.display(), result.stderr);
+        for needle in ["--output", path_str(output), reason] {
+            assert!(
+                result.stderr.contains(needle),
+                "`{needle}` missing from: {}",
+                result.stderr
+            );
+        }
+        assert!(
+            !result.stderr.contains("Newton"),
+            "refused before solving: {}",
+            result.stderr
+        );
+        let mut expected = before.clone();
+        expected.push("results".into());
+        expected.sort();
+        assert_eq!(listing(dir.path()), expected, "nothing written next to the case");
+        assert_eq!(std::fs::read_to_string(&file).expect("read"), "a file, not a folder\n");
+        assert!(!in_proc.exists());
+    }
+}
+
+#[test]
+fn a_folder_where_a_result_file_goes_is_refused_before_solving() {
+    let (dir, case) = broken_case(|t| {
+        set(
+            t,
+            "steps_per_period",
+            "steps_per_period = 200\nmaximum_newton_iterations = 1",
+        )
+    });
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(out.join("comparison.csv")).expect("mkdir");
+    let result = owc(&["run", path_str(&case), "--output", path_str(&out)]);
+    assert_eq!(result.code, 2, "{}", result.stderr);
+    assert!(
+        result.stderr.contains("--output") && result.stderr.contains(path_str(&out.join("comparison.csv"))),
+        "{}",
+        result.stderr
+    );
+    assert_eq!(listing(&out), ["comparison.csv"], "no staging folder left");
+}
+
+/// A run that fails after the output folder was prepared leaves the folder as it was: an older
+/// result stays, no file of the run and no staging folder appear, and folders it created go.
+#[test]
+fn a_failed_run_leaves_the_output_folder_as_it_was() {
+    let (dir, case) = broken_case(|t| {
+        set(
+            t,
+            "steps_per_period",
+            "steps_per_period = 200\nmaximum_newton_iterations = 1",
+        )
+    });
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).expect("mkdir");
+    write_file(&out, "frequency_domain.csv", "an older result\n");
+    let result = owc(&["run", path_str(&case), "--output", path_str(&out)]);
+    assert_eq!(result.code, 1, "{}", result.stderr);
+    assert_eq!(listing(&out), ["frequency_domain.csv"]);
+    assert_eq!(
+        std::fs::read_to_string(out.join("frequency_domain.csv")).expect("read"),
+        "an older result\n"
+    );
+    let deep = dir.path().join("new/deeper/out");
+    let result = owc(&["run", path_str(&case), "--output", path_str(&deep)]);
+    assert_eq!(result.code, 1, "{}", result.stderr);
+    assert!(
+        !dir.path().join("new").exists(),
+        "the folders the run created are removed"
+    );
+}
+
+/// Table errors through `owc`: exit code 2, the table file, the physical line and the field
+/// named, numbers printed compactly, nothing written.
+#[test]
+fn table_errors_name_the_file_the_line_and_the_field() {
+    let edit_table = |edit: &dyn Fn(&str) -> String, needles: &[&str]| {
+        let (dir, case) = broken_case(|t| t.to_string());
+        let table = dir.path().join("lab_buoy_hydro.csv");
+        let text = std::fs::read_to_string(&table).expect("read");
+        std::fs::write(&table, edit(&text)).expect("write");
+        let out = dir.path().join("out");
+        let result = owc(&["run", path_str(&case), "--output", path_str(&out)]);
+        assert_eq!(result.code, 2, "{}", result.stderr);
+        for needle in ["lab_buoy_hydro.csv"].iter().chain(needles) {
+            assert!(
+                result.stderr.contains(needle),
+                "`{needle}` missing from: {}",
+                result.stderr
+            );
+        }
+        assert!(!out.exists(), "nothing written for a rejected table");
+        let check = owc(&["check", path_str(&case)]);
+        assert_eq!(check.code, 2, "{}", check.stderr);
+    };
+    // Blank and comment lines before the error: the line is the file's own line 11.
+    edit_table(
+        &|t| {
+            let mut lines: Vec<&str> = t.lines().collect();
+            lines.splice(7..7, ["", "# comment", ""]);
+            lines[10] = "added_mass,2.5,surge,heave,oops,0.0";
+            lines.join("\n")
+        },
+        &["line 11: real", "`oops` is not a number"],
+    );
+    // An over-long row.
+    edit_table(
+        &|t| {
+            t.replacen(
+                "added_mass,2.5,surge,surge,72.05617222974094,0.0",
+                "added_mass,2.5,surge,surge,72.0,0.0,1.0",
+                1,
+            )
+        },
+        &["line 8: 7 fields, expected 6"],
+    );
+    // A number far beyond the table, printed as 1e300.
+    edit_table(
+        &|t| format!("{t}added_mass,1e300,surge,surge,1.0,0.0\n"),
+        &["at ω = 1e300 rad/s", "missing"],
+    );
+    // A byte-order mark is accepted: the case checks.
+    let (dir, case) = broken_case(|t| t.to_string());
+    let table = dir.path().join("lab_buoy_hydro.csv");
+    let text = std::fs::read_to_string(&table).expect("read");
+    std::fs::write(&table, format!("\u{feff}{text}")).expect("write");
+    let check = owc(&["check", path_str(&case)]);
+    assert_eq!(check.code, 0, "a BOM is accepted: {}", check.stderr);
+}
+
+/// The results do not depend on the number of threads: every file of the fast shipped cases is
+/// the same, byte for byte, with 1 and with 2 rayon threads.
+#[test]
+fn results_are_identical_with_one_and_two_threads() {
+    let binary = owc_binary();
+    for name in ["two_wall_owc", "lab_buoy", "bbdb_section"] {
+        let case = workspace().join("cases").join(format!("{name}.toml"));
+        let dir = tempfile::tempdir().expect("tempdir");
+        let run = |threads: &str| {
+            let out = dir.path().join(format!("threads_{threads}"));
+            let output = Command::new(&binary)
+                .args(["run", path_str(&case), "--quiet", "--output", path_str(&out)])
+                .env("RAYON_NUM_THREADS", threads)
+                .output()
+                .expect("runs");
+            assert!(
+                output.status.success(),
+                "{name}: {}",
+                String::from_utf8_lossy(&output.stderr)
+            );
+            out
+        };
+        let (one, two) = (run("1"), run("2"));
+        let files = listing(&one);
+        assert_eq!(files, listing(&two), "{name}: the same files");
+        for file in files {
+            let a = std::fs::read(one.join(&file)).expect("read");
+            let b = std::fs::read(two.join(&file)).expect("read");
+            assert!(a == b, "{name}/{file} differs between 1 and 2 threads");
+        }
+    }
 }

@@ -2,12 +2,20 @@
 
 use std::path::PathBuf;
 
-/// What can fail in `owc`: the engine, or writing the results.
+/// What can fail in `owc`: the engine, the output folder, or writing the results.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// The engine refused the input or failed to solve.
     #[error(transparent)]
     Engine(#[from] owc_core::Error),
+    /// The output folder cannot be used; found before anything is solved.
+    #[error("--output {}: cannot be used as the output folder: {reason}", path.display())]
+    OutputFolder {
+        /// The folder (or the entry in it) at fault.
+        path: PathBuf,
+        /// Why, with the operating-system error where there is one.
+        reason: String,
+    },
     /// A result file could not be written.
     #[error("{}: cannot write: {source}", path.display())]
     Write {
@@ -23,10 +31,11 @@ pub enum CliError {
 }
 
 impl CliError {
-    /// 2 for bad input, 1 for anything else.
+    /// 2 for bad input (including an unusable `--output` folder), 1 for anything else.
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Engine(e) if e.is_input_error() => 2,
+            CliError::OutputFolder { .. } => 2,
             _ => 1,
         }
     }

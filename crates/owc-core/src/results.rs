@@ -58,8 +58,9 @@ pub struct TimeDomainSummary {
     pub peak_pressure_pa: f64,
     /// Mean pneumatic power over the window before the averaging window, W.
     pub previous_mean_power_w: f64,
-    /// Residual of the power balance (P_exc − P_rad − P_pneu − P_drag) / P_exc over the window.
-    pub energy_balance_residual: f64,
+    /// Residual of the power balance (P_exc − P_rad − P_pneu − P_drag) / P_exc over the window,
+    /// dimensionless; `None` where P_exc = 0 but the other terms are not (see [`ratio`]).
+    pub energy_balance_residual: Option<f64>,
     /// Time step, s.
     pub time_step_s: f64,
     /// Newton statistics.
@@ -154,7 +155,10 @@ impl ResponseRow {
         row.time_domain = Some(TimeDomainSummary {
             peak_pressure_pa: run.peak_pressure_pa,
             previous_mean_power_w: run.previous_mean_power_w,
-            energy_balance_residual: (e.excitation_w - e.radiation_w - e.pneumatic_w - e.drag_w) / e.excitation_w,
+            energy_balance_residual: ratio(
+                e.excitation_w - e.radiation_w - e.pneumatic_w - e.drag_w,
+                e.excitation_w,
+            ),
             time_step_s: run.time_step_s,
             newton: run.newton,
         });
@@ -241,6 +245,29 @@ fn number(v: Option<f64>) -> Cell {
     v.map(Cell::Number).unwrap_or(Cell::Empty)
 }
 
+/// `numerator / denominator` where the quotient has a value: 0 / 0 is 0 (two quantities that
+/// are both exactly zero — a closed chamber's power in both domains — do not differ), x / 0 for
+/// x ≠ 0 has none (an empty cell).
+pub fn ratio(numerator: f64, denominator: f64) -> Option<f64> {
+    if denominator != 0.0 {
+        Some(numerator / denominator)
+    } else if numerator == 0.0 {
+        Some(0.0)
+    } else {
+        None
+    }
+}
+
+/// A number where it is finite, an empty cell where it is undefined (NaN or ±∞).
+fn finite(v: f64) -> Cell {
+    number(Some(v).filter(|v| v.is_finite()))
+}
+
+/// Phase of a complex amplitude, rad; none for a zero amplitude (the phase of nothing).
+fn phase(z: Complex64) -> Option<f64> {
+    (z != Complex64::new(0.0, 0.0)).then(|| z.arg())
+}
+
 macro_rules! dof_columns {
     ($dof:expr, $name:literal, $unit:literal, $scale:literal) => {
         [
@@ -256,9 +283,9 @@ macro_rules! dof_columns {
                 description: concat!(
                     "phase of ",
                     $name,
-                    " against the incident wave elevation at x = 0, e^{+iωt}"
+                    " against the incident wave elevation at x = 0, e^{+iωt} (empty where the amplitude is 0)"
                 ),
-                value: |r: &ResponseRow| number(r.displacement[$dof.index()].map(|x| x.arg())),
+                value: |r: &ResponseRow| number(r.displacement[$dof.index()].and_then(phase)),
             },
             Column {
                 name: concat!($name, "_added_mass_coefficient"),
@@ -342,8 +369,8 @@ pub fn frequency_domain_columns() -> Vec<Column<ResponseRow>> {
         Column {
             name: "chamber_pressure_phase_rad",
             unit: "rad",
-            description: "phase of p̂ against the incident wave elevation at x = 0",
-            value: |r| Cell::Number(r.pressure_pa.arg()),
+            description: "phase of p̂ against the incident wave elevation at x = 0 (empty where |p̂| = 0)",
+            value: |r| number(phase(r.pressure_pa)),
         },
         Column {
             name: "volume_flux_amplitude_m3_s",
@@ -354,8 +381,8 @@ pub fn frequency_domain_columns() -> Vec<Column<ResponseRow>> {
         Column {
             name: "pto_conductance_m3_s_pa",
             unit: "m³/(s·Pa)",
-            description: "turbine conductance G, or the orifice's describing-function G_eq = 3π/(8 K_q |Q̂|); time domain: |Q̂₁|/|p̂₁| of the first harmonics",
-            value: |r| Cell::Number(r.conductance_m3_s_pa),
+            description: "turbine conductance G (0 for a closed chamber), or the orifice's describing-function G_eq = 3π/(8 K_q |Q̂|); time domain: |Q̂₁|/|p̂₁| of the first harmonics; empty where undefined (no flow through an orifice, |p̂₁| = 0)",
+            value: |r| finite(r.conductance_m3_s_pa),
         },
         Column {
             name: "mean_pneumatic_power_w",
@@ -409,17 +436,17 @@ pub fn time_domain_columns() -> Vec<Column<ResponseRow>> {
         Column {
             name: "steady_state_power_change",
             unit: "-",
-            description: "(P̄ − P̄_prev) / P̄, P̄_prev over the window just before the averaging window: near 0 in steady state",
+            description: "(P̄ − P̄_prev) / P̄, P̄_prev over the window just before the averaging window: near 0 in steady state; 0 when both are 0 (a closed chamber), empty when only P̄ is",
             value: |r| match &r.time_domain {
-                Some(t) => Cell::Number((r.mean_power_w - t.previous_mean_power_w) / r.mean_power_w),
+                Some(t) => number(ratio(r.mean_power_w - t.previous_mean_power_w, r.mean_power_w)),
                 None => Cell::Empty,
             },
         },
         Column {
             name: "energy_balance_residual",
             unit: "-",
-            description: "(P_exc − P_rad − P̄ − P_drag) / P_exc over the averaging window: excitation work against radiated, pneumatic and drag energy",
-            value: |r| time_domain_value(r, |t| Cell::Number(t.energy_balance_residual)),
+            description: "(P_exc − P_rad − P̄ − P_drag) / P_exc over the averaging window: excitation work against radiated, pneumatic and drag energy; 0 when every term is 0, empty when only P_exc is",
+            value: |r| time_domain_value(r, |t| number(t.energy_balance_residual)),
         },
         Column {
             name: "time_step_s",
@@ -494,11 +521,12 @@ pub fn comparison_columns() -> Vec<Column<ComparisonRow>> {
         Column {
             name: "power_relative_difference",
             unit: "-",
-            description: "(P̄_td − P̄_fd) / P̄_td",
+            description: "(P̄_td − P̄_fd) / P̄_td; 0 when both are 0 (a closed chamber), empty when only P̄_td is",
             value: |r| {
-                Cell::Number(
-                    (r.time_domain.mean_power_w - r.frequency_domain.mean_power_w) / r.time_domain.mean_power_w,
-                )
+                number(ratio(
+                    r.time_domain.mean_power_w - r.frequency_domain.mean_power_w,
+                    r.time_domain.mean_power_w,
+                ))
             },
         },
         Column {

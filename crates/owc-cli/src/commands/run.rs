@@ -32,9 +32,20 @@ pub fn time_series_file(model: Model, omega_rad_s: f64) -> String {
     format!("time_series_{}_omega_{omega_rad_s:.4}.csv", model.name())
 }
 
-/// Solves the case, then writes every result file; nothing is written if a solve fails.
+/// Solves the case, then writes every result file.
+///
+/// The output folder is created and proven writable (by creating the staging folder
+/// `DIR/.owc-run-<pid>/` in it) before anything is solved. Every file is written into the
+/// staging folder and moved into place only after all of them are written; on any failure the
+/// output folder is left as it was before the run (see [`Staging`]).
 pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     let case = owc_core::Case::from_file(&args.case)?;
+    let directory = args
+        .output
+        .clone()
+        .unwrap_or_else(|| crate::default_output_directory(&args.case));
+    let mut staging = Staging::prepare(&directory, &planned_files(&case))?;
+
     let frequency_rows = if case.solve_frequency_domain {
         Some(owc_core::sweep::frequency_domain(&case)?)
     } else {
@@ -61,35 +72,27 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         }
     };
 
-    let directory = args
-        .output
-        .clone()
-        .unwrap_or_else(|| crate::default_output_directory(&args.case));
-    let mut written = Vec::new();
     if let Some(rows) = &frequency_rows {
-        let path = directory.join(FREQUENCY_DOMAIN_FILE);
-        write_csv_atomically(&path, &owc_core::frequency_domain_columns(), rows)?;
-        written.push(path);
+        staging.write_csv(FREQUENCY_DOMAIN_FILE, &owc_core::frequency_domain_columns(), rows)?;
     }
     if let Some(results) = &time_results {
-        let path = directory.join(TIME_DOMAIN_FILE);
-        write_csv_atomically(&path, &owc_core::time_domain_columns(), &results.rows)?;
-        written.push(path);
+        staging.write_csv(TIME_DOMAIN_FILE, &owc_core::time_domain_columns(), &results.rows)?;
         if let Some(rows) = &frequency_rows {
-            let path = directory.join(COMPARISON_FILE);
-            write_csv_atomically(
-                &path,
+            staging.write_csv(
+                COMPARISON_FILE,
                 &owc_core::comparison_columns(),
                 &owc_core::sweep::compare(rows, &results.rows),
             )?;
-            written.push(path);
         }
         for series in &results.series {
-            let path = directory.join(time_series_file(series.model, series.omega_rad_s));
-            write_csv_atomically(&path, &owc_core::time_series_columns(), &series.samples)?;
-            written.push(path);
+            staging.write_csv(
+                &time_series_file(series.model, series.omega_rad_s),
+                &owc_core::time_series_columns(),
+                &series.samples,
+            )?;
         }
     }
+    let written = staging.commit()?;
     for path in &written {
         writeln!(stdout, "{}: wrote {}", case.name, path.display())?;
     }
@@ -111,6 +114,170 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The names of the files a run of `case` writes, known before solving.
+pub fn planned_files(case: &owc_core::Case) -> Vec<String> {
+    let mut names = Vec::new();
+    if case.solve_frequency_domain {
+        names.push(FREQUENCY_DOMAIN_FILE.to_string());
+    }
+    if case.time_domain.is_some() {
+        names.push(TIME_DOMAIN_FILE.to_string());
+        if case.solve_frequency_domain {
+            names.push(COMPARISON_FILE.to_string());
+        }
+        for model in &case.models {
+            for &omega in &case.time_series_omega_rad_s {
+                names.push(time_series_file(*model, omega));
+            }
+        }
+    }
+    names
+}
+
+/// The files of one run, written into a staging folder inside the output folder and moved into
+/// place together.
+///
+/// Guarantee: when [`commit`](Self::commit) returns `Ok`, every file of the run is in the output
+/// folder, each one complete. On any failure before that — a solve, a write, a move — and on a
+/// panic, the staging folder is removed, every file of this run already moved is removed, a
+/// result file that this run replaced is put back, and the folders the run created are removed:
+/// the output folder holds what it held before the run. (Only a power cut or a kill between two
+/// moves can leave a mix of old and new files; the staging folder `.owc-run-<pid>` then shows it.)
+#[derive(Debug)]
+pub struct Staging {
+    directory: PathBuf,
+    temporary: PathBuf,
+    /// Folders this run created, deepest first.
+    created: Vec<PathBuf>,
+    files: Vec<String>,
+    done: bool,
+}
+
+impl Staging {
+    /// Creates the output folder (and its parents) if needed and the staging folder in it;
+    /// refuses a folder that is a file, cannot be created or written, or that holds a folder
+    /// where one of `planned` files would go. Nothing is solved before this succeeds.
+    pub fn prepare(directory: &Path, planned: &[String]) -> Result<Staging, CliError> {
+        let refuse = |path: &Path, reason: String| CliError::OutputFolder {
+            path: path.to_path_buf(),
+            reason,
+        };
+        if directory.as_os_str().is_empty() {
+            return Err(refuse(directory, "the path is empty".into()));
+        }
+        if let Ok(metadata) = fs::metadata(directory) {
+            if !metadata.is_dir() {
+                return Err(refuse(directory, "a file is in the way: it is not a folder".into()));
+            }
+        }
+        let mut created = Vec::new();
+        let mut ancestor = Some(directory);
+        while let Some(path) = ancestor.filter(|p| !p.as_os_str().is_empty() && fs::symlink_metadata(p).is_err()) {
+            created.push(path.to_path_buf());
+            ancestor = path.parent();
+        }
+        let mut staging = Staging {
+            directory: directory.to_path_buf(),
+            temporary: directory.join(format!(".owc-run-{}", std::process::id())),
+            created,
+            files: Vec::new(),
+            done: false,
+        };
+        fs::create_dir_all(directory).map_err(|e| refuse(directory, format!("cannot create it: {e}")))?;
+        if staging.temporary.exists() {
+            // A leftover of an earlier run that had this process id and was killed.
+            let _ = fs::remove_dir_all(&staging.temporary);
+        }
+        fs::create_dir(&staging.temporary).map_err(|e| {
+            refuse(
+                directory,
+                format!("not writable: cannot create {}: {e}", staging.temporary.display()),
+            )
+        })?;
+        for name in planned {
+            let path = directory.join(name);
+            if fs::symlink_metadata(&path).is_ok_and(|m| !m.is_file()) {
+                let error = refuse(&path, "a folder or other non-file is where a result file goes".into());
+                staging.abandon();
+                return Err(error);
+            }
+        }
+        Ok(staging)
+    }
+
+    /// Writes one CSV file into the staging folder.
+    pub fn write_csv<R>(&mut self, name: &str, columns: &[Column<R>], rows: &[R]) -> Result<(), CliError> {
+        let path = self.temporary.join(name);
+        write_csv(&path, columns, rows).map_err(|source| CliError::Write {
+            path: self.directory.join(name),
+            source,
+        })?;
+        self.files.push(name.to_string());
+        Ok(())
+    }
+
+    /// Moves every staged file into the output folder; returns their final paths. On failure the
+    /// output folder is restored (see [`Staging`]).
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, CliError> {
+        let backups = self.temporary.join(".replaced");
+        let mut moved: Vec<PathBuf> = Vec::new();
+        let mut replaced: Vec<(PathBuf, PathBuf)> = Vec::new();
+        let mut failure = None;
+        for name in &self.files {
+            let target = self.directory.join(name);
+            let mut step = || -> std::io::Result<()> {
+                if let Ok(metadata) = fs::symlink_metadata(&target) {
+                    if !metadata.is_file() {
+                        return Err(std::io::Error::other("a folder or other non-file is in the way"));
+                    }
+                    fs::create_dir_all(&backups)?;
+                    let backup = backups.join(name);
+                    fs::rename(&target, &backup)?;
+                    replaced.push((backup, target.clone()));
+                }
+                fs::rename(self.temporary.join(name), &target)?;
+                moved.push(target.clone());
+                Ok(())
+            };
+            if let Err(source) = step() {
+                failure = Some(CliError::Write { path: target, source });
+                break;
+            }
+        }
+        if let Some(error) = failure {
+            for path in &moved {
+                let _ = fs::remove_file(path);
+            }
+            for (backup, target) in &replaced {
+                let _ = fs::rename(backup, target);
+            }
+            self.abandon();
+            return Err(error);
+        }
+        let _ = fs::remove_dir_all(&self.temporary);
+        self.done = true;
+        Ok(moved)
+    }
+
+    /// Removes the staging folder and the folders this run created.
+    fn abandon(&mut self) {
+        let _ = fs::remove_dir_all(&self.temporary);
+        // Deepest first, so that each folder is empty when its turn comes.
+        for folder in &self.created {
+            let _ = fs::remove_dir(folder);
+        }
+        self.done = true;
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.done {
+            self.abandon();
+        }
+    }
+}
+
 fn summary(stdout: &mut dyn Write, label: &str, model: Model, best: &ResponseRow) -> Result<(), CliError> {
     writeln!(
         stdout,
@@ -125,16 +292,19 @@ fn summary(stdout: &mut dyn Write, label: &str, model: Model, best: &ResponseRow
     Ok(())
 }
 
+/// Writes a CSV file: the header row of `columns`, then one row per element of `rows`.
+fn write_csv<R>(path: &Path, columns: &[Column<R>], rows: &[R]) -> std::io::Result<()> {
+    let mut writer = csv::Writer::from_path(path)?;
+    writer.write_record(columns.iter().map(|c| c.name))?;
+    for row in rows {
+        writer.write_record(columns.iter().map(|c| (c.value)(row).render()))?;
+    }
+    writer.flush()
+}
+
 /// Writes a CSV file atomically (see [`write_atomically`]).
 pub fn write_csv_atomically<R>(path: &Path, columns: &[Column<R>], rows: &[R]) -> Result<(), CliError> {
-    write_atomically(path, |temporary| {
-        let mut writer = csv::Writer::from_path(temporary)?;
-        writer.write_record(columns.iter().map(|c| c.name))?;
-        for row in rows {
-            writer.write_record(columns.iter().map(|c| (c.value)(row).render()))?;
-        }
-        writer.flush()
-    })
+    write_atomically(path, |temporary| write_csv(temporary, columns, rows))
 }
 
 /// Writes a text file atomically (see [`write_atomically`]).
@@ -161,5 +331,68 @@ fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> std::io::Result<()
             let _ = fs::remove_file(&temporary);
             Err(write_error(source))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn columns() -> Vec<Column<f64>> {
+        vec![Column {
+            name: "x",
+            unit: "-",
+            description: "a number",
+            value: |x| owc_core::Cell::Number(*x),
+        }]
+    }
+
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .expect("read_dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn a_commit_moves_every_file_and_leaves_no_staging_folder() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let out = dir.path().join("a/b");
+        let mut staging = Staging::prepare(&out, &["one.csv".into()]).expect("prepare");
+        staging.write_csv("one.csv", &columns(), &[1.0, 2.5]).expect("write");
+        staging.write_csv("two.csv", &columns(), &[3.0]).expect("write");
+        let written = staging.commit().expect("commit");
+        assert_eq!(written, [out.join("one.csv"), out.join("two.csv")]);
+        assert_eq!(listing(&out), ["one.csv", "two.csv"]);
+        assert_eq!(fs::read_to_string(out.join("one.csv")).expect("read"), "x\n1.0\n2.5\n");
+    }
+
+    #[test]
+    fn a_failed_move_restores_the_folder_as_it_was() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let out = dir.path();
+        fs::write(out.join("one.csv"), "old result\n").expect("write");
+        let mut staging = Staging::prepare(out, &[]).expect("prepare");
+        staging.write_csv("one.csv", &columns(), &[1.0]).expect("write");
+        staging.write_csv("two.csv", &columns(), &[2.0]).expect("write");
+        // The second staged file vanishes: its move fails after the first has replaced one.csv.
+        fs::remove_file(staging.temporary.join("two.csv")).expect("remove");
+        let error = staging.commit().expect_err("the move of two.csv fails");
+        assert!(error.to_string().contains("two.csv"), "{error}");
+        assert_eq!(error.exit_code(), 1);
+        assert_eq!(listing(out), ["one.csv"], "no file of the run, no staging folder");
+        assert_eq!(fs::read_to_string(out.join("one.csv")).expect("read"), "old result\n");
+    }
+
+    #[test]
+    fn an_abandoned_run_removes_the_folders_it_created() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let out = dir.path().join("new/deeper");
+        let mut staging = Staging::prepare(&out, &[]).expect("prepare");
+        staging.write_csv("one.csv", &columns(), &[1.0]).expect("write");
+        drop(staging);
+        assert!(listing(dir.path()).is_empty(), "{:?}", listing(dir.path()));
     }
 }
