@@ -8,9 +8,14 @@
 //! ## Data flow
 //!
 //! ```text
-//! case.toml ──► case::Case::from_file ──► validated Case
-//!                 │  reads the table file  ─► hydro::table::read_table ─► hydro::HydroDatabase
-//!                 │  or a 2D section       ─► section::SectionModel::database ─► HydroDatabase
+//! case.toml ──► case::file::CaseFile        the TOML as written (serde mirror)
+//!          ──► case::checks                 every field checked, full field paths in errors
+//!          ──► case::CoefficientSource      a table read now (hydro::table::read_table), a
+//!                 │                         database handed in, or a 2D section (not solved yet)
+//!          ──► case::CheckedCase            + case::limits::WorkEstimate: panels, memory, time
+//!                 │                         steps, checked against case::Limits  (`owc check`)
+//!          ──► CheckedCase::build ──► validated Case
+//!                 │  a section: section::SectionModel::database ─► HydroDatabase
 //!                 │       per mesh level: bem::Mesh, bem::Influence, solver::Solver (once),
 //!                 │       then per ω solver::Solver::body_integrals (rayon over ω)
 //!                 ▼

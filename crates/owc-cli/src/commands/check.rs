@@ -33,8 +33,8 @@ pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         args.case.display(),
         case.name,
         case.omega_rad_s.len(),
-        case.omega_rad_s[0],
-        case.omega_rad_s[case.omega_rad_s.len() - 1],
+        case.omega_rad_s.iter().copied().fold(f64::INFINITY, f64::min),
+        case.omega_rad_s.iter().copied().fold(0.0, f64::max),
         owc_core::Number(case.wave_height_m),
         models.join(", ")
     )?;

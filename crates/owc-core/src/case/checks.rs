@@ -98,6 +98,7 @@ impl Checker<'_> {
     pub(crate) fn count(&self, field: &str, value: u64, lo: usize, hi: usize, why: &str) -> Result<usize> {
         match usize::try_from(value) {
             Ok(n) if (lo..=hi).contains(&n) => Ok(n),
+            _ if hi == usize::MAX => Err(self.invalid(field, format!("must be ≥ {lo} {why}, got {value}"))),
             _ => Err(self.invalid(field, format!("must lie in [{lo}, {hi}] {why}, got {value}"))),
         }
     }

@@ -1,12 +1,12 @@
 //! Case files (docs/CASE_FORMAT.md), in the order the data flows:
 //!
 //! 1. [`file`]: the serde mirror of the TOML, as written;
-//! 2. [`checks`]: every field checked and turned into domain types, naming the file, the full
+//! 2. [`checks`](crate::case::checks): every field checked and turned into domain types, naming the file, the full
 //!    field path and the rule broken;
-//! 3. [`CoefficientSource`]: where the coefficients come from (a table read now, a database
+//! 3. [`CoefficientSource`](crate::case::CoefficientSource): where the coefficients come from (a table read now, a database
 //!    handed in, or a section to be solved), known well enough to check the rest of the case
 //!    against it without solving anything;
-//! 4. [`limits`]: the work and memory of the case, estimated before anything is allocated;
+//! 4. [`limits`](crate::case::limits): the work and memory of the case, estimated before anything is allocated;
 //! 5. [`CheckedCase`] → [`CheckedCase::build`] → [`Case`]: the section solved (if any) and the
 //!    validated case, ready for the sweeps.
 //!
@@ -290,14 +290,14 @@ impl CheckedCase {
         work.frequency_domain_points = self.models.len() * self.omega_rad_s.len();
         if let Some(options) = &self.time_domain {
             let steps_per_run = |omega: f64| time_steps(options, omega);
-            let per_model: f64 = self.omega_rad_s.iter().map(|&w| steps_per_run(w)).sum();
+            // fold from +0 (an empty f64 sum is −0).
+            let per_model = self.omega_rad_s.iter().fold(0.0, |sum, &w| sum + steps_per_run(w));
             work.time_steps = per_model * self.models.len() as f64;
-            work.time_series_samples = self
+            let recorded = self
                 .time_series_omega_rad_s
                 .iter()
-                .map(|&w| steps_per_run(w) + 1.0)
-                .sum::<f64>()
-                * self.models.len() as f64;
+                .fold(0.0, |sum, &w| sum + steps_per_run(w) + 1.0);
+            work.time_series_samples = recorded * self.models.len() as f64;
         }
         work
     }
@@ -385,57 +385,12 @@ fn time_steps(options: &TimeDomainOptions, omega_rad_s: f64) -> f64 {
     }
 }
 
-/// The section solver's share of the estimate.
-// TEMPORARY until section::SectionModel::work_estimate lands: a bound on the panel count from
-// the boundary length, the mesh built (O(N), cheap) only when the bound is small.
-fn section_work(model: &SectionModel, _frequencies: usize) -> WorkEstimate {
-    let options = &model.mesh;
-    let levels = if options.richardson_extrapolation {
-        vec![
-            crate::section::MeshOptions {
-                richardson_extrapolation: false,
-                ..*options
-            },
-            options.refined(),
-        ]
-    } else {
-        vec![*options]
-    };
-    let section = &model.section;
-    let (x_min, x_max) = section.x_range();
-    let mut panels_per_level = Vec::new();
-    for level in levels {
-        let perimeter: f64 = section
-            .pieces
-            .iter()
-            .map(|p| {
-                (0..p.len())
-                    .map(|i| {
-                        let (a, b) = (p[i], p[(i + 1) % p.len()]);
-                        (b[0] - a[0]).hypot(b[1] - a[1])
-                    })
-                    .sum::<f64>()
-            })
-            .sum();
-        let edges: f64 = section.pieces.iter().map(|p| p.len() as f64).sum::<f64>() + 4.0;
-        let free = x_max - x_min + 2.0 * level.truncation_distance_m;
-        let bound = level.grading
-            * (perimeter / level.body_panel_size_m + (free + 2.0 * section.water_depth_m) / level.panel_size_m)
-            + edges * (level.minimum_panels_per_edge as f64 + 2.0);
-        let count = if bound < 1e6 {
-            crate::section::Mesh::new(section, &level).panels.len()
-        } else {
-            bound.min(usize::MAX as f64) as usize
-        };
-        panels_per_level.push(count);
-    }
-    let memory = panels_per_level
-        .iter()
-        .map(|&n| 6.0 * 8.0 * (n as f64).powi(2))
-        .fold(0.0, f64::max);
+/// The section solver's share of the estimate ([`SectionModel::work_estimate`]).
+fn section_work(model: &SectionModel, frequencies: usize) -> WorkEstimate {
+    let estimate = model.work_estimate(frequencies);
     WorkEstimate {
-        section_panels_per_level: panels_per_level,
-        section_memory_bytes: memory,
+        section_panels_per_level: estimate.panels_per_level,
+        section_memory_bytes: estimate.peak_memory_bytes as f64,
         ..WorkEstimate::default()
     }
 }
@@ -596,17 +551,22 @@ impl SectionCase {
         let limits = check.limits(&file.limits)?;
         let symmetry_tolerance = check.symmetry_tolerance(&file.hydrodynamics)?;
         let hydro = &file.hydrodynamics;
-        if hydro.table.is_some() || (hydro.two_wall.is_none() && hydro.polygons.is_none()) {
+        let given = [
+            hydro.table.is_some(),
+            hydro.two_wall.is_some(),
+            hydro.polygons.is_some(),
+        ];
+        if given.iter().filter(|&&g| g).count() != 1 {
             return Err(check.invalid(
                 "hydrodynamics",
-                "`owc hydro` needs a section (`[hydrodynamics.two_wall]` or `[hydrodynamics.polygons]`), not a table"
-                    .into(),
+                "give exactly one of `table`, `[hydrodynamics.two_wall]` or `[hydrodynamics.polygons]`".into(),
             ));
         }
-        if hydro.two_wall.is_some() && hydro.polygons.is_some() {
+        if hydro.table.is_some() {
             return Err(check.invalid(
-                "hydrodynamics",
-                "give exactly one of `[hydrodynamics.two_wall]` or `[hydrodynamics.polygons]`".into(),
+                "hydrodynamics.table",
+                "`owc hydro` needs a section (`[hydrodynamics.two_wall]` or `[hydrodynamics.polygons]`), not a table"
+                    .into(),
             ));
         }
         let omega_rad_s = check.frequencies(&file.waves, None)?;
