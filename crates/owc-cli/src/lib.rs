@@ -5,7 +5,10 @@
 //! `owc hydro` writes the coefficients the built-in section solver computes, `owc columns` prints
 //! the table of CSV columns (name, unit, meaning).
 //!
-//! Exit codes: 0 success, 2 bad input (file, field, rule named), 1 solver or output failure.
+//! Exit codes: 0 success; 2 bad input (file, field, rule named), including an output folder that
+//! cannot be used (found before anything is solved, `--output` and the path named); 1 a solver
+//! failure or a failure to write the results (the output folder is then left as it was, see
+//! [`commands::run::Staging`]).
 
 use std::ffi::OsString;
 use std::io::Write;
