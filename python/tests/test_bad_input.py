@@ -123,6 +123,7 @@ def test_case_dict_accepts_numpy_arrays_and_scalars():
     data["solve"]["maximum_describing_function_iterations"] = np.int64(200)
     data["solve"]["models"] = np.asarray(data["solve"]["models"])
     data["time_domain"]["periods"] = np.uint16(80)
+    data["hydrodynamics"]["table"] = CASES / data["hydrodynamics"]["table"]  # a pathlib.Path
     with_numpy = owc_py.Case.from_dict(data, base_dir=CASES)
     np.testing.assert_array_equal(with_numpy.omega, plain.omega)
     assert with_numpy.models == plain.models

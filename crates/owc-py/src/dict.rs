@@ -3,8 +3,8 @@
 //! path (`body.mass_kg`, `hydrodynamics.polygons.pieces[0][2]`) and the rule.
 //!
 //! Strict where Python is lenient: a bool is not a number (Python would take `True` as 1), a
-//! float is not a count, text is not a bool. numpy arrays are taken as lists and numpy scalars
-//! as numbers. Integers beyond the target type become a `ValueError`, never an `OverflowError`.
+//! float is not a count, text is not a bool. numpy arrays are taken as lists, numpy scalars
+//! as numbers, `os.PathLike` values as str. Integers beyond the target type become a `ValueError`, never an `OverflowError`.
 //! Wrong kinds of value raise `TypeError`; right kind, wrong value (out of range, wrong
 //! length, unknown or missing field, unknown variant) raise `ValueError`.
 
@@ -146,8 +146,16 @@ fn quoted(names: &[&str]) -> String {
     names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
 }
 
-/// numpy arrays as (nested) lists, numpy scalars as Python numbers; anything else unchanged.
+/// numpy arrays as (nested) lists, numpy scalars as Python numbers, paths (`os.PathLike`, e.g.
+/// a `pathlib.Path` for `hydrodynamics.table`) as str; anything else unchanged.
 fn plain<'py>(value: &Bound<'py, PyAny>) -> Result<Bound<'py, PyAny>, Fault> {
+    let os = value.py().import("os").map_err(Fault::python)?;
+    if value
+        .is_instance(&os.getattr("PathLike").map_err(Fault::python)?)
+        .map_err(Fault::python)?
+    {
+        return os.call_method1("fspath", (value,)).map_err(Fault::python);
+    }
     let numpy = value.py().import("numpy").map_err(Fault::python)?;
     let is = |name: &str| -> Result<bool, Fault> {
         let class = numpy.getattr(name).map_err(Fault::python)?;
