@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The whole test suite: formatting, lints, every Rust test, then the Python module built with
+# The whole test suite: formatting, lints, every Rust test, 60 s of fuzzing, then the Python module built with
 # maturin into .venv and its pytest suite. Installs what it needs (Python packages into .venv).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,6 +10,14 @@ echo "== cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 echo "== cargo test"
 cargo test --workspace --all-targets
+
+# 60 s of mutation fuzzing in all (docs/FUZZING.md), built in the test profile whose dependencies
+# the tests just built. A crash is saved in fuzz/crashes/ and fails the suite. OWC_FUZZ_SEED
+# picks another sequence of inputs.
+echo "== fuzz: table parser and case checker, 30 s each"
+for target in table case; do
+    cargo run --quiet --profile test -p owc-fuzz -- run "$target" --seconds 30 --seed "${OWC_FUZZ_SEED:-1}"
+done
 
 echo "== python: build owc_py into .venv and run pytest"
 if [ ! -x .venv/bin/python ]; then

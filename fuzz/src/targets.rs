@@ -1,0 +1,215 @@
+//! The fuzz targets: what runs on one input, and what must hold of the outcome.
+//!
+//! A target either accepts the input or rejects it with an input error; anything else — a
+//! panic, a solver error from a checker that must not solve, a message that does not name the
+//! file, a table that does not survive its own round trip — panics, and the driver saves the
+//! input as a crash.
+
+use std::path::{Path, PathBuf};
+
+use owc_core::hydro::table::{format_table, parse_table};
+
+/// What a target made of one input.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Outcome {
+    /// The input was accepted.
+    Accepted,
+    /// The input was refused with this message (an input error).
+    Rejected(String),
+}
+
+/// A fuzz target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Target {
+    /// The hydrodynamic table parser and its load-time checks (`parse_table` + `check`).
+    Table,
+    /// The case checker (`CheckedCase::from_toml_str`): parse, validate, read the table,
+    /// estimate the work; the section is not solved.
+    Case,
+    /// The driver's own test: panics on `PANIC`, hangs on `HANG`, aborts on `ABORT`, allocates
+    /// 1 GiB on `OOM` (to check that each guard catches what it should).
+    #[value(hide = true)]
+    SelfTest,
+}
+
+/// Name the table target gives its input in messages.
+pub const TABLE_ORIGIN: &str = "fuzz_table.csv";
+/// Name of the case target's input: in `cases/`, so that the shipped table is found.
+pub const CASE_FILE_NAME: &str = "fuzz_case.toml";
+
+/// Tolerance of the table's symmetry check: the shipped case's (`cases/lab_buoy.toml`), so that
+/// the shipped table is accepted as it is.
+const SYMMETRY_TOLERANCE: f64 = 0.10;
+
+/// Longest run of digits a message may hold: a number printed in full (1e300 as 301 digits)
+/// is a finding, not a message.
+pub const LONGEST_DIGIT_RUN: usize = 40;
+
+impl Target {
+    /// Name of the target (the corpus folder `fuzz/corpus/<name>/`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Target::Table => "table",
+            Target::Case => "case",
+            Target::SelfTest => "self-test",
+        }
+    }
+
+    /// File extension of the target's inputs.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Target::Table => "csv",
+            Target::Case => "toml",
+            Target::SelfTest => "in",
+        }
+    }
+
+    /// Runs the target on one input; panics when a property breaks.
+    pub fn run(self, input: &str) -> Outcome {
+        match self {
+            Target::Table => table(input),
+            Target::Case => case(input),
+            Target::SelfTest => self_test(input),
+        }
+    }
+}
+
+/// The file the case target's input stands for.
+pub fn case_path() -> PathBuf {
+    crate::workspace().join("cases").join(CASE_FILE_NAME)
+}
+
+fn rejected(error: owc_core::Error, file: &str) -> Outcome {
+    let message = error.to_string();
+    assert!(
+        error.is_input_error(),
+        "a checker may only refuse input, got a solver error: {message}"
+    );
+    assert!(
+        message.contains(file),
+        "the message does not name the file {file}: {message}"
+    );
+    Outcome::Rejected(message)
+}
+
+/// The table target: parse and check; an accepted table must come back unchanged from
+/// [`format_table`], and a line number in a message must exist in the input.
+pub fn table(input: &str) -> Outcome {
+    let origin = Path::new(TABLE_ORIGIN);
+    let loaded = parse_table(input, origin).and_then(|database| {
+        database.check(origin, SYMMETRY_TOLERANCE)?;
+        Ok(database)
+    });
+    match loaded {
+        Ok(database) => {
+            let written = format_table(&database);
+            let back = parse_table(&written, origin).expect("a table owc wrote must parse");
+            assert!(
+                back == database,
+                "the table changed in a round trip through format_table"
+            );
+            Outcome::Accepted
+        }
+        Err(error) => {
+            let outcome = rejected(error, TABLE_ORIGIN);
+            if let Outcome::Rejected(message) = &outcome {
+                if let Some(line) = line_number(message) {
+                    let lines = input.split('\n').count();
+                    assert!(
+                        (1..=lines).contains(&line),
+                        "the message names line {line} of a {lines}-line input: {message}"
+                    );
+                }
+            }
+            outcome
+        }
+    }
+}
+
+/// The case target: the checker, which reads tables and estimates the work but solves nothing.
+pub fn case(input: &str) -> Outcome {
+    let path = case_path();
+    match owc_core::case::CheckedCase::from_toml_str(input, &path) {
+        Ok(_) => Outcome::Accepted,
+        Err(error) => rejected(error, &path.display().to_string()),
+    }
+}
+
+fn self_test(input: &str) -> Outcome {
+    if input.contains("PANIC") {
+        panic!("self-test panic");
+    }
+    if input.contains("HANG") {
+        std::thread::sleep(std::time::Duration::from_secs(3600));
+    }
+    if input.contains("ABORT") {
+        std::process::abort();
+    }
+    if input.contains("OOM") {
+        let block = vec![1u8; 1 << 30];
+        return Outcome::Rejected(format!(
+            "allocated {} bytes",
+            block.iter().map(|&b| b as usize).sum::<usize>()
+        ));
+    }
+    Outcome::Accepted
+}
+
+/// The number after `line ` in a table message, if any.
+fn line_number(message: &str) -> Option<usize> {
+    let start = message.find("line ")? + "line ".len();
+    let digits: String = message[start..].chars().take_while(char::is_ascii_digit).collect();
+    digits.parse().ok()
+}
+
+/// The longest run of ASCII digits in `message`.
+pub fn longest_digit_run(message: &str) -> usize {
+    message
+        .split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
+/// A coarse class of an outcome, for the driver's feedback: the message with numbers, quoted
+/// text and line numbers taken out, so that the same rule on other values is the same class.
+pub fn outcome_class(outcome: &Outcome) -> String {
+    match outcome {
+        Outcome::Accepted => "accepted".into(),
+        Outcome::Rejected(message) => {
+            let mut class = String::new();
+            let mut quoted = false;
+            for c in message.chars() {
+                match c {
+                    '`' => {
+                        quoted = !quoted;
+                        class.push('`');
+                    }
+                    _ if quoted => {}
+                    '0'..='9' | '.' | '-' | '+' => {
+                        if !class.ends_with('#') {
+                            class.push('#');
+                        }
+                    }
+                    _ => class.push(c),
+                }
+            }
+            class.chars().take(160).collect()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn classes_forget_numbers_and_quoted_text() {
+        let a = Outcome::Rejected("f.csv: field `line 12: real`: `abc` is not a number".into());
+        let b = Outcome::Rejected("f.csv: field `line 99: real`: `x` is not a number".into());
+        assert_eq!(outcome_class(&a), outcome_class(&b));
+        assert_eq!(longest_digit_run("ω = 1000000 rad/s, line 12"), 7);
+        assert_eq!(line_number("fuzz_table.csv: line 12: 7 fields"), Some(12));
+        assert_eq!(line_number("fuzz_table.csv: field `line 3: real`: x"), Some(3));
+    }
+}
