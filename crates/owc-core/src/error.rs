@@ -36,7 +36,7 @@ pub enum Error {
         rule: String,
     },
     /// A frequency outside the hydrodynamic table was requested (no extrapolation).
-    #[error("ω = {omega_rad_s} rad/s lies outside the hydrodynamic table [{minimum_rad_s}, {maximum_rad_s}] rad/s")]
+    #[error("ω = {} rad/s lies outside the hydrodynamic table [{}, {}] rad/s", Number(*omega_rad_s), Number(*minimum_rad_s), Number(*maximum_rad_s))]
     OutsideTable {
         /// The requested frequency, rad/s.
         omega_rad_s: f64,
@@ -46,7 +46,7 @@ pub enum Error {
         maximum_rad_s: f64,
     },
     /// The orifice describing-function iteration did not reach its fixed point.
-    #[error("orifice describing function did not converge at ω = {omega_rad_s} rad/s after {iterations} iterations (relative residual {relative_residual:e})")]
+    #[error("orifice describing function did not converge at ω = {} rad/s after {iterations} iterations (relative residual {relative_residual:e})", Number(*omega_rad_s))]
     DescribingFunctionNotConverged {
         /// Wave frequency, rad/s.
         omega_rad_s: f64,
@@ -56,7 +56,7 @@ pub enum Error {
         relative_residual: f64,
     },
     /// Newton's method did not converge on a time step.
-    #[error("Newton did not converge at t = {time_s} s after {iterations} iterations (scaled correction {scaled_correction:e})")]
+    #[error("Newton did not converge at t = {} s after {iterations} iterations (scaled correction {scaled_correction:e})", Number(*time_s))]
     NewtonNotConverged {
         /// Time of the step, s.
         time_s: f64,
@@ -74,7 +74,7 @@ pub enum Error {
         bytes: f64,
     },
     /// The coupled (n+1)×(n+1) frequency-domain system could not be solved.
-    #[error("the coupled frequency-domain system is singular at ω = {omega_rad_s} rad/s")]
+    #[error("the coupled frequency-domain system is singular at ω = {} rad/s", Number(*omega_rad_s))]
     SingularSystem {
         /// Wave frequency, rad/s.
         omega_rad_s: f64,

@@ -11,10 +11,14 @@ use crate::CliError;
 pub struct CheckArgs {
     /// The case file (TOML) to validate.
     pub case: PathBuf,
+    /// Stop after the checks and the work estimate: do not compute a section's coefficients
+    /// (by default they are computed and checked, as `owc run` would).
+    #[arg(long)]
+    pub estimate_only: bool,
 }
 
-/// Validates the case and its table and estimates its work, solving nothing; prints a summary
-/// when it is sound.
+/// Validates the case and its table and estimates its work; computes and checks a section's
+/// coefficients unless `--estimate-only`; solves no motion. Prints a summary when it is sound.
 pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     let case = owc_core::CheckedCase::from_file(&args.case)?;
     let models: Vec<&str> = case.models.iter().map(|m| m.name()).collect();
@@ -39,6 +43,21 @@ pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         models.join(", ")
     )?;
     writeln!(stdout, "  work: {}", case.work)?;
+    if !args.estimate_only && matches!(case.source, CoefficientSource::Section(_)) {
+        let built = case.clone().build()?;
+        writeln!(
+            stdout,
+            "  section coefficients computed and checked ({})",
+            built
+                .hydrodynamics
+                .metadata
+                .notes
+                .iter()
+                .find(|(key, _)| key == "source")
+                .map(|(_, text)| text.as_str())
+                .unwrap_or("built-in solver")
+        )?;
+    }
     writeln!(
         stdout,
         "  limits: {} panels per mesh, {} time steps, {} of memory ([limits] raises them)",

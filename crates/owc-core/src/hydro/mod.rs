@@ -15,7 +15,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 use crate::dof::Dof;
-use crate::error::{Error, Result};
+use crate::error::{Error, Number, Result};
 
 /// Default tolerance of the symmetry check on A and B, relative to √|M_ii M_jj|.
 pub const DEFAULT_SYMMETRY_TOLERANCE: f64 = 0.05;
@@ -95,7 +95,7 @@ impl HydroDatabase {
             if !(w.is_finite() && w > 0.0) {
                 return invalid(
                     "omega_rad_s".into(),
-                    format!("frequencies must be finite and > 0 rad/s, got {w}"),
+                    format!("frequencies must be finite and > 0 rad/s, got {}", Number(w)),
                 );
             }
             if k > 0 && w <= self.omega_rad_s[k - 1] {
@@ -103,8 +103,8 @@ impl HydroDatabase {
                     "omega_rad_s".into(),
                     format!(
                         "frequencies must be strictly increasing, got {} rad/s after {} rad/s",
-                        w,
-                        self.omega_rad_s[k - 1]
+                        Number(w),
+                        Number(self.omega_rad_s[k - 1])
                     ),
                 );
             }
@@ -145,7 +145,7 @@ impl HydroDatabase {
             ] {
                 if !finite_matrix(m) {
                     return invalid(
-                        format!("{name} at ω = {w} rad/s"),
+                        format!("{name} at ω = {} rad/s", Number(w)),
                         "holds NaN or infinite values".into(),
                     );
                 }
@@ -153,7 +153,7 @@ impl HydroDatabase {
             }
             if !self.excitation[k].iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
                 return invalid(
-                    format!("excitation at ω = {w} rad/s"),
+                    format!("excitation at ω = {} rad/s", Number(w)),
                     "holds NaN or infinite values".into(),
                 );
             }
@@ -207,12 +207,15 @@ impl HydroDatabase {
                     .max(f64::MIN_POSITIVE);
                 let gap = (m[(i, j)] - m[(j, i)]).abs();
                 if gap > tolerance * scale {
-                    let at = omega.map(|w| format!(" at ω = {w} rad/s")).unwrap_or_default();
+                    let at = omega
+                        .map(|w| format!(" at ω = {} rad/s", Number(w)))
+                        .unwrap_or_default();
                     return Err(Error::invalid(
                         origin,
                         format!("{name}({}, {}){at}", self.dofs[i], self.dofs[j]),
                         format!(
-                            "must be symmetric within {tolerance} of √|M_ii·M_jj| = {scale:.6e}: M_ij = {:.6e}, M_ji = {:.6e}",
+                            "must be symmetric within {} of √|M_ii·M_jj| = {scale:.6e}: M_ij = {:.6e}, M_ji = {:.6e}",
+                            Number(tolerance),
                             m[(i, j)],
                             m[(j, i)]
                         ),
@@ -295,7 +298,7 @@ fn check_positive_semidefinite(origin: &Path, damping: &DMatrix<f64>, omega: f64
     if let Some(i) = diagonal.iter().position(|&d| d < 0.0) {
         return Err(Error::invalid(
             origin,
-            format!("radiation_damping at ω = {omega} rad/s"),
+            format!("radiation_damping at ω = {} rad/s", Number(omega)),
             format!(
                 "must be positive semi-definite: diagonal entry {i} is {:.6e} < 0",
                 diagonal[i]
@@ -317,7 +320,7 @@ fn check_positive_semidefinite(origin: &Path, damping: &DMatrix<f64>, omega: f64
     if smallest < -tolerance {
         return Err(Error::invalid(
             origin,
-            format!("radiation_damping at ω = {omega} rad/s"),
+            format!("radiation_damping at ω = {} rad/s", Number(omega)),
             format!(
                 "must be positive semi-definite: the diagonally scaled matrix has eigenvalue {smallest:.4} < −{tolerance}"
             ),
