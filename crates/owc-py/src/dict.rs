@@ -217,6 +217,17 @@ impl<'py> Value<'py> {
         Ok(Value { value: plain(value)? })
     }
 
+    /// The type error for this value where `visitor` wanted something else.
+    fn wrong_type_any<'de, V: Visitor<'de>>(&self, visitor: &V) -> Fault {
+        let mut text = String::new();
+        let unexpected = describe(&self.value, &mut text);
+        let mut fault = <Fault as de::Error>::invalid_type(unexpected, visitor);
+        if matches!(unexpected, Unexpected::Bool(_)) {
+            fault.message.push_str(" (a bool is not a number here)");
+        }
+        fault
+    }
+
     fn is_bool(&self) -> bool {
         self.value.is_instance_of::<PyBool>()
     }
@@ -265,18 +276,6 @@ macro_rules! integer_method {
     };
 }
 
-impl Value<'_> {
-    fn wrong_type_any<'de, V: Visitor<'de>>(&self, visitor: &V) -> Fault {
-        let mut text = String::new();
-        let unexpected = describe(&self.value, &mut text);
-        let mut fault = <Fault as de::Error>::invalid_type(unexpected, visitor);
-        if matches!(unexpected, Unexpected::Bool(_)) {
-            fault.message.push_str(" (a bool is not a number here)");
-        }
-        fault
-    }
-}
-
 impl<'de> de::Deserializer<'de> for Value<'_> {
     type Error = Fault;
 
@@ -304,11 +303,7 @@ impl<'de> de::Deserializer<'de> for Value<'_> {
     fn deserialize_bool<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Fault> {
         match self.value.cast::<PyBool>() {
             Ok(b) => visitor.visit_bool(b.is_true()),
-            Err(_) => {
-                let mut text = String::new();
-                let unexpected = describe(&self.value, &mut text);
-                Err(<Fault as de::Error>::invalid_type(unexpected, &visitor))
-            }
+            Err(_) => Err(self.wrong_type_any(&visitor)),
         }
     }
 
