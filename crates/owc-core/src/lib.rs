@@ -57,6 +57,8 @@ pub mod hydro;
 pub mod results;
 /// Built-in 2D section solver: geometry to hydrodynamic coefficients (boundary elements).
 pub mod section;
+/// One-sided wave spectra of irregular seas: shapes, moments, periods, power flux.
+pub mod spectrum;
 /// Sweeps over the frequencies and models of a case.
 pub mod sweep;
 /// Time-domain integration: Newmark-β with Newton on the pressure–motion coupling.
