@@ -87,7 +87,7 @@ def test_pickling_round_trip():
 
 
 def test_threaded_sweep_equals_serial():
-    heights = [0.02, 0.05, 0.08, 0.10, 0.12, 0.15]
+    heights = [0.02, 0.05, 0.08, 0.10, 0.12, 0.14]  # below Miche's breaking limit at T = 0.8 s (0.142 m)
     cases = [owc_py.Case.from_dict(lab_dict(**{"waves.height_m": h}), base_dir=ROOT / "cases") for h in heights]
     serial = [c.run_frequency_domain()["mean_pneumatic_power_w"] for c in cases]
     with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:

@@ -3,6 +3,7 @@ kind, wrong value) — or FileNotFoundError for a missing file — with the fiel
 arrays and scalars are accepted where lists and numbers are expected; nothing crashes."""
 import copy
 import math
+import re
 import resource
 import subprocess
 import sys
@@ -46,6 +47,15 @@ def edited(base, path, value):
 
 DELETE = object()
 
+
+def LENGTH(path, expected, got):
+    """A wrong-length message: serde's (`wrong length: expected an array of length 2, got 3
+    elements`) or the engine's own (`must be exactly 2 numbers …, got 3`)."""
+    field = re.escape(f"field `{path}`: ")
+    return re.compile(
+        field + rf"(wrong length: expected an array of length {expected}, got {got} elements|must be exactly {expected} numbers .*got {got})"
+    )
+
 # (case dict, dotted path to edit, value, exception, text the message must hold)
 DICT_CASES = [
     (LAB, "body.mass_kg", True, TypeError, "field `body.mass_kg`: wrong type: expected f64, got boolean `true` (a bool is not a number here)"),
@@ -60,13 +70,13 @@ DICT_CASES = [
     (LAB, "body.mass_kg", DELETE, ValueError, "field `body.mass_kg`: missing field"),
     (LAB, "body.mas_kg", 31.0, ValueError, "field `body.mas_kg`: unknown field `mas_kg`"),
     (LAB, "body", 5, TypeError, "field `body`: wrong type: expected struct BodySection"),
-    (LAB, "body.centre_of_gravity_m", [0.0, -0.2, 1.0], ValueError, "field `body.centre_of_gravity_m`: wrong length"),
+    (LAB, "body.centre_of_gravity_m", [0.0, -0.2, 1.0], ValueError, LENGTH("body.centre_of_gravity_m", 2, 3)),
     (LAB, "body.centre_of_gravity_m", [0.0, True], TypeError, "field `body.centre_of_gravity_m[1]`"),
     (LAB, "body.mooring_stiffness", [[0, 0, 0], [0, 0, 0], [0, 0, "x"]], TypeError, "field `body.mooring_stiffness[2][2]`"),
-    (LAB, "body.mooring_stiffness", np.zeros((3, 2)), ValueError, "field `body.mooring_stiffness[0]`: wrong length"),
+    (LAB, "body.mooring_stiffness", np.zeros((3, 2)), ValueError, LENGTH("body.mooring_stiffness[0]", 3, 2)),
     (LAB, "chamber.compressible", "no", TypeError, "field `chamber.compressible`: wrong type: expected a boolean"),
     (LAB, "chamber.compressible", 1, TypeError, "field `chamber.compressible`"),
-    (LAB, "time_domain.periods", 80.0, TypeError, "field `time_domain.periods`: wrong type: expected usize, got floating point"),
+    (LAB, "time_domain.periods", 80.0, TypeError, re.compile(r"field `time_domain\.periods`: wrong type: expected u(size|64), got floating point `80(\.0)?`")),
     (LAB, "time_domain.periods", True, TypeError, "field `time_domain.periods`"),
     (LAB, "time_domain.periods", -5, ValueError, "field `time_domain.periods`: invalid value"),
     (LAB, "time_domain.periods", 10**400, ValueError, "field `time_domain.periods`: integer out of range"),
@@ -75,12 +85,12 @@ DICT_CASES = [
     (LAB, "pto.area_m2", DELETE, ValueError, "field `pto.area_m2`: missing field"),
     (LAB, "pto.type", "windmill", ValueError, "field `pto.type`: unknown variant `windmill`, expected one of `linear_turbine`, `orifice`"),
     (LAB, "environment.water_depth_m", -0.75, ValueError, "field `environment.water_depth_m`: must be finite and > 0 m"),
-    (LAB, "waves.periods_s", [1.0, float("nan")], ValueError, "field `waves.periods_s`"),
+    (LAB, "waves.periods_s", [1.0, float("nan")], ValueError, re.compile(r"field `waves\.periods_s(\[1\])?`: .*NaN")),
     (LAB, "waves.periods_s", "1.0", TypeError, "field `waves.periods_s`: wrong type: expected a sequence"),
     (LAB, "time_domain.chamber_law", 1, TypeError, "field `time_domain.chamber_law`: wrong type: expected a string"),
     (LAB, "chamber.free_surface_area_m2", 1j, TypeError, "field `chamber.free_surface_area_m2`: wrong type: expected f64, got a Python complex"),
     (BBDB, "hydrodynamics.polygons.pieces.0.2", [0.1, "a"], TypeError, "field `hydrodynamics.polygons.pieces[0][2][1]`"),
-    (BBDB, "hydrodynamics.polygons.pieces.0.2", [0.1], ValueError, "field `hydrodynamics.polygons.pieces[0][2]`: wrong length"),
+    (BBDB, "hydrodynamics.polygons.pieces.0.2", [0.1], ValueError, LENGTH("hydrodynamics.polygons.pieces[0][2]", 2, 1)),
     (BBDB, "hydrodynamics.polygons.pieces.0.2", False, TypeError, "field `hydrodynamics.polygons.pieces[0][2]`"),
     (BBDB, "hydrodynamics.mesh.minimum_panels_per_edge", 10**400, ValueError, "field `hydrodynamics.mesh.minimum_panels_per_edge`: integer out of range"),
     (BBDB, "hydrodynamics.mesh.minimum_panels_per_edge", 4.0, TypeError, "field `hydrodynamics.mesh.minimum_panels_per_edge`"),
@@ -96,8 +106,9 @@ def test_case_dict_bad_value(base, path, value, error, text):
     with pytest.raises(error) as raised:
         owc_py.Case.from_dict(edited(base, path, value), base_dir=CASES)
     assert type(raised.value) is error  # not a subclass such as OverflowError
-    assert text in str(raised.value)
-    assert "<dict>" in str(raised.value)
+    message = str(raised.value)
+    assert text.search(message) if isinstance(text, re.Pattern) else text in message, message
+    assert "<dict>" in message
 
 
 def test_case_dict_not_a_dict_and_non_str_keys():
@@ -157,7 +168,9 @@ def test_section_mesh_too_large_is_refused_not_a_crash():
     )
     assert child.returncode == 0, f"interpreter died (code {child.returncode}): {child.stderr[:1500]}"
     assert child.stdout.startswith("ValueError:"), child.stdout
-    assert "hydrodynamics.mesh.minimum_panels_per_edge" in child.stdout
+    # The engine names the table whose options drive the estimate and lists them.
+    assert re.search(r"field `hydrodynamics\.mesh(\.minimum_panels_per_edge)?`", child.stdout), child.stdout
+    assert "minimum_panels_per_edge" in child.stdout
 
 
 # ---- HydroDatabase.from_arrays ------------------------------------------------------------
