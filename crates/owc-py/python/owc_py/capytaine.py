@@ -35,7 +35,9 @@ def _open(dataset):
     if not os.path.isfile(path):
         raise FileNotFoundError(f"{label}: no such file")
     try:
-        return xr.open_dataset(path), label
+        # Read it whole and close the file (no handle left open behind the database).
+        with xr.open_dataset(path) as opened:
+            return opened.load(), label
     except Exception as error:  # xarray raises ValueError, OSError or backend-specific errors
         raise ValueError(
             f"{label}: cannot be read as NetCDF (NetCDF3, or NetCDF4 with the netCDF4 package installed): {error}"
