@@ -312,6 +312,13 @@ def test_capytaine_like_dataset_about_the_origin_is_the_table_bit_for_bit():
     np.testing.assert_array_equal(db.excitation_towards_negative_x, LAB_DB.excitation_towards_negative_x)
 
 
+def test_one_wave_direction_left_as_a_scalar_coordinate():
+    """`.sel(wave_direction=0.0)` leaves a scalar coordinate: towards +x only, nothing towards −x."""
+    db = import_(capytaine_like().sel(wave_direction=0.0))
+    np.testing.assert_array_equal(db.excitation, LAB_DB.excitation)
+    assert db.excitation_towards_negative_x is None
+
+
 def test_rotation_centre_transform_round_trips():
     """Coefficients moved from the origin to c by the inverse map (T⁻¹ has −c) and imported
     about c come back to the origin's (the transform and its sign, without a BEM solve)."""
@@ -338,6 +345,7 @@ CAPYTAINE_CASES = [
     (lambda: capytaine_like(), {"dofs": {"surge": "hull__Sway"}}, ValueError, "`dofs['surge']`: no dof named 'hull__Sway'; the dataset's dofs are"),
     (lambda: capytaine_like(), {"dofs": ["surge"]}, TypeError, "`dofs` must be a dict"),
     (lambda: capytaine_like().isel(wave_direction=[1]), {}, ValueError, "no wave_direction 0 (waves towards +x)"),
+    (lambda: capytaine_like().sel(wave_direction=math.pi), {}, ValueError, "no wave_direction 0 (waves towards +x); the dataset's directions are [3.14159"),
     (lambda: capytaine_like(rotation_center=None), {}, ValueError, "no `rotation_center` in the dataset"),
     (lambda: capytaine_like(rotation_center=(0.0, 0.0, -0.25)), {"dofs": {"heave": "hull__Heave", "pitch": "hull__Pitch", "piston": "piston__Heave"}, "hydrostatic_stiffness": LAB_DB.hydrostatic_stiffness[1:, 1:]}, ValueError, "needs surge"),
     (lambda: capytaine_like(rotation_center=(0.0, 0.0, -0.25)), {"rotation_center": (0.0, 0.0, 0.0)}, ValueError, "rotation_center=(0.0, 0.0, 0.0) m given, but the dataset says"),

@@ -270,14 +270,13 @@ def hydro_from_capytaine(
 
     def excitation(direction):
         v = _squeeze(ds["excitation_force"], (frequency_dim, "influenced_dof", "wave_direction", "complex"))
-        if "wave_direction" in v.dims:
-            directions = np.asarray(ds["wave_direction"].values, dtype=float)
-            match = np.isclose(np.mod(directions + 1e-9, 2 * np.pi) - 1e-9, direction, rtol=0.0, atol=1e-9)
-            if not match.any():
-                return None
-            v = v.isel(wave_direction=int(np.argmax(match)))
-        elif direction != 0.0:
+        # A wave_direction dim, or one direction left as a scalar coordinate by .sel(); none: 0.
+        directions = np.atleast_1d(np.asarray(ds["wave_direction"].values, dtype=float)) if "wave_direction" in ds.variables else np.zeros(1)
+        match = np.isclose(np.mod(directions + 1e-9, 2 * np.pi) - 1e-9, direction, rtol=0.0, atol=1e-9)
+        if not match.any():
             return None
+        if "wave_direction" in v.dims:
+            v = v.isel(wave_direction=int(np.argmax(match)))
         v = v.sel(influenced_dof=cpt).transpose(frequency_dim, "influenced_dof", *[d for d in v.dims if d == "complex"])
         return np.conj(_complex(v))[sort]
 
@@ -285,7 +284,7 @@ def hydro_from_capytaine(
     radiation_damping = matrix("radiation_damping")
     towards_positive_x = excitation(0.0)
     if towards_positive_x is None:
-        directions = list(np.asarray(ds["wave_direction"].values, dtype=float)) if "wave_direction" in ds.variables else []
+        directions = np.atleast_1d(np.asarray(ds["wave_direction"].values, dtype=float)).tolist() if "wave_direction" in ds.variables else []
         raise ValueError(f"{label}: no wave_direction 0 (waves towards +x); the dataset's directions are {directions} rad")
     towards_negative_x = excitation(np.pi)
 
