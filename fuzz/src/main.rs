@@ -381,7 +381,7 @@ fn work(args: &RunArgs) -> Result<u8, String> {
         }
         match outcome {
             Ok(Ok(outcome)) => {
-                if outcome == Outcome::Accepted {
+                if matches!(outcome, Outcome::Accepted(_)) {
                     totals.accepted += 1;
                 }
                 if let Outcome::Rejected(message) = &outcome {
@@ -445,7 +445,7 @@ fn replay(target: Target, files: &[PathBuf]) -> Result<u8, String> {
         let bytes = std::fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
         let input = String::from_utf8_lossy(&bytes);
         match run_caught(target, &input) {
-            Ok(Outcome::Accepted) => println!("{}: accepted", file.display()),
+            Ok(Outcome::Accepted(shape)) => println!("{}: accepted ({shape})", file.display()),
             Ok(Outcome::Rejected(message)) => println!("{}: rejected: {message}", file.display()),
             Err(message) => {
                 panics += 1;

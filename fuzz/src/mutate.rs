@@ -95,6 +95,7 @@ pub type Operator = fn(&mut Rng, &str, &[String]) -> Option<String>;
 /// The mutation operators, by name (docs/FUZZING.md lists them).
 pub const OPERATORS: &[(&str, Operator)] = &[
     ("replace_number", replace_number),
+    ("replace_number_everywhere", replace_number_everywhere),
     ("scale_number", scale_number),
     ("replace_value_type", replace_value_type),
     ("lengthen_array", lengthen_array),
@@ -176,6 +177,27 @@ fn replace_number(rng: &mut Rng, text: &str, _: &[String]) -> Option<String> {
     let span = *rng.pick(&spans);
     let number = *rng.pick(EXTREME_NUMBERS);
     Some(replace_span(text, span, number))
+}
+
+/// Every occurrence of one number becomes the same extreme: a table frequency on all its rows,
+/// so that the checks behind the parser see it.
+fn replace_number_everywhere(rng: &mut Rng, text: &str, _: &[String]) -> Option<String> {
+    let spans = number_spans(text);
+    if spans.is_empty() {
+        return None;
+    }
+    let (start, end) = *rng.pick(&spans);
+    let token = &text[start..end];
+    let number = *rng.pick(EXTREME_NUMBERS);
+    let mut out = String::with_capacity(text.len());
+    let mut last = 0;
+    for &(s, e) in spans.iter().filter(|&&(s, e)| &text[s..e] == token) {
+        out.push_str(&text[last..s]);
+        out.push_str(number);
+        last = e;
+    }
+    out.push_str(&text[last..]);
+    Some(out)
 }
 
 fn scale_number(rng: &mut Rng, text: &str, _: &[String]) -> Option<String> {

@@ -12,8 +12,9 @@ use owc_core::hydro::table::{format_table, parse_table};
 /// What a target made of one input.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Outcome {
-    /// The input was accepted.
-    Accepted,
+    /// The input was accepted; the text sums up what it held (a class for the feedback: inputs
+    /// of a new shape are kept and mutated further).
+    Accepted(String),
     /// The input was refused with this message (an input error).
     Rejected(String),
 }
@@ -108,7 +109,7 @@ pub fn table(input: &str) -> Outcome {
                 back == database,
                 "the table changed in a round trip through format_table"
             );
-            Outcome::Accepted
+            Outcome::Accepted(table_shape(&database))
         }
         Err(error) => {
             let outcome = rejected(error, TABLE_ORIGIN);
@@ -130,7 +131,13 @@ pub fn table(input: &str) -> Outcome {
 pub fn case(input: &str) -> Outcome {
     let path = case_path();
     match owc_core::case::CheckedCase::from_toml_str(input, &path) {
-        Ok(_) => Outcome::Accepted,
+        Ok(case) => Outcome::Accepted(format!(
+            "{} models, {} frequencies up to 1e{}, {}",
+            case.models.len(),
+            case.omega_rad_s.len(),
+            decade(case.omega_rad_s.iter().copied()),
+            case.source.describe()
+        )),
         Err(error) => rejected(error, &path.display().to_string()),
     }
 }
@@ -152,7 +159,36 @@ fn self_test(input: &str) -> Outcome {
             block.iter().map(|&b| b as usize).sum::<usize>()
         ));
     }
-    Outcome::Accepted
+    Outcome::Accepted("self-test".into())
+}
+
+/// The decade of the largest magnitude among `values` (0 for none).
+fn decade(values: impl Iterator<Item = f64>) -> i32 {
+    let largest = values.map(f64::abs).fold(0.0, f64::max);
+    if largest > 0.0 {
+        largest.log10().floor() as i32
+    } else {
+        0
+    }
+}
+
+/// What an accepted table holds: its DOFs, frequencies, optional parts and the decades of its
+/// largest frequency and coefficient.
+fn table_shape(database: &owc_core::HydroDatabase) -> String {
+    let coefficients = database
+        .added_mass
+        .iter()
+        .chain(&database.radiation_damping)
+        .flat_map(|m| m.iter().copied());
+    format!(
+        "{} DOFs, {} frequencies up to 1e{}, coefficients up to 1e{}, −x excitation {}, A∞ {}",
+        database.dofs.len(),
+        database.omega_rad_s.len(),
+        decade(database.omega_rad_s.iter().copied()),
+        decade(coefficients),
+        database.excitation_towards_negative_x.is_some(),
+        database.added_mass_infinite_frequency.is_some()
+    )
 }
 
 /// The number after `line ` in a table message, if any.
@@ -175,11 +211,20 @@ pub fn longest_digit_run(message: &str) -> usize {
 /// text and line numbers taken out, so that the same rule on other values is the same class.
 pub fn outcome_class(outcome: &Outcome) -> String {
     match outcome {
-        Outcome::Accepted => "accepted".into(),
+        Outcome::Accepted(shape) => format!("accepted: {shape}"),
         Outcome::Rejected(message) => {
+            // The first and the last line: a TOML error's quoted source lines in between vary
+            // with every input and say nothing about the rule.
+            let first = message.lines().next().unwrap_or_default();
+            let last = message.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or_default();
+            let summary = if first == last {
+                first.to_string()
+            } else {
+                format!("{first} … {last}")
+            };
             let mut class = String::new();
             let mut quoted = false;
-            for c in message.chars() {
+            for c in summary.chars() {
                 match c {
                     '`' => {
                         quoted = !quoted;

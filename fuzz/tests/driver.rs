@@ -22,7 +22,12 @@ fn every_seed_is_accepted() {
     for target in [Target::Table, Target::Case] {
         for seed in seeds(target) {
             let text = std::fs::read_to_string(&seed).expect("read");
-            assert_eq!(target.run(&text), Outcome::Accepted, "{}", seed.display());
+            let outcome = target.run(&text);
+            assert!(
+                matches!(outcome, Outcome::Accepted(_)),
+                "{}: {outcome:?}",
+                seed.display()
+            );
         }
     }
 }
