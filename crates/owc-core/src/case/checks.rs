@@ -8,7 +8,7 @@ use nalgebra::{DMatrix, Matrix3, Vector4};
 
 use super::file::{
     BodySection, ChamberSection, EnvironmentSection, HydrodynamicsSection, LimitsSection, PtoSection, SolveSection,
-    TimeDomainSection, WavesSection,
+    TimeDomainSection, WavesSection, WholeNumber,
 };
 use super::limits::Limits;
 use crate::assembly::Model;
@@ -95,7 +95,8 @@ impl Checker<'_> {
     }
 
     /// An integer count in [lo, hi].
-    pub(crate) fn count(&self, field: &str, value: u64, lo: usize, hi: usize, why: &str) -> Result<usize> {
+    pub(crate) fn count(&self, field: &str, value: WholeNumber, lo: usize, hi: usize, why: &str) -> Result<usize> {
+        let value = value.0;
         match usize::try_from(value) {
             Ok(n) if (lo..=hi).contains(&n) => Ok(n),
             _ if hi == usize::MAX => Err(self.invalid(field, format!("must be ≥ {lo} {why}, got {value}"))),

@@ -3,7 +3,44 @@
 //! lists and their shape is checked in [`super::checks`], so that a longer list is refused with
 //! its field named instead of being cut.
 
+use std::fmt;
+
+use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
+
+use crate::error::Number;
+
+/// A count written as a TOML integer (≥ 0). Its own visitor keeps the messages short: a float
+/// such as 8e201 is named compactly instead of in 202 digits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WholeNumber(pub u64);
+
+impl<'de> Deserialize<'de> for WholeNumber {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct WholeNumberVisitor;
+        impl Visitor<'_> for WholeNumberVisitor {
+            type Value = WholeNumber;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a whole number ≥ 0 (an integer, without a decimal point)")
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<WholeNumber, E> {
+                Ok(WholeNumber(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<WholeNumber, E> {
+                u64::try_from(v)
+                    .map(WholeNumber)
+                    .map_err(|_| E::custom(format!("expected a whole number ≥ 0, got {v}")))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<WholeNumber, E> {
+                Err(E::custom(format!(
+                    "expected a whole number ≥ 0 (an integer, without a decimal point), got the float {}",
+                    Number(v)
+                )))
+            }
+        }
+        deserializer.deserialize_u64(WholeNumberVisitor)
+    }
+}
 
 /// The TOML document as written.
 #[derive(Debug, Deserialize)]
@@ -132,7 +169,7 @@ pub struct MeshSection {
     /// Panels across the smallest feature (default 1, at least 0.5).
     pub panels_per_feature: Option<f64>,
     /// Fewest panels on a straight edge (default 4, at least 2).
-    pub minimum_panels_per_edge: Option<u64>,
+    pub minimum_panels_per_edge: Option<WholeNumber>,
     /// Distance from the body to each truncation boundary, m (default max(h/2, body length/4)).
     pub truncation_distance_m: Option<f64>,
     /// Richardson extrapolation from this mesh and finer ones (default true).
@@ -201,7 +238,7 @@ pub struct SolveSection {
     /// Fixed-point tolerance of the orifice describing function (default 1e-10).
     pub describing_function_tolerance: Option<f64>,
     /// Iteration cap of the describing function (default 200).
-    pub maximum_describing_function_iterations: Option<u64>,
+    pub maximum_describing_function_iterations: Option<WholeNumber>,
     /// Solve the frequency domain (default true).
     pub frequency_domain: Option<bool>,
     /// Solve the time domain (default false).
@@ -213,21 +250,21 @@ pub struct SolveSection {
 #[serde(deny_unknown_fields)]
 pub struct TimeDomainSection {
     /// Time steps per wave period (default 200); exclusive with `time_step_s`.
-    pub steps_per_period: Option<u64>,
+    pub steps_per_period: Option<WholeNumber>,
     /// Fixed time step, s.
     pub time_step_s: Option<f64>,
     /// Simulated duration in wave periods (default 80).
-    pub periods: Option<u64>,
+    pub periods: Option<WholeNumber>,
     /// Excitation ramp length in wave periods (default 5).
     pub ramp_periods: Option<f64>,
     /// Whole periods averaged at the end (default 10).
-    pub averaging_periods: Option<u64>,
+    pub averaging_periods: Option<WholeNumber>,
     /// `linearized` (default) or `isentropic`.
     pub chamber_law: Option<String>,
     /// Newton tolerance on the scaled corrections (default 1e-6, the seed's).
     pub newton_tolerance: Option<f64>,
     /// Newton iteration cap per step (default 30).
-    pub maximum_newton_iterations: Option<u64>,
+    pub maximum_newton_iterations: Option<WholeNumber>,
     /// Quadratic drag coefficient of the water column on S_w (default 0: off).
     pub water_column_drag_coefficient: Option<f64>,
     /// Periods whose time series are written, s (each one of the case's).
@@ -244,7 +281,7 @@ pub struct LimitsSection {
     /// Largest estimated peak memory of the run, bytes (default 4e9).
     pub maximum_memory_bytes: Option<f64>,
     /// Most panels on one mesh level of the section solver (default 10 000).
-    pub maximum_panels_per_mesh: Option<u64>,
+    pub maximum_panels_per_mesh: Option<WholeNumber>,
     /// Most time steps over all time-domain runs of the case (default 1e9).
     pub maximum_time_steps: Option<f64>,
 }

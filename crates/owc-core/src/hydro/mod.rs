@@ -322,7 +322,9 @@ fn check_positive_semidefinite(origin: &Path, damping: &DMatrix<f64>, omega: f64
             origin,
             format!("radiation_damping at ω = {} rad/s", Number(omega)),
             format!(
-                "must be positive semi-definite: the diagonally scaled matrix has eigenvalue {smallest:.4} < −{tolerance}"
+                "must be positive semi-definite: the diagonally scaled matrix has eigenvalue {} < −{}",
+                Number(smallest),
+                Number(tolerance)
             ),
         ));
     }
