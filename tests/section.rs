@@ -826,18 +826,7 @@ fn backward_bent_duct_with_slanted_faces_satisfies_reciprocity_and_the_energy_id
     // the chamber's water column reaches the sea through the duct between the plate and the
     // rear wall, opening backward. Slanted edges put collocation points where rounding leaves a
     // tiny normal offset from their own panel (the principal value must still be taken).
-    let front = vec![
-        [-0.45, 0.1],
-        [-0.50, -0.05],
-        [-0.45, -0.35],
-        [0.45, -0.35],
-        [0.45, -0.30],
-        [-0.25, -0.30],
-        [-0.25, 0.1],
-        [-0.45, 0.1],
-    ];
-    let rear = vec![[0.25, -0.18], [0.30, -0.18], [0.30, 0.1], [0.25, 0.1], [0.25, -0.18]];
-    let section = Section::new(&[front, rear], Some((-0.25, 0.25)), DEPTH, Path::new("test"), "bbdb").expect("valid");
+    let section = bbdb_section();
     let frequencies = [3.0, 4.5, 6.0, 7.5];
     let db = model(section, &frequencies, None).database(&frequencies);
     let (worst_symmetry, worst_energy) = assert_reciprocity_and_energy_identity(&db);
@@ -855,75 +844,4 @@ fn hull_with_a_fully_submerged_piece_satisfies_reciprocity_and_the_energy_identi
     let db = model(section, &frequencies, None).database(&frequencies);
     let (worst_symmetry, worst_energy) = assert_reciprocity_and_energy_identity(&db);
     eprintln!("submerged plate: largest asymmetry {worst_symmetry:e}, largest energy-identity error {worst_energy:e}");
-}
-
-#[test]
-#[ignore = "experiment"]
-fn experiment_levels() {
-    use std::io::Write;
-    let bbdb = {
-        let front = vec![
-            [-0.45, 0.1],
-            [-0.50, -0.05],
-            [-0.45, -0.35],
-            [0.45, -0.35],
-            [0.45, -0.30],
-            [-0.25, -0.30],
-            [-0.25, 0.1],
-            [-0.45, 0.1],
-        ];
-        let rear = vec![[0.25, -0.18], [0.30, -0.18], [0.30, 0.1], [0.25, 0.1], [0.25, -0.18]];
-        Section::new(&[front, rear], Some((-0.25, 0.25)), DEPTH, Path::new("test"), "bbdb").expect("valid")
-    };
-    let cases: Vec<(&str, Section, Vec<f64>, f64)> = vec![
-        ("sym", two_wall(0.2, 0.2), vec![2.5, 4.0, 5.0, 6.5, 8.0], 8.0),
-        ("asym", two_wall(0.25, 0.15), vec![2.5, 4.0, 5.0, 6.5, 8.0], 8.0),
-        ("sym10", two_wall(0.2, 0.2), vec![8.0, 9.0, 10.0], 10.0),
-        ("bbdb", bbdb, vec![2.0, 4.5, 8.0], 8.0),
-    ];
-    let max_level: usize = std::env::var("MAX_LEVEL")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(16);
-    let coarse = std::env::var("FAMILY").is_ok_and(|f| f == "coarse");
-    let mut out = std::fs::File::create(if coarse {
-        "/tmp/levels_coarse.jsonl"
-    } else {
-        "/tmp/levels.jsonl"
-    })
-    .expect("file");
-    for (name, section, omegas, omega_max) in cases {
-        let mut m = model(section, &[omega_max], None);
-        m.mesh.richardson_extrapolation = false;
-        if coarse {
-            m.mesh.panel_size_m *= 2.0;
-            m.mesh.body_panel_size_m *= 2.0;
-            m.mesh.panels_per_feature *= 0.5;
-            m.mesh.minimum_panels_per_edge = 2;
-        }
-        let mut s = 1;
-        while s <= max_level {
-            m.mesh.subdivisions = s;
-            let start = std::time::Instant::now();
-            let db = m.database(&omegas);
-            let panels = m.build_mesh().panels.len();
-            for (k, &omega) in omegas.iter().enumerate() {
-                let a: Vec<f64> = db.added_mass[k].iter().copied().collect();
-                let b: Vec<f64> = db.radiation_damping[k].iter().copied().collect();
-                let xp: Vec<[f64; 2]> = db.excitation[k].iter().map(|x| [x.re, x.im]).collect();
-                let xn: Vec<[f64; 2]> = db.excitation_towards_negative_x.as_ref().unwrap()[k]
-                    .iter()
-                    .map(|x| [x.re, x.im])
-                    .collect();
-                writeln!(
-                    out,
-                    "{{\"case\":\"{name}\",\"s\":{s},\"panels\":{panels},\"omega\":{omega},\"A\":{a:?},\"B\":{b:?},\"Xp\":{xp:?},\"Xn\":{xn:?}}}"
-                )
-                .unwrap();
-            }
-            out.flush().unwrap();
-            eprintln!("{name} s={s} panels={panels} {:.2?}", start.elapsed());
-            s *= 2;
-        }
-    }
 }

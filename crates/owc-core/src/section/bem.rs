@@ -481,9 +481,26 @@ impl Influence {
                 ((r, _), _) => rows[r][j],
             }
         };
+        // Rows into column-major matrices tile by tile, so that neither the reads along the rows
+        // nor the writes down the columns leave the cache (a plain column-by-column fill took
+        // longer than the integration at 1000 panels).
+        const TILE: usize = 32;
+        let mut single_layer = Mat::<f64>::zeros(n, n);
+        let mut double_layer = Mat::<f64>::zeros(n, n);
+        for i0 in (0..n).step_by(TILE) {
+            for j0 in (0..n).step_by(TILE) {
+                for j in j0..(j0 + TILE).min(n) {
+                    for i in i0..(i0 + TILE).min(n) {
+                        let (g, h) = entry(i, j);
+                        single_layer[(i, j)] = g;
+                        double_layer[(i, j)] = h;
+                    }
+                }
+            }
+        }
         Influence {
-            single_layer: Mat::<f64>::from_fn(n, n, |i, j| entry(i, j).0),
-            double_layer: Mat::<f64>::from_fn(n, n, |i, j| entry(i, j).1),
+            single_layer,
+            double_layer,
             mirror,
         }
     }
