@@ -612,11 +612,16 @@ fn an_unusable_output_folder_is_refused_before_solving() {
     let file = write_file(dir.path(), "results", "a file, not a folder\n");
     let through_file = file.join("deeper");
     let in_proc = PathBuf::from(format!("/proc/owc-test-{}", std::process::id()));
-    let cases: [(&Path, &str); 3] = [
+    // An existing folder that cannot be written: /sys refuses new entries even to root.
+    let read_only = Path::new("/sys");
+    let mut cases: Vec<(&Path, &str)> = vec![
         (&file, "a file is in the way"),
         (&through_file, "cannot create it"),
         (&in_proc, "cannot create it"),
     ];
+    if read_only.is_dir() {
+        cases.push((read_only, "not writable"));
+    }
     for (output, reason) in cases {
         let result = owc(&["run", path_str(&case), "--output", path_str(output)]);
         assert_eq!(result.code, 2, "{}: {}", output.display(), result.stderr);
