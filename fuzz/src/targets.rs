@@ -80,15 +80,18 @@ pub fn case_path() -> PathBuf {
     crate::workspace().join("cases").join(CASE_FILE_NAME)
 }
 
-fn rejected(error: owc_core::Error, file: &str) -> Outcome {
+/// A refusal: an input error whose message starts with one of `files` (the input, or a file it
+/// names, such as a case's table).
+fn rejected(error: owc_core::Error, files: &[&str]) -> Outcome {
     let message = error.to_string();
     assert!(
         error.is_input_error(),
         "a checker may only refuse input, got a solver error: {message}"
     );
     assert!(
-        message.contains(file),
-        "the message does not name the file {file}: {message}"
+        files.iter().any(|file| message.starts_with(file)),
+        "the message does not name the file ({}): {message}",
+        files.join(" or ")
     );
     Outcome::Rejected(message)
 }
@@ -112,7 +115,7 @@ pub fn table(input: &str) -> Outcome {
             Outcome::Accepted(table_shape(&database))
         }
         Err(error) => {
-            let outcome = rejected(error, TABLE_ORIGIN);
+            let outcome = rejected(error, &[TABLE_ORIGIN]);
             if let Outcome::Rejected(message) = &outcome {
                 if let Some(line) = line_number(message) {
                     let lines = input.split('\n').count();
@@ -138,7 +141,14 @@ pub fn case(input: &str) -> Outcome {
             decade(case.omega_rad_s.iter().copied()),
             case.source.describe()
         )),
-        Err(error) => rejected(error, &path.display().to_string()),
+        // A table's message names the table, which lies in `cases/` beside the case.
+        Err(error) => rejected(
+            error,
+            &[
+                &path.display().to_string(),
+                &path.with_file_name("").display().to_string(),
+            ],
+        ),
     }
 }
 

@@ -135,3 +135,16 @@ fn tempfile_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("mkdir");
     dir
 }
+
+/// A case whose table is refused is rejected with the table's message (which names the table,
+/// not the case): a refusal, not a crash of the target.
+#[test]
+fn a_case_refused_for_its_table_is_a_rejection() {
+    let text = std::fs::read_to_string(owc_fuzz::workspace().join("cases/lab_buoy.toml")).expect("read");
+    let strict = text.replace("symmetry_tolerance = 0.10", "symmetry_tolerance = 0.05");
+    assert_ne!(strict, text, "the fixture sets the tolerance");
+    match Target::Case.run(&strict) {
+        Outcome::Rejected(message) => assert!(message.contains("lab_buoy_hydro.csv"), "{message}"),
+        outcome => panic!("expected a rejection, got {outcome:?}"),
+    }
+}
