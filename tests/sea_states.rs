@@ -177,3 +177,360 @@ fn the_gaussian_orifice_reaches_its_fixed_point() {
         }
     }
 }
+
+// ---- End to end: the case sections, the power matrix, the annual energy. ----
+
+use common::{wide_band_case, write_file};
+use owc_core::sea_state::HOURS_PER_YEAR;
+use owc_core::Case;
+
+const MATRIX: &str = r#"
+[power_matrix]
+hm0_m = [0.02, 0.04, 0.06]
+te_s = [0.9, 1.2, 1.5, 1.8]
+"#;
+
+#[test]
+fn every_power_matrix_bin_equals_a_standalone_sea_state() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let matrix_case = Case::from_file(&wide_band_case(dir.path(), MATRIX)).expect("valid");
+    let matrix = owc_core::sea_state::sweep(&matrix_case).expect("solves").power_matrix;
+    assert_eq!(matrix.len(), 2 * 12);
+    for row in &matrix {
+        let te = row.target_te_s.expect("a matrix bin has Te");
+        let single = format!(
+            "[sea_state]\nspectrum = \"jonswap\"\nhm0_m = {:?}\nte_s = {te:?}\n[solve]\nmodels = [\"{}\"]\n",
+            row.target_hm0_m,
+            row.model.name()
+        );
+        let case = Case::from_file(&wide_band_case(dir.path(), &single)).expect("valid");
+        let alone = owc_core::sea_state::sweep(&case).expect("solves").sea_states;
+        assert_eq!(alone.len(), 1);
+        let difference = relative_difference(alone[0].response.mean_power_w, row.response.mean_power_w);
+        assert!(difference <= 1e-12, "{difference:e}");
+        assert!(relative_difference(alone[0].capture_width_ratio(), row.capture_width_ratio()) <= 1e-12);
+        // Te is met: the achieved Te over the whole band equals the target to the band's share.
+        assert!(
+            (row.achieved_te_s / te - 1.0).abs() < 1e-2,
+            "{} vs {te}",
+            row.achieved_te_s
+        );
+        assert!(row.band_energy_fraction > 0.99 && row.band_energy_fraction <= 1.0 + 1e-12);
+    }
+}
+
+#[test]
+fn annual_energy_is_the_occurrence_weighted_sum_of_the_matrix() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    write_file(
+        dir.path(),
+        "scatter.csv",
+        "# synthetic test scatter (fractions)\nhm0_m,te_s,occurrence\n0.02,0.9,0.1\n0.02,1.2,0.25\n0.04,1.2,0.3\n0.06,1.5,0.2\n0.06,1.8,0.15\n",
+    );
+    let case = Case::from_file(&wide_band_case(
+        dir.path(),
+        &format!("{MATRIX}\n[scatter]\nfile = \"scatter.csv\"\n"),
+    ))
+    .expect("valid");
+    let results = owc_core::sea_state::sweep(&case).expect("solves");
+    let settings = case.spectral.as_ref().expect("spectral");
+    let (_, bins) = settings.scatter.as_ref().expect("scatter");
+    for model in &case.models {
+        let rows: Vec<_> = results.power_matrix.iter().filter(|r| r.model == *model).collect();
+        let expected: f64 = bins
+            .iter()
+            .map(|b| HOURS_PER_YEAR * rows[b.matrix_bin].response.mean_power_w * (b.hours_per_year / HOURS_PER_YEAR))
+            .sum::<f64>()
+            / 1000.0;
+        let total = results
+            .annual_energy
+            .iter()
+            .find(|r| r.model == *model && r.row == "total")
+            .expect("a total row");
+        assert!(relative_difference(total.energy_kwh_per_year, expected) < 1e-12);
+        assert!((total.occurrence - 1.0).abs() < 1e-12);
+        assert!(relative_difference(total.mean_power_w, expected * 1000.0 / HOURS_PER_YEAR) < 1e-12);
+    }
+}
+
+#[test]
+fn a_csv_spectrum_equal_to_the_built_in_one_gives_the_same_answer() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let built_in = Spectrum::jonswap(0.05, 1.3, 3.3);
+    let mut text = String::from("# JONSWAP Hm0 0.05 m, Tp 1.3 s, γ 3.3, sampled\nomega_rad_s,density_m2_s_rad\n");
+    for k in 0..=6000 {
+        let omega = 0.3 + k as f64 * 0.005;
+        text.push_str(&format!("{omega:?},{:?}\n", built_in.density_rad(omega)));
+    }
+    write_file(dir.path(), "spectrum.csv", &text);
+    let from_file = Case::from_file(&wide_band_case(
+        dir.path(),
+        "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"spectrum.csv\"\n",
+    ))
+    .expect("valid");
+    let parametric = Case::from_file(&wide_band_case(
+        dir.path(),
+        "[sea_state]\nspectrum = \"jonswap\"\nhm0_m = 0.05\ntp_s = 1.3\ngamma = 3.3\n",
+    ))
+    .expect("valid");
+    let a = owc_core::sea_state::sweep(&from_file).expect("solves").sea_states;
+    let b = owc_core::sea_state::sweep(&parametric).expect("solves").sea_states;
+    for (a, b) in a.iter().zip(&b) {
+        // Linear interpolation of a 0.005 rad/s table: O(Δω²) ≈ 1e-5 of the peak's curvature.
+        let difference = relative_difference(a.response.mean_power_w, b.response.mean_power_w);
+        assert!(difference < 2e-4, "{difference:e}");
+        assert!(relative_difference(a.power_flux_w_m, b.power_flux_w_m) < 1e-3);
+    }
+}
+
+#[test]
+fn owc_run_writes_the_spectral_files_and_the_aep() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    write_file(
+        dir.path(),
+        "scatter.csv",
+        "hm0_m,te_s,hours_per_year\n0.02,0.9,4000\n0.04,1.2,4766\n",
+    );
+    let case = wide_band_case(
+        dir.path(),
+        &format!("[sea_state]\nspectrum = \"pierson_moskowitz\"\nhm0_m = 0.03\ntp_s = 1.4\n{MATRIX}\n[scatter]\nfile = \"scatter.csv\"\n"),
+    );
+    let out = dir.path().join("out");
+    let mut stdout = Vec::new();
+    let mut stderr = Vec::new();
+    let code = owc_cli::main_with_args(
+        [
+            "owc",
+            "run",
+            case.to_str().expect("utf-8"),
+            "--output",
+            out.to_str().expect("utf-8"),
+            "--quiet",
+        ],
+        &mut stdout,
+        &mut stderr,
+    );
+    let stdout = String::from_utf8_lossy(&stdout);
+    assert_eq!(code, 0, "{}", String::from_utf8_lossy(&stderr));
+    assert!(stdout.contains("AEP = "), "{stdout}");
+    for (file, rows) in [
+        ("sea_states.csv", 2),
+        ("power_matrix.csv", 24),
+        ("annual_energy.csv", 6),
+    ] {
+        let text = std::fs::read_to_string(out.join(file)).expect(file);
+        assert_eq!(text.lines().count(), rows + 1, "{file}");
+        assert!(!text.contains("NaN") && !text.contains("inf"), "{file}");
+    }
+}
+
+#[test]
+fn bad_spectral_input_stops_with_exit_2_naming_the_file_and_field() {
+    let state = |body: &str| format!("[sea_state]\nspectrum = \"jonswap\"\n{body}\n");
+    let matrix = |hm0: &str, te: &str| format!("[power_matrix]\nhm0_m = {hm0}\nte_s = {te}\n");
+    let scatter = |rows: &str| {
+        (
+            format!("{MATRIX}\n[scatter]\nfile = \"scatter.csv\"\n"),
+            Some(rows.to_string()),
+        )
+    };
+    let spectrum_file = |text: &str| {
+        (
+            "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"spectrum.csv\"\n".to_string(),
+            Some(text.to_string()),
+        )
+    };
+    let cases: Vec<(&str, (String, Option<String>), &str)> = vec![
+        ("Hm0 = 0", (state("hm0_m = 0.0\nte_s = 1.2"), None), "sea_state.hm0_m"),
+        ("Hm0 < 0", (state("hm0_m = -0.1\nte_s = 1.2"), None), "sea_state.hm0_m"),
+        ("Hm0 NaN", (state("hm0_m = nan\nte_s = 1.2"), None), "sea_state.hm0_m"),
+        (
+            "Hm0 past breaking",
+            (state("hm0_m = 0.6\nte_s = 1.2"), None),
+            "sea_state.hm0_m",
+        ),
+        ("Te = 0", (state("hm0_m = 0.05\nte_s = 0.0"), None), "sea_state.te_s"),
+        ("Tp < 0", (state("hm0_m = 0.05\ntp_s = -1.0"), None), "sea_state.tp_s"),
+        (
+            "Tp and Te",
+            (state("hm0_m = 0.05\ntp_s = 1.0\nte_s = 1.0"), None),
+            "sea_state",
+        ),
+        ("no period", (state("hm0_m = 0.05"), None), "sea_state"),
+        (
+            "γ = 0.5",
+            (state("hm0_m = 0.05\nte_s = 1.2\ngamma = 0.5"), None),
+            "sea_state.gamma",
+        ),
+        (
+            "γ = 25",
+            (state("hm0_m = 0.05\nte_s = 1.2\ngamma = 25.0"), None),
+            "sea_state.gamma",
+        ),
+        (
+            "γ for PM",
+            (
+                "[sea_state]\nspectrum = \"pierson_moskowitz\"\nhm0_m = 0.05\nte_s = 1.2\ngamma = 2.0\n".into(),
+                None,
+            ),
+            "sea_state.gamma",
+        ),
+        (
+            "an unknown spectrum",
+            (
+                "[sea_state]\nspectrum = \"bretschneider2\"\nhm0_m = 0.05\nte_s = 1.2\n".into(),
+                None,
+            ),
+            "sea_state.spectrum",
+        ),
+        (
+            "energy outside the band",
+            (state("hm0_m = 0.05\nte_s = 9.0"), None),
+            "sea_state",
+        ),
+        (
+            "unsorted Hm0 bins",
+            (matrix("[0.04, 0.02]", "[1.2]"), None),
+            "power_matrix.hm0_m[1]",
+        ),
+        (
+            "duplicated Te bins",
+            (matrix("[0.02]", "[1.2, 1.2]"), None),
+            "power_matrix.te_s[1]",
+        ),
+        (
+            "a negative Te bin",
+            (matrix("[0.02]", "[-1.2, 1.2]"), None),
+            "power_matrix.te_s[0]",
+        ),
+        ("empty Hm0 bins", (matrix("[]", "[1.2]"), None), "power_matrix.hm0_m"),
+        (
+            "a matrix bin outside the band",
+            (matrix("[0.02]", "[1.2, 9.0]"), None),
+            "power_matrix",
+        ),
+        (
+            "negative occurrence",
+            scatter("hm0_m,te_s,occurrence\n0.02,0.9,-0.5\n0.04,1.2,1.5\n"),
+            "scatter.csv",
+        ),
+        (
+            "NaN occurrence",
+            scatter("hm0_m,te_s,occurrence\n0.02,0.9,nan\n"),
+            "scatter.csv",
+        ),
+        (
+            "occurrences not summing to 1",
+            scatter("hm0_m,te_s,occurrence\n0.02,0.9,0.5\n0.04,1.2,0.4\n"),
+            "occurrence",
+        ),
+        (
+            "a scatter bin outside the matrix",
+            scatter("hm0_m,te_s,occurrence\n0.03,0.9,1.0\n"),
+            "line 2",
+        ),
+        (
+            "a scatter bin twice",
+            scatter("hm0_m,te_s,occurrence\n0.02,0.9,0.5\n0.02,0.9,0.5\n"),
+            "line 3",
+        ),
+        (
+            "hours not a year",
+            scatter("hm0_m,te_s,hours_per_year\n0.02,0.9,100\n"),
+            "hours_per_year",
+        ),
+        ("a bad scatter header", scatter("hs,te,p\n0.02,0.9,1\n"), "line 1"),
+        (
+            "a scatter without a matrix",
+            (
+                "[scatter]\nfile = \"scatter.csv\"\n".into(),
+                Some("hm0_m,te_s,occurrence\n".into()),
+            ),
+            "scatter",
+        ),
+        (
+            "a spectrum file without units",
+            spectrum_file("f,S\n0.5,0.1\n0.6,0.2\n"),
+            "line 1",
+        ),
+        (
+            "a spectrum file in bad units",
+            spectrum_file("period_s,density_m2_s\n1,0.1\n2,0.2\n"),
+            "line 1",
+        ),
+        (
+            "a negative density",
+            spectrum_file("frequency_hz,density_m2_hz\n0.5,0.1\n0.6,-0.2\n"),
+            "line 3, column `density_m2_hz`",
+        ),
+        (
+            "unsorted spectrum frequencies",
+            spectrum_file("frequency_hz,density_m2_hz\n0.6,0.1\n0.5,0.2\n"),
+            "line 3",
+        ),
+        (
+            "a missing spectrum file",
+            (
+                "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"nope.csv\"\n".into(),
+                None,
+            ),
+            "sea_state.spectrum_file",
+        ),
+        (
+            "Hm0 with a file spectrum",
+            (
+                "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"spectrum.csv\"\nhm0_m = 1.0\n".into(),
+                Some("frequency_hz,density_m2_hz\n0.5,0.1\n0.6,0.2\n".into()),
+            ),
+            "sea_state.hm0_m",
+        ),
+        (
+            "too few quadrature nodes",
+            (
+                format!(
+                    "{}\n[solve]\nspectral_frequencies = 3\n",
+                    state("hm0_m = 0.05\nte_s = 1.2")
+                ),
+                None,
+            ),
+            "solve.spectral_frequencies",
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (what, (extra, data), names) in &cases {
+        let dir = tempfile::tempdir().expect("tempdir");
+        if let Some(text) = data {
+            let name = if extra.contains("spectrum.csv") {
+                "spectrum.csv"
+            } else {
+                "scatter.csv"
+            };
+            write_file(dir.path(), name, text);
+        }
+        let case = wide_band_case(dir.path(), extra);
+        let out = dir.path().join("out");
+        let mut stdout = Vec::new();
+        let mut stderr = Vec::new();
+        let code = owc_cli::main_with_args(
+            [
+                "owc",
+                "run",
+                case.to_str().expect("utf-8"),
+                "--output",
+                out.to_str().expect("utf-8"),
+                "--quiet",
+            ],
+            &mut stdout,
+            &mut stderr,
+        );
+        let stderr = String::from_utf8_lossy(&stderr);
+        if code != 2
+            || !stderr.contains(names)
+            || out.exists()
+            || !stderr.contains(".csv") && !stderr.contains("case.toml")
+        {
+            failures.push(format!("{what}: exit {code}, stderr {}", stderr.trim()));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -137,3 +137,43 @@ pub fn relative_difference(a: f64, b: f64) -> f64 {
         (a - b).abs() / scale
     }
 }
+
+/// A case on a synthetic 4-DOF table spanning ω = 0.5–20 rad/s (wide enough for laboratory sea
+/// states), written into `dir` with `extra` TOML appended; returns the case path.
+pub fn wide_band_case(dir: &Path, extra: &str) -> PathBuf {
+    let frequencies: Vec<f64> = (0..60).map(|k| 0.5 + 19.5 * k as f64 / 59.0).collect();
+    let database = synthetic_database(&mut Rng::new(5), &frequencies);
+    write_file(dir, "wide.csv", &owc_core::hydro::table::format_table(&database));
+    let case = format!(
+        r#"[environment]
+water_depth_m = 0.75
+
+[waves]
+height_m = 0.04
+reference_width_m = 0.54
+omega_rad_s = [3.0, 5.0]
+
+[hydrodynamics]
+table = "wide.csv"
+symmetry_tolerance = 0.05
+
+[body]
+mass_kg = 31.0
+centre_of_gravity_m = [0.01, -0.2]
+pitch_inertia_kg_m2 = 1.0
+
+[chamber]
+free_surface_area_m2 = 0.1256637
+air_volume_m3 = 0.025
+water_depth_m = 0.3
+
+[pto]
+type = "orifice"
+discharge_coefficient = 0.9
+area_m2 = 1.13354e-3
+
+{extra}
+"#
+    );
+    write_file(dir, "case.toml", &case)
+}

@@ -77,7 +77,7 @@ pub use error::{Error, Number, Result};
 pub use frequency::{FrequencyDomainOptions, FrequencyResponse};
 pub use hydro::{HydroCoefficients, HydroDatabase, TableMetadata};
 pub use results::{
-    comparison_columns, frequency_domain_columns, time_domain_columns, time_series_columns, Cell, Column,
-    ComparisonRow, ResponseRow,
+    annual_energy_columns, comparison_columns, frequency_domain_columns, sea_state_columns, time_domain_columns,
+    time_series_columns, Cell, Column, ComparisonRow, ResponseRow,
 };
 pub use time_domain::{ChamberLaw, TimeDomainOptions, TimeStep};

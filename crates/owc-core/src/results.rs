@@ -5,6 +5,7 @@ use num_complex::Complex64;
 use crate::assembly::{CoupledSystem, Model};
 use crate::dof::Dof;
 use crate::frequency::FrequencyResponse;
+use crate::sea_state::{AnnualEnergyRow, SeaStateRow};
 use crate::time_domain::{NewtonStatistics, Sample, TimeDomainRun};
 
 /// Everything reported for one model at one frequency: from the frequency domain, or from the
@@ -614,4 +615,214 @@ pub fn time_series_columns() -> Vec<Column<Sample>> {
         },
     ]);
     columns
+}
+
+macro_rules! spread_columns {
+    ($name:literal, $unit:literal, $what:literal, $value:expr) => {
+        [
+            Column {
+                name: concat!($name, "_std_", $unit),
+                unit: $unit,
+                description: concat!(
+                    "standard deviation σ of ",
+                    $what,
+                    " (empty where the model holds it fixed)"
+                ),
+                value: |r: &SeaStateRow| number($value(r)),
+            },
+            Column {
+                name: concat!($name, "_significant_", $unit),
+                unit: $unit,
+                description: concat!(
+                    "significant value 4σ of ",
+                    $what,
+                    " (as Hm0 = 4√m0: the mean height, crest to trough, of the highest third)"
+                ),
+                value: |r: &SeaStateRow| number($value(r).map(|s: f64| 4.0 * s)),
+            },
+        ]
+    };
+}
+
+/// Columns of `sea_states.csv` and `power_matrix.csv` (one row per model and sea state), in
+/// order.
+pub fn sea_state_columns() -> Vec<Column<SeaStateRow>> {
+    let mut columns: Vec<Column<SeaStateRow>> = vec![
+        Column {
+            name: "model",
+            unit: "text",
+            description: "`sdof` or `mdof`",
+            value: |r| Cell::Text(r.model.name()),
+        },
+        Column {
+            name: "spectrum",
+            unit: "text",
+            description: "`jonswap`, `pierson_moskowitz` or `file`",
+            value: |r| Cell::Text(r.shape_name),
+        },
+        Column {
+            name: "hm0_m",
+            unit: "m",
+            description: "target significant wave height Hm0 = 4√m0 (the bin centre in a power matrix)",
+            value: |r| Cell::Number(r.target_hm0_m),
+        },
+        Column {
+            name: "te_s",
+            unit: "s",
+            description: "target energy period Te = m₋₁/m0 (empty when the case gave Tp or a file)",
+            value: |r| number(r.target_te_s),
+        },
+        Column {
+            name: "achieved_hm0_m",
+            unit: "m",
+            description: "Hm0 of the spectrum inside the coefficients' band, as the quadrature holds it",
+            value: |r| Cell::Number(r.achieved_hm0_m),
+        },
+        Column {
+            name: "achieved_te_s",
+            unit: "s",
+            description: "Te of the spectrum inside the band, as the quadrature holds it",
+            value: |r| Cell::Number(r.achieved_te_s),
+        },
+        Column {
+            name: "tp_s",
+            unit: "s",
+            description: "peak period Tp (from Te by the shape's own Te/Tp when Te was given)",
+            value: |r| Cell::Number(r.tp_s),
+        },
+        Column {
+            name: "gamma",
+            unit: "-",
+            description: "JONSWAP peak enhancement γ (1 for Pierson–Moskowitz; empty for a file)",
+            value: |r| number(r.gamma),
+        },
+        Column {
+            name: "band_energy_fraction",
+            unit: "-",
+            description:
+                "share of the spectrum's m0 inside the coefficients' band (the rest is not seen by the device)",
+            value: |r| Cell::Number(r.band_energy_fraction),
+        },
+        Column {
+            name: "power_flux_w_m",
+            unit: "W/m",
+            description: "wave power flux J = ρ g ∫ S(f) c_g(f) df of the whole spectrum, per metre of crest",
+            value: |r| Cell::Number(r.power_flux_w_m),
+        },
+        Column {
+            name: "mean_power_w",
+            unit: "W",
+            description: "mean pneumatic power P̄ = E[p Q] (orifice: 2√(2/π) K_q σ_Q³)",
+            value: |r| Cell::Number(r.response.mean_power_w),
+        },
+        Column {
+            name: "capture_width_m",
+            unit: "m",
+            description: "capture width P̄ / J",
+            value: |r| finite(r.capture_width_m()),
+        },
+        Column {
+            name: "capture_width_ratio",
+            unit: "-",
+            description: "capture width over the reference width B",
+            value: |r| finite(r.capture_width_ratio()),
+        },
+    ];
+    columns.extend(spread_columns!("surge", "m", "surge", |r: &SeaStateRow| r.displacement_std[0]));
+    columns.extend(spread_columns!("heave", "m", "heave", |r: &SeaStateRow| r.displacement_std[1]));
+    columns.extend(spread_columns!("pitch", "rad", "pitch", |r: &SeaStateRow| r.displacement_std[2]));
+    columns.extend(spread_columns!(
+        "piston",
+        "m",
+        "the water column (piston)",
+        |r: &SeaStateRow| r.displacement_std[3]
+    ));
+    columns.extend(spread_columns!(
+        "stroke",
+        "m",
+        "the stroke −f_p·ξ/S_w (water column relative to the hull)",
+        |r: &SeaStateRow| Some(r.response.stroke_std_m)
+    ));
+    columns.extend(spread_columns!(
+        "pressure",
+        "pa",
+        "the chamber gauge pressure (of the linearized PTO)",
+        |r: &SeaStateRow| Some(r.response.pressure_std_pa)
+    ));
+    columns.extend(spread_columns!(
+        "flux",
+        "m3_s",
+        "the volume flux through the PTO",
+        |r: &SeaStateRow| Some(r.response.flux_std_m3_s)
+    ));
+    columns.extend([
+        Column {
+            name: "conductance_m3_s_pa",
+            unit: "m³/(s·Pa)",
+            description:
+                "turbine G, or the orifice's Gaussian equivalent G_eq = √(π/8)/(K_q σ_Q) (empty when nothing flows)",
+            value: |r: &SeaStateRow| finite(r.response.conductance_m3_s_pa),
+        },
+        Column {
+            name: "conductance_iterations",
+            unit: "-",
+            description: "evaluations of σ_Q(G) by the orifice's fixed-point iteration (0 for a linear turbine)",
+            value: |r: &SeaStateRow| Cell::Count(r.response.iterations),
+        },
+    ]);
+    columns
+}
+
+/// Columns of `annual_energy.csv` (per model: one row per scatter bin, then the total).
+pub fn annual_energy_columns() -> Vec<Column<AnnualEnergyRow>> {
+    vec![
+        Column {
+            name: "model",
+            unit: "text",
+            description: "`sdof` or `mdof`",
+            value: |r| Cell::Text(r.model.name()),
+        },
+        Column {
+            name: "row",
+            unit: "text",
+            description: "`bin` (one scatter bin) or `total` (the year)",
+            value: |r| Cell::Text(r.row),
+        },
+        Column {
+            name: "hm0_m",
+            unit: "m",
+            description: "Hm0 bin centre (empty for the total)",
+            value: |r| number(r.hm0_m),
+        },
+        Column {
+            name: "te_s",
+            unit: "s",
+            description: "Te bin centre (empty for the total)",
+            value: |r| number(r.te_s),
+        },
+        Column {
+            name: "occurrence",
+            unit: "-",
+            description: "share of the mean year (8766 h) the sea state occurs",
+            value: |r| Cell::Number(r.occurrence),
+        },
+        Column {
+            name: "hours_per_year",
+            unit: "h",
+            description: "hours per year the sea state occurs",
+            value: |r| Cell::Number(r.hours_per_year),
+        },
+        Column {
+            name: "mean_power_w",
+            unit: "W",
+            description: "mean pneumatic power in the bin; for the total, the mean over the year (AEP / 8766 h)",
+            value: |r| Cell::Number(r.mean_power_w),
+        },
+        Column {
+            name: "energy_kwh_per_year",
+            unit: "kWh",
+            description: "energy per year: P̄ × hours; for the total, the annual energy production (AEP)",
+            value: |r| Cell::Number(r.energy_kwh_per_year),
+        },
+    ]
 }

@@ -297,3 +297,242 @@ fn statistics(
         flux_std_m3_s: flux_std,
     }
 }
+
+/// One irregular sea state of a case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeaState {
+    /// Its spectrum.
+    pub spectrum: crate::spectrum::Spectrum,
+    /// The energy period the case asked for, s (`None` when it gave Tp or a file).
+    pub target_energy_period_s: Option<f64>,
+    /// The shape's name as the case wrote it (`jonswap`, `pierson_moskowitz`, `file`).
+    pub shape_name: &'static str,
+}
+
+/// The power matrix of a case: a sea state per (Hm0, Te) bin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PowerMatrix {
+    /// Bin centres of Hm0, m.
+    pub hm0_m: Vec<f64>,
+    /// Bin centres of Te, s.
+    pub te_s: Vec<f64>,
+    /// The sea states, Hm0-major: bin (i, j) at i × te_s.len() + j.
+    pub bins: Vec<SeaState>,
+}
+
+/// One bin of a scatter diagram.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScatterBin {
+    /// Hm0 bin centre, m.
+    pub hm0_m: f64,
+    /// Te bin centre, s.
+    pub te_s: f64,
+    /// Index of the bin in the power matrix.
+    pub matrix_bin: usize,
+    /// Hours per year the sea state occurs, h (an occurrence fraction × 8766 h).
+    pub hours_per_year: f64,
+}
+
+/// Hours in the mean (Julian) year, h.
+pub const HOURS_PER_YEAR: f64 = 8766.0;
+
+/// The spectral settings of a case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectralSettings {
+    /// The `[sea_state]` (at most one).
+    pub sea_states: Vec<SeaState>,
+    /// The `[power_matrix]`.
+    pub power_matrix: Option<PowerMatrix>,
+    /// The `[scatter]` diagram: its bins, and the file it came from.
+    pub scatter: Option<(std::path::PathBuf, Vec<ScatterBin>)>,
+    /// Quadrature nodes ω_k (rad/s) and trapezoidal widths Δω_k (rad/s) over the coefficients'
+    /// band.
+    pub quadrature: Vec<(f64, f64)>,
+}
+
+/// A uniform trapezoidal quadrature of `n` ≥ 2 nodes on [lo, hi] (rad/s): (ω_k, Δω_k).
+pub fn quadrature(lo: f64, hi: f64, n: usize) -> Vec<(f64, f64)> {
+    let step = (hi - lo) / (n - 1) as f64;
+    (0..n)
+        .map(|k| {
+            let omega = if k == n - 1 { hi } else { lo + step * k as f64 };
+            (omega, if k == 0 || k == n - 1 { 0.5 * step } else { step })
+        })
+        .collect()
+}
+
+/// Spectral results of one model in one sea state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeaStateRow {
+    /// The model.
+    pub model: crate::assembly::Model,
+    /// The spectrum's shape (`jonswap`, `pierson_moskowitz`, `file`).
+    pub shape_name: &'static str,
+    /// Target Hm0, m.
+    pub target_hm0_m: f64,
+    /// Hm0 of the spectrum inside the coefficients' band, 4√(Σ S Δω), m.
+    pub achieved_hm0_m: f64,
+    /// Target Te, s (`None` when the case gave Tp or a file).
+    pub target_te_s: Option<f64>,
+    /// Te inside the band, 2π Σ (S Δω/ω) / Σ S Δω, s.
+    pub achieved_te_s: f64,
+    /// Peak period Tp of the spectrum, s.
+    pub tp_s: f64,
+    /// JONSWAP γ (`None` for a file spectrum).
+    pub gamma: Option<f64>,
+    /// Share of m0 inside the band, dimensionless.
+    pub band_energy_fraction: f64,
+    /// Wave power flux J of the whole spectrum, W/m.
+    pub power_flux_w_m: f64,
+    /// Reference width B, m.
+    pub reference_width_m: f64,
+    /// The spectral response.
+    pub response: SpectralResponse,
+    /// Standard deviation of each canonical DOF (`None` where the model holds it fixed), m or rad.
+    pub displacement_std: [Option<f64>; 4],
+}
+
+impl SeaStateRow {
+    /// Capture width CW = P̄ / J, m.
+    pub fn capture_width_m(&self) -> f64 {
+        self.response.mean_power_w / self.power_flux_w_m
+    }
+
+    /// CW / B, dimensionless.
+    pub fn capture_width_ratio(&self) -> f64 {
+        self.capture_width_m() / self.reference_width_m
+    }
+}
+
+/// Annual energy of one model in one scatter bin, or its total over the year.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnnualEnergyRow {
+    /// The model.
+    pub model: crate::assembly::Model,
+    /// `bin` or `total`.
+    pub row: &'static str,
+    /// Hm0 bin centre, m (`None` for the total).
+    pub hm0_m: Option<f64>,
+    /// Te bin centre, s (`None` for the total).
+    pub te_s: Option<f64>,
+    /// Hours per year, h.
+    pub hours_per_year: f64,
+    /// Occurrence: hours / 8766 h, dimensionless.
+    pub occurrence: f64,
+    /// Mean pneumatic power in the bin, or over the year for the total, W.
+    pub mean_power_w: f64,
+    /// Energy per year, kWh.
+    pub energy_kwh_per_year: f64,
+}
+
+/// Everything the spectral frequency domain of a case gives.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SpectralResults {
+    /// The `[sea_state]`, per model.
+    pub sea_states: Vec<SeaStateRow>,
+    /// The power matrix, per model then bin (Hm0-major).
+    pub power_matrix: Vec<SeaStateRow>,
+    /// The annual energy, per model: the scatter bins, then the total.
+    pub annual_energy: Vec<AnnualEnergyRow>,
+}
+
+/// Solves every sea state of the case for every model (in parallel over the sea states; the
+/// order of the rows and every number are those of a serial run).
+pub fn sweep(case: &crate::case::Case) -> Result<SpectralResults> {
+    use rayon::prelude::*;
+    let Some(settings) = &case.spectral else {
+        return Ok(SpectralResults::default());
+    };
+    let env = &case.environment;
+    let mut results = SpectralResults::default();
+    for &model in &case.models {
+        let bases: Vec<ResponseBasis> = settings
+            .quadrature
+            .par_iter()
+            .map(|&(omega, _)| ResponseBasis::new(&crate::sweep::system(case, model, omega)?))
+            .collect::<Result<_>>()?;
+        let solve_one = |state: &SeaState| -> Result<SeaStateRow> {
+            let weights: Vec<f64> = settings
+                .quadrature
+                .iter()
+                .map(|&(omega, width)| state.spectrum.density_rad(omega) * width)
+                .collect();
+            let response = solve(
+                &bases,
+                &weights,
+                &case.device.power_take_off,
+                env.air_density_kg_m3,
+                case.device.chamber.free_surface_area_m2,
+                case.frequency_domain.describing_function_tolerance,
+                case.frequency_domain.maximum_describing_function_iterations,
+            )?;
+            let m0: f64 = weights.iter().sum();
+            let inverse: f64 = settings
+                .quadrature
+                .iter()
+                .zip(&weights)
+                .map(|(&(omega, _), w)| w / omega)
+                .sum();
+            let mut displacement_std = [None; 4];
+            for (k, dof) in model.dofs().iter().enumerate() {
+                displacement_std[dof.index()] = Some(response.displacement_std[k]);
+            }
+            Ok(SeaStateRow {
+                model,
+                shape_name: state.shape_name,
+                target_hm0_m: state.spectrum.target_hm0_m(),
+                achieved_hm0_m: 4.0 * m0.sqrt(),
+                target_te_s: state.target_energy_period_s,
+                achieved_te_s: 2.0 * PI * inverse / m0,
+                tp_s: state.spectrum.peak_period_s,
+                gamma: state.spectrum.peak_enhancement(),
+                band_energy_fraction: m0 / state.spectrum.moment(0),
+                power_flux_w_m: state.spectrum.power_flux_w_m(
+                    env.water_depth_m,
+                    env.water_density_kg_m3,
+                    env.gravity_m_s2,
+                ),
+                reference_width_m: case.reference_width_m,
+                response,
+                displacement_std,
+            })
+        };
+        let rows: Vec<SeaStateRow> = settings.sea_states.par_iter().map(solve_one).collect::<Result<_>>()?;
+        results.sea_states.extend(rows);
+        if let Some(matrix) = &settings.power_matrix {
+            let rows: Vec<SeaStateRow> = matrix.bins.par_iter().map(solve_one).collect::<Result<_>>()?;
+            if let Some((_, scatter)) = &settings.scatter {
+                let mut total_energy = 0.0;
+                let mut total_hours = 0.0;
+                for bin in scatter {
+                    let power = rows[bin.matrix_bin].response.mean_power_w;
+                    let energy = power * bin.hours_per_year / 1000.0;
+                    total_energy += energy;
+                    total_hours += bin.hours_per_year;
+                    results.annual_energy.push(AnnualEnergyRow {
+                        model,
+                        row: "bin",
+                        hm0_m: Some(bin.hm0_m),
+                        te_s: Some(bin.te_s),
+                        hours_per_year: bin.hours_per_year,
+                        occurrence: bin.hours_per_year / HOURS_PER_YEAR,
+                        mean_power_w: power,
+                        energy_kwh_per_year: energy,
+                    });
+                }
+                results.annual_energy.push(AnnualEnergyRow {
+                    model,
+                    row: "total",
+                    hm0_m: None,
+                    te_s: None,
+                    hours_per_year: total_hours,
+                    occurrence: total_hours / HOURS_PER_YEAR,
+                    mean_power_w: total_energy * 1000.0 / HOURS_PER_YEAR,
+                    energy_kwh_per_year: total_energy,
+                });
+            }
+            results.power_matrix.extend(rows);
+        }
+    }
+    Ok(results)
+}

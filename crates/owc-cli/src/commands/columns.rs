@@ -16,6 +16,12 @@ pub fn run(stdout: &mut dyn Write) -> Result<(), CliError> {
         "time_series_<model>_omega_<ω>.csv",
         &owc_core::time_series_columns(),
     )?;
+    table(
+        stdout,
+        "sea_states.csv and power_matrix.csv",
+        &owc_core::sea_state_columns(),
+    )?;
+    table(stdout, "annual_energy.csv", &owc_core::annual_energy_columns())?;
     Ok(())
 }
 

@@ -13,6 +13,12 @@ pub const FREQUENCY_DOMAIN_FILE: &str = "frequency_domain.csv";
 pub const TIME_DOMAIN_FILE: &str = "time_domain.csv";
 /// File name of the side-by-side comparison.
 pub const COMPARISON_FILE: &str = "comparison.csv";
+/// File name of the `[sea_state]` results.
+pub const SEA_STATES_FILE: &str = "sea_states.csv";
+/// File name of the power matrix.
+pub const POWER_MATRIX_FILE: &str = "power_matrix.csv";
+/// File name of the annual energy.
+pub const ANNUAL_ENERGY_FILE: &str = "annual_energy.csv";
 
 /// Arguments of `owc run`.
 #[derive(Debug, Args)]
@@ -51,6 +57,11 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     } else {
         None
     };
+    let spectral = if case.solve_frequency_domain && case.spectral.is_some() {
+        Some(owc_core::sea_state::sweep(&case)?)
+    } else {
+        None
+    };
     let time_results = match &case.time_domain {
         None => None,
         Some(options) => {
@@ -74,6 +85,22 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
 
     if let Some(rows) = &frequency_rows {
         staging.write_csv(FREQUENCY_DOMAIN_FILE, &owc_core::frequency_domain_columns(), rows)?;
+    }
+    if let Some(results) = &spectral {
+        let settings = case.spectral.as_ref();
+        if settings.is_some_and(|s| !s.sea_states.is_empty()) {
+            staging.write_csv(SEA_STATES_FILE, &owc_core::sea_state_columns(), &results.sea_states)?;
+        }
+        if settings.is_some_and(|s| s.power_matrix.is_some()) {
+            staging.write_csv(POWER_MATRIX_FILE, &owc_core::sea_state_columns(), &results.power_matrix)?;
+        }
+        if settings.is_some_and(|s| s.scatter.is_some()) {
+            staging.write_csv(
+                ANNUAL_ENERGY_FILE,
+                &owc_core::annual_energy_columns(),
+                &results.annual_energy,
+            )?;
+        }
     }
     if let Some(results) = &time_results {
         staging.write_csv(TIME_DOMAIN_FILE, &owc_core::time_domain_columns(), &results.rows)?;
@@ -111,6 +138,29 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
             }
         }
     }
+    if let Some(results) = &spectral {
+        for row in &results.sea_states {
+            writeln!(
+                stdout,
+                "  sea state, {}: Hm0 = {} m, Te = {:.3} s: P̄ = {:.4} W, J = {:.4} W/m, capture width ratio {:.3}",
+                row.model.name(),
+                owc_core::Number(row.target_hm0_m),
+                row.achieved_te_s,
+                row.response.mean_power_w,
+                row.power_flux_w_m,
+                row.capture_width_ratio()
+            )?;
+        }
+        for total in results.annual_energy.iter().filter(|r| r.row == "total") {
+            writeln!(
+                stdout,
+                "  annual energy, {}: AEP = {:.4} MWh/year (mean {:.4} W over the year)",
+                total.model.name(),
+                total.energy_kwh_per_year / 1000.0,
+                total.mean_power_w
+            )?;
+        }
+    }
     Ok(())
 }
 
@@ -119,6 +169,17 @@ pub fn planned_files(case: &owc_core::Case) -> Vec<String> {
     let mut names = Vec::new();
     if case.solve_frequency_domain {
         names.push(FREQUENCY_DOMAIN_FILE.to_string());
+    }
+    if let Some(settings) = case.spectral.as_ref().filter(|_| case.solve_frequency_domain) {
+        if !settings.sea_states.is_empty() {
+            names.push(SEA_STATES_FILE.to_string());
+        }
+        if settings.power_matrix.is_some() {
+            names.push(POWER_MATRIX_FILE.to_string());
+        }
+        if settings.scatter.is_some() {
+            names.push(ANNUAL_ENERGY_FILE.to_string());
+        }
     }
     if case.time_domain.is_some() {
         names.push(TIME_DOMAIN_FILE.to_string());

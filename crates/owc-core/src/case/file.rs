@@ -70,6 +70,54 @@ pub struct CaseFile {
     /// Work and memory limits (raise them on purpose for very large cases).
     #[serde(default)]
     pub limits: LimitsSection,
+    /// One irregular sea state (spectral frequency domain).
+    pub sea_state: Option<SeaStateSection>,
+    /// A power matrix: sea states on a grid of Hm0 and Te.
+    pub power_matrix: Option<PowerMatrixSection>,
+    /// A scatter diagram for the annual energy (needs `[power_matrix]`).
+    pub scatter: Option<ScatterSection>,
+}
+
+/// `[sea_state]`: one irregular sea state.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeaStateSection {
+    /// `jonswap`, `pierson_moskowitz` or `file`.
+    pub spectrum: String,
+    /// Significant wave height Hm0 = 4√m0, m (not with `file`).
+    pub hm0_m: Option<f64>,
+    /// Peak period Tp, s (exclusive with `te_s`; not with `file`).
+    pub tp_s: Option<f64>,
+    /// Energy period Te = m₋₁/m0, s (exclusive with `tp_s`; not with `file`).
+    pub te_s: Option<f64>,
+    /// JONSWAP peak enhancement γ in [1, 20] (default: the IEC/DNV rule from Tp/√Hm0).
+    pub gamma: Option<f64>,
+    /// CSV spectrum (with `spectrum = "file"`), relative to the case file: columns
+    /// `frequency_hz,density_m2_hz` or `omega_rad_s,density_m2_s_rad`.
+    pub spectrum_file: Option<String>,
+}
+
+/// `[power_matrix]`: the sea states of a power matrix (IEC TS 62600-100).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PowerMatrixSection {
+    /// Bin centres of Hm0, m, strictly increasing.
+    pub hm0_m: Vec<f64>,
+    /// Bin centres of the energy period Te, s, strictly increasing.
+    pub te_s: Vec<f64>,
+    /// `jonswap` (default) or `pierson_moskowitz`.
+    pub spectrum: Option<String>,
+    /// JONSWAP γ for every bin (default: the IEC/DNV rule per bin).
+    pub gamma: Option<f64>,
+}
+
+/// `[scatter]`: occurrence of the power matrix's bins at a site.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScatterSection {
+    /// CSV of `hm0_m,te_s,occurrence` (fractions summing to 1) or `hm0_m,te_s,hours_per_year`,
+    /// relative to the case file.
+    pub file: String,
 }
 
 /// `[case]`.
@@ -243,6 +291,11 @@ pub struct SolveSection {
     pub frequency_domain: Option<bool>,
     /// Solve the time domain (default false).
     pub time_domain: Option<bool>,
+    /// Quadrature frequencies of the spectral solve over the coefficients' band (default 200).
+    pub spectral_frequencies: Option<WholeNumber>,
+    /// Accept a sea state with more than 1 % of its m0 outside the coefficients' band
+    /// (default false: refused).
+    pub allow_energy_outside_band: Option<bool>,
 }
 
 /// `[time_domain]`.

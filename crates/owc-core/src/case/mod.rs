@@ -15,6 +15,7 @@
 pub mod checks;
 pub mod file;
 pub mod limits;
+pub mod spectral;
 
 use std::path::{Path, PathBuf};
 
@@ -31,6 +32,7 @@ use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
 use crate::frequency::FrequencyDomainOptions;
 use crate::hydro::{table, HydroDatabase};
+use crate::sea_state::SpectralSettings;
 use crate::section::SectionModel;
 use crate::time_domain::{TimeDomainOptions, TimeStep};
 use checks::Checker;
@@ -122,6 +124,8 @@ pub struct CheckedCase {
     pub time_domain: Option<TimeDomainOptions>,
     /// Frequencies (rad/s, among `omega_rad_s`) whose time series are written.
     pub time_series_omega_rad_s: Vec<f64>,
+    /// Irregular sea states, when the case names any.
+    pub spectral: Option<SpectralSettings>,
     /// The limits in force.
     pub limits: Limits,
     /// What the case will cost.
@@ -159,6 +163,8 @@ pub struct Case {
     pub time_domain: Option<TimeDomainOptions>,
     /// Frequencies (rad/s, among `omega_rad_s`) whose time series are written.
     pub time_series_omega_rad_s: Vec<f64>,
+    /// Irregular sea states, when the case names any.
+    pub spectral: Option<SpectralSettings>,
 }
 
 /// Reads a case file as text (a UTF-8 byte-order mark is dropped).
@@ -244,6 +250,14 @@ impl CheckedCase {
         } else {
             (None, Vec::new())
         };
+        let band = match source.table_frequencies() {
+            Some(table) => (table[0], table[table.len() - 1]),
+            None => (
+                omega_rad_s.iter().copied().fold(f64::INFINITY, f64::min),
+                omega_rad_s.iter().copied().fold(0.0, f64::max),
+            ),
+        };
+        let spectral = check.spectral(&file, &environment, band)?;
         let name = file.case.name.clone().unwrap_or_else(|| {
             path.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -268,6 +282,7 @@ impl CheckedCase {
             solve_frequency_domain,
             time_domain,
             time_series_omega_rad_s,
+            spectral,
             limits,
             work: WorkEstimate::default(),
         };
@@ -327,6 +342,7 @@ impl CheckedCase {
             solve_frequency_domain: self.solve_frequency_domain,
             time_domain: self.time_domain,
             time_series_omega_rad_s: self.time_series_omega_rad_s,
+            spectral: self.spectral,
         })
     }
 }
