@@ -40,8 +40,8 @@ pub const MEANINGFUL_ORDERS: (f64, f64) = (1.0, 3.0);
 /// Non-asymptotic scatter of the levels, as a fraction of an entry's natural scale.
 pub const NOISE_FRACTION: f64 = 5e-5;
 
-/// The estimated absolute discretization error of every entry of a database: same shapes and
-/// units as A (kg/m·width…), B and |X| (per unit amplitude), per frequency.
+/// The estimated absolute discretization error of every entry of a database, per frequency: the
+/// same shapes and units as the entries of A, B and |X| it belongs to (|ΔX| for the complex X).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ErrorEstimate {
     /// Error of A(ω), per frequency.
