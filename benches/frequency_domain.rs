@@ -1,15 +1,106 @@
-//! Frequency-domain speed: one coupled MDOF solve, one orifice describing-function solve, and the
-//! whole default sweep (35 frequencies × SDOF and MDOF). Figures: docs/PERFORMANCE.md.
+//! Frequency-domain speed (figures: docs/PERFORMANCE.md, "Frequency domain: regular waves and
+//! sea states"):
+//! - one MDOF point through the general path (`frequency::solve`, an (n+1) LU per
+//!   describing-function evaluation) and through the sweep's fast path (stack assembly, one
+//!   Schur basis, scalar fixed point);
+//! - whole regular-wave sweeps (coefficient interpolation, assembly, solve, row) of the default
+//!   case and of the default case on 1000 frequencies × SDOF and MDOF, both paths, in
+//!   (model, ω) points per second;
+//! - a 20 × 20 JONSWAP power matrix on 200 quadrature frequencies with the orifice, both models:
+//!   200 `ResponseBasis` per model built once, then 400 `sea_state::solve`.
+//!
+//! Everything runs on one thread.
 
 use std::hint::black_box;
 use std::path::PathBuf;
 
-use criterion::{criterion_group, criterion_main, Criterion};
-use owc_core::{frequency, sweep, Case, CoupledSystem, Model, PowerTakeOff};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use owc_core::assembly::ModelTemplate;
+use owc_core::frequency::{self, SchurBasis};
+use owc_core::sea_state::{self, ResponseBasis};
+use owc_core::spectrum::{Shape, Spectrum};
+use owc_core::{sweep, Case, CoupledSystem, Model, PowerTakeOff};
 
 fn default_case() -> Case {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/lab_buoy.toml");
     Case::from_file(&path).expect("default case loads")
+}
+
+/// The default case on `n` frequencies spread over its table's band (no time series).
+fn dense_case(n: usize) -> Case {
+    let mut case = default_case();
+    let (lo, hi) = case.hydrodynamics.frequency_range();
+    case.omega_rad_s = (0..n).map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64).collect();
+    case.time_series_omega_rad_s.clear();
+    case
+}
+
+/// Number of sea-state bins per side of the power matrix, and of quadrature frequencies.
+const MATRIX_SIDE: usize = 20;
+const QUADRATURE_FREQUENCIES: usize = 200;
+
+/// The power-matrix setup: per model, the 200 bases on the table's band; the 400 JONSWAP
+/// spectra (γ = 3.3) of Hm0 = 0.02–0.16 m × Te = 0.9–2.2 s (the laboratory scale of the
+/// default case); the quadrature (ω_k, Δω_k).
+struct PowerMatrixSetup {
+    case: Case,
+    bases: Vec<Vec<ResponseBasis>>,
+    spectra: Vec<Spectrum>,
+    quadrature: Vec<(f64, f64)>,
+}
+
+fn power_matrix_setup() -> PowerMatrixSetup {
+    let case = default_case();
+    let (lo, hi) = case.hydrodynamics.frequency_range();
+    let quadrature = sea_state::quadrature(lo, hi, QUADRATURE_FREQUENCIES);
+    let bases = Model::ALL
+        .iter()
+        .map(|&model| {
+            quadrature
+                .iter()
+                .map(|&(omega, _)| ResponseBasis::new(&sweep::system(&case, model, omega).expect("assembles")))
+                .collect::<owc_core::Result<Vec<_>>>()
+                .expect("Z invertible")
+        })
+        .collect();
+    let side = |lo: f64, hi: f64, i: usize| lo + (hi - lo) * i as f64 / (MATRIX_SIDE - 1) as f64;
+    let spectra = (0..MATRIX_SIDE)
+        .flat_map(|i| (0..MATRIX_SIDE).map(move |j| (side(0.02, 0.16, i), side(0.9, 2.2, j))))
+        .map(|(hm0, te)| Spectrum::from_energy_period(Shape::Jonswap { peak_enhancement: 3.3 }, hm0, te))
+        .collect();
+    PowerMatrixSetup {
+        case,
+        bases,
+        spectra,
+        quadrature,
+    }
+}
+
+/// The 400 sea states × both models: weights S(ω_k)Δω_k, then `sea_state::solve`; returns the
+/// sum of the mean powers (so that nothing is optimized away).
+fn power_matrix(setup: &PowerMatrixSetup) -> f64 {
+    let case = &setup.case;
+    let mut weights = vec![0.0; setup.quadrature.len()];
+    let mut total = 0.0;
+    for spectrum in &setup.spectra {
+        for (w, &(omega, width)) in weights.iter_mut().zip(&setup.quadrature) {
+            *w = spectrum.density_rad(omega) * width;
+        }
+        for bases in &setup.bases {
+            let response = sea_state::solve(
+                bases,
+                &weights,
+                &case.device.power_take_off,
+                case.environment.air_density_kg_m3,
+                case.device.chamber.free_surface_area_m2,
+                case.frequency_domain.describing_function_tolerance,
+                case.frequency_domain.maximum_describing_function_iterations,
+            )
+            .expect("converges");
+            total += response.mean_power_w;
+        }
+    }
+    total
 }
 
 fn benchmarks(c: &mut Criterion) {
@@ -22,6 +113,13 @@ fn benchmarks(c: &mut Criterion) {
     let linear = PowerTakeOff::LinearTurbine {
         conductance_m3_s_pa: 2e-4,
     };
+    let template = ModelTemplate::<4>::new(
+        &case.device,
+        &case.hydrodynamics,
+        Model::Mdof,
+        env.atmospheric_pressure_pa,
+    )
+    .expect("MDOF DOFs present");
 
     c.bench_function("mdof_linear_solve", |b| {
         b.iter(|| {
@@ -45,9 +143,77 @@ fn benchmarks(c: &mut Criterion) {
             )
         })
     });
+    c.bench_function("mdof_orifice_fast_point", |b| {
+        b.iter(|| {
+            let system = template.at(black_box(omega)).expect("inside");
+            let basis = SchurBasis::new(&system).expect("Z invertible");
+            frequency::solve_fixed(
+                &system,
+                &basis,
+                0.05,
+                &case.device.power_take_off,
+                env.air_density_kg_m3,
+                &case.frequency_domain,
+            )
+        })
+    });
     c.bench_function("default_case_sweep", |b| {
         b.iter(|| sweep::frequency_domain(black_box(&case)))
     });
+    c.bench_function("default_case_sweep_reference", |b| {
+        b.iter(|| sweep::frequency_domain_reference(black_box(&case)))
+    });
+
+    let dense = dense_case(1000);
+    let mut group = c.benchmark_group("regular_wave_sweep_2000_points");
+    group.throughput(Throughput::Elements(
+        (dense.omega_rad_s.len() * dense.models.len()) as u64,
+    ));
+    group.bench_function("fast", |b| b.iter(|| sweep::frequency_domain(black_box(&dense))));
+    group.bench_function("reference", |b| {
+        b.iter(|| sweep::frequency_domain_reference(black_box(&dense)))
+    });
+    group.finish();
+
+    let setup = power_matrix_setup();
+    let mut group = c.benchmark_group("power_matrix");
+    group.sample_size(20);
+    group.bench_function("jonswap_20x20_200_frequencies_orifice_both_models", |b| {
+        b.iter(|| power_matrix(black_box(&setup)))
+    });
+    group.bench_function("build_400_spectra", |b| {
+        b.iter(|| {
+            (0..MATRIX_SIDE * MATRIX_SIDE)
+                .map(|k| {
+                    Spectrum::from_energy_period(
+                        Shape::Jonswap { peak_enhancement: 3.3 },
+                        0.02 + 0.0003 * k as f64,
+                        1.5,
+                    )
+                })
+                .map(|s| s.peak_period_s)
+                .sum::<f64>()
+        })
+    });
+    group.bench_function("build_2x200_bases", |b| {
+        b.iter(|| {
+            Model::ALL
+                .iter()
+                .map(|&model| {
+                    setup
+                        .quadrature
+                        .iter()
+                        .map(|&(omega, _)| {
+                            ResponseBasis::new(&sweep::system(&setup.case, model, omega).expect("assembles"))
+                                .expect("invertible")
+                                .omega_rad_s
+                        })
+                        .sum::<f64>()
+                })
+                .sum::<f64>()
+        })
+    });
+    group.finish();
     c.bench_function("default_case_load", |b| b.iter(default_case));
 }
 

@@ -7,7 +7,8 @@ use std::f64::consts::PI;
 
 use common::{default_case, device, relative_difference, synthetic_database, Rng};
 use num_complex::Complex64;
-use owc_core::{frequency, CoupledSystem, FrequencyDomainOptions, Model, PowerTakeOff};
+use owc_core::assembly::ModelTemplate;
+use owc_core::{frequency, sweep, Cell, CoupledSystem, FrequencyDomainOptions, Model, PowerTakeOff, ResponseRow};
 
 const P_ATM: f64 = 101_325.0;
 const RHO_AIR: f64 = 1.225;
@@ -352,4 +353,149 @@ fn incompressible_limit_of_the_chamber_is_continuous() {
         previous = gap;
     }
     assert!(previous < 1e-3);
+}
+
+/// Every cell of two `frequency_domain.csv` row sets against each other: text, counts and empty
+/// cells equal, numbers within `tolerance` relative (phases within `tolerance` rad absolute).
+fn assert_rows_match(label: &str, fast: &[ResponseRow], reference: &[ResponseRow], tolerance: f64) {
+    assert_eq!(fast.len(), reference.len(), "{label}: row counts");
+    let columns = owc_core::frequency_domain_columns();
+    let mut worst = 0.0f64;
+    for (f, r) in fast.iter().zip(reference) {
+        assert_eq!((f.model, f.omega_rad_s), (r.model, r.omega_rad_s), "{label}: row order");
+        for column in &columns {
+            let (a, b) = ((column.value)(f), (column.value)(r));
+            match (a, b) {
+                (Cell::Number(x), Cell::Number(y)) => {
+                    let gap = if column.name.ends_with("_phase_rad") {
+                        // A phase of π may come out as −π: compare on the circle.
+                        let d = (x - y).rem_euclid(2.0 * PI);
+                        d.min(2.0 * PI - d)
+                    } else {
+                        relative_difference(x, y)
+                    };
+                    worst = worst.max(gap);
+                    assert!(
+                        gap <= tolerance || (x.is_nan() && y.is_nan()),
+                        "{label} {:?} ω = {}: {} = {x} vs {y} (gap {gap:e})",
+                        f.model,
+                        f.omega_rad_s,
+                        column.name
+                    );
+                }
+                _ => assert_eq!(a, b, "{label} {:?} ω = {}: {}", f.model, f.omega_rad_s, column.name),
+            }
+        }
+    }
+    eprintln!("{label}: {} rows, largest gap {worst:e}", fast.len());
+}
+
+fn with_tolerance(case: &owc_core::Case, tolerance: f64) -> owc_core::Case {
+    let mut case = case.clone();
+    case.frequency_domain.describing_function_tolerance = tolerance;
+    case
+}
+
+#[test]
+fn fast_sweep_equals_the_reference_path_on_every_shipped_case() {
+    // The sweep's path (stack assembly, one Schur basis per ω, scalar fixed point) against the
+    // general one ((n+1) LU per describing-function evaluation), all columns of every row:
+    // (1) at the case's own tolerance (1e-10): the same bracket and Brent steps, so the same
+    //     iteration counts and G to rounding — this is what frequency_domain.csv shows;
+    // (2) with both fixed points converged to |φ| ≤ 1e-14 (G to ~1e-14 relative);
+    // (3) with a linear turbine of G = 2e-4 m³/(s·Pa) in place of the orifice.
+    let cases = common::shipped_cases();
+    assert!(cases.len() >= 3, "the shipped cases are found");
+    for path in cases {
+        let case = owc_core::Case::from_file(&path).expect("shipped case loads");
+        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("?").to_owned();
+        for (label, case) in [
+            (format!("{name}, default tolerance"), case.clone()),
+            (format!("{name}, tolerance 1e-14"), with_tolerance(&case, 1e-14)),
+            (format!("{name}, linear turbine"), {
+                let mut c = case.clone();
+                c.device.power_take_off = linear(2e-4);
+                c
+            }),
+        ] {
+            let fast = sweep::frequency_domain(&case).expect("fast path solves");
+            let reference = sweep::frequency_domain_reference(&case).expect("reference path solves");
+            assert_rows_match(&label, &fast, &reference, 1e-12);
+        }
+    }
+}
+
+#[test]
+fn fast_sweep_row_is_the_full_coupled_solve_at_its_conductance() {
+    // Independent of the fixed point: at the G the fast path reports, the (n+1) LU solve of
+    // CoupledSystem::solve_linear gives the same ξ̂ and p̂ to 1e-12, and G meets G = 3π/(8K_q|Q̂|).
+    // Shipped cases and a synthetic fully coupled (dense A, B) MDOF table.
+    let mut cases: Vec<owc_core::Case> = common::shipped_cases()
+        .iter()
+        .map(|p| owc_core::Case::from_file(p).expect("loads"))
+        .collect();
+    let mut synthetic = default_case();
+    synthetic.hydrodynamics = synthetic_database(&mut Rng::new(3), &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0]);
+    synthetic.omega_rad_s = (0..40).map(|k| 1.0 + 7.0 * k as f64 / 39.0).collect();
+    synthetic.time_series_omega_rad_s.clear();
+    cases.push(synthetic);
+    for case in &cases {
+        let a = case.wave_height_m / 2.0;
+        // The orifice's loss coefficient K_q (none for a linear turbine, whose G is given).
+        let loss = match case.device.power_take_off {
+            PowerTakeOff::Orifice {
+                discharge_coefficient,
+                area_m2,
+            } => Some(PowerTakeOff::quadratic_loss_coefficient(
+                discharge_coefficient,
+                area_m2,
+                case.environment.air_density_kg_m3,
+            )),
+            PowerTakeOff::LinearTurbine { .. } => None,
+        };
+        for row in sweep::frequency_domain(case).expect("solves") {
+            let system = sweep::system(case, row.model, row.omega_rad_s).expect("assembles");
+            let full = system.solve_linear(a, row.conductance_m3_s_pa).expect("solvable");
+            let scale = full.displacement.norm();
+            for (i, dof) in row.model.dofs().iter().enumerate() {
+                let ours = row.displacement[dof.index()].expect("free DOF");
+                let gap = (ours - full.displacement[i]).norm() / scale;
+                assert!(
+                    gap < 1e-12,
+                    "{:?} ω = {}: {dof:?} gap {gap:e}",
+                    row.model,
+                    row.omega_rad_s
+                );
+            }
+            let gap = (row.pressure_pa - full.pressure_pa).norm() / full.pressure_pa.norm();
+            assert!(gap < 1e-12, "{:?} ω = {}: p̂ gap {gap:e}", row.model, row.omega_rad_s);
+            if let Some(loss) = loss {
+                let g_eq = 3.0 * PI / (8.0 * loss * row.volume_flux_m3_s.norm());
+                assert!((row.conductance_m3_s_pa / g_eq - 1.0).abs() < 1e-9);
+            }
+        }
+    }
+}
+
+#[test]
+fn model_template_assembles_what_coefficients_at_and_assemble_do() {
+    // Same operations in the same order: bit-for-bit equal systems, on and between table points.
+    let case = default_case();
+    let database = synthetic_database(&mut Rng::new(9), &[1.0, 2.0, 3.5, 5.0]);
+    let sdof = ModelTemplate::<1>::new(&case.device, &database, Model::Sdof, P_ATM).expect("piston present");
+    let mdof = ModelTemplate::<4>::new(&case.device, &database, Model::Mdof, P_ATM).expect("all DOFs present");
+    assert!(ModelTemplate::<4>::new(&case.device, &database, Model::Sdof, P_ATM).is_none());
+    for omega in [1.0, 1.3, 2.0, 3.0, 3.5, 4.99, 5.0] {
+        let coefficients = database.coefficients_at(omega).expect("inside");
+        for (model, fast) in [
+            (Model::Sdof, sdof.at(omega).expect("inside").to_coupled()),
+            (Model::Mdof, mdof.at(omega).expect("inside").to_coupled()),
+        ] {
+            let reference = CoupledSystem::assemble(&case.device, &coefficients, model, P_ATM).expect("dofs");
+            assert_eq!(fast, reference, "{model:?} ω = {omega}");
+        }
+    }
+    for outside in [0.99, 5.01, f64::NAN] {
+        assert!(matches!(mdof.at(outside), Err(owc_core::Error::OutsideTable { .. })));
+    }
 }

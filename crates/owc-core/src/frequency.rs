@@ -1,12 +1,26 @@
 //! Frequency-domain solution of the coupled system (PHYSICS.md §5): linear turbine directly,
 //! orifice by the describing function iterated to its fixed point.
+//!
+//! Two paths give the same answer. [`solve`] works on a [`CoupledSystem`] and makes one
+//! (n+1)×(n+1) LU solve per describing-function evaluation. [`solve_fixed`] (the sweep's path)
+//! works on a stack [`FixedSystem`]: the pressure enters the motion equations only through f_p,
+//! so one LU of the mechanical impedance Z per frequency, with the right-hand sides X and f_p
+//! ([`SchurBasis`]), gives the response for every conductance G,
+//!
+//! ```text
+//! Z u = X,  Z v = f_p,   p̂ = −iω a (f_p·u) / (G + iω (C_a + f_p·v)),   ξ̂ = a u + p̂ v,
+//! ```
+//!
+//! and each evaluation of the orifice's fixed point is O(1) scalar work. Both run the same
+//! bracket and Brent iteration on the same residual, so they stop after the same number of
+//! evaluations at the same G up to rounding.
 
 use std::f64::consts::PI;
 
-use nalgebra::DVector;
+use nalgebra::{DVector, SMatrix, SVector};
 use num_complex::Complex64;
 
-use crate::assembly::CoupledSystem;
+use crate::assembly::{CoupledSystem, FixedSystem};
 use crate::device::PowerTakeOff;
 use crate::error::{Error, Result};
 
@@ -99,38 +113,60 @@ fn solve_orifice(
     loss_coefficient: f64,
     options: &FrequencyDomainOptions,
 ) -> Result<FrequencyResponse> {
-    let omega_rad_s = system.omega_rad_s;
     if system.excitation.iter().all(|x| x.norm() == 0.0) || wave_amplitude_m == 0.0 {
         // No flow: the orifice offers no resistance at Q = 0 (G_eq → ∞) and nothing moves.
         let n = system.dof_count();
         return Ok(response(DVector::zeros(n), Complex64::new(0.0, 0.0), f64::INFINITY, 0));
     }
-    let target = 3.0 * PI / (8.0 * loss_coefficient);
+    let target = describing_function_target(loss_coefficient);
+    let start = starting_log_conductance(
+        system.pressure_force.norm_squared(),
+        system.radiation_damping.diagonal().iter().copied(),
+    );
+    let (g, iterations) = orifice_fixed_point(
+        system.omega_rad_s,
+        start,
+        |u: f64| -> Result<f64> {
+            let g = u.exp();
+            let linear = system.solve_linear(wave_amplitude_m, g)?;
+            let flux = linear.pressure_pa.norm() * g;
+            Ok((g * flux / target).ln())
+        },
+        options,
+    )?;
+    let linear = system.solve_linear(wave_amplitude_m, g)?;
+    Ok(response(linear.displacement, linear.pressure_pa, g, iterations + 1))
+}
+
+/// c = 3π/(8 K_q): the fixed point is G |Q̂(G)| = c.
+fn describing_function_target(loss_coefficient: f64) -> f64 {
+    3.0 * PI / (8.0 * loss_coefficient)
+}
+
+/// Starting guess ln G: the pneumatic damping |f_p|²/G matching the largest radiation damping.
+fn starting_log_conductance(pressure_force_norm_squared: f64, damping_diagonal: impl Iterator<Item = f64>) -> f64 {
+    let damping_scale = damping_diagonal.fold(0.0, f64::max).max(1e-12);
+    (pressure_force_norm_squared / damping_scale).max(1e-30).ln()
+}
+
+/// The describing function's fixed point: the root of the residual φ(u), u = ln G, from the
+/// starting guess `start` by geometric bracket expansion then Brent, to |φ| ≤ the tolerance.
+/// Returns G and the number of evaluations of φ.
+fn orifice_fixed_point(
+    omega_rad_s: f64,
+    start: f64,
+    mut residual: impl FnMut(f64) -> Result<f64>,
+    options: &FrequencyDomainOptions,
+) -> Result<(f64, usize)> {
     let mut iterations = 0usize;
     let mut evaluate = |u: f64| -> Result<f64> {
         iterations += 1;
-        let g = u.exp();
-        let linear = system.solve_linear(wave_amplitude_m, g)?;
-        let flux = linear.pressure_pa.norm() * g;
-        Ok((g * flux / target).ln())
+        residual(u)
     };
-    // Starting guess: the pneumatic damping |f_p|²/G matching the largest radiation damping.
-    let damping_scale = system
-        .radiation_damping
-        .diagonal()
-        .iter()
-        .copied()
-        .fold(0.0, f64::max)
-        .max(1e-12);
-    let mut lower = (system.pressure_force.norm_squared() / damping_scale).max(1e-30).ln();
+    let mut lower = start;
     let mut upper = lower;
     let mut f_lower = evaluate(lower)?;
     let mut f_upper = f_lower;
-    let not_converged = |iterations: usize, residual: f64| Error::DescribingFunctionNotConverged {
-        omega_rad_s,
-        iterations,
-        relative_residual: residual.abs(),
-    };
     // Expand the bracket geometrically (factor e² in G per step).
     for _ in 0..100 {
         if f_lower <= 0.0 && f_upper >= 0.0 {
@@ -148,19 +184,237 @@ fn solve_orifice(
             f_upper = evaluate(upper)?;
         }
     }
-    if !(f_lower <= 0.0 && f_upper >= 0.0) {
-        return Err(not_converged(iterations, f_lower.abs().min(f_upper.abs())));
-    }
     let tolerance = options.describing_function_tolerance;
     let maximum = options.maximum_describing_function_iterations;
-    let root = brent(&mut evaluate, (lower, f_lower), (upper, f_upper), tolerance, maximum)?;
+    let bracketed = f_lower <= 0.0 && f_upper >= 0.0;
+    let root = if bracketed {
+        brent(&mut evaluate, (lower, f_lower), (upper, f_upper), tolerance, maximum)?
+    } else {
+        None
+    };
+    let not_converged = |iterations: usize, residual: f64| Error::DescribingFunctionNotConverged {
+        omega_rad_s,
+        iterations,
+        relative_residual: residual.abs(),
+    };
+    if !bracketed {
+        return Err(not_converged(iterations, f_lower.abs().min(f_upper.abs())));
+    }
     let (u, residual) = root.ok_or_else(|| not_converged(maximum, f64::NAN))?;
     if residual.abs() > tolerance {
         return Err(not_converged(iterations, residual));
     }
-    let g = u.exp();
-    let linear = system.solve_linear(wave_amplitude_m, g)?;
-    Ok(response(linear.displacement, linear.pressure_pa, g, iterations + 1))
+    Ok((u.exp(), iterations))
+}
+
+/// The motion block of one model at one frequency solved once for the excitation and for the
+/// pressure force (a Schur complement of the (n+1) system): the response for any conductance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SchurBasis<const N: usize> {
+    /// Wave frequency ω, rad/s.
+    pub omega_rad_s: f64,
+    /// u = Z⁻¹ X: the motion per unit amplitude with the chamber open (m/m, rad/m).
+    pub excitation_response: SVector<Complex64, N>,
+    /// v = Z⁻¹ f_p: the motion per unit chamber pressure (m/Pa, rad/Pa).
+    pub pressure_response: SVector<Complex64, N>,
+    /// f_p·u, m³ per metre of wave amplitude.
+    pub excited_volume_m2: Complex64,
+    /// f_p·v, m³/Pa.
+    pub pressure_volume_m3_pa: Complex64,
+    /// Air compliance C_a, m³/Pa.
+    pub air_compliance_m3_pa: f64,
+}
+
+impl<const N: usize> SchurBasis<N> {
+    /// One LU of Z(ω) (partial pivoting, on the stack) with the two right-hand sides X and f_p;
+    /// a singular Z or a non-finite solution is [`Error::SingularSystem`].
+    pub fn new(system: &FixedSystem<N>) -> Result<SchurBasis<N>> {
+        let omega_rad_s = system.omega_rad_s;
+        let singular = || Error::SingularSystem { omega_rad_s };
+        let rhs = SMatrix::<Complex64, N, 2>::from_fn(|i, j| {
+            if j == 0 {
+                system.excitation[i]
+            } else {
+                Complex64::from(system.pressure_force[i])
+            }
+        });
+        let solution = lu_solve(system.impedance(), rhs).ok_or_else(singular)?;
+        if solution.iter().any(|x| !(x.re.is_finite() && x.im.is_finite())) {
+            return Err(singular());
+        }
+        let u = solution.column(0).into_owned();
+        let v = solution.column(1).into_owned();
+        Ok(SchurBasis {
+            omega_rad_s,
+            excited_volume_m2: system.volume_change(&u),
+            pressure_volume_m3_pa: system.volume_change(&v),
+            excitation_response: u,
+            pressure_response: v,
+            air_compliance_m3_pa: system.air_compliance_m3_pa,
+        })
+    }
+
+    /// p̂/a for a conductance G (m³ s⁻¹ Pa⁻¹), Pa/m.
+    pub fn pressure_per_amplitude(&self, conductance_m3_s_pa: f64) -> Complex64 {
+        let i_omega = Complex64::new(0.0, self.omega_rad_s);
+        -i_omega * self.excited_volume_m2
+            / (conductance_m3_s_pa + i_omega * (self.air_compliance_m3_pa + self.pressure_volume_m3_pa))
+    }
+}
+
+/// Solves A x = b by Gaussian elimination with partial pivoting (largest |re| + |im| in the
+/// column, as nalgebra's LU); `None` when a pivot column is exactly zero.
+fn lu_solve<const N: usize, const R: usize>(
+    mut a: SMatrix<Complex64, N, N>,
+    mut b: SMatrix<Complex64, N, R>,
+) -> Option<SMatrix<Complex64, N, R>> {
+    for k in 0..N {
+        let mut pivot = k;
+        let mut largest = a[(k, k)].l1_norm();
+        for i in (k + 1)..N {
+            let size = a[(i, k)].l1_norm();
+            if size > largest {
+                largest = size;
+                pivot = i;
+            }
+        }
+        if largest == 0.0 {
+            return None;
+        }
+        if pivot != k {
+            a.swap_rows(pivot, k);
+            b.swap_rows(pivot, k);
+        }
+        let inverse = a[(k, k)].inv();
+        for i in (k + 1)..N {
+            let factor = a[(i, k)] * inverse;
+            for j in (k + 1)..N {
+                let update = factor * a[(k, j)];
+                a[(i, j)] -= update;
+            }
+            for j in 0..R {
+                let update = factor * b[(k, j)];
+                b[(i, j)] -= update;
+            }
+        }
+    }
+    for j in 0..R {
+        for i in (0..N).rev() {
+            let mut sum = b[(i, j)];
+            for l in (i + 1)..N {
+                sum -= a[(i, l)] * b[(l, j)];
+            }
+            b[(i, j)] = sum / a[(i, i)];
+        }
+    }
+    Some(b)
+}
+
+/// [`FrequencyResponse`] with the displacement on the stack.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedResponse<const N: usize> {
+    /// Complex amplitudes ξ̂ (m or rad), the model's DOFs.
+    pub displacement: SVector<Complex64, N>,
+    /// Chamber gauge pressure p̂, Pa.
+    pub pressure_pa: Complex64,
+    /// Volume flux through the turbine Q̂ = G p̂, m³/s.
+    pub volume_flux_m3_s: Complex64,
+    /// Turbine conductance G, or the orifice's equivalent G_eq, m³ s⁻¹ Pa⁻¹.
+    pub conductance_m3_s_pa: f64,
+    /// Mean pneumatic power P̄ = ½ G |p̂|², W.
+    pub mean_power_w: f64,
+    /// Evaluations of the describing function's residual plus the final response (the count
+    /// [`solve`] reports as linear solves); 1 for a linear turbine.
+    pub describing_function_iterations: usize,
+}
+
+impl<const N: usize> FixedResponse<N> {
+    /// The same response with a heap displacement vector.
+    pub fn to_response(&self) -> FrequencyResponse {
+        FrequencyResponse {
+            displacement: DVector::from_fn(N, |i, _| self.displacement[i]),
+            pressure_pa: self.pressure_pa,
+            volume_flux_m3_s: self.volume_flux_m3_s,
+            conductance_m3_s_pa: self.conductance_m3_s_pa,
+            mean_power_w: self.mean_power_w,
+            describing_function_iterations: self.describing_function_iterations,
+        }
+    }
+}
+
+/// [`solve`] on the Schur basis of a stack system: the same physics, iteration and stopping
+/// rule, with O(1) scalar work per describing-function evaluation and no allocation.
+pub fn solve_fixed<const N: usize>(
+    system: &FixedSystem<N>,
+    basis: &SchurBasis<N>,
+    wave_amplitude_m: f64,
+    power_take_off: &PowerTakeOff,
+    air_density_kg_m3: f64,
+    options: &FrequencyDomainOptions,
+) -> Result<FixedResponse<N>> {
+    let at = |conductance: f64, iterations: usize| {
+        let pressure_per_amplitude = basis.pressure_per_amplitude(conductance);
+        let displacement = (basis.excitation_response + basis.pressure_response * pressure_per_amplitude)
+            * Complex64::from(wave_amplitude_m);
+        fixed_response(
+            displacement,
+            pressure_per_amplitude * wave_amplitude_m,
+            conductance,
+            iterations,
+        )
+    };
+    match *power_take_off {
+        PowerTakeOff::LinearTurbine { conductance_m3_s_pa } => Ok(at(conductance_m3_s_pa, 1)),
+        PowerTakeOff::Orifice {
+            discharge_coefficient,
+            area_m2,
+        } => {
+            if system.excitation.iter().all(|x| x.norm() == 0.0) || wave_amplitude_m == 0.0 {
+                // No flow: as in `solve_orifice`.
+                return Ok(fixed_response(
+                    SVector::zeros(),
+                    Complex64::new(0.0, 0.0),
+                    f64::INFINITY,
+                    0,
+                ));
+            }
+            let loss = PowerTakeOff::quadratic_loss_coefficient(discharge_coefficient, area_m2, air_density_kg_m3);
+            let target = describing_function_target(loss);
+            let start = starting_log_conductance(
+                system.pressure_force.norm_squared(),
+                system.radiation_damping.diagonal().iter().copied(),
+            );
+            // G|Q̂| = G² a ω |f_p·u| / |G + D|, D = iω (C_a + f_p·v) = α + iβ, so
+            // φ(u) = 2u + ln(a ω |f_p·u| / c) − ½ ln((G + α)² + β²).
+            let w = basis.omega_rad_s;
+            let offset = (wave_amplitude_m * w * basis.excited_volume_m2.norm() / target).ln();
+            let alpha = -w * basis.pressure_volume_m3_pa.im;
+            let beta = w * (basis.air_compliance_m3_pa + basis.pressure_volume_m3_pa.re);
+            let residual = |u: f64| -> Result<f64> {
+                let g = u.exp();
+                let real = g + alpha;
+                Ok(2.0 * u + offset - 0.5 * (real * real + beta * beta).ln())
+            };
+            let (g, iterations) = orifice_fixed_point(w, start, residual, options)?;
+            Ok(at(g, iterations + 1))
+        }
+    }
+}
+
+fn fixed_response<const N: usize>(
+    displacement: SVector<Complex64, N>,
+    pressure_pa: Complex64,
+    conductance: f64,
+    iterations: usize,
+) -> FixedResponse<N> {
+    FixedResponse {
+        displacement,
+        pressure_pa,
+        volume_flux_m3_s: pressure_pa * conductance,
+        conductance_m3_s_pa: conductance,
+        mean_power_w: 0.5 * conductance * pressure_pa.norm_sqr(),
+        describing_function_iterations: iterations,
+    }
 }
 
 /// Brent's root finder on a sign-changing bracket; stops when |f| ≤ `tolerance`.

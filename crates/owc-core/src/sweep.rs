@@ -3,10 +3,12 @@
 
 use rayon::prelude::*;
 
-use crate::assembly::{CoupledSystem, Model};
+use num_complex::Complex64;
+
+use crate::assembly::{CoupledSystem, FixedSystem, Model, ModelTemplate};
 use crate::case::Case;
 use crate::error::{Error, Result};
-use crate::frequency;
+use crate::frequency::{self, FixedResponse, SchurBasis};
 use crate::results::{ComparisonRow, ResponseRow, RowContext};
 use crate::time_domain::{self, InitialState, Sample, TimeDomainInputs, TimeDomainOptions, TimeDomainRun};
 use crate::waves;
@@ -80,23 +82,128 @@ fn row_context(case: &Case, omega_rad_s: f64) -> RowContext {
     }
 }
 
-/// Solves the frequency domain of every model of the case at every frequency.
+/// Solves the frequency domain of every model of the case at every frequency; rows ordered by
+/// model then frequency.
+///
+/// Each model is prepared once ([`ModelTemplate`]: its table coefficients on the stack), then
+/// each frequency is assembled, factorized once ([`SchurBasis`]) and solved by
+/// [`frequency::solve_fixed`] without allocating. The answer is that of
+/// [`frequency_domain_reference`] to rounding (tests/frequency_domain.rs); a frequency where the
+/// mechanical impedance Z alone is singular (the full system need not be) is solved by the
+/// reference path.
 pub fn frequency_domain(case: &Case) -> Result<Vec<ResponseRow>> {
+    let contexts: Vec<RowContext> = case.omega_rad_s.iter().map(|&w| row_context(case, w)).collect();
     let env = &case.environment;
-    tasks(case)
-        .into_iter()
-        .map(|(model, omega)| {
-            let system = system(case, model, omega)?;
-            let response = frequency::solve(
-                &system,
-                case.wave_height_m / 2.0,
-                &case.device.power_take_off,
-                env.air_density_kg_m3,
-                &case.frequency_domain,
-            )?;
-            Ok(ResponseRow::new(&system, &response, &row_context(case, omega)))
-        })
-        .collect()
+    let mut rows = Vec::with_capacity(case.models.len() * case.omega_rad_s.len());
+    for &model in &case.models {
+        let p_atm = env.atmospheric_pressure_pa;
+        match model {
+            Model::Sdof => match ModelTemplate::<1>::new(&case.device, &case.hydrodynamics, model, p_atm) {
+                Some(template) => solve_model(case, &template, &contexts, &mut rows)?,
+                None => solve_model_reference(case, model, &mut rows)?,
+            },
+            Model::Mdof => match ModelTemplate::<4>::new(&case.device, &case.hydrodynamics, model, p_atm) {
+                Some(template) => solve_model(case, &template, &contexts, &mut rows)?,
+                None => solve_model_reference(case, model, &mut rows)?,
+            },
+        }
+    }
+    Ok(rows)
+}
+
+/// [`frequency_domain`] through the general path: per (model, ω) the interpolated table
+/// ([`crate::HydroDatabase::coefficients_at`]), [`CoupledSystem::assemble`] and
+/// [`frequency::solve`] (one (n+1)×(n+1) LU per describing-function evaluation). The reference
+/// the fast path is tested and benchmarked against.
+pub fn frequency_domain_reference(case: &Case) -> Result<Vec<ResponseRow>> {
+    let mut rows = Vec::with_capacity(case.models.len() * case.omega_rad_s.len());
+    for &model in &case.models {
+        solve_model_reference(case, model, &mut rows)?;
+    }
+    Ok(rows)
+}
+
+fn solve_model_reference(case: &Case, model: Model, rows: &mut Vec<ResponseRow>) -> Result<()> {
+    for &omega in &case.omega_rad_s {
+        let system = system(case, model, omega)?;
+        rows.push(solve_reference(case, &system, &row_context(case, omega))?);
+    }
+    Ok(())
+}
+
+fn solve_reference(case: &Case, system: &CoupledSystem, context: &RowContext) -> Result<ResponseRow> {
+    let response = frequency::solve(
+        system,
+        case.wave_height_m / 2.0,
+        &case.device.power_take_off,
+        case.environment.air_density_kg_m3,
+        &case.frequency_domain,
+    )?;
+    Ok(ResponseRow::new(system, &response, context))
+}
+
+fn solve_model<const N: usize>(
+    case: &Case,
+    template: &ModelTemplate<N>,
+    contexts: &[RowContext],
+    rows: &mut Vec<ResponseRow>,
+) -> Result<()> {
+    for (&omega, context) in case.omega_rad_s.iter().zip(contexts) {
+        let system = template.at(omega)?;
+        let row = match SchurBasis::new(&system) {
+            Ok(basis) => {
+                let response = frequency::solve_fixed(
+                    &system,
+                    &basis,
+                    case.wave_height_m / 2.0,
+                    &case.device.power_take_off,
+                    case.environment.air_density_kg_m3,
+                    &case.frequency_domain,
+                )?;
+                fixed_row(&system, &response, context)
+            }
+            Err(_) => solve_reference(case, &system.to_coupled(), context)?,
+        };
+        rows.push(row);
+    }
+    Ok(())
+}
+
+/// [`ResponseRow::new`] for a stack system and response (the same quantities, no allocation).
+fn fixed_row<const N: usize>(
+    system: &FixedSystem<N>,
+    response: &FixedResponse<N>,
+    context: &RowContext,
+) -> ResponseRow {
+    let mut displacement: [Option<Complex64>; 4] = [None; 4];
+    let mut added_mass = [None; 4];
+    let mut radiation_damping = [None; 4];
+    for (i, dof) in system.model.dofs().iter().enumerate() {
+        displacement[dof.index()] = Some(response.displacement[i]);
+        added_mass[dof.index()] = Some(system.added_mass[(i, i)]);
+        radiation_damping[dof.index()] = Some(system.radiation_damping[(i, i)]);
+    }
+    ResponseRow {
+        model: system.model,
+        omega_rad_s: system.omega_rad_s,
+        wavenumber_rad_m: context.wavenumber_rad_m,
+        water_depth_m: context.water_depth_m,
+        wave_height_m: context.wave_height_m,
+        displacement,
+        relative_stroke_m: -system.volume_change(&response.displacement) / context.free_surface_area_m2,
+        pressure_pa: response.pressure_pa,
+        volume_flux_m3_s: response.volume_flux_m3_s,
+        conductance_m3_s_pa: response.conductance_m3_s_pa,
+        mean_power_w: response.mean_power_w,
+        incident_power_w: context.incident_power_w,
+        added_mass,
+        radiation_damping,
+        chamber_water_depth_m: context.chamber_water_depth_m,
+        water_density_kg_m3: context.water_density_kg_m3,
+        gravity_m_s2: context.gravity_m_s2,
+        describing_function_iterations: response.describing_function_iterations,
+        time_domain: None,
+    }
 }
 
 /// The physical inputs of a time-domain run of the case.

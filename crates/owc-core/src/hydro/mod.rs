@@ -239,25 +239,7 @@ impl HydroDatabase {
     /// Coefficients at ω (rad/s), linear in ω between table points (real and imaginary parts
     /// separately). A frequency outside the table is an error, never an extrapolation.
     pub fn coefficients_at(&self, omega_rad_s: f64) -> Result<HydroCoefficients> {
-        let (minimum_rad_s, maximum_rad_s) = self.frequency_range();
-        if !(omega_rad_s >= minimum_rad_s && omega_rad_s <= maximum_rad_s) {
-            return Err(Error::OutsideTable {
-                omega_rad_s,
-                minimum_rad_s,
-                maximum_rad_s,
-            });
-        }
-        let upper = self.omega_rad_s.partition_point(|&w| w < omega_rad_s);
-        let (lo, hi, t) = if self.omega_rad_s[upper] == omega_rad_s {
-            (upper, upper, 0.0)
-        } else {
-            let lo = upper - 1;
-            (
-                lo,
-                upper,
-                (omega_rad_s - self.omega_rad_s[lo]) / (self.omega_rad_s[upper] - self.omega_rad_s[lo]),
-            )
-        };
+        let (lo, hi, t) = interpolation_weights(&self.omega_rad_s, omega_rad_s)?;
         let blend = |a: &DMatrix<f64>, b: &DMatrix<f64>| a * (1.0 - t) + b * t;
         Ok(HydroCoefficients {
             dofs: self.dofs.clone(),
@@ -288,6 +270,34 @@ impl HydroCoefficients {
             hydrostatic_stiffness: pick(&self.hydrostatic_stiffness),
         })
     }
+}
+
+/// The table interval of ω and its weight: (lo, hi, t) with a value at ω equal to
+/// `v[lo] (1 − t) + v[hi] t` (lo = hi and t = 0 on a table frequency). `omega_table` must be
+/// non-empty and strictly increasing; a frequency outside it is an error, never an extrapolation.
+pub fn interpolation_weights(omega_table: &[f64], omega_rad_s: f64) -> Result<(usize, usize, f64)> {
+    let (minimum_rad_s, maximum_rad_s) = match (omega_table.first(), omega_table.last()) {
+        (Some(&lo), Some(&hi)) => (lo, hi),
+        _ => (f64::NAN, f64::NAN),
+    };
+    if !(omega_rad_s >= minimum_rad_s && omega_rad_s <= maximum_rad_s) {
+        return Err(Error::OutsideTable {
+            omega_rad_s,
+            minimum_rad_s,
+            maximum_rad_s,
+        });
+    }
+    let upper = omega_table.partition_point(|&w| w < omega_rad_s);
+    Ok(if omega_table[upper] == omega_rad_s {
+        (upper, upper, 0.0)
+    } else {
+        let lo = upper - 1;
+        (
+            lo,
+            upper,
+            (omega_rad_s - omega_table[lo]) / (omega_table[upper] - omega_table[lo]),
+        )
+    })
 }
 
 /// B must be positive semi-definite: no energy may flow in from radiation.
