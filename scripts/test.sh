@@ -12,11 +12,13 @@ echo "== cargo test"
 cargo test --workspace --all-targets
 
 # 60 s of mutation fuzzing in all (docs/FUZZING.md), built in the test profile whose dependencies
-# the tests just built. A crash is saved in fuzz/crashes/ and fails the suite. OWC_FUZZ_SEED
+# the tests just built. A crash is saved in fuzz/crashes/ and fails the suite; findings (numbers
+# printed in full, known ones listed in docs/FUZZING.md) go to target/ and do not. OWC_FUZZ_SEED
 # picks another sequence of inputs.
 echo "== fuzz: table parser and case checker, 30 s each"
 for target in table case; do
-    cargo run --quiet --profile test -p owc-fuzz -- run "$target" --seconds 30 --seed "${OWC_FUZZ_SEED:-1}"
+    cargo run --quiet --profile test -p owc-fuzz -- run "$target" --seconds 30 \
+        --seed "${OWC_FUZZ_SEED:-1}" --findings target/fuzz-findings
 done
 
 echo "== python: build owc_py into .venv and run pytest"
