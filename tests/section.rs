@@ -285,12 +285,13 @@ fn default_resolution_is_within_half_a_percent_and_its_error_estimate_bounds_the
     // h/8, h/16 (3936 panels). Every entry larger than 1 % of its largest magnitude over the
     // frequencies must be within 0.5 % (the documented accuracy), and within the reported
     // error estimate plus the reference's own. The high-frequency end, where the panels per
-    // wavelength are fewest: the shipped two-wall section (mesh sized for its 8 rad/s) and an
+    // wavelength are fewest: the shipped two-wall section (mesh sized for its 8 rad/s), an
     // asymmetric one, whose heave–pitch damping passes through zero near 6.5 rad/s (an entry at
-    // 3.5 % of its largest magnitude there).
+    // 3.5 % of its largest magnitude there), and the two-wall section up to 10 rad/s.
     for (label, section, frequencies) in [
         ("two-wall", two_wall(0.2, 0.2), vec![2.5, 5.0, 8.0]),
         ("asymmetric", two_wall(0.25, 0.15), vec![5.0, 6.5, 8.0]),
+        ("two-wall at 9–10 rad/s", two_wall(0.2, 0.2), vec![9.0, 10.0]),
     ] {
         let m = model(section.clone(), &frequencies, None);
         let (db, error) = m.database_with_error(&frequencies).expect("solves");
