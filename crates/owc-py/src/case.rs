@@ -1,5 +1,6 @@
 //! `Case`: a validated case, from a TOML file or a Python dict with the same fields, and its
-//! frequency- and time-domain solves (the GIL is released while they run).
+//! frequency-domain, spectral (sea states, power matrix) and time-domain solves (the GIL is
+//! released while they run).
 
 use std::path::PathBuf;
 
@@ -112,6 +113,58 @@ impl Case {
         convert::columns_to_dict(py, &owc_core::frequency_domain_columns(), &rows)
     }
 
+    /// Irregular seas (docs/SEA_STATES.md): {"sea_states": {column: array} or None,
+    /// "power_matrix": {column: array} or None, "annual_energy": {column: array} or None}, with
+    /// the columns of sea_states.csv, power_matrix.csv and annual_energy.csv
+    /// (`owc_py.columns("sea_states")`, …); a part is None when the case has no `[sea_state]`,
+    /// `[power_matrix]` or `[scatter]`. A case with neither `[sea_state]` nor `[power_matrix]`
+    /// is a ValueError. The GIL is released while it solves.
+    fn run_sea_states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let Some(settings) = &self.inner.spectral else {
+            return Err(PyValueError::new_err(format!(
+                "case `{}`: no sea state to solve: give `[sea_state]` or `[power_matrix]` (docs/SEA_STATES.md)",
+                self.inner.name
+            )));
+        };
+        let has_sea_state = !settings.sea_states.is_empty();
+        let has_matrix = settings.power_matrix.is_some();
+        let has_scatter = settings.scatter.is_some();
+        let results = py
+            .detach(|| owc_core::sea_state::sweep(&self.inner))
+            .map_err(errors::to_py)?;
+        let out = PyDict::new(py);
+        let sea_state_columns = owc_core::sea_state_columns();
+        let part = |present: bool, dict: PyResult<Bound<'py, PyDict>>| -> PyResult<Bound<'py, PyAny>> {
+            if present {
+                Ok(dict?.into_any())
+            } else {
+                Ok(py.None().into_bound(py))
+            }
+        };
+        out.set_item(
+            "sea_states",
+            part(
+                has_sea_state,
+                convert::columns_to_dict(py, &sea_state_columns, &results.sea_states),
+            )?,
+        )?;
+        out.set_item(
+            "power_matrix",
+            part(
+                has_matrix,
+                convert::columns_to_dict(py, &sea_state_columns, &results.power_matrix),
+            )?,
+        )?;
+        out.set_item(
+            "annual_energy",
+            part(
+                has_scatter,
+                convert::columns_to_dict(py, &owc_core::annual_energy_columns(), &results.annual_energy),
+            )?,
+        )?;
+        Ok(out)
+    }
+
     /// Time domain (the case's [time_domain] settings, or the defaults): a tuple
     /// ({column: array} like time_domain.csv, [{"model", "omega_rad_s", "series": {column: array}}]).
     fn run_time_domain<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
@@ -155,7 +208,8 @@ impl Case {
 }
 
 /// The columns of a result file: [(name, unit, description)] for "frequency_domain",
-/// "time_domain", "comparison" or "time_series".
+/// "time_domain", "comparison", "time_series", "sea_states", "power_matrix" (the same columns as
+/// "sea_states") or "annual_energy".
 #[pyfunction]
 pub fn columns(kind: &str) -> PyResult<Vec<(&'static str, &'static str, &'static str)>> {
     fn list<R>(columns: Vec<owc_core::Column<R>>) -> Vec<(&'static str, &'static str, &'static str)> {
@@ -166,8 +220,10 @@ pub fn columns(kind: &str) -> PyResult<Vec<(&'static str, &'static str, &'static
         "time_domain" => Ok(list(owc_core::time_domain_columns())),
         "comparison" => Ok(list(owc_core::comparison_columns())),
         "time_series" => Ok(list(owc_core::time_series_columns())),
+        "sea_states" | "power_matrix" => Ok(list(owc_core::sea_state_columns())),
+        "annual_energy" => Ok(list(owc_core::annual_energy_columns())),
         other => Err(PyValueError::new_err(format!(
-            "unknown result kind `{other}`; expected frequency_domain, time_domain, comparison or time_series"
+            "unknown result kind `{other}`; expected frequency_domain, time_domain, comparison, time_series, sea_states, power_matrix or annual_energy"
         ))),
     }
 }

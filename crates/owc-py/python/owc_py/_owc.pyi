@@ -81,8 +81,14 @@ class Case:
     def hydrodynamics(self) -> HydroDatabase: ...
     def run_frequency_domain(self) -> dict[str, Any]:
         """{column: array}, the columns of frequency_domain.csv (owc_py.columns("frequency_domain"))."""
+    def run_sea_states(self) -> dict[str, Optional[dict[str, Any]]]:
+        """{"sea_states", "power_matrix", "annual_energy"}: each {column: array} with the columns of
+        sea_states.csv, power_matrix.csv, annual_energy.csv (owc_py.columns("sea_states"), …;
+        Hm0 m, Te s, J W/m, P̄ W, σ m/rad/Pa/m³·s⁻¹, energy kWh/year), or None where the case has no
+        [sea_state], [power_matrix] or [scatter]. ValueError if it has no sea state at all."""
     def run_time_domain(self) -> tuple[dict[str, Any], list[dict[str, Any]]]:
         """(rows like time_domain.csv, [{"model", "omega_rad_s", "series": {column: array}}])."""
 
 def columns(kind: str) -> list[tuple[str, str, str]]:
-    """(name, unit, description) of the columns of "frequency_domain", "time_domain", "comparison" or "time_series"."""
+    """(name, unit, description) of the columns of "frequency_domain", "time_domain", "comparison",
+    "time_series", "sea_states", "power_matrix" (the same as "sea_states") or "annual_energy"."""
