@@ -385,6 +385,16 @@ fn work(args: &RunArgs) -> Result<u8, String> {
                     totals.accepted += 1;
                 }
                 if let Outcome::Rejected(message) = &outcome {
+                    if invented_nan(message, &input) {
+                        let class = format!("nan {}", outcome_class(&outcome));
+                        let count = saved.entry(class).or_default();
+                        if *count < SAVED_PER_CLASS {
+                            *count += 1;
+                            totals.findings += 1;
+                            let what = format!("a NaN in the message that the input does not hold:\n{message}");
+                            save(&args.findings, target, "invented-nan", input.as_bytes(), &what)?;
+                        }
+                    }
                     if printed_in_full(message, &input) {
                         let class = format!("finding {}", outcome_class(&outcome));
                         let count = saved.entry(class).or_default();
@@ -436,6 +446,12 @@ fn printed_in_full(message: &str, input: &str) -> bool {
             .split(|c: char| !c.is_ascii_digit())
             .filter(|run| run.len() > LONGEST_DIGIT_RUN)
             .any(|run| !input.contains(run))
+}
+
+/// True when `message` reports a NaN that the input never wrote (no `nan` in it): a value made
+/// up by the checker, such as a missing array element read as NaN.
+fn invented_nan(message: &str, input: &str) -> bool {
+    message.contains("NaN") && !input.to_ascii_lowercase().contains("nan")
 }
 
 fn replay(target: Target, files: &[PathBuf]) -> Result<u8, String> {
