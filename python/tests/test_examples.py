@@ -1,4 +1,5 @@
-"""The examples' physics: a geometry sweep through the built-in section solver."""
+"""The examples' physics: a geometry sweep through the built-in section solver; the orifice area
+with the largest annual energy."""
 import importlib.util
 import math
 
@@ -36,3 +37,45 @@ def test_deeper_walls_lower_the_water_column_resonance():
         assert np.all(cwr[sdof] <= 0.5 * 1.005), (draft_m, cwr[sdof].max())
         # The shipped turbine is close to matched: the peak comes near the bound.
         assert cwr[sdof].max() > 0.45, (draft_m, cwr[sdof].max())
+
+
+def test_orifice_sweep_picks_the_interior_maximum_of_the_aep():
+    example = load_example("orifice_aep_sweep")
+    results = example.sweep()
+    areas = [a for a, _ in results]
+    assert areas == sorted(areas)
+    scatter = {}
+    for line in example.SCATTER.read_text().splitlines():
+        if line and not line.startswith("#") and not line.startswith("hm0_m"):
+            hm0, te, occurrence = (float(x) for x in line.split(","))
+            scatter[(hm0, te)] = occurrence
+    for model in ("sdof", "mdof"):
+        aep = np.array([r["aep_kwh"][model] for _, r in results])
+        best = int(np.argmax(aep))
+        # Too small an orifice is nearly closed, too big nearly open: little power at both ends,
+        # one maximum in between, rising to it and falling after it.
+        assert 0 < best < len(aep) - 1, (model, aep)
+        assert np.all(np.diff(aep[: best + 1]) > 0) and np.all(np.diff(aep[best:]) < 0), (model, aep)
+        assert aep[0] < 0.5 * aep[best] and aep[-1] < 0.5 * aep[best], (model, aep)
+        assert example.best_area(results, model) == (areas[best], aep[best])
+        # The AEP is 8766 h × Σ P̄ × occurrence over the scatter file, read here on its own.
+        for (_, r), expected in zip(results, aep):
+            pm = r["power_matrix"]
+            power = {(h, t): p for m, h, t, p in zip(pm["model"], pm["hm0_m"], pm["te_s"], pm["mean_power_w"]) if m == model}
+            assert math.isclose(8.766 * sum(power[b] * f for b, f in scatter.items()), expected, rel_tol=1e-12)
+        # A larger orifice: a larger equivalent conductance, a lower chamber pressure, more flow —
+        # in every bin (G σ_Q(G) rises with G; |p̂| falls and |Q̂| = G|p̂| rises with G).
+        per_area = []
+        for _, r in results:
+            pm = r["power_matrix"]
+            rows = np.asarray(pm["model"]) == model
+            per_area.append({k: np.asarray(pm[k])[rows] for k in ("conductance_m3_s_pa", "pressure_std_pa", "flux_std_m3_s", "capture_width_ratio")})
+        for smaller, larger in zip(per_area, per_area[1:]):
+            assert np.all(larger["conductance_m3_s_pa"] > smaller["conductance_m3_s_pa"])
+            assert np.all(larger["pressure_std_pa"] < smaller["pressure_std_pa"])
+            assert np.all(larger["flux_std_m3_s"] > smaller["flux_std_m3_s"])
+        cwr = np.concatenate([a["capture_width_ratio"] for a in per_area])
+        # The fixed symmetric hull absorbs at most half the incident power in every bin (Evans
+        # 1976, frequency by frequency, so also over a spectrum); the section solver's energy
+        # identity holds to 1e-3, hence the margin. No 2D device absorbs more than all of it.
+        assert np.all(cwr <= (0.5 * 1.005 if model == "sdof" else 1.0)), (model, cwr.max())
