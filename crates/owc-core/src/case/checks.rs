@@ -764,10 +764,10 @@ impl Checker<'_> {
                     format!("too few panels: must be finite and ≥ 0.5, got {}", Number(per_feature)),
                 ));
             }
-            mesh.body_panel_size_m = mesh
-                .body_panel_size_m
-                .min(mesh.panel_size_m)
-                .min(section.smallest_feature_m() / per_feature);
+            // Features are resolved locally by the mesh planner (docs/SECTION_SOLVER.md "Mesh
+            // grading"), not by refining the whole body to the smallest one.
+            mesh.panels_per_feature = per_feature;
+            mesh.body_panel_size_m = mesh.body_panel_size_m.min(mesh.panel_size_m);
             if let Some(n) = m.minimum_panels_per_edge {
                 mesh.minimum_panels_per_edge = self.count(
                     "hydrodynamics.mesh.minimum_panels_per_edge",

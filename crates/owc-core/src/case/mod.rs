@@ -322,7 +322,7 @@ impl CheckedCase {
         let (hydrodynamics, hydrodynamics_computed) = match self.source {
             CoefficientSource::Table { database, .. } | CoefficientSource::Database(database) => (database, false),
             CoefficientSource::Section(model) => {
-                let database = model.database(&self.omega_rad_s);
+                let (database, _) = model.database_with_error(&self.omega_rad_s)?;
                 database.check(&self.path, self.symmetry_tolerance)?;
                 (database, true)
             }
@@ -608,7 +608,7 @@ impl SectionCase {
 
     /// Solves the section and checks its coefficients.
     pub fn solve(&self) -> Result<HydroDatabase> {
-        let database = self.model.database(&self.omega_rad_s);
+        let (database, _) = self.model.database_with_error(&self.omega_rad_s)?;
         database.check(&self.path, self.symmetry_tolerance)?;
         Ok(database)
     }
