@@ -25,6 +25,27 @@ pub enum CliError {
         #[source]
         source: std::io::Error,
     },
+    /// A run folder, or one of its result files, cannot be plotted (`owc plot`): missing, or
+    /// malformed at the line and column named.
+    #[error("{}{}: {reason}", path.display(), location(*.line, .column.as_deref()))]
+    RunFolder {
+        /// The folder or file at fault.
+        path: PathBuf,
+        /// The 1-based line of the file (1 = the header), where one is at fault.
+        line: Option<u64>,
+        /// The column at fault, by its header name.
+        column: Option<String>,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The plotting library failed to draw a figure.
+    #[error("{figure}: cannot draw the figure: {reason}")]
+    Draw {
+        /// The figure's file name.
+        figure: String,
+        /// The library's error.
+        reason: String,
+    },
     /// Writing to the terminal failed.
     #[error("cannot write to the terminal: {0}")]
     Terminal(#[from] std::io::Error),
@@ -35,8 +56,18 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Engine(e) if e.is_input_error() => 2,
-            CliError::OutputFolder { .. } => 2,
+            CliError::OutputFolder { .. } | CliError::RunFolder { .. } => 2,
             _ => 1,
         }
+    }
+}
+
+/// `, line L, column C` for an error located in a file, as far as it is known.
+fn location(line: Option<u64>, column: Option<&str>) -> String {
+    match (line, column) {
+        (Some(line), Some(column)) => format!(", line {line}, column {column}"),
+        (Some(line), None) => format!(", line {line}"),
+        (None, Some(column)) => format!(", column {column}"),
+        (None, None) => String::new(),
     }
 }

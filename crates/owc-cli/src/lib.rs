@@ -9,6 +9,9 @@
 //! cannot be used (found before anything is solved, `--output` and the path named); 1 a solver
 //! failure or a failure to write the results (the output folder is then left as it was, see
 //! [`commands::run::Staging`]).
+//!
+//! `owc plot RUN_DIR` draws the figures of a run folder as SVG (docs/PLOTS.md); a bad run folder
+//! is exit 2 with the file, line and column named, and nothing is written.
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -43,6 +46,8 @@ pub enum Command {
     Check(commands::check::CheckArgs),
     /// Compute a section's hydrodynamic coefficients with the built-in solver and write the table.
     Hydro(commands::hydro::HydroArgs),
+    /// Draw the figures of a run folder (the seed's Figures 3–13, RAOs, time series) as SVG.
+    Plot(commands::plot::PlotArgs),
     /// Print the CSV columns with their units and meaning (Markdown table).
     Columns,
 }
@@ -82,6 +87,7 @@ pub fn run(cli: Cli, stdout: &mut dyn Write) -> Result<(), CliError> {
         Command::Run(args) => commands::run::run(&args, stdout),
         Command::Check(args) => commands::check::run(&args, stdout),
         Command::Hydro(args) => commands::hydro::run(&args, stdout),
+        Command::Plot(args) => commands::plot::run(&args, stdout),
         Command::Columns => commands::columns::run(stdout),
     }
 }

@@ -4,5 +4,7 @@ pub mod check;
 pub mod columns;
 /// `owc hydro`.
 pub mod hydro;
+/// `owc plot`.
+pub mod plot;
 /// `owc run`.
 pub mod run;

@@ -31,6 +31,9 @@ pub struct RunArgs {
     /// No progress bar on stderr (it shows only on a terminal anyway).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Then draw the run's figures into DIR/figures, as `owc plot DIR` does.
+    #[arg(long)]
+    pub plot: bool,
 }
 
 /// Name of the time-series file of one model and frequency.
@@ -160,6 +163,9 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
                 total.mean_power_w
             )?;
         }
+    }
+    if args.plot {
+        super::plot::plot(&directory, &directory.join("figures"), stdout)?;
     }
     Ok(())
 }

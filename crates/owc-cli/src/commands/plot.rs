@@ -1,0 +1,790 @@
+//! `owc plot RUN_DIR [--output DIR]`: the figures of a run folder, as SVG files.
+//!
+//! Stages: read every result CSV the folder holds ([`table`], columns found by header name,
+//! every cell checked), plan the figures those files support ([`plan`]), render each to SVG text
+//! ([`chart`]), and only then write them, each through a temporary file and a rename. A bad run
+//! folder is refused (exit 2, file, line and column named) before anything is written.
+//! docs/PLOTS.md lists every figure and the columns it reads.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use crate::CliError;
+
+pub mod chart;
+pub mod table;
+
+use chart::{HeatMap, LineFigure, Panel, Series, Stroke};
+use table::{Model, Table};
+
+use super::run::{
+    ANNUAL_ENERGY_FILE, COMPARISON_FILE, FREQUENCY_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE, TIME_DOMAIN_FILE,
+};
+
+/// Arguments of `owc plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// The run folder: what `owc run case.toml --output RUN_DIR` wrote.
+    pub run_dir: PathBuf,
+    /// Folder for the SVG figures (created if needed) [default: RUN_DIR/figures].
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+}
+
+/// Draws every figure the run folder supports, writes them and prints their paths and the
+/// figures skipped (with the input they lack).
+pub fn run(args: &PlotArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
+    let output = args.output.clone().unwrap_or_else(|| args.run_dir.join("figures"));
+    plot(&args.run_dir, &output, stdout)
+}
+
+/// [`run`] with the folders given: `owc run --plot` calls it on the run's output folder.
+pub fn plot(run_dir: &Path, output: &Path, stdout: &mut dyn Write) -> Result<(), CliError> {
+    let inputs = Inputs::read(run_dir)?;
+    let plan = plan(&inputs)?;
+    let mut rendered = Vec::with_capacity(plan.figures.len());
+    for (name, figure) in &plan.figures {
+        let svg = match figure {
+            Figure::Lines(lines) => chart::render_lines(name, lines)?,
+            Figure::HeatMap(map) => chart::render_heat_map(name, map)?,
+        };
+        rendered.push((output.join(name), svg));
+    }
+    fs::create_dir_all(output).map_err(|source| CliError::Write {
+        path: output.to_path_buf(),
+        source,
+    })?;
+    for (path, svg) in &rendered {
+        super::run::write_text_atomically(path, svg)?;
+        writeln!(stdout, "wrote {}", path.display())?;
+    }
+    for (name, reason) in &plan.skipped {
+        writeln!(stdout, "skipped {name}: {reason}")?;
+    }
+    Ok(())
+}
+
+/// One figure to draw.
+#[derive(Debug)]
+enum Figure {
+    /// Curves on one or more panels.
+    Lines(LineFigure),
+    /// A heat map.
+    HeatMap(HeatMap),
+}
+
+/// The figures a run folder supports, by file name, and those it does not, with why.
+#[derive(Debug, Default)]
+struct Plan {
+    /// (file name, figure), in the order drawn.
+    figures: Vec<(String, Figure)>,
+    /// (file name, the input it lacks).
+    skipped: Vec<(String, String)>,
+}
+
+/// Frequency or time domain: where a row of results comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Domain {
+    Frequency,
+    Time,
+}
+
+impl Domain {
+    fn label(self) -> &'static str {
+        match self {
+            Domain::Frequency => "frequency domain",
+            Domain::Time => "time domain",
+        }
+    }
+
+    fn stroke(self) -> Stroke {
+        match self {
+            Domain::Frequency => Stroke::Solid,
+            Domain::Time => Stroke::Dashed,
+        }
+    }
+}
+
+/// frequency_domain.csv or time_domain.csv, checked, with its models.
+#[derive(Debug)]
+struct Response {
+    table: Table,
+    models: Vec<Model>,
+    domain: Domain,
+}
+
+/// The columns every response file must have (the rest are read where a figure needs them).
+const RESPONSE_KEYS: [&str; 4] = ["omega_rad_s", "period_s", "kh", "wave_height_m"];
+
+impl Response {
+    fn read(path: &Path, domain: Domain) -> Result<Response, CliError> {
+        let table = Table::read(path)?;
+        check_cells(&table, &["model"])?;
+        for key in RESPONSE_KEYS {
+            table.required_numbers(key)?;
+        }
+        let models = table.models()?;
+        Ok(Response { table, models, domain })
+    }
+
+    fn has(&self, model: Model) -> bool {
+        self.models.contains(&model)
+    }
+
+    /// (x, y) of one model; y = `map(y, row)` where `row` gives the row's other cells.
+    fn points(&self, model: Model, x: &str, y: &str) -> Result<Vec<(f64, Option<f64>)>, CliError> {
+        let xs = self.table.required_numbers(x)?;
+        let ys = self.table.numbers(y)?;
+        Ok(self
+            .models
+            .iter()
+            .zip(xs.into_iter().zip(ys))
+            .filter(|(m, _)| **m == model)
+            .map(|(_, p)| p)
+            .collect())
+    }
+
+    /// The label of a model's curve: model, domain and the PTO inferred from the conductance.
+    fn label(&self, model: Model) -> Result<String, CliError> {
+        Ok(format!("{} {}{}", model.label(), self.domain.label(), self.pto(model)?))
+    }
+
+    /// The PTO as far as the conductance column shows it: a linear turbine has one G at every
+    /// frequency, an orifice's describing function G_eq varies with the flow (PHYSICS.md §4).
+    fn pto(&self, model: Model) -> Result<&'static str, CliError> {
+        if !self.table.has("pto_conductance_m3_s_pa") {
+            return Ok("");
+        }
+        let values: Vec<f64> = self
+            .points(model, "omega_rad_s", "pto_conductance_m3_s_pa")?
+            .into_iter()
+            .filter_map(|p| p.1)
+            .collect();
+        let (low, high) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+        Ok(if values.is_empty() {
+            ""
+        } else if high == 0.0 {
+            ", closed chamber"
+        } else if values.len() > 1 && (high - low) > 1e-6 * high {
+            ", orifice"
+        } else {
+            ", linear turbine"
+        })
+    }
+}
+
+/// Refuses a cell that is not a number in any column but the `text` ones.
+fn check_cells(table: &Table, text: &[&str]) -> Result<(), CliError> {
+    for name in table.column_names().into_iter().filter(|n| !text.contains(n)) {
+        table.numbers(name)?;
+    }
+    Ok(())
+}
+
+/// Every recognised result file of a run folder, read and checked.
+#[derive(Debug)]
+struct Inputs {
+    frequency: Option<Response>,
+    time: Option<Response>,
+    comparison: Option<Table>,
+    /// (file name, table), sorted by name.
+    series: Vec<(String, Table)>,
+    power_matrix: Option<Table>,
+}
+
+impl Inputs {
+    fn read(run_dir: &Path) -> Result<Inputs, CliError> {
+        let folder_error = |reason: String| CliError::RunFolder {
+            path: run_dir.to_path_buf(),
+            line: None,
+            column: None,
+            reason,
+        };
+        let entries = fs::read_dir(run_dir).map_err(|e| folder_error(format!("cannot read the run folder: {e}")))?;
+        let mut series_files = Vec::new();
+        for entry in entries {
+            let entry = entry.map_err(|e| folder_error(format!("cannot read the run folder: {e}")))?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with("time_series_") && name.ends_with(".csv") && entry.path().is_file() {
+                series_files.push(name);
+            }
+        }
+        series_files.sort();
+        let present = |name: &str| run_dir.join(name).is_file();
+        let response = |name: &str, domain| -> Result<Option<Response>, CliError> {
+            present(name)
+                .then(|| Response::read(&run_dir.join(name), domain))
+                .transpose()
+        };
+        let checked = |name: &str, text: &[&str]| -> Result<Option<Table>, CliError> {
+            if !present(name) {
+                return Ok(None);
+            }
+            let table = Table::read(&run_dir.join(name))?;
+            check_cells(&table, text)?;
+            if text.contains(&"model") {
+                table.models()?;
+            }
+            Ok(Some(table))
+        };
+        let inputs = Inputs {
+            frequency: response(FREQUENCY_DOMAIN_FILE, Domain::Frequency)?,
+            time: response(TIME_DOMAIN_FILE, Domain::Time)?,
+            comparison: checked(COMPARISON_FILE, &["model"])?,
+            series: series_files
+                .into_iter()
+                .map(|name| {
+                    Ok((
+                        name.clone(),
+                        checked(&name, &[])?.ok_or_else(|| folder_error(format!("{name} vanished")))?,
+                    ))
+                })
+                .collect::<Result<_, CliError>>()?,
+            power_matrix: checked(POWER_MATRIX_FILE, &["model", "spectrum"])?,
+        };
+        // Read to refuse a malformed file, though no figure draws them yet.
+        let sea_states = checked(SEA_STATES_FILE, &["model", "spectrum"])?;
+        let annual = checked(ANNUAL_ENERGY_FILE, &["model", "row"])?;
+        if inputs.frequency.is_none()
+            && inputs.time.is_none()
+            && inputs.comparison.is_none()
+            && inputs.series.is_empty()
+            && inputs.power_matrix.is_none()
+            && sea_states.is_none()
+            && annual.is_none()
+        {
+            return Err(folder_error(format!(
+                "no result file of `owc run` in the folder (looked for {FREQUENCY_DOMAIN_FILE}, {TIME_DOMAIN_FILE}, \
+                 {COMPARISON_FILE}, time_series_*.csv, {SEA_STATES_FILE}, {POWER_MATRIX_FILE}, {ANNUAL_ENERGY_FILE})"
+            )));
+        }
+        Ok(inputs)
+    }
+
+    /// The responses present, frequency domain first.
+    fn responses(&self) -> impl Iterator<Item = &Response> {
+        self.frequency.iter().chain(self.time.iter())
+    }
+}
+
+/// The degrees of freedom, with the seed's names (x1, x3, x5, xw) and the column prefix.
+const DOFS: [(&str, &str); 4] = [("surge", "x1"), ("heave", "x3"), ("pitch", "x5"), ("piston", "xw")];
+
+/// Abscissae of the seed's coefficient figures: (column, label, file suffix).
+const AGAINST: [(&str, &str, &str); 2] = [
+    ("omega_rad_s", "wave frequency ω (rad/s)", "omega"),
+    ("kh", "relative depth kh (-)", "kh"),
+];
+
+/// Plans every figure the inputs support.
+fn plan(inputs: &Inputs) -> Result<Plan, CliError> {
+    let mut plan = Plan::default();
+    coefficient_figures(inputs, &mut plan)?;
+    capture_width_figure(inputs, &mut plan)?;
+    response_figures(inputs, &mut plan)?;
+    comparison_figure(inputs, &mut plan)?;
+    time_series_figures(inputs, &mut plan)?;
+    power_matrix_figures(inputs, &mut plan)?;
+    Ok(plan)
+}
+
+fn lines(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Figure {
+    Figure::Lines(LineFigure {
+        title,
+        panels: vec![Panel {
+            x_label: x_label.to_string(),
+            y_label: y_label.to_string(),
+            series,
+        }],
+    })
+}
+
+fn series(label: String, points: Vec<(f64, Option<f64>)>, colour: usize, stroke: Stroke) -> Series {
+    Series {
+        label,
+        points,
+        colour,
+        stroke,
+        markers: true,
+    }
+}
+
+/// Adds a figure, or records it as skipped when none of its series has a value.
+fn add(plan: &mut Plan, name: String, figure: Figure, missing: &str) {
+    let empty = match &figure {
+        Figure::Lines(lines) => lines.panels.iter().all(|p| p.series.iter().all(|s| !s.has_values())),
+        Figure::HeatMap(map) => map.values.iter().flatten().all(Option::is_none),
+    };
+    if empty {
+        plan.skipped.push((name, missing.to_string()));
+    } else {
+        plan.figures.push((name, figure));
+    }
+}
+
+/// Seed Figures 3–12: the coefficients m*, c*, |Z*| and P* (seed eqs. 25–28, PHYSICS.md §7),
+/// from frequency_domain.csv (or time_domain.csv when the run solved only the time domain).
+fn coefficient_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
+    let source = inputs.frequency.as_ref().or(inputs.time.as_ref());
+    let names = [
+        (3, "fig03_sdof_coefficients_omega.svg"),
+        (4, "fig04_sdof_coefficients_kh.svg"),
+    ];
+    let Some(source) = source else {
+        for (_, name) in names {
+            plan.skipped
+                .push((name.into(), format!("no {FREQUENCY_DOMAIN_FILE} or {TIME_DOMAIN_FILE}")));
+        }
+        for (figure, quantity) in [
+            (5, "added_mass"),
+            (7, "damping"),
+            (9, "impedance"),
+            (11, "power_coefficient"),
+        ] {
+            for (offset, (_, _, suffix)) in AGAINST.iter().enumerate() {
+                plan.skipped.push((
+                    format!("fig{:02}_mdof_{quantity}_{suffix}.svg", figure + offset),
+                    format!("no {FREQUENCY_DOMAIN_FILE} or {TIME_DOMAIN_FILE}"),
+                ));
+            }
+        }
+        return Ok(());
+    };
+    let file = source
+        .table
+        .path()
+        .file_name()
+        .unwrap_or_default()
+        .to_string_lossy()
+        .into_owned();
+    let domain = source.domain.label();
+    for ((number, name), (x, x_label, _)) in names.iter().zip(AGAINST) {
+        let mut curves = Vec::new();
+        for (colour, (column, label)) in [
+            ("piston_added_mass_coefficient", "m* = A_ww/(ρl³)"),
+            ("piston_radiation_damping_coefficient", "c* = B_ww/(ρl³ω)"),
+            ("piston_impedance_coefficient", "|Z*| = |m* + i c*|"),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            curves.push(series(
+                label.to_string(),
+                source.points(Model::Sdof, x, column)?,
+                colour,
+                Stroke::Solid,
+            ));
+        }
+        // P* has a unit (m·s², PHYSICS.md §7): its own panel, not the dimensionless axis.
+        let power = vec![series(
+            format!("P* = P̄/(ρgl³ω³), {}", source.label(Model::Sdof)?),
+            source.points(Model::Sdof, x, "power_coefficient_m_s2")?,
+            3,
+            Stroke::Solid,
+        )];
+        let title = format!(
+            "Seed Fig. {number}: SDOF water column, coefficients against {} ({domain})",
+            short(x)
+        );
+        let figure = Figure::Lines(LineFigure {
+            title,
+            panels: vec![
+                Panel {
+                    x_label: x_label.to_string(),
+                    y_label: "m*, c*, |Z*| (-)".into(),
+                    series: curves,
+                },
+                Panel {
+                    x_label: x_label.to_string(),
+                    y_label: "P* (m·s²)".into(),
+                    series: power,
+                },
+            ],
+        });
+        add(plan, name.to_string(), figure, &format!("no sdof rows in {file}"));
+    }
+    let quantities = [
+        (5, "added_mass", "added_mass_coefficient", "added mass m*", "m* (-)"),
+        (
+            7,
+            "damping",
+            "radiation_damping_coefficient",
+            "radiation damping c*",
+            "c* (-)",
+        ),
+        (
+            9,
+            "impedance",
+            "impedance_coefficient",
+            "impedance |Z*|",
+            "|Z*| = |m* + i c*| (-)",
+        ),
+    ];
+    for (first, stem, suffix_column, what, y_label) in quantities {
+        for (offset, (x, x_label, suffix)) in AGAINST.iter().enumerate() {
+            let curves = DOFS
+                .iter()
+                .enumerate()
+                .map(|(colour, (dof, seed))| {
+                    Ok(series(
+                        format!("{dof} ({seed})"),
+                        source.points(Model::Mdof, x, &format!("{dof}_{suffix_column}"))?,
+                        colour,
+                        Stroke::Solid,
+                    ))
+                })
+                .collect::<Result<Vec<_>, CliError>>()?;
+            let number = first + offset;
+            let title = format!(
+                "Seed Fig. {number}: MDOF {what} per DOF against {} ({domain}; pitch scaled by ρl⁵)",
+                short(x)
+            );
+            add(
+                plan,
+                format!("fig{number:02}_mdof_{stem}_{suffix}.svg"),
+                lines(title, x_label, y_label, curves),
+                &format!("no mdof rows in {file}"),
+            );
+        }
+    }
+    for (offset, (x, x_label, suffix)) in AGAINST.iter().enumerate() {
+        let number = 11 + offset;
+        let curves = vec![series(
+            source.label(Model::Mdof)?,
+            source.points(Model::Mdof, x, "power_coefficient_m_s2")?,
+            0,
+            Stroke::Solid,
+        )];
+        let title = format!(
+            "Seed Fig. {number}: MDOF power coefficient P* against {} ({domain})",
+            short(x)
+        );
+        add(
+            plan,
+            format!("fig{number:02}_mdof_power_coefficient_{suffix}.svg"),
+            lines(title, x_label, "P* = P̄/(ρgl³ω³) (m·s²)", curves),
+            &format!("no mdof rows in {file}"),
+        );
+    }
+    Ok(())
+}
+
+fn short(x: &str) -> &'static str {
+    if x == "kh" {
+        "kh"
+    } else {
+        "ω"
+    }
+}
+
+/// The curves of one column against the wave period: one per model and domain present.
+fn per_model(
+    inputs: &Inputs,
+    column: &str,
+    value: impl Fn(&Response, Model) -> Result<Vec<(f64, Option<f64>)>, CliError>,
+) -> Result<Vec<Series>, CliError> {
+    let mut curves = Vec::new();
+    for response in inputs.responses() {
+        if !response.table.has(column) {
+            // A file from before the column existed: refuse it by name rather than skip silently.
+            response.table.numbers(column)?;
+        }
+        for (colour, model) in Model::ALL.into_iter().enumerate() {
+            if response.has(model) {
+                curves.push(series(
+                    response.label(model)?,
+                    value(response, model)?,
+                    colour,
+                    response.domain.stroke(),
+                ));
+            }
+        }
+    }
+    Ok(curves)
+}
+
+/// Seed Figure 13: capture width ratio against the wave period, both models, both domains.
+fn capture_width_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
+    let curves = per_model(inputs, "capture_width_ratio", |r, m| {
+        r.points(m, "period_s", "capture_width_ratio")
+    })?;
+    add(
+        plan,
+        "fig13_capture_width_ratio.svg".into(),
+        lines(
+            "Seed Fig. 13: capture width ratio CWR = P̄/P_reg against wave period".into(),
+            "wave period T (s)",
+            "capture width ratio CWR (-)",
+            curves,
+        ),
+        &format!("no {FREQUENCY_DOMAIN_FILE} or {TIME_DOMAIN_FILE}"),
+    );
+    Ok(())
+}
+
+/// Response amplitude operators (amplitude / (H/2)) per DOF and of the relative stroke, and the
+/// chamber pressure amplitude, against the wave period.
+fn response_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
+    let missing = format!("no {FREQUENCY_DOMAIN_FILE} or {TIME_DOMAIN_FILE}");
+    let raos = [
+        ("surge", "surge_amplitude_m", "surge RAO |ξ̂₁|/(H/2) (m/m)"),
+        ("heave", "heave_amplitude_m", "heave RAO |ξ̂₃|/(H/2) (m/m)"),
+        ("pitch", "pitch_amplitude_rad", "pitch RAO |ξ̂₅|/(H/2) (rad/m)"),
+        ("piston", "piston_amplitude_m", "water column RAO |ξ̂w|/(H/2) (m/m)"),
+        (
+            "relative_stroke",
+            "relative_stroke_amplitude_m",
+            "relative stroke |f_p·ξ̂|/(S_w H/2) (m/m)",
+        ),
+    ];
+    for (name, column, y_label) in raos {
+        let curves = per_model(inputs, column, |r, m| {
+            let amplitude = r.points(m, "period_s", column)?;
+            let height = r.points(m, "period_s", "wave_height_m")?;
+            Ok(amplitude
+                .into_iter()
+                .zip(height)
+                .map(|((t, a), (_, h))| (t, a.zip(h).filter(|(_, h)| *h > 0.0).map(|(a, h)| a / (0.5 * h))))
+                .collect())
+        })?;
+        let what = name.replace('_', " ");
+        add(
+            plan,
+            format!("rao_{name}.svg"),
+            lines(
+                format!("Response amplitude operator of {what} against wave period"),
+                "wave period T (s)",
+                y_label,
+                curves,
+            ),
+            &format!("{missing}, or no model moves {what}"),
+        );
+    }
+    let curves = per_model(inputs, "chamber_pressure_amplitude_pa", |r, m| {
+        r.points(m, "period_s", "chamber_pressure_amplitude_pa")
+    })?;
+    add(
+        plan,
+        "chamber_pressure.svg".into(),
+        lines(
+            "Chamber pressure amplitude against wave period (time domain: first harmonic)".into(),
+            "wave period T (s)",
+            "chamber pressure amplitude |p̂| (Pa)",
+            curves,
+        ),
+        &missing,
+    );
+    Ok(())
+}
+
+/// Time-domain against frequency-domain mean power (comparison.csv), with their relative
+/// difference in a second panel.
+fn comparison_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
+    let name = "mean_power_td_vs_fd.svg".to_string();
+    let Some(table) = &inputs.comparison else {
+        plan.skipped
+            .push((name, format!("no {COMPARISON_FILE} (needs both domains)")));
+        return Ok(());
+    };
+    let models = table.models()?;
+    let period = table.required_numbers("period_s")?;
+    let column = |model: Model, name: &str| -> Result<Vec<(f64, Option<f64>)>, CliError> {
+        Ok(models
+            .iter()
+            .zip(period.iter().copied().zip(table.numbers(name)?))
+            .filter(|(m, _)| **m == model)
+            .map(|(_, p)| p)
+            .collect())
+    };
+    let (mut power, mut difference) = (Vec::new(), Vec::new());
+    for (colour, model) in Model::ALL.into_iter().enumerate() {
+        if !models.contains(&model) {
+            continue;
+        }
+        let label = model.label();
+        power.push(series(
+            format!("{label} frequency domain"),
+            column(model, "fd_mean_pneumatic_power_w")?,
+            colour,
+            Stroke::Solid,
+        ));
+        power.push(series(
+            format!("{label} time domain"),
+            column(model, "td_mean_pneumatic_power_w")?,
+            colour,
+            Stroke::Dashed,
+        ));
+        difference.push(series(
+            label.to_string(),
+            column(model, "power_relative_difference")?,
+            colour,
+            Stroke::Solid,
+        ));
+    }
+    let figure = Figure::Lines(LineFigure {
+        title: "Mean pneumatic power: time domain against frequency domain".into(),
+        panels: vec![
+            Panel {
+                x_label: "wave period T (s)".into(),
+                y_label: "mean pneumatic power P̄ (W)".into(),
+                series: power,
+            },
+            Panel {
+                x_label: "wave period T (s)".into(),
+                y_label: "(P̄_td − P̄_fd)/P̄_td (-)".into(),
+                series: difference,
+            },
+        ],
+    });
+    add(plan, name, figure, &format!("no rows in {COMPARISON_FILE}"));
+    Ok(())
+}
+
+/// One figure per time-series file: displacements, pitch, chamber pressure and p Q against time.
+fn time_series_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
+    if inputs.series.is_empty() {
+        plan.skipped.push((
+            "time_series_*.svg".into(),
+            "no time_series_*.csv (time_domain.time_series_periods_s in the case)".into(),
+        ));
+    }
+    for (file, table) in &inputs.series {
+        let time = table.required_numbers("time_s")?;
+        let curve = |column: &str, label: &str, colour: usize| -> Result<Series, CliError> {
+            let points: Vec<(f64, Option<f64>)> = time.iter().copied().zip(table.numbers(column)?).collect();
+            Ok(Series {
+                label: label.to_string(),
+                points,
+                colour,
+                stroke: Stroke::Solid,
+                markers: false,
+            })
+        };
+        // A DOF the model holds fixed is written as 0 at every step: leave it out.
+        let moving = |s: &Series| s.points.iter().any(|(_, y)| y.is_some_and(|y| y != 0.0));
+        let translations: Vec<Series> = [
+            curve("surge_displacement_m", "surge ξ₁", 0)?,
+            curve("heave_displacement_m", "heave ξ₃", 1)?,
+            curve("piston_displacement_m", "water column ξw", 3)?,
+        ]
+        .into_iter()
+        .filter(moving)
+        .collect();
+        let pitch: Vec<Series> = [curve("pitch_displacement_rad", "pitch ξ₅", 2)?]
+            .into_iter()
+            .filter(moving)
+            .collect();
+        let mut panels = vec![Panel {
+            x_label: "time t (s)".into(),
+            y_label: "displacement (m)".into(),
+            series: translations,
+        }];
+        if !pitch.is_empty() {
+            panels.push(Panel {
+                x_label: "time t (s)".into(),
+                y_label: "pitch (rad)".into(),
+                series: pitch,
+            });
+        }
+        panels.push(Panel {
+            x_label: "time t (s)".into(),
+            y_label: "chamber pressure p (Pa)".into(),
+            series: vec![curve("chamber_pressure_pa", "p", 4)?],
+        });
+        panels.push(Panel {
+            x_label: "time t (s)".into(),
+            y_label: "pneumatic power p Q (W)".into(),
+            series: vec![curve("pneumatic_power_w", "p Q", 5)?],
+        });
+        let stem = file.trim_end_matches(".csv");
+        add(
+            plan,
+            format!("{stem}.svg"),
+            Figure::Lines(LineFigure {
+                title: format!("Time series: {}", describe_series(stem)),
+                panels,
+            }),
+            &format!("no rows in {file}"),
+        );
+    }
+    Ok(())
+}
+
+/// "MDOF at ω = 5.0265 rad/s (T = 1.250 s)" from `time_series_mdof_omega_5.0265`.
+fn describe_series(stem: &str) -> String {
+    let parsed = stem
+        .strip_prefix("time_series_")
+        .and_then(|rest| rest.split_once("_omega_"));
+    match parsed {
+        Some((model, omega)) => {
+            let model = Model::ALL
+                .into_iter()
+                .find(|m| m.name() == model)
+                .map_or(model.to_string(), |m| m.label().to_string());
+            match omega.parse::<f64>() {
+                Ok(w) if w > 0.0 => format!("{model} at ω = {omega} rad/s (T = {:.3} s)", std::f64::consts::TAU / w),
+                _ => format!("{model} at ω = {omega} rad/s"),
+            }
+        }
+        None => stem.to_string(),
+    }
+}
+
+/// Power matrices: mean power over the Hm0 × Te bins, one heat map per model.
+fn power_matrix_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
+    let Some(table) = &inputs.power_matrix else {
+        plan.skipped.push((
+            "power_matrix_*.svg".into(),
+            format!("no {POWER_MATRIX_FILE} ([power_matrix] in the case)"),
+        ));
+        return Ok(());
+    };
+    let models = table.models()?;
+    let hm0 = table.required_numbers("hm0_m")?;
+    let te = table.required_numbers("te_s")?;
+    let power = table.numbers("mean_power_w")?;
+    for model in Model::ALL {
+        let rows: Vec<usize> = (0..models.len()).filter(|&i| models[i] == model).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let mut x: Vec<f64> = rows.iter().map(|&i| te[i]).collect();
+        let mut y: Vec<f64> = rows.iter().map(|&i| hm0[i]).collect();
+        for axis in [&mut x, &mut y] {
+            axis.sort_by(f64::total_cmp);
+            axis.dedup();
+        }
+        let mut values = vec![vec![None; x.len()]; y.len()];
+        for &i in &rows {
+            // Both searches succeed: x and y hold every row's bin centre.
+            if let (Ok(column), Ok(row)) = (
+                x.binary_search_by(|v| v.total_cmp(&te[i])),
+                y.binary_search_by(|v| v.total_cmp(&hm0[i])),
+            ) {
+                values[row][column] = power[i];
+            }
+        }
+        add(
+            plan,
+            format!("power_matrix_{}.svg", model.name()),
+            Figure::HeatMap(HeatMap {
+                title: format!(
+                    "Power matrix, {}: mean pneumatic power P̄ (W) per sea state",
+                    model.label()
+                ),
+                x_label: "energy period Te (s)".into(),
+                y_label: "significant wave height Hm0 (m)".into(),
+                x,
+                y,
+                values,
+            }),
+            &format!("no {} rows in {POWER_MATRIX_FILE}", model.name()),
+        );
+    }
+    Ok(())
+}

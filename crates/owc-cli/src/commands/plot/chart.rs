@@ -1,0 +1,420 @@
+//! Drawing: line charts (one or more stacked panels) and heat maps, rendered to SVG text with
+//! plotters.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::CliError;
+
+/// Size of every figure, in SVG user units (pixels).
+const SIZE: (u32, u32) = (960, 600);
+/// Height of one panel of a stacked figure.
+const PANEL_HEIGHT: u32 = 260;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stroke {
+    /// A solid line with a dot at every point (frequency-domain results, samples).
+    Solid,
+    /// A dashed line with a cross at every point (time-domain results).
+    Dashed,
+}
+
+/// One curve: its legend label, its points (a `None` ordinate is a gap in the line, never a
+/// zero), its colour index and stroke.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// The legend text.
+    pub label: String,
+    /// (x, y) points in the order drawn.
+    pub points: Vec<(f64, Option<f64>)>,
+    /// Index into the palette.
+    pub colour: usize,
+    /// Line style.
+    pub stroke: Stroke,
+    /// Whether to mark every point (false for dense time series).
+    pub markers: bool,
+}
+
+impl Series {
+    /// Whether the series has at least one point to draw.
+    pub fn has_values(&self) -> bool {
+        self.points.iter().any(|(_, y)| y.is_some())
+    }
+}
+
+/// One set of axes.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    /// The abscissa: quantity and unit.
+    pub x_label: String,
+    /// The ordinate: quantity and unit.
+    pub y_label: String,
+    /// The curves.
+    pub series: Vec<Series>,
+}
+
+/// A figure of one or more panels stacked vertically, sharing the title.
+#[derive(Debug, Clone)]
+pub struct LineFigure {
+    /// The title (names the seed figure where one is reproduced).
+    pub title: String,
+    /// The panels, top to bottom.
+    pub panels: Vec<Panel>,
+}
+
+/// A heat map over a grid of bin centres: `values[row][column]` at (`x[column]`, `y[row]`).
+#[derive(Debug, Clone)]
+pub struct HeatMap {
+    /// The title.
+    pub title: String,
+    /// The abscissa: quantity and unit.
+    pub x_label: String,
+    /// The ordinate: quantity and unit.
+    pub y_label: String,
+    /// Bin centres along x, increasing.
+    pub x: Vec<f64>,
+    /// Bin centres along y, increasing.
+    pub y: Vec<f64>,
+    /// The value of each bin; `None` where there is none (drawn grey, marked "-").
+    pub values: Vec<Vec<Option<f64>>>,
+}
+
+/// The palette of the curves (colour-blind-safe Okabe–Ito order).
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
+];
+
+fn draw_error(figure: &str) -> impl Fn(String) -> CliError + '_ {
+    move |reason| CliError::Draw {
+        figure: figure.to_string(),
+        reason,
+    }
+}
+
+/// Renders a line figure to SVG text. `name` names the figure in errors.
+pub fn render_lines(name: &str, figure: &LineFigure) -> Result<String, CliError> {
+    let mut svg = String::new();
+    let height = if figure.panels.len() == 1 {
+        SIZE.1
+    } else {
+        40 + PANEL_HEIGHT * figure.panels.len() as u32
+    };
+    {
+        let root = SVGBackend::with_string(&mut svg, (SIZE.0, height)).into_drawing_area();
+        draw_lines(&root, figure).map_err(draw_error(name))?;
+        root.present().map_err(|e| draw_error(name)(e.to_string()))?;
+    }
+    Ok(svg)
+}
+
+fn draw_lines(root: &DrawingArea<SVGBackend<'_>, Shift>, figure: &LineFigure) -> Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let area = root
+        .titled(&figure.title, ("sans-serif", 20))
+        .map_err(|e| e.to_string())?;
+    let panels = area.split_evenly((figure.panels.len(), 1));
+    for (panel, area) in figure.panels.iter().zip(panels.iter()) {
+        draw_panel(area, panel)?;
+    }
+    Ok(())
+}
+
+/// The range of `values` with a 5 % margin; a single value gets a range around it.
+fn padded_range(values: impl Iterator<Item = f64>) -> Option<std::ops::Range<f64>> {
+    let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    if !low.is_finite() || !high.is_finite() {
+        return None;
+    }
+    let span = high - low;
+    let margin = if span > 0.0 {
+        0.05 * span
+    } else if low != 0.0 {
+        0.1 * low.abs()
+    } else {
+        1.0
+    };
+    Some(low - margin..high + margin)
+}
+
+fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Result<(), String> {
+    let x_range = padded_range(
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().filter(|p| p.1.is_some()).map(|p| p.0)),
+    )
+    .unwrap_or(0.0..1.0);
+    let y_range =
+        padded_range(panel.series.iter().flat_map(|s| s.points.iter().filter_map(|p| p.1))).unwrap_or(0.0..1.0);
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(84)
+        .build_cartesian_2d(x_range.clone(), y_range.clone())
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for series in panel.series.iter().filter(|s| s.has_values()) {
+        let colour = PALETTE[series.colour % PALETTE.len()];
+        let style = ShapeStyle::from(colour).stroke_width(2);
+        let mut labelled = false;
+        for segment in segments(&series.points) {
+            let annotation = match series.stroke {
+                Stroke::Solid => {
+                    let size = if series.markers { 3 } else { 0 };
+                    chart
+                        .draw_series(LineSeries::new(segment.clone(), style).point_size(size))
+                        .map_err(|e| e.to_string())?
+                }
+                Stroke::Dashed => {
+                    if series.markers {
+                        chart
+                            .draw_series(segment.iter().map(|&p| Cross::new(p, 4, style)))
+                            .map_err(|e| e.to_string())?;
+                    }
+                    chart
+                        .draw_series(DashedLineSeries::new(segment.clone(), 8, 5, style))
+                        .map_err(|e| e.to_string())?
+                }
+            };
+            if !labelled {
+                labelled = true;
+                let stroke = series.stroke;
+                annotation.label(series.label.as_str()).legend(move |(x, y)| {
+                    let points = vec![(x, y), (x + 24, y)];
+                    match stroke {
+                        Stroke::Solid => PathElement::new(points, style),
+                        Stroke::Dashed => PathElement::new(vec![(x, y), (x + 9, y)], style),
+                    }
+                });
+            }
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(legend_position(panel, &x_range, &y_range))
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// The corner of the axes where the legend hides the fewest points: the legend box covers
+/// about 40 % of the width and 30 % of the height.
+fn legend_position(panel: &Panel, x: &std::ops::Range<f64>, y: &std::ops::Range<f64>) -> SeriesLabelPosition {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let points: Vec<(f64, f64)> = panel
+        .series
+        .iter()
+        .flat_map(|s| {
+            s.points.iter().filter_map(|&(px, py)| {
+                py.map(|py| ((px - x.start) / (x.end - x.start), (py - y.start) / (y.end - y.start)))
+            })
+        })
+        .collect();
+    let hidden = |right: bool, upper: bool| {
+        points
+            .iter()
+            .filter(|&&(u, v)| (if right { u > 0.6 } else { u < 0.4 }) && (if upper { v > 0.7 } else { v < 0.3 }))
+            .count()
+    };
+    let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
+    for (position, right, upper) in corners {
+        let count = hidden(right, upper);
+        if count < best.1 {
+            best = (position, count);
+        }
+    }
+    best.0
+}
+
+/// The runs of consecutive points that have an ordinate: a gap splits the line.
+fn segments(points: &[(f64, Option<f64>)]) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current = Vec::new();
+    for &(x, y) in points {
+        match y {
+            Some(y) => current.push((x, y)),
+            None if !current.is_empty() => runs.push(std::mem::take(&mut current)),
+            None => {}
+        }
+    }
+    if !current.is_empty() {
+        runs.push(current);
+    }
+    runs
+}
+
+/// Renders a heat map to SVG text: each bin a rectangle coloured by its value (viridis-like
+/// ramp from the smallest to the largest value) with the value written in it; the title says
+/// what the value is.
+pub fn render_heat_map(name: &str, map: &HeatMap) -> Result<String, CliError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw_heat_map(&root, map).map_err(draw_error(name))?;
+        root.present().map_err(|e| draw_error(name)(e.to_string()))?;
+    }
+    Ok(svg)
+}
+
+/// Bin edges around increasing centres: midway between neighbours, the end bins symmetric.
+fn edges(centres: &[f64]) -> Vec<f64> {
+    let n = centres.len();
+    if n == 1 {
+        let half = if centres[0] != 0.0 { 0.1 * centres[0].abs() } else { 0.5 };
+        return vec![centres[0] - half, centres[0] + half];
+    }
+    let mut edges = Vec::with_capacity(n + 1);
+    edges.push(centres[0] - 0.5 * (centres[1] - centres[0]));
+    for pair in centres.windows(2) {
+        edges.push(0.5 * (pair[0] + pair[1]));
+    }
+    edges.push(centres[n - 1] + 0.5 * (centres[n - 1] - centres[n - 2]));
+    edges
+}
+
+/// A colour on a five-stop viridis ramp, `t` in [0, 1].
+fn ramp(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let i = (t.floor() as usize).min(STOPS.len() - 2);
+    let f = t - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let mix = |p: f64, q: f64| (p + f * (q - p)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn draw_heat_map(root: &DrawingArea<SVGBackend<'_>, Shift>, map: &HeatMap) -> Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let area = root.titled(&map.title, ("sans-serif", 20)).map_err(|e| e.to_string())?;
+    let (x_edges, y_edges) = (edges(&map.x), edges(&map.y));
+    let (x0, x1) = (x_edges[0], x_edges[x_edges.len() - 1]);
+    let (y0, y1) = (y_edges[0], y_edges[y_edges.len() - 1]);
+    let mut chart = ChartBuilder::on(&area)
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(84)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(map.x_label.as_str())
+        .y_desc(map.y_label.as_str())
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let finite = map.values.iter().flatten().filter_map(|v| *v);
+    let (low, high) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    for (row, values) in map.values.iter().enumerate() {
+        for (column, value) in values.iter().enumerate() {
+            let corners = [(x_edges[column], y_edges[row]), (x_edges[column + 1], y_edges[row + 1])];
+            let (fill, text) = match value {
+                Some(v) => {
+                    let t = if high > low { (v - low) / (high - low) } else { 1.0 };
+                    (ramp(t), format!("{}", Significant(*v)))
+                }
+                None => (RGBColor(200, 200, 200), "-".to_string()),
+            };
+            chart
+                .draw_series(std::iter::once(Rectangle::new(corners, fill.filled())))
+                .map_err(|e| e.to_string())?;
+            let luminance = 0.299 * f64::from(fill.0) + 0.587 * f64::from(fill.1) + 0.114 * f64::from(fill.2);
+            let ink = if luminance > 140.0 { BLACK } else { WHITE };
+            let style = TextStyle::from(("sans-serif", 15).into_font()).color(&ink).pos(
+                plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Center,
+                ),
+            );
+            let centre = (map.x[column], map.y[row]);
+            chart
+                .draw_series(std::iter::once(Text::new(text, centre, style)))
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(())
+}
+
+/// A number with four significant digits, no exponent for values of ordinary size.
+struct Significant(f64);
+
+impl std::fmt::Display for Significant {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if !v.is_finite() {
+            return write!(f, "-");
+        }
+        if v == 0.0 {
+            return write!(f, "0");
+        }
+        let magnitude = v.abs().log10().floor() as i32;
+        if (-3..5).contains(&magnitude) {
+            let decimals = (3 - magnitude).max(0) as usize;
+            write!(f, "{v:.decimals$}")
+        } else {
+            write!(f, "{v:.3e}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gaps_split_a_line_and_never_become_zeros() {
+        let points = [
+            (0.0, Some(1.0)),
+            (1.0, None),
+            (2.0, Some(2.0)),
+            (3.0, Some(3.0)),
+            (4.0, None),
+        ];
+        assert_eq!(segments(&points), [vec![(0.0, 1.0)], vec![(2.0, 2.0), (3.0, 3.0)]]);
+    }
+
+    #[test]
+    fn bin_edges_lie_midway_between_centres() {
+        assert_eq!(edges(&[1.0, 2.0, 4.0]), [0.5, 1.5, 3.0, 5.0]);
+        assert_eq!(edges(&[2.0]), [1.8, 2.2]);
+    }
+
+    #[test]
+    fn numbers_keep_four_significant_digits() {
+        assert_eq!(Significant(1.23456).to_string(), "1.235");
+        assert_eq!(Significant(123.456).to_string(), "123.5");
+        assert_eq!(Significant(0.0012346).to_string(), "0.001235");
+        assert_eq!(Significant(1.5e-6).to_string(), "1.500e-6");
+    }
+}

@@ -1,0 +1,545 @@
+//! End to end: `owc plot` on the run folder of every shipped case, a power matrix, and bad run
+//! folders.
+
+mod common;
+
+use std::collections::BTreeSet;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use common::{default_case_path, shipped_cases};
+use owc_core::Model;
+
+struct Outcome {
+    code: u8,
+    stdout: String,
+    stderr: String,
+}
+
+fn owc(args: &[&str]) -> Outcome {
+    let mut stdout = Vec::new();
+    let mut stderr = Vec::new();
+    let all: Vec<&str> = std::iter::once("owc").chain(args.iter().copied()).collect();
+    let code = owc_cli::main_with_args(all, &mut stdout, &mut stderr);
+    Outcome {
+        code,
+        stdout: String::from_utf8_lossy(&stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&stderr).into_owned(),
+    }
+}
+
+fn path_str(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+fn run_case(case: &Path, out: &Path) {
+    let result = owc(&["run", path_str(case), "--output", path_str(out), "--quiet"]);
+    assert_eq!(result.code, 0, "{}: {}", case.display(), result.stderr);
+}
+
+fn listing(dir: &Path) -> BTreeSet<String> {
+    fs::read_dir(dir)
+        .expect("read_dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect()
+}
+
+/// What one SVG holds: the root's name, the texts, and the number of line elements.
+struct Svg {
+    root: String,
+    texts: Vec<String>,
+    lines: usize,
+    rectangles: usize,
+}
+
+fn parse(path: &Path) -> Svg {
+    let text = fs::read_to_string(path).expect("svg written");
+    assert!(!text.is_empty(), "{} is empty", path.display());
+    let document = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{}: not XML: {e}", path.display()));
+    let root = document.root_element();
+    let descendants: Vec<_> = root.descendants().filter(|n| n.is_element()).collect();
+    Svg {
+        root: root.tag_name().name().to_string(),
+        texts: descendants
+            .iter()
+            .filter(|n| n.tag_name().name() == "text")
+            .map(|n| n.text().unwrap_or_default().trim().to_string())
+            .collect(),
+        lines: descendants
+            .iter()
+            .filter(|n| matches!(n.tag_name().name(), "polyline" | "path" | "line"))
+            .count(),
+        rectangles: descendants.iter().filter(|n| n.tag_name().name() == "rect").count(),
+    }
+}
+
+/// What a figure must show: the axis labels and the legend entries, each a text of the SVG.
+struct Expected {
+    axis_labels: Vec<String>,
+    legend: Vec<String>,
+    title_prefix: String,
+}
+
+fn expected(name: &str, models: &[Model], frequency: bool, time: bool) -> Expected {
+    let by_model = |only_mdof: bool| -> Vec<String> {
+        let mut labels = Vec::new();
+        for (domain, present) in [("frequency domain", frequency), ("time domain", time)] {
+            for model in models.iter().filter(|m| present && (!only_mdof || **m == Model::Mdof)) {
+                labels.push(format!("{} {domain}", model.name().to_uppercase()));
+            }
+        }
+        labels
+    };
+    let x = if name.ends_with("_kh.svg") {
+        "relative depth kh (-)"
+    } else if name.contains("_omega.svg") {
+        "wave frequency ω (rad/s)"
+    } else if name.starts_with("time_series_") {
+        "time t (s)"
+    } else {
+        "wave period T (s)"
+    };
+    let (y, legend, title): (&[&str], Vec<String>, &str) = match name {
+        n if n.starts_with("fig03") || n.starts_with("fig04") => (
+            &["m*, c*, |Z*| (-)", "P* (m·s²)"],
+            vec![
+                "m* = A_ww/(ρl³)".into(),
+                "c* = B_ww/(ρl³ω)".into(),
+                "|Z*| = |m* + i c*|".into(),
+                "P* = P̄/(ρgl³ω³)".into(),
+            ],
+            "Seed Fig. ",
+        ),
+        n if n.contains("_mdof_added_mass_") => (&["m* (-)"], dof_legend(), "Seed Fig. "),
+        n if n.contains("_mdof_damping_") => (&["c* (-)"], dof_legend(), "Seed Fig. "),
+        n if n.contains("_mdof_impedance_") => (&["|Z*| = |m* + i c*| (-)"], dof_legend(), "Seed Fig. "),
+        n if n.contains("_mdof_power_coefficient_") => (&["P* = P̄/(ρgl³ω³) (m·s²)"], vec!["MDOF".into()], "Seed Fig. "),
+        "fig13_capture_width_ratio.svg" => (&["capture width ratio CWR (-)"], by_model(false), "Seed Fig. 13"),
+        "rao_surge.svg" => (&["surge RAO |ξ̂₁|/(H/2) (m/m)"], by_model(true), "Response"),
+        "rao_heave.svg" => (&["heave RAO |ξ̂₃|/(H/2) (m/m)"], by_model(true), "Response"),
+        "rao_pitch.svg" => (&["pitch RAO |ξ̂₅|/(H/2) (rad/m)"], by_model(true), "Response"),
+        "rao_piston.svg" => (&["water column RAO |ξ̂w|/(H/2) (m/m)"], by_model(false), "Response"),
+        "rao_relative_stroke.svg" => (
+            &["relative stroke |f_p·ξ̂|/(S_w H/2) (m/m)"],
+            by_model(false),
+            "Response",
+        ),
+        "chamber_pressure.svg" => (&["chamber pressure amplitude |p̂| (Pa)"], by_model(false), "Chamber"),
+        "mean_power_td_vs_fd.svg" => (
+            &["mean pneumatic power P̄ (W)", "(P̄_td − P̄_fd)/P̄_td (-)"],
+            by_model(false),
+            "Mean pneumatic power",
+        ),
+        n if n.starts_with("time_series_mdof") => (
+            &[
+                "displacement (m)",
+                "pitch (rad)",
+                "chamber pressure p (Pa)",
+                "pneumatic power p Q (W)",
+            ],
+            ["surge ξ₁", "heave ξ₃", "water column ξw", "pitch ξ₅", "p", "p Q"]
+                .map(String::from)
+                .to_vec(),
+            "Time series: MDOF",
+        ),
+        n if n.starts_with("time_series_sdof") => (
+            &["displacement (m)", "chamber pressure p (Pa)", "pneumatic power p Q (W)"],
+            ["water column ξw", "p", "p Q"].map(String::from).to_vec(),
+            "Time series: SDOF",
+        ),
+        other => panic!("no expectation for {other}"),
+    };
+    let mut axis_labels: Vec<String> = y.iter().map(|s| s.to_string()).collect();
+    axis_labels.push(x.to_string());
+    Expected {
+        axis_labels,
+        legend,
+        title_prefix: title.to_string(),
+    }
+}
+
+fn dof_legend() -> Vec<String> {
+    ["surge (x1)", "heave (x3)", "pitch (x5)", "piston (xw)"]
+        .map(String::from)
+        .to_vec()
+}
+
+/// The figures a run folder must give, from the files `owc run` wrote and the case's models.
+fn expected_figures(run: &Path, models: &[Model]) -> BTreeSet<String> {
+    let files = listing(run);
+    let mut figures = BTreeSet::new();
+    let response = files.contains("frequency_domain.csv") || files.contains("time_domain.csv");
+    if response {
+        if models.contains(&Model::Sdof) {
+            figures.extend(["fig03_sdof_coefficients_omega.svg", "fig04_sdof_coefficients_kh.svg"].map(String::from));
+        }
+        if models.contains(&Model::Mdof) {
+            for (number, stem) in [
+                (5, "added_mass"),
+                (7, "damping"),
+                (9, "impedance"),
+                (11, "power_coefficient"),
+            ] {
+                figures.insert(format!("fig{number:02}_mdof_{stem}_omega.svg"));
+                figures.insert(format!("fig{:02}_mdof_{stem}_kh.svg", number + 1));
+            }
+            figures.extend(["rao_surge.svg", "rao_heave.svg", "rao_pitch.svg"].map(String::from));
+        }
+        figures.extend(
+            [
+                "fig13_capture_width_ratio.svg",
+                "rao_piston.svg",
+                "rao_relative_stroke.svg",
+                "chamber_pressure.svg",
+            ]
+            .map(String::from),
+        );
+    }
+    if files.contains("comparison.csv") {
+        figures.insert("mean_power_td_vs_fd.svg".into());
+    }
+    for file in files.iter().filter(|f| f.starts_with("time_series_")) {
+        figures.insert(file.replace(".csv", ".svg"));
+    }
+    figures
+}
+
+fn check_figure(path: &Path, expected: &Expected) {
+    let svg = parse(path);
+    let name = path.display();
+    assert_eq!(svg.root, "svg", "{name}");
+    for label in &expected.axis_labels {
+        assert!(
+            svg.texts.iter().any(|t| t == label),
+            "{name}: no axis label {label:?} in {:?}",
+            svg.texts
+        );
+    }
+    for entry in &expected.legend {
+        assert!(
+            svg.texts.iter().any(|t| t.starts_with(entry.as_str())),
+            "{name}: no legend entry {entry:?} in {:?}",
+            svg.texts
+        );
+    }
+    assert!(
+        svg.texts.iter().any(|t| t.starts_with(expected.title_prefix.as_str())),
+        "{name}: no title starting {:?}",
+        expected.title_prefix
+    );
+    // Each series draws its line and its legend sample.
+    assert!(
+        svg.lines >= 2 * expected.legend.len(),
+        "{name}: {} line elements for {} series",
+        svg.lines,
+        expected.legend.len()
+    );
+}
+
+#[test]
+fn every_shipped_case_gives_every_figure_its_run_supports() {
+    let cases = shipped_cases();
+    assert!(!cases.is_empty());
+    for case in cases {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let run = dir.path().join("run");
+        run_case(&case, &run);
+        let loaded = owc_core::Case::from_file(&case).expect("loads");
+        let figures = expected_figures(&run, &loaded.models);
+        assert!(figures.len() >= 5, "{}: {figures:?}", case.display());
+        let result = owc(&["plot", path_str(&run)]);
+        assert_eq!(result.code, 0, "{}: {}", case.display(), result.stderr);
+        let output = run.join("figures");
+        assert_eq!(
+            listing(&output),
+            figures,
+            "{}: nothing else, no temporary",
+            case.display()
+        );
+        for figure in &figures {
+            let path = output.join(figure);
+            assert!(
+                result.stdout.contains(&format!("wrote {}", path.display())),
+                "{}",
+                result.stdout
+            );
+            let frequency = run.join("frequency_domain.csv").exists();
+            let time = run.join("time_domain.csv").exists();
+            check_figure(&path, &expected(figure, &loaded.models, frequency, time));
+        }
+        if !run.join("power_matrix.csv").exists() {
+            assert!(
+                result.stdout.contains("skipped power_matrix_*.svg"),
+                "{}",
+                result.stdout
+            );
+        }
+    }
+}
+
+#[test]
+fn a_model_that_holds_a_dof_fixed_has_no_curve_for_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = dir.path().join("run");
+    run_case(&default_case_path(), &run);
+    assert_eq!(owc(&["plot", path_str(&run)]).code, 0);
+    // SDOF's surge cells are empty: a gap, not a curve at zero.
+    let svg = parse(&run.join("figures/rao_surge.svg"));
+    assert!(svg.texts.iter().any(|t| t.starts_with("MDOF")), "{:?}", svg.texts);
+    assert!(!svg.texts.iter().any(|t| t.starts_with("SDOF")), "{:?}", svg.texts);
+}
+
+/// Rewrites a CSV file with its columns in reverse order.
+fn reverse_columns(path: &Path) {
+    let text = fs::read_to_string(path).expect("read");
+    let reversed: Vec<String> = text
+        .lines()
+        .map(|line| {
+            let mut cells: Vec<&str> = line.split(',').collect();
+            cells.reverse();
+            cells.join(",")
+        })
+        .collect();
+    fs::write(path, reversed.join("\n") + "\n").expect("write");
+}
+
+#[test]
+fn columns_are_read_by_name_whatever_their_order() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = dir.path().join("run");
+    run_case(&default_case_path(), &run);
+    let shuffled = dir.path().join("shuffled");
+    fs::create_dir(&shuffled).expect("mkdir");
+    for file in listing(&run) {
+        fs::copy(run.join(&file), shuffled.join(&file)).expect("copy");
+        reverse_columns(&shuffled.join(&file));
+    }
+    assert_eq!(owc(&["plot", path_str(&run)]).code, 0);
+    let result = owc(&[
+        "plot",
+        path_str(&shuffled),
+        "--output",
+        path_str(&dir.path().join("figures")),
+    ]);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    let figures = listing(&run.join("figures"));
+    assert_eq!(listing(&dir.path().join("figures")), figures);
+    for figure in &figures {
+        let original = fs::read_to_string(run.join("figures").join(figure)).expect("read");
+        let again = fs::read_to_string(dir.path().join("figures").join(figure)).expect("read");
+        assert!(original == again, "{figure} differs when the columns are reordered");
+    }
+}
+
+#[test]
+fn owc_run_with_plot_draws_the_same_figures() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = dir.path().join("run");
+    let result = owc(&[
+        "run",
+        path_str(&default_case_path()),
+        "--output",
+        path_str(&run),
+        "--quiet",
+        "--plot",
+    ]);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    let loaded = owc_core::Case::from_file(&default_case_path()).expect("loads");
+    let mut files = listing(&run);
+    assert!(files.remove("figures"));
+    let figures = expected_figures(&run, &loaded.models);
+    assert_eq!(listing(&run.join("figures")), figures);
+    assert!(
+        result.stdout.contains("fig13_capture_width_ratio.svg"),
+        "{}",
+        result.stdout
+    );
+}
+
+/// The default case with a 2 × 3 power matrix, frequency domain only, copied beside its table.
+fn power_matrix_case(dir: &Path) -> PathBuf {
+    let cases = common::workspace().join("cases");
+    fs::copy(cases.join("lab_buoy_hydro.csv"), dir.join("lab_buoy_hydro.csv")).expect("copy table");
+    let text = fs::read_to_string(cases.join("lab_buoy.toml")).expect("read case");
+    let text = text
+        .replace("time_domain = true", "time_domain = false")
+        .replace("[solve]\n", "[solve]\nallow_energy_outside_band = true\n");
+    let (before, _) = text
+        .split_once("[time_domain]")
+        .expect("the default case has [time_domain]");
+    let case = dir.join("matrix.toml");
+    fs::write(
+        &case,
+        format!("{before}\n[power_matrix]\nhm0_m = [0.02, 0.04]\nte_s = [1.0, 1.3, 1.6]\n"),
+    )
+    .expect("write case");
+    case
+}
+
+#[test]
+fn a_power_matrix_is_a_heat_map_per_model_with_every_bin_written() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let case = power_matrix_case(dir.path());
+    let run = dir.path().join("run");
+    run_case(&case, &run);
+    let result = owc(&["plot", path_str(&run)]);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    assert!(
+        result.stdout.contains("skipped mean_power_td_vs_fd.svg"),
+        "{}",
+        result.stdout
+    );
+    let matrix = fs::read_to_string(run.join("power_matrix.csv")).expect("read");
+    let mut lines = matrix.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).expect("column");
+    let (model, power) = (column("model"), column("mean_power_w"));
+    for name in ["sdof", "mdof"] {
+        let svg = parse(&run.join(format!("figures/power_matrix_{name}.svg")));
+        assert_eq!(svg.root, "svg");
+        for label in ["energy period Te (s)", "significant wave height Hm0 (m)"] {
+            assert!(svg.texts.iter().any(|t| t == label), "{label}: {:?}", svg.texts);
+        }
+        let bins: Vec<f64> = matrix
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|cells| cells[model] == name)
+            .map(|cells| cells[power].parse().expect("number"))
+            .collect();
+        assert_eq!(bins.len(), 6);
+        // Every bin is a rectangle with its mean power written in it, to 4 significant digits.
+        assert!(svg.rectangles >= bins.len(), "{name}: {} rectangles", svg.rectangles);
+        for value in bins {
+            let written = svg
+                .texts
+                .iter()
+                .filter_map(|t| t.parse::<f64>().ok())
+                .any(|t| (t - value).abs() <= 5e-4 * value.abs());
+            assert!(written, "{name}: bin value {value} not written in {:?}", svg.texts);
+        }
+    }
+}
+
+/// A run folder of the default case with one file rewritten by `edit`.
+fn broken_run(dir: &Path, file: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let run = dir.join("run");
+    run_case(&default_case_path(), &run);
+    let path = run.join(file);
+    let text = fs::read_to_string(&path).expect("read");
+    fs::write(&path, edit(&text)).expect("write");
+    run
+}
+
+/// Replaces the cell of `column` on 1-based line `line`.
+fn replace_cell(text: &str, line: usize, column: &str, value: &str) -> String {
+    let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
+    let index = header.iter().position(|h| *h == column).expect("column");
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i + 1 == line {
+                let mut cells: Vec<&str> = l.split(',').collect();
+                cells[index] = value;
+                cells.join(",")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
+fn assert_refused(run: &Path, needles: &[&str]) {
+    let output = run.parent().expect("parent").join("figures-out");
+    for args in [
+        vec!["plot", path_str(run)],
+        vec!["plot", path_str(run), "--output", path_str(&output)],
+    ] {
+        let result = owc(&args);
+        assert_eq!(result.code, 2, "{args:?}: {}{}", result.stdout, result.stderr);
+        for needle in needles {
+            assert!(result.stderr.contains(needle), "{needle:?} not in {}", result.stderr);
+        }
+        assert!(result.stdout.is_empty(), "nothing written: {}", result.stdout);
+        assert!(!output.exists() && !run.join("figures").exists(), "no output folder");
+    }
+}
+
+#[test]
+fn a_missing_or_empty_run_folder_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let missing = dir.path().join("missing");
+    let result = owc(&["plot", path_str(&missing)]);
+    assert_eq!(result.code, 2, "{}", result.stderr);
+    assert!(result.stderr.contains(path_str(&missing)), "{}", result.stderr);
+    assert!(!missing.exists());
+    let empty = dir.path().join("empty");
+    fs::create_dir(&empty).expect("mkdir");
+    fs::write(empty.join("notes.txt"), "not a result").expect("write");
+    assert_refused(&empty, &["no result file", "frequency_domain.csv"]);
+}
+
+#[test]
+fn a_non_numeric_cell_is_refused_with_its_file_line_and_column() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = broken_run(dir.path(), "frequency_domain.csv", |t| {
+        replace_cell(t, 3, "heave_added_mass_coefficient", "abc")
+    });
+    assert_refused(
+        &run,
+        &[
+            "frequency_domain.csv, line 3, column heave_added_mass_coefficient",
+            "'abc'",
+        ],
+    );
+}
+
+#[test]
+fn a_ragged_row_is_refused_with_its_line() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = broken_run(dir.path(), "comparison.csv", |t| {
+        t.lines()
+            .enumerate()
+            .map(|(i, l)| {
+                if i == 3 {
+                    l.rsplit_once(',').expect("cells").0.to_string()
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
+    assert_refused(&run, &["comparison.csv, line 4", "cells where the header has"]);
+}
+
+#[test]
+fn a_header_without_a_needed_column_is_refused_naming_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = broken_run(dir.path(), "time_domain.csv", |t| t.replacen("omega_rad_s", "omega", 1));
+    assert_refused(&run, &["time_domain.csv, line 1, column omega_rad_s", "no such column"]);
+}
+
+#[test]
+fn an_unknown_model_and_an_infinite_value_are_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = broken_run(dir.path(), "frequency_domain.csv", |t| {
+        replace_cell(t, 2, "model", "tdof")
+    });
+    assert_refused(&run, &["frequency_domain.csv, line 2, column model", "'tdof'"]);
+    let dir = tempfile::tempdir().expect("tempdir");
+    let series = {
+        let probe = dir.path().join("probe");
+        run_case(&default_case_path(), &probe);
+        listing(&probe)
+            .into_iter()
+            .find(|f| f.starts_with("time_series_mdof"))
+            .expect("a time series")
+    };
+    let run = broken_run(dir.path(), &series, |t| {
+        replace_cell(t, 5, "chamber_pressure_pa", "inf")
+    });
+    assert_refused(&run, &[&format!("{series}, line 5, column chamber_pressure_pa")]);
+}
