@@ -130,7 +130,7 @@ def _power_matrix_dataset(result: dict):
         if all(n in table for n in names):
             per_dof.update(names)
             stacked = np.stack([grid(matrix[n]) for n in names], axis=-1)
-            description = table[names[0]][1].replace("surge", "each DOF")
+            description = table[names[0]][1].replace("surge", "each DOF").replace("(empty where", "(NaN where")
             data_vars[f"displacement_{spread}"] = (dims + ("dof",), stacked, {"units": "m/rad", "long_name": description})
     attrs = {}
     for name, (unit, description) in table.items():
