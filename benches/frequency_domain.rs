@@ -9,10 +9,13 @@
 //! - a 20 × 20 JONSWAP power matrix on 200 quadrature frequencies with the orifice, both models:
 //!   200 `ResponseBasis` per model built once, then 400 `sea_state::solve`.
 //!
-//! Everything runs on one thread.
+//! Everything runs on one thread. The machine is shared with other builds, so the sweeps and the
+//! power matrix are also timed in the thread's own CPU time (`…_cpu_time`, from
+//! /proc/thread-self/schedstat): what one core needs, whatever else is running.
 
 use std::hint::black_box;
 use std::path::PathBuf;
+use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use owc_core::assembly::ModelTemplate;
@@ -103,7 +106,29 @@ fn power_matrix(setup: &PowerMatrixSetup) -> f64 {
     total
 }
 
+/// CPU time the calling thread has run (Linux: /proc/thread-self/schedstat, in ns; the kernel
+/// updates it at least every scheduler tick, so one reading lags by less than a tick and the
+/// difference of two readings has no bias). `None` where the file is missing.
+fn thread_cpu_time() -> Option<Duration> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let nanoseconds: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(nanoseconds))
+}
+
+/// `iters` calls of `f`, timed in the thread's CPU time (for `Bencher::iter_custom`).
+fn cpu_timed<O>(iters: u64, mut f: impl FnMut() -> O) -> Duration {
+    let start = thread_cpu_time().expect("schedstat readable");
+    for _ in 0..iters {
+        black_box(f());
+    }
+    thread_cpu_time().expect("schedstat readable") - start
+}
+
 fn benchmarks(c: &mut Criterion) {
+    let cpu_clock = thread_cpu_time().is_some();
+    if !cpu_clock {
+        eprintln!("/proc/thread-self/schedstat unreadable: the CPU-time benchmarks are skipped");
+    }
     let case = default_case();
     let env = case.environment;
     let omega = 4.8;
@@ -173,6 +198,14 @@ fn benchmarks(c: &mut Criterion) {
     group.bench_function("reference", |b| {
         b.iter(|| sweep::frequency_domain_reference(black_box(&dense)))
     });
+    if cpu_clock {
+        group.bench_function("fast_cpu_time", |b| {
+            b.iter_custom(|iters| cpu_timed(iters, || sweep::frequency_domain(black_box(&dense))))
+        });
+        group.bench_function("reference_cpu_time", |b| {
+            b.iter_custom(|iters| cpu_timed(iters, || sweep::frequency_domain_reference(black_box(&dense))))
+        });
+    }
     group.finish();
 
     let setup = power_matrix_setup();
@@ -181,20 +214,11 @@ fn benchmarks(c: &mut Criterion) {
     group.bench_function("jonswap_20x20_200_frequencies_orifice_both_models", |b| {
         b.iter(|| power_matrix(black_box(&setup)))
     });
-    group.bench_function("build_400_spectra", |b| {
-        b.iter(|| {
-            (0..MATRIX_SIDE * MATRIX_SIDE)
-                .map(|k| {
-                    Spectrum::from_energy_period(
-                        Shape::Jonswap { peak_enhancement: 3.3 },
-                        0.02 + 0.0003 * k as f64,
-                        1.5,
-                    )
-                })
-                .map(|s| s.peak_period_s)
-                .sum::<f64>()
-        })
-    });
+    if cpu_clock {
+        group.bench_function("jonswap_20x20_200_frequencies_orifice_both_models_cpu_time", |b| {
+            b.iter_custom(|iters| cpu_timed(iters, || power_matrix(black_box(&setup))))
+        });
+    }
     group.bench_function("build_2x200_bases", |b| {
         b.iter(|| {
             Model::ALL
@@ -211,6 +235,13 @@ fn benchmarks(c: &mut Criterion) {
                         .sum::<f64>()
                 })
                 .sum::<f64>()
+        })
+    });
+    // Building a spectrum (its normalization and Te/Tp integrals) is not part of the solve: the
+    // 400 spectra are built once in the setup; this is what one costs.
+    group.bench_function("one_jonswap_from_energy_period", |b| {
+        b.iter(|| {
+            Spectrum::from_energy_period(Shape::Jonswap { peak_enhancement: 3.3 }, black_box(0.08), 1.5).peak_period_s
         })
     });
     group.finish();

@@ -268,6 +268,8 @@ fn lu_solve<const N: usize, const R: usize>(
     mut a: SMatrix<Complex64, N, N>,
     mut b: SMatrix<Complex64, N, R>,
 ) -> Option<SMatrix<Complex64, N, R>> {
+    // Reciprocal pivots, so that elimination and back substitution multiply instead of dividing.
+    let mut inverse = [Complex64::new(0.0, 0.0); N];
     for k in 0..N {
         let mut pivot = k;
         let mut largest = a[(k, k)].l1_norm();
@@ -285,9 +287,9 @@ fn lu_solve<const N: usize, const R: usize>(
             a.swap_rows(pivot, k);
             b.swap_rows(pivot, k);
         }
-        let inverse = a[(k, k)].inv();
+        inverse[k] = a[(k, k)].inv();
         for i in (k + 1)..N {
-            let factor = a[(i, k)] * inverse;
+            let factor = a[(i, k)] * inverse[k];
             for j in (k + 1)..N {
                 let update = factor * a[(k, j)];
                 a[(i, j)] -= update;
@@ -304,7 +306,7 @@ fn lu_solve<const N: usize, const R: usize>(
             for l in (i + 1)..N {
                 sum -= a[(i, l)] * b[(l, j)];
             }
-            b[(i, j)] = sum / a[(i, i)];
+            b[(i, j)] = sum * inverse[i];
         }
     }
     Some(b)
@@ -369,7 +371,8 @@ pub fn solve_fixed<const N: usize>(
             discharge_coefficient,
             area_m2,
         } => {
-            if system.excitation.iter().all(|x| x.norm() == 0.0) || wave_amplitude_m == 0.0 {
+            // |x| = 0 exactly when both parts are 0 (NaN parts are not 0): no hypot needed.
+            if system.excitation.iter().all(|x| x.re == 0.0 && x.im == 0.0) || wave_amplitude_m == 0.0 {
                 // No flow: as in `solve_orifice`.
                 return Ok(fixed_response(
                     SVector::zeros(),

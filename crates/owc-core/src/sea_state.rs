@@ -123,12 +123,30 @@ pub fn solve(
     tolerance: f64,
     maximum_iterations: usize,
 ) -> Result<SpectralResponse> {
+    // |Q̂_k/a|² = G² ω_k² |f_p·u_k|² / |G + D_k|², D_k = iω_k (C_a + f_p·v_k) = α_k + iβ_k: the
+    // flux variance is G² Σ_k c_k / ((G + α_k)² + β_k²), c_k = w_k ω_k² |f_p·u_k|² (the same
+    // quantity as Σ_k w_k |flux_per_amplitude(G)|², without a complex division per term).
+    let terms: Vec<[f64; 3]> = bases
+        .iter()
+        .zip(weights)
+        .map(|(b, w)| {
+            let omega = b.omega_rad_s;
+            [
+                w * omega * omega * b.excited_volume_m2.norm_sqr(),
+                -omega * b.pressure_volume_m3_pa.im,
+                omega * (b.air_compliance_m3_pa + b.pressure_volume_m3_pa.re),
+            ]
+        })
+        .collect();
     let flux_variance = |g: f64| -> f64 {
-        bases
+        let sum: f64 = terms
             .iter()
-            .zip(weights)
-            .map(|(b, w)| w * b.flux_per_amplitude(g).norm_sqr())
-            .sum()
+            .map(|&[c, alpha, beta]| {
+                let real = g + alpha;
+                c / (real * real + beta * beta)
+            })
+            .sum();
+        g * g * sum
     };
     let (conductance, iterations) = match *power_take_off {
         PowerTakeOff::LinearTurbine { conductance_m3_s_pa } => (conductance_m3_s_pa, 0),
@@ -253,18 +271,19 @@ fn statistics(
     let (mut stroke, mut pressure, mut flux) = (0.0, 0.0, 0.0);
     let open = conductance.is_infinite();
     for (basis, &w) in bases.iter().zip(weights) {
-        let (p, x) = if open {
-            (Complex64::new(0.0, 0.0), basis.excitation_response.clone())
+        // ξ̂/a = u + (p̂/a) v (`displacement_per_amplitude`), formed DOF by DOF without allocating.
+        let p = if open {
+            Complex64::new(0.0, 0.0)
         } else {
-            (
-                basis.pressure_per_amplitude(conductance),
-                basis.displacement_per_amplitude(conductance),
-            )
+            basis.pressure_per_amplitude(conductance)
         };
-        for (variance, x) in displacement_variance.iter_mut().zip(x.iter()) {
+        let mut volume = Complex64::new(0.0, 0.0);
+        for (k, variance) in displacement_variance.iter_mut().enumerate() {
+            let u = basis.excitation_response[k];
+            let x = if open { u } else { u + basis.pressure_response[k] * p };
             *variance += w * x.norm_sqr();
+            volume += x * basis.pressure_force[k];
         }
-        let volume: Complex64 = basis.pressure_force.iter().zip(x.iter()).map(|(f, x)| x * *f).sum();
         stroke += w * (volume / free_surface_area_m2).norm_sqr();
         pressure += w * p.norm_sqr();
         // Q̂ = G p̂; with the chamber open Q̂ = −iω f_p·ξ̂ (the air leaves as fast as it is pushed).
