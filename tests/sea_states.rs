@@ -324,6 +324,9 @@ fn owc_run_writes_the_spectral_files_and_the_aep() {
     }
 }
 
+/// What a bad spectral case is, the case text and the data file beside it, and what stderr names.
+type BadSpectral = (&'static str, (String, Option<String>), &'static str);
+
 #[test]
 fn bad_spectral_input_stops_with_exit_2_naming_the_file_and_field() {
     let state = |body: &str| format!("[sea_state]\nspectrum = \"jonswap\"\n{body}\n");
@@ -340,7 +343,7 @@ fn bad_spectral_input_stops_with_exit_2_naming_the_file_and_field() {
             Some(text.to_string()),
         )
     };
-    let cases: Vec<(&str, (String, Option<String>), &str)> = vec![
+    let cases: Vec<BadSpectral> = vec![
         ("Hm0 = 0", (state("hm0_m = 0.0\nte_s = 1.2"), None), "sea_state.hm0_m"),
         ("Hm0 < 0", (state("hm0_m = -0.1\nte_s = 1.2"), None), "sea_state.hm0_m"),
         ("Hm0 NaN", (state("hm0_m = nan\nte_s = 1.2"), None), "sea_state.hm0_m"),

@@ -108,6 +108,17 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Number(pub f64);
 
+impl Number {
+    /// `x` rounded to `digits` significant digits, printed as [`Number`] (0.14203 for
+    /// 0.142034698…, 7.854e201 for a huge ω).
+    pub fn significant(x: f64, digits: usize) -> Number {
+        if !x.is_finite() || x == 0.0 {
+            return Number(x);
+        }
+        Number(format!("{:.*e}", digits.max(1) - 1, x).parse().unwrap_or(x))
+    }
+}
+
 impl std::fmt::Display for Number {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let x = self.0;
@@ -120,9 +131,51 @@ impl std::fmt::Display for Number {
     }
 }
 
+/// `text` with every number of more than 20 digits (as a parser may print a float it refuses,
+/// 8e201 written out in full) rewritten compactly by [`Number`].
+pub fn compact_numbers(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let chars: Vec<char> = text.chars().collect();
+    let mut k = 0;
+    while k < chars.len() {
+        if chars[k].is_ascii_digit() {
+            let start = k;
+            while k < chars.len() && (chars[k].is_ascii_digit() || chars[k] == '.') {
+                k += 1;
+            }
+            let run: String = chars[start..k].iter().collect();
+            let digits = run.chars().filter(char::is_ascii_digit).count();
+            match run.parse::<f64>() {
+                Ok(value) if digits > 20 => out.push_str(&Number::significant(value, 6).to_string()),
+                _ => out.push_str(&run),
+            }
+        } else {
+            out.push(chars[k]);
+            k += 1;
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Number;
+    use super::{compact_numbers, Number};
+
+    #[test]
+    fn long_numbers_in_messages_are_compacted() {
+        let long = format!(
+            "invalid type: floating point `8{}.0`, expected u64 at line 12",
+            "0".repeat(201)
+        );
+        assert_eq!(
+            compact_numbers(&long),
+            "invalid type: floating point `8e201`, expected u64 at line 12"
+        );
+        assert_eq!(
+            compact_numbers("line 66, column 11: 1.5 and 12345"),
+            "line 66, column 11: 1.5 and 12345"
+        );
+    }
 
     #[test]
     fn numbers_print_compactly() {
@@ -133,5 +186,8 @@ mod tests {
         assert_eq!(Number(1e6).to_string(), "1e6");
         assert_eq!(Number(f64::NAN).to_string(), "NaN");
         assert_eq!(Number(0.0).to_string(), "0");
+        assert_eq!(Number::significant(0.142_034_698, 4).to_string(), "0.142");
+        assert_eq!(Number::significant(7.999_999_999_999_999e201, 4).to_string(), "8e201");
+        assert_eq!(Number::significant(12.566_370_614, 6).to_string(), "12.5664");
     }
 }

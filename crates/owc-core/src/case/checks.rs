@@ -239,8 +239,9 @@ impl Checker<'_> {
                 return Err(self.invalid(
                     &format!("{field}[{k}]"),
                     format!(
-                        "{} {unit} (ω = {w:.6} rad/s) lies outside the hydrodynamic table's [{}, {}] rad/s; owc does not extrapolate",
+                        "{} {unit} (ω = {} rad/s) lies outside the hydrodynamic table's [{}, {}] rad/s; owc does not extrapolate",
                         Number(v),
+                        Number::significant(w, 7),
                         Number(lo),
                         Number(hi)
                     ),
@@ -276,10 +277,14 @@ impl Checker<'_> {
                 return Err(self.invalid(
                     field,
                     format!(
-                        "H = {} m breaks at T = {:.4} s (ω = {w:.4} rad/s): steepness H/L = {steepness:.4} exceeds Miche's limit 0.142 tanh(kh) = {limit:.4} (L = {wavelength:.4} m, kh = {:.4})",
+                        "H = {} m breaks at T = {} s (ω = {} rad/s): steepness H/L = {} exceeds Miche's limit 0.142 tanh(kh) = {} (L = {} m, kh = {})",
                         Number(height),
-                        waves::period_from_omega(w),
-                        k * depth
+                        Number::significant(waves::period_from_omega(w), 5),
+                        Number::significant(w, 5),
+                        Number::significant(steepness, 4),
+                        Number::significant(limit, 4),
+                        Number::significant(wavelength, 5),
+                        Number::significant(k * depth, 5)
                     ),
                 ));
             }
@@ -453,7 +458,9 @@ impl Checker<'_> {
                 return Err(self.invalid(
                     "chamber.free_surface_area_m2",
                     format!(
-                        "the piston's hydrostatic stiffness of the coefficients, {table_stiffness:.6} N/m, must equal ρ g S_w = {expected:.6} N/m within 1 %"
+                        "the piston's hydrostatic stiffness of the coefficients, {} N/m, must equal ρ g S_w = {} N/m within 1 %",
+                        Number::significant(table_stiffness, 7),
+                        Number::significant(expected, 7)
                     ),
                 ));
             }
@@ -547,8 +554,9 @@ impl Checker<'_> {
                     return Err(self.invalid(
                         "time_domain.time_step_s",
                         format!(
-                            "{} s leaves fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the shortest period {shortest_period:.4} s",
-                            Number(dt)
+                            "{} s leaves fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the shortest period {} s",
+                            Number(dt),
+                            Number::significant(shortest_period, 5)
                         ),
                     ));
                 }
@@ -634,11 +642,17 @@ impl Checker<'_> {
                 .ok_or_else(|| {
                     self.invalid(
                         &field,
-                        format!("ω = {w:.6} rad/s is not one of the case's wave frequencies"),
+                        format!(
+                            "ω = {} rad/s is not one of the case's wave frequencies",
+                            Number::significant(w, 7)
+                        ),
                     )
                 })?;
             if series.contains(&matched) {
-                return Err(self.invalid(&field, format!("ω = {matched:.6} rad/s is listed twice")));
+                return Err(self.invalid(
+                    &field,
+                    format!("ω = {} rad/s is listed twice", Number::significant(matched, 7)),
+                ));
             }
             series.push(matched);
         }
@@ -788,11 +802,11 @@ impl Checker<'_> {
             section,
             width_m: self.positive("hydrodynamics.width_m", hydro.width_m.unwrap_or(1.0), "m")?,
             mass_kg: self.positive("body.mass_kg", body.mass_kg, "kg")?,
-            centre_of_gravity_z_m: self.finite(
-                "body.centre_of_gravity_m[1]",
-                body.centre_of_gravity_m.get(1).copied().unwrap_or(f64::NAN),
-                "m",
-            )?,
+            centre_of_gravity_z_m: self.array::<2>(
+                "body.centre_of_gravity_m",
+                &body.centre_of_gravity_m,
+                "[x_G, z_G] (m)",
+            )?[1],
             mesh,
             water_density_kg_m3: env.water_density_kg_m3,
             gravity_m_s2: env.gravity_m_s2,

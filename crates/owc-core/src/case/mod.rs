@@ -183,7 +183,7 @@ fn read_case_text(path: &Path) -> Result<String> {
 pub fn parse_case_file(text: &str, path: &Path) -> Result<CaseFile> {
     toml::from_str(text.strip_prefix('\u{feff}').unwrap_or(text)).map_err(|e| Error::Parse {
         file: path.to_path_buf(),
-        message: e.to_string(),
+        message: crate::error::compact_numbers(&e.to_string()),
     })
 }
 
