@@ -8,8 +8,10 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
+# The benchmarks are type-checked by clippy above and run by `cargo bench`; building criterion
+# at opt-level 3 for a single smoke run of each is the largest item of a clean CI build.
 echo "== cargo test"
-cargo test --workspace --all-targets
+cargo test --workspace --lib --bins --tests
 
 # 60 s of mutation fuzzing in all (docs/FUZZING.md), built in the test profile whose dependencies
 # the tests just built. A crash is saved in fuzz/crashes/ and fails the suite; findings (numbers
@@ -27,6 +29,7 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
 .venv/bin/python -m pip install --quiet -r python/requirements-test.txt
+# The test profile (opt-level 3) shares the engine's compiled dependencies with `cargo test`.
 VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" \
-    .venv/bin/maturin develop --quiet --release -m crates/owc-py/Cargo.toml
+    .venv/bin/maturin develop --quiet --profile test -m crates/owc-py/Cargo.toml
 cd python/tests && ../../.venv/bin/python -m pytest -q .
