@@ -2,8 +2,9 @@
 //!
 //! A thin front end over `owc-core`: it parses arguments, calls the engine and writes CSV.
 //! `owc run` solves a case and writes results, `owc check` validates a case without solving,
-//! `owc hydro` writes the coefficients the built-in section solver computes, `owc columns` prints
-//! the table of CSV columns (name, unit, meaning).
+//! `owc hydro` writes the coefficients the built-in section solver computes, `owc scale` writes a
+//! Froude-scaled copy of a case and its table, `owc columns` prints the table of CSV columns
+//! (name, unit, meaning).
 //!
 //! Exit codes: 0 success; 2 bad input (file, field, rule named), including an output folder that
 //! cannot be used (found before anything is solved, `--output` and the path named); 1 a solver
@@ -46,6 +47,8 @@ pub enum Command {
     Check(commands::check::CheckArgs),
     /// Compute a section's hydrodynamic coefficients with the built-in solver and write the table.
     Hydro(commands::hydro::HydroArgs),
+    /// Write a Froude-scaled copy of a case and its table (laboratory model ↔ prototype).
+    Scale(commands::scale::ScaleArgs),
     /// Draw the figures of a run folder (the seed's Figures 3–13, RAOs, time series) as SVG.
     Plot(commands::plot::PlotArgs),
     /// Print the CSV columns with their units and meaning (Markdown table).
@@ -87,6 +90,7 @@ pub fn run(cli: Cli, stdout: &mut dyn Write) -> Result<(), CliError> {
         Command::Run(args) => commands::run::run(&args, stdout),
         Command::Check(args) => commands::check::run(&args, stdout),
         Command::Hydro(args) => commands::hydro::run(&args, stdout),
+        Command::Scale(args) => commands::scale::run(&args, stdout),
         Command::Plot(args) => commands::plot::run(&args, stdout),
         Command::Columns => commands::columns::run(stdout),
     }

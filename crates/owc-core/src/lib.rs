@@ -55,6 +55,8 @@ pub mod frequency;
 pub mod hydro;
 /// Result rows and the CSV column table.
 pub mod results;
+/// Froude scaling of a case and its coefficients (laboratory model ↔ prototype).
+pub mod scaling;
 /// Irregular seas in the frequency domain: spectral response, Gaussian orifice linearization.
 pub mod sea_state;
 /// Built-in 2D section solver: geometry to hydrodynamic coefficients (boundary elements).

@@ -8,3 +8,5 @@ pub mod hydro;
 pub mod plot;
 /// `owc run`.
 pub mod run;
+/// `owc scale`.
+pub mod scale;
