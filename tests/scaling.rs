@@ -671,3 +671,38 @@ fn sea_states_power_matrix_and_scatter_scale_with_the_case() {
         }
     }
 }
+
+#[test]
+fn the_time_domain_is_similar_with_the_linearized_chamber_only() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut gaps = Vec::new();
+    // At λ = 20 the square rule's V0 (×400) is smaller than the volume the water column sweeps
+    // (×8000): the isentropic chamber then has no physical state and Newton fails. λ = 4 keeps
+    // V0 above it and shows the scale effect.
+    for (law, lambda) in [("linearized", 20.0), ("isentropic", 4.0)] {
+        let model = lab_variant(dir.path(), &format!("{law}.toml"), |t| {
+            let t = frequency_domain_only(t, true, ORIFICE);
+            let t = set(t, "time_domain = ", "time_domain = true");
+            let t = set(t, "chamber_law = ", &format!("chamber_law = \"{law}\""));
+            let t = set(t, "periods = ", "periods = 30");
+            let t = set(t, "averaging_periods = ", "averaging_periods = 10");
+            let t = set(t, "steps_per_period = ", "steps_per_period = 100");
+            let start = t.find("periods_s = [").expect("periods");
+            let end = t[start..].find(']').expect("]") + start + 1;
+            format!("{}periods_s = [1.0, 1.25, 1.6]{}", &t[..start], &t[end..])
+        });
+        let prototype = dir.path().join(format!("{law}_prototype.toml"));
+        scale(&model, lambda, &prototype, "square");
+        let run = |path: &Path| {
+            let case = Case::from_file(path).expect("case");
+            let options = case.time_domain.expect("time domain");
+            sweep::time_domain(&case, &options, &|| {}).expect("runs").rows
+        };
+        let gap = similarity_error(&run(&model), &run(&prototype), lambda);
+        println!("time domain, {law} chamber, λ = {lambda}: largest relative gap {gap:.2e}");
+        gaps.push(gap);
+    }
+    assert!(gaps[0] < 1e-8, "linearized: {:e}", gaps[0]);
+    // p/p_atm grows like λ: the nonlinear chamber is not Froude-similar at fixed p_atm.
+    assert!(gaps[1] > 5e-4, "isentropic: {:e}", gaps[1]);
+}
