@@ -174,6 +174,7 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
         let style = ShapeStyle::from(colour).stroke_width(2);
         let mut labelled = false;
         for segment in segments(&series.points) {
+            let segment = if series.markers { segment } else { thin(segment) };
             let annotation = match series.stroke {
                 Stroke::Solid => {
                     let size = if series.markers { 3 } else { 0 };
@@ -265,6 +266,50 @@ fn segments(points: &[(f64, Option<f64>)]) -> Vec<Vec<(f64, f64)>> {
         runs.push(current);
     }
     runs
+}
+
+/// Points of a dense curve (a time series) per column of pixels beyond which a line gains
+/// nothing visible.
+const POINTS_PER_WIDTH: usize = SIZE.0 as usize;
+
+/// Thins a dense curve to at most about 4 points per bin of `POINTS_PER_WIDTH` equal bins of x
+/// (first, smallest, largest, last, in order), so that the drawn envelope is the same but the
+/// SVG does not hold every time step.
+fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    if points.len() <= 4 * POINTS_PER_WIDTH {
+        return points;
+    }
+    let (x0, x1) = (points[0].0, points[points.len() - 1].0);
+    let span = x1 - x0;
+    if span <= 0.0 {
+        return points;
+    }
+    let bin = |x: f64| (((x - x0) / span * POINTS_PER_WIDTH as f64) as usize).min(POINTS_PER_WIDTH - 1);
+    let mut thinned = Vec::with_capacity(4 * POINTS_PER_WIDTH);
+    let mut start = 0;
+    while start < points.len() {
+        let current = bin(points[start].0);
+        let mut end = start;
+        while end < points.len() && bin(points[end].0) == current {
+            end += 1;
+        }
+        let run = &points[start..end];
+        let (mut low, mut high) = (0, 0);
+        for (i, p) in run.iter().enumerate() {
+            if p.1 < run[low].1 {
+                low = i;
+            }
+            if p.1 > run[high].1 {
+                high = i;
+            }
+        }
+        let mut keep = vec![0, low, high, run.len() - 1];
+        keep.sort_unstable();
+        keep.dedup();
+        thinned.extend(keep.into_iter().map(|i| run[i]));
+        start = end;
+    }
+    thinned
 }
 
 /// Renders a heat map to SVG text: each bin a rectangle coloured by its value (viridis-like
@@ -402,6 +447,21 @@ mod tests {
             (4.0, None),
         ];
         assert_eq!(segments(&points), [vec![(0.0, 1.0)], vec![(2.0, 2.0), (3.0, 3.0)]]);
+    }
+
+    #[test]
+    fn thinning_keeps_the_ends_and_the_extremes_of_every_bin() {
+        let n = 100_000;
+        let points: Vec<(f64, f64)> = (0..n).map(|i| (i as f64, (i as f64 * 0.37).sin())).collect();
+        let thinned = thin(points.clone());
+        assert!(thinned.len() <= 4 * POINTS_PER_WIDTH, "{}", thinned.len());
+        assert_eq!(thinned.first(), points.first());
+        assert_eq!(thinned.last(), points.last());
+        let max = |p: &[(f64, f64)]| p.iter().map(|q| q.1).fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(max(&thinned), max(&points));
+        assert!(thinned.windows(2).all(|w| w[0].0 < w[1].0), "in order of x");
+        let short: Vec<(f64, f64)> = points[..100].to_vec();
+        assert_eq!(thin(short.clone()), short);
     }
 
     #[test]
