@@ -706,3 +706,33 @@ fn the_time_domain_is_similar_with_the_linearized_chamber_only() {
     // p/p_atm grows like λ: the nonlinear chamber is not Froude-similar at fixed p_atm.
     assert!(gaps[1] > 5e-4, "isentropic: {:e}", gaps[1]);
 }
+
+#[test]
+fn the_command_notes_what_will_not_scale() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let notes = |factor: &str, rule: &str| {
+        let output = dir.path().join(format!("buoy_{factor}_{rule}.toml"));
+        let outcome = owc(&[
+            "scale",
+            text(&case_path("lab_buoy.toml")),
+            "--factor",
+            factor,
+            "--output",
+            text(&output),
+            "--air-volume",
+            rule,
+        ]);
+        assert_eq!(outcome.code, 0, "{}", outcome.stderr);
+        outcome.stdout
+    };
+    // The buoy: S_w H = 0.0126 m³ against V0 = 0.0251 m³; under `square` the ratio grows like λ.
+    let small = notes("1.5", "square");
+    assert!(small.contains("note: the time domain's isentropic chamber"), "{small}");
+    assert!(!small.contains("below S_w·H"), "{small}");
+    let large = notes("20", "square");
+    assert!(
+        large.contains("is below S_w·H") && large.contains("--air-volume cube"),
+        "{large}"
+    );
+    assert!(!notes("20", "cube").contains("below S_w·H"));
+}

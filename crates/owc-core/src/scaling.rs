@@ -708,6 +708,39 @@ pub fn scale_case_files(
     Ok(files)
 }
 
+/// What a user of a scaled case should know about it (`scaled` is the scaled case, checked): the
+/// nonlinear isentropic chamber is not Froude-similar at fixed p_atm, and an air volume below
+/// S_w·H (the water column sweeping a wave height) leaves the nonlinear chamber no physical state.
+pub fn notes(scaled: &CheckedCase, air_volume: AirVolumeRule) -> Vec<String> {
+    let chamber = &scaled.device.chamber;
+    let mut notes = Vec::new();
+    let isentropic = chamber.compressible
+        && scaled
+            .time_domain
+            .is_some_and(|options| options.chamber_law == crate::time_domain::ChamberLaw::Isentropic);
+    if isentropic {
+        notes.push(
+            "the time domain's isentropic chamber is not Froude-similar (p/p_atm grows like λ): its results will not scale exactly; the linearized law's do (docs/SCALING.md)"
+                .into(),
+        );
+    }
+    let swept = chamber.free_surface_area_m2 * scaled.wave_height_m;
+    if chamber.compressible && chamber.air_volume_m3 < swept {
+        notes.push(format!(
+            "the air volume V0 = {} m³ (rule `{}`) is below S_w·H = {} m³: a nonlinear chamber could be filled by the water column{}",
+            Number(chamber.air_volume_m3),
+            air_volume.name(),
+            Number(swept),
+            if air_volume == AirVolumeRule::Square {
+                "; `--air-volume cube` gives the geometric chamber"
+            } else {
+                ""
+            }
+        ));
+    }
+    notes
+}
+
 /// The header of a scaled case: where it came from, then the original's leading comments.
 fn header(case: &Path, text: &str, factor: f64, rule: AirVolumeRule) -> Vec<String> {
     let power = if rule == AirVolumeRule::Square { "²" } else { "³" };

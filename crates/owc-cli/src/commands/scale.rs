@@ -65,7 +65,7 @@ pub fn run(args: &ScaleArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     refuse_overwriting_the_input(&args.case, &args.output, &checked)?;
 
     let planned = scaling::scale_case_files(&checked, &args.case, &args.output, lambda, rule)?;
-    let written = commit(&planned, &directory, &args.output)?;
+    let (written, scaled) = commit(&planned, &directory, &args.output)?;
     for path in &written {
         writeln!(stdout, "{}: wrote {}", checked.name, path.display())?;
     }
@@ -80,6 +80,9 @@ pub fn run(args: &ScaleArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         if rule == AirVolumeRule::Square { "²" } else { "³" },
         rule.name()
     )?;
+    for note in scaling::notes(&scaled, rule) {
+        writeln!(stdout, "  note: {note}")?;
+    }
     Ok(())
 }
 
@@ -123,7 +126,7 @@ fn refuse_overwriting_the_input(case: &Path, output: &Path, checked: &CheckedCas
 }
 
 /// Stages every file, checks the staged case, then moves the files into place (the case last).
-fn commit(planned: &[ScaledFile], directory: &Path, output: &Path) -> Result<Vec<PathBuf>, CliError> {
+fn commit(planned: &[ScaledFile], directory: &Path, output: &Path) -> Result<(Vec<PathBuf>, CheckedCase), CliError> {
     let staging = directory.join(format!(".owc-scale-{}", std::process::id()));
     fs::create_dir_all(&staging).map_err(|e| CliError::OutputFolder {
         path: output.to_path_buf(),
@@ -134,7 +137,11 @@ fn commit(planned: &[ScaledFile], directory: &Path, output: &Path) -> Result<Vec
     outcome
 }
 
-fn stage_and_move(planned: &[ScaledFile], staging: &Path, output: &Path) -> Result<Vec<PathBuf>, CliError> {
+fn stage_and_move(
+    planned: &[ScaledFile],
+    staging: &Path,
+    output: &Path,
+) -> Result<(Vec<PathBuf>, CheckedCase), CliError> {
     let mut staged = Vec::with_capacity(planned.len());
     for ScaledFile { path, text } in planned {
         let name = path.file_name().unwrap_or_default();
@@ -146,13 +153,13 @@ fn stage_and_move(planned: &[ScaledFile], staging: &Path, output: &Path) -> Resu
         staged.push((temporary, path.clone()));
     }
     let staged_case = staging.join(output.file_name().unwrap_or_default());
-    if let Err(error) = CheckedCase::from_file(&staged_case) {
-        return Err(CliError::Engine(Error::invalid(
+    let scaled = CheckedCase::from_file(&staged_case).map_err(|error| {
+        CliError::Engine(Error::invalid(
             output,
             "--factor",
             format!("the scaled case would be refused by the checks (nothing written): {error}"),
-        )));
-    }
+        ))
+    })?;
     let mut written = Vec::with_capacity(staged.len());
     for (temporary, path) in staged {
         fs::rename(&temporary, &path).map_err(|source| CliError::Write {
@@ -161,5 +168,5 @@ fn stage_and_move(planned: &[ScaledFile], staging: &Path, output: &Path) -> Resu
         })?;
         written.push(path);
     }
-    Ok(written)
+    Ok((written, scaled))
 }
