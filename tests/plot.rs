@@ -50,6 +50,8 @@ struct Svg {
     texts: Vec<String>,
     lines: usize,
     rectangles: usize,
+    /// The number of points of each `<polyline>`.
+    polylines: Vec<usize>,
 }
 
 fn parse(path: &Path) -> Svg {
@@ -70,6 +72,11 @@ fn parse(path: &Path) -> Svg {
             .filter(|n| matches!(n.tag_name().name(), "polyline" | "path" | "line"))
             .count(),
         rectangles: descendants.iter().filter(|n| n.tag_name().name() == "rect").count(),
+        polylines: descendants
+            .iter()
+            .filter(|n| n.tag_name().name() == "polyline")
+            .map(|n| n.attribute("points").unwrap_or_default().split_whitespace().count())
+            .collect(),
     }
 }
 
@@ -78,9 +85,19 @@ struct Expected {
     axis_labels: Vec<String>,
     legend: Vec<String>,
     title_prefix: String,
+    /// Solid curves that must be drawn whole: a polyline through every frequency of the case
+    /// (or, for a time series, one of more than 1000 points per curve).
+    solid: usize,
 }
 
 fn expected(name: &str, models: &[Model], frequency: bool, time: bool) -> Expected {
+    let fd = |only_mdof: bool| {
+        if frequency {
+            models.iter().filter(|m| !only_mdof || **m == Model::Mdof).count()
+        } else {
+            0
+        }
+    };
     let by_model = |only_mdof: bool| -> Vec<String> {
         let mut labels = Vec::new();
         for (domain, present) in [("frequency domain", frequency), ("time domain", time)] {
@@ -149,12 +166,21 @@ fn expected(name: &str, models: &[Model], frequency: bool, time: bool) -> Expect
         ),
         other => panic!("no expectation for {other}"),
     };
+    let solid = match name {
+        n if n.starts_with("fig03") || n.starts_with("fig04") => 4,
+        n if n.contains("_mdof_power_coefficient_") => 1,
+        n if n.starts_with("fig") && n.contains("_mdof_") => 4,
+        n if n.starts_with("time_series_") => legend.len(),
+        "rao_surge.svg" | "rao_heave.svg" | "rao_pitch.svg" => fd(true),
+        _ => fd(false),
+    };
     let mut axis_labels: Vec<String> = y.iter().map(|s| s.to_string()).collect();
     axis_labels.push(x.to_string());
     Expected {
         axis_labels,
         legend,
         title_prefix: title.to_string(),
+        solid,
     }
 }
 
@@ -204,7 +230,7 @@ fn expected_figures(run: &Path, models: &[Model]) -> BTreeSet<String> {
     figures
 }
 
-fn check_figure(path: &Path, expected: &Expected) {
+fn check_figure(path: &Path, expected: &Expected, frequencies: usize) {
     let svg = parse(path);
     let name = path.display();
     assert_eq!(svg.root, "svg", "{name}");
@@ -233,6 +259,17 @@ fn check_figure(path: &Path, expected: &Expected) {
         "{name}: {} line elements for {} series",
         svg.lines,
         expected.legend.len()
+    );
+    let whole = if path.to_string_lossy().contains("time_series_") {
+        svg.polylines.iter().filter(|&&n| n > 1000).count()
+    } else {
+        svg.polylines.iter().filter(|&&n| n == frequencies).count()
+    };
+    assert!(
+        whole >= expected.solid,
+        "{name}: {whole} whole curves, {} expected; polylines of {:?} points",
+        expected.solid,
+        svg.polylines
     );
 }
 
@@ -265,7 +302,11 @@ fn every_shipped_case_gives_every_figure_its_run_supports() {
             );
             let frequency = run.join("frequency_domain.csv").exists();
             let time = run.join("time_domain.csv").exists();
-            check_figure(&path, &expected(figure, &loaded.models, frequency, time));
+            check_figure(
+                &path,
+                &expected(figure, &loaded.models, frequency, time),
+                loaded.omega_rad_s.len(),
+            );
         }
         if !run.join("power_matrix.csv").exists() {
             assert!(
