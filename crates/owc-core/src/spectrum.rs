@@ -22,7 +22,7 @@ const GRID_START_OVER_PEAK: f64 = 0.15;
 /// closed form (the JONSWAP factor is 1 to 1e-300 there).
 const GRID_END_OVER_PEAK: f64 = 12.0;
 /// Simpson intervals of the integration grid (even).
-const GRID_INTERVALS: usize = 24_000;
+const GRID_INTERVALS: usize = 4_000;
 
 /// The shape of a spectrum.
 #[derive(Debug, Clone, PartialEq)]
