@@ -412,7 +412,7 @@ pub fn frequency_domain_columns() -> Vec<Column<ResponseRow>> {
         Column {
             name: "describing_function_iterations",
             unit: "-",
-            description: "linear solves of the orifice describing-function iteration (1 for a linear turbine, 0 in the time domain)",
+            description: "evaluations of the orifice describing-function fixed point, plus the final response (1 for a linear turbine, 0 in the time domain)",
             value: |r| Cell::Count(r.describing_function_iterations),
         },
     ]);
