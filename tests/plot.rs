@@ -584,3 +584,21 @@ fn an_unknown_model_and_an_infinite_value_are_refused() {
     });
     assert_refused(&run, &[&format!("{series}, line 5, column chamber_pressure_pa")]);
 }
+
+#[test]
+fn an_output_folder_under_a_file_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = dir.path().join("run");
+    run_case(&default_case_path(), &run);
+    let file = dir.path().join("a-file");
+    fs::write(&file, "in the way").expect("write");
+    let output = file.join("figures");
+    let result = owc(&["plot", path_str(&run), "--output", path_str(&output)]);
+    assert_eq!(result.code, 2, "{}", result.stderr);
+    assert!(
+        result.stderr.contains("--output") && result.stderr.contains(path_str(&output)),
+        "{}",
+        result.stderr
+    );
+    assert!(result.stdout.is_empty(), "{}", result.stdout);
+}

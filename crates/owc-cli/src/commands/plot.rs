@@ -53,9 +53,10 @@ pub fn plot(run_dir: &Path, output: &Path, stdout: &mut dyn Write) -> Result<(),
         };
         rendered.push((output.join(name), svg));
     }
-    fs::create_dir_all(output).map_err(|source| CliError::Write {
+    // An output folder that cannot be created is bad input, as for `owc run --output`.
+    fs::create_dir_all(output).map_err(|e| CliError::OutputFolder {
         path: output.to_path_buf(),
-        source,
+        reason: format!("cannot create it: {e}"),
     })?;
     for (path, svg) in &rendered {
         super::run::write_text_atomically(path, svg)?;

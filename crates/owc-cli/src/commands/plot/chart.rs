@@ -127,6 +127,42 @@ fn draw_lines(root: &DrawingArea<SVGBackend<'_>, Shift>, figure: &LineFigure) ->
     Ok(())
 }
 
+/// How an axis writes its ticks: plainly, or in exponent form when the values are so small or
+/// large that a fixed number of decimals would show them all as `0.0` or as long strings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum TickFormat {
+    Plain,
+    Exponent,
+}
+
+impl TickFormat {
+    fn for_range(range: &std::ops::Range<f64>) -> TickFormat {
+        let scale = range.start.abs().max(range.end.abs());
+        if scale > 0.0 && !(1e-2..1e5).contains(&scale) {
+            TickFormat::Exponent
+        } else {
+            TickFormat::Plain
+        }
+    }
+
+    fn format(self, value: f64) -> String {
+        match self {
+            TickFormat::Exponent if value == 0.0 => "0".into(),
+            TickFormat::Exponent => format!("{value:.2e}"),
+            // Four significant digits of the axis' scale, trailing zeros dropped.
+            TickFormat::Plain => {
+                let text = format!("{value:.4}");
+                let text = text.trim_end_matches('0').trim_end_matches('.');
+                if text == "-0" {
+                    "0".into()
+                } else {
+                    text.to_string()
+                }
+            }
+        }
+    }
+}
+
 /// The range of `values` with a 5 % margin; a single value gets a range around it.
 fn padded_range(values: impl Iterator<Item = f64>) -> Option<std::ops::Range<f64>> {
     let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
@@ -160,8 +196,13 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
         .y_label_area_size(84)
         .build_cartesian_2d(x_range.clone(), y_range.clone())
         .map_err(|e| e.to_string())?;
+    let (x_ticks, y_ticks) = (TickFormat::for_range(&x_range), TickFormat::for_range(&y_range));
+    let x_format = |v: &f64| x_ticks.format(*v);
+    let y_format = |v: &f64| y_ticks.format(*v);
     chart
         .configure_mesh()
+        .x_label_formatter(&x_format)
+        .y_label_formatter(&y_format)
         .x_desc(panel.x_label.as_str())
         .y_desc(panel.y_label.as_str())
         .label_style(("sans-serif", 14))
@@ -462,6 +503,18 @@ mod tests {
         assert!(thinned.windows(2).all(|w| w[0].0 < w[1].0), "in order of x");
         let short: Vec<(f64, f64)> = points[..100].to_vec();
         assert_eq!(thin(short.clone()), short);
+    }
+
+    #[test]
+    fn small_ticks_are_written_in_exponent_form() {
+        let small = TickFormat::for_range(&(0.0..2.2e-5));
+        assert_eq!(small, TickFormat::Exponent);
+        assert_eq!(small.format(1.5e-5), "1.50e-5");
+        assert_eq!(small.format(0.0), "0");
+        let plain = TickFormat::for_range(&(-0.15..0.15));
+        assert_eq!(plain.format(0.05), "0.05");
+        assert_eq!(plain.format(-0.0), "0");
+        assert_eq!(plain.format(100.0), "100");
     }
 
     #[test]
