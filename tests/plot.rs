@@ -224,6 +224,9 @@ fn expected_figures(run: &Path, models: &[Model]) -> BTreeSet<String> {
     if files.contains("comparison.csv") {
         figures.insert("mean_power_td_vs_fd.svg".into());
     }
+    if files.contains("power_matrix.csv") {
+        figures.extend(models.iter().map(|m| format!("power_matrix_{}.svg", m.name())));
+    }
     for file in files.iter().filter(|f| f.starts_with("time_series_")) {
         figures.insert(file.replace(".csv", ".svg"));
     }
@@ -300,6 +303,10 @@ fn every_shipped_case_gives_every_figure_its_run_supports() {
                 "{}",
                 result.stdout
             );
+            if figure.starts_with("power_matrix_") {
+                check_heat_map(&path, &run.join("power_matrix.csv"), figure);
+                continue;
+            }
             let frequency = run.join("frequency_domain.csv").exists();
             let time = run.join("time_domain.csv").exists();
             check_figure(
@@ -430,36 +437,51 @@ fn a_power_matrix_is_a_heat_map_per_model_with_every_bin_written() {
         "{}",
         result.stdout
     );
-    let matrix = fs::read_to_string(run.join("power_matrix.csv")).expect("read");
-    let mut lines = matrix.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    for name in ["sdof", "mdof"] {
+        let bins = check_heat_map(
+            &run.join(format!("figures/power_matrix_{name}.svg")),
+            &run.join("power_matrix.csv"),
+            &format!("power_matrix_{name}.svg"),
+        );
+        assert_eq!(bins, 6);
+    }
+}
+
+/// Checks a power-matrix heat map against power_matrix.csv: axis labels, a rectangle per bin and
+/// every bin's mean power written in it to 4 significant digits; returns the number of bins.
+fn check_heat_map(svg: &Path, matrix: &Path, figure: &str) -> usize {
+    let name = figure.trim_start_matches("power_matrix_").trim_end_matches(".svg");
+    let matrix = fs::read_to_string(matrix).expect("read");
+    let header: Vec<&str> = matrix.lines().next().expect("header").split(',').collect();
     let column = |name: &str| header.iter().position(|h| *h == name).expect("column");
     let (model, power) = (column("model"), column("mean_power_w"));
-    for name in ["sdof", "mdof"] {
-        let svg = parse(&run.join(format!("figures/power_matrix_{name}.svg")));
-        assert_eq!(svg.root, "svg");
-        for label in ["energy period Te (s)", "significant wave height Hm0 (m)"] {
-            assert!(svg.texts.iter().any(|t| t == label), "{label}: {:?}", svg.texts);
-        }
-        let bins: Vec<f64> = matrix
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').collect::<Vec<_>>())
-            .filter(|cells| cells[model] == name)
-            .map(|cells| cells[power].parse().expect("number"))
-            .collect();
-        assert_eq!(bins.len(), 6);
-        // Every bin is a rectangle with its mean power written in it, to 4 significant digits.
-        assert!(svg.rectangles >= bins.len(), "{name}: {} rectangles", svg.rectangles);
-        for value in bins {
-            let written = svg
-                .texts
-                .iter()
-                .filter_map(|t| t.parse::<f64>().ok())
-                .any(|t| (t - value).abs() <= 5e-4 * value.abs());
-            assert!(written, "{name}: bin value {value} not written in {:?}", svg.texts);
-        }
+    let svg = parse(svg);
+    assert_eq!(svg.root, "svg");
+    for label in ["energy period Te (s)", "significant wave height Hm0 (m)"] {
+        assert!(svg.texts.iter().any(|t| t == label), "{label}: {:?}", svg.texts);
     }
+    assert!(
+        svg.texts.iter().any(|t| t.starts_with("Power matrix")),
+        "{:?}",
+        svg.texts
+    );
+    let bins: Vec<f64> = matrix
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|cells| cells[model] == name)
+        .map(|cells| cells[power].parse().expect("number"))
+        .collect();
+    assert!(svg.rectangles >= bins.len(), "{name}: {} rectangles", svg.rectangles);
+    for &value in &bins {
+        let written = svg
+            .texts
+            .iter()
+            .filter_map(|t| t.parse::<f64>().ok())
+            .any(|t| (t - value).abs() <= 5e-4 * value.abs());
+        assert!(written, "{name}: bin value {value} not written in {:?}", svg.texts);
+    }
+    bins.len()
 }
 
 /// A run folder of the default case with one file rewritten by `edit`.
