@@ -460,11 +460,16 @@ fn check_heat_map(svg: &Path, matrix: &Path, figure: &str) -> usize {
     for label in ["energy period Te (s)", "significant wave height Hm0 (m)"] {
         assert!(svg.texts.iter().any(|t| t == label), "{label}: {:?}", svg.texts);
     }
-    assert!(
-        svg.texts.iter().any(|t| t.starts_with("Power matrix")),
-        "{:?}",
-        svg.texts
-    );
+    let title = svg
+        .texts
+        .iter()
+        .find(|t| t.starts_with("Power matrix"))
+        .expect("a title");
+    let scale = [("(W)", 1.0), ("(kW)", 1e3), ("(MW)", 1e6)]
+        .iter()
+        .find(|(unit, _)| title.contains(unit))
+        .map(|(_, scale)| *scale)
+        .unwrap_or_else(|| panic!("no unit of power in {title:?}"));
     let bins: Vec<f64> = matrix
         .lines()
         .skip(1)
@@ -478,7 +483,7 @@ fn check_heat_map(svg: &Path, matrix: &Path, figure: &str) -> usize {
             .texts
             .iter()
             .filter_map(|t| t.parse::<f64>().ok())
-            .any(|t| (t - value).abs() <= 5e-4 * value.abs());
+            .any(|t| (t * scale - value).abs() <= 5e-4 * value.abs());
         assert!(written, "{name}: bin value {value} not written in {:?}", svg.texts);
     }
     bins.len()

@@ -770,12 +770,25 @@ fn power_matrix_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError
                 values[row][column] = power[i];
             }
         }
+        // One unit for the whole map, so that every cell reads with the same few digits.
+        let largest = rows
+            .iter()
+            .filter_map(|&i| power[i])
+            .fold(0.0_f64, |m, p| m.max(p.abs()));
+        let (unit, scale) = match largest {
+            p if p >= 1e6 => ("MW", 1e6),
+            p if p >= 1e3 => ("kW", 1e3),
+            _ => ("W", 1.0),
+        };
+        for value in values.iter_mut().flatten() {
+            *value = value.map(|v| v / scale);
+        }
         add(
             plan,
             format!("power_matrix_{}.svg", model.name()),
             Figure::HeatMap(HeatMap {
                 title: format!(
-                    "Power matrix, {}: mean pneumatic power P̄ (W) per sea state",
+                    "Power matrix, {}: mean pneumatic power P̄ ({unit}) per sea state",
                     model.label()
                 ),
                 x_label: "energy period Te (s)".into(),
