@@ -6,26 +6,8 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::workspace;
+use common::{owc, workspace};
 use toml::Value;
-
-struct Outcome {
-    code: u8,
-    stdout: String,
-    stderr: String,
-}
-
-fn owc(args: &[&str]) -> Outcome {
-    let mut stdout = Vec::new();
-    let mut stderr = Vec::new();
-    let all: Vec<&str> = std::iter::once("owc").chain(args.iter().copied()).collect();
-    let code = owc_cli::main_with_args(all, &mut stdout, &mut stderr);
-    Outcome {
-        code,
-        stdout: String::from_utf8_lossy(&stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&stderr).into_owned(),
-    }
-}
 
 #[derive(Clone, Copy, Debug)]
 enum Base {

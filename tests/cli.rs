@@ -5,25 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{shipped_cases, workspace, write_file};
-
-struct Outcome {
-    code: u8,
-    stdout: String,
-    stderr: String,
-}
-
-fn owc(args: &[&str]) -> Outcome {
-    let mut stdout = Vec::new();
-    let mut stderr = Vec::new();
-    let all: Vec<&str> = std::iter::once("owc").chain(args.iter().copied()).collect();
-    let code = owc_cli::main_with_args(all, &mut stdout, &mut stderr);
-    Outcome {
-        code,
-        stdout: String::from_utf8_lossy(&stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&stderr).into_owned(),
-    }
-}
+use common::{owc, shipped_cases, workspace, write_file};
 
 fn path_str(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")

@@ -2,36 +2,18 @@
 //! the original does, every result scaled by the exponent of its unit, and the scaled table
 //! must be what the built-in solver computes at the scaled geometry.
 
+mod common;
+
 use std::path::{Path, PathBuf};
+
+use common::{owc, workspace};
 
 use num_complex::Complex64;
 use owc_core::scaling::{self, AirVolumeRule};
 use owc_core::{sweep, Case, Dof, HydroDatabase, ResponseRow};
 
-fn workspace() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn case_path(name: &str) -> PathBuf {
     workspace().join("cases").join(name)
-}
-
-struct Outcome {
-    code: u8,
-    stdout: String,
-    stderr: String,
-}
-
-fn owc(args: &[&str]) -> Outcome {
-    let mut stdout = Vec::new();
-    let mut stderr = Vec::new();
-    let all: Vec<&str> = std::iter::once("owc").chain(args.iter().copied()).collect();
-    let code = owc_cli::main_with_args(all, &mut stdout, &mut stderr);
-    Outcome {
-        code,
-        stdout: String::from_utf8_lossy(&stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&stderr).into_owned(),
-    }
 }
 
 fn text(p: &Path) -> &str {

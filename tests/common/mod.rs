@@ -177,3 +177,26 @@ area_m2 = 1.13354e-3
     );
     write_file(dir, "case.toml", &case)
 }
+
+/// What `owc` returned and printed.
+pub struct Outcome {
+    /// The exit code.
+    pub code: u8,
+    /// Standard output.
+    pub stdout: String,
+    /// Standard error.
+    pub stderr: String,
+}
+
+/// Runs `owc` in-process with `args` (without the program name).
+pub fn owc(args: &[&str]) -> Outcome {
+    let mut stdout = Vec::new();
+    let mut stderr = Vec::new();
+    let all: Vec<&str> = std::iter::once("owc").chain(args.iter().copied()).collect();
+    let code = owc_cli::main_with_args(all, &mut stdout, &mut stderr);
+    Outcome {
+        code,
+        stdout: String::from_utf8_lossy(&stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&stderr).into_owned(),
+    }
+}

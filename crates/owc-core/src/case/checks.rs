@@ -119,6 +119,27 @@ impl Checker<'_> {
         Ok(out)
     }
 
+    /// A non-empty list of finite, positive, strictly increasing values.
+    pub(crate) fn increasing(&self, field: &str, values: &[f64], unit: &str) -> Result<()> {
+        if values.is_empty() {
+            return Err(self.invalid(field, "the list is empty".into()));
+        }
+        for (k, &v) in values.iter().enumerate() {
+            self.positive(&format!("{field}[{k}]"), v, unit)?;
+            if k > 0 && v <= values[k - 1] {
+                return Err(self.invalid(
+                    &format!("{field}[{k}]"),
+                    format!(
+                        "values must be strictly increasing (no duplicates): {} {unit} follows {} {unit}",
+                        Number(v),
+                        Number(values[k - 1])
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     pub(crate) fn environment(&self, env: &EnvironmentSection) -> Result<Environment> {
         Ok(Environment {
             water_depth_m: self.positive("environment.water_depth_m", env.water_depth_m, "m")?,
@@ -207,22 +228,7 @@ impl Checker<'_> {
                 )),
             };
         };
-        if values.is_empty() {
-            return Err(self.invalid(field, "the list is empty".into()));
-        }
-        for (k, &v) in values.iter().enumerate() {
-            self.positive(&format!("{field}[{k}]"), v, unit)?;
-            if k > 0 && v <= values[k - 1] {
-                return Err(self.invalid(
-                    &format!("{field}[{k}]"),
-                    format!(
-                        "values must be strictly increasing (no duplicates): {} {unit} follows {} {unit}",
-                        Number(v),
-                        Number(values[k - 1])
-                    ),
-                ));
-            }
-        }
+        self.increasing(field, values, unit)?;
         let omega: Vec<f64> = if field == "waves.periods_s" {
             values.iter().map(|&t| waves::omega_from_period(t)).collect()
         } else {

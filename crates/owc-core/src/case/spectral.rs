@@ -198,22 +198,7 @@ impl Checker<'_> {
             ("power_matrix.hm0_m", &section.hm0_m, "m"),
             ("power_matrix.te_s", &section.te_s, "s"),
         ] {
-            if values.is_empty() {
-                return Err(self.invalid(field, "the list is empty".into()));
-            }
-            for (k, &v) in values.iter().enumerate() {
-                self.positive(&format!("{field}[{k}]"), v, unit)?;
-                if k > 0 && v <= values[k - 1] {
-                    return Err(self.invalid(
-                        &format!("{field}[{k}]"),
-                        format!(
-                            "bins must be strictly increasing (no duplicates): {} {unit} follows {} {unit}",
-                            Number(v),
-                            Number(values[k - 1])
-                        ),
-                    ));
-                }
-            }
+            self.increasing(field, values, unit)?;
         }
         let largest = section.hm0_m[section.hm0_m.len() - 1];
         self.depth_limited(
