@@ -356,8 +356,9 @@ fn incompressible_limit_of_the_chamber_is_continuous() {
 }
 
 /// Every cell of two `frequency_domain.csv` row sets against each other: text, counts and empty
-/// cells equal, numbers within `tolerance` relative (phases within `tolerance` rad absolute).
-fn assert_rows_match(label: &str, fast: &[ResponseRow], reference: &[ResponseRow], tolerance: f64) {
+/// cells equal (counts within `count_slack`), numbers within `tolerance` relative (phases within
+/// `tolerance` rad absolute).
+fn assert_rows_match(label: &str, fast: &[ResponseRow], reference: &[ResponseRow], tolerance: f64, count_slack: usize) {
     assert_eq!(fast.len(), reference.len(), "{label}: row counts");
     let columns = owc_core::frequency_domain_columns();
     let mut worst = 0.0f64;
@@ -383,6 +384,13 @@ fn assert_rows_match(label: &str, fast: &[ResponseRow], reference: &[ResponseRow
                         column.name
                     );
                 }
+                (Cell::Count(x), Cell::Count(y)) => assert!(
+                    x.abs_diff(y) <= count_slack,
+                    "{label} {:?} ω = {}: {} = {x} vs {y}",
+                    f.model,
+                    f.omega_rad_s,
+                    column.name
+                ),
                 _ => assert_eq!(a, b, "{label} {:?} ω = {}: {}", f.model, f.omega_rad_s, column.name),
             }
         }
@@ -402,25 +410,31 @@ fn fast_sweep_equals_the_reference_path_on_every_shipped_case() {
     // general one ((n+1) LU per describing-function evaluation), all columns of every row:
     // (1) at the case's own tolerance (1e-10): the same bracket and Brent steps, so the same
     //     iteration counts and G to rounding — this is what frequency_domain.csv shows;
-    // (2) with both fixed points converged to |φ| ≤ 1e-14 (G to ~1e-14 relative);
+    // (2) with both fixed points converged to |φ| ≤ 1e-14 (G to ~1e-14 relative): there the
+    //     stopping test is at the rounding level of φ, so the two paths may stop one Brent step
+    //     apart (seen on cases/bbdb_prototype.toml: 8 against 7) — counts within 1;
     // (3) with a linear turbine of G = 2e-4 m³/(s·Pa) in place of the orifice.
     let cases = common::shipped_cases();
     assert!(cases.len() >= 3, "the shipped cases are found");
     for path in cases {
         let case = owc_core::Case::from_file(&path).expect("shipped case loads");
         let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("?").to_owned();
-        for (label, case) in [
-            (format!("{name}, default tolerance"), case.clone()),
-            (format!("{name}, tolerance 1e-14"), with_tolerance(&case, 1e-14)),
-            (format!("{name}, linear turbine"), {
-                let mut c = case.clone();
-                c.device.power_take_off = linear(2e-4);
-                c
-            }),
+        for (label, case, count_slack) in [
+            (format!("{name}, default tolerance"), case.clone(), 0),
+            (format!("{name}, tolerance 1e-14"), with_tolerance(&case, 1e-14), 1),
+            (
+                format!("{name}, linear turbine"),
+                {
+                    let mut c = case.clone();
+                    c.device.power_take_off = linear(2e-4);
+                    c
+                },
+                0,
+            ),
         ] {
             let fast = sweep::frequency_domain(&case).expect("fast path solves");
             let reference = sweep::frequency_domain_reference(&case).expect("reference path solves");
-            assert_rows_match(&label, &fast, &reference, 1e-12);
+            assert_rows_match(&label, &fast, &reference, 1e-12, count_slack);
         }
     }
 }
