@@ -69,19 +69,53 @@ pub fn incident_power(
 }
 
 /// Root x > 0 of x tanh x = y (x = kh, y = ω²h/g).
+///
+/// Newton's method from Guo's explicit approximation x₀ = y (1 − exp(−y^{5/4}))^{−2/5} (Guo
+/// 2002, Coastal Engineering 45; within 0.75 % for all y), kept inside the bracket
+/// [max(y, √y), y / tanh(max(y, √y))] by bisection. One tanh per step serves the residual and
+/// the slope (sech² = 1 − tanh²): three or four steps reach 1e-15.
 fn propagating_root(y: f64) -> f64 {
     if y <= 0.0 {
         return 0.0;
     }
     // x tanh x < min(x, x²) gives x > max(y, √y); x = y / tanh x then bounds it above.
-    let lower = y.max(y.sqrt());
-    let upper = y / lower.tanh();
-    let residual = |x: f64| x * x.tanh() - y;
-    let slope = |x: f64| {
-        let c = x.cosh();
-        x.tanh() + if x > DEEP_WATER_KH { 0.0 } else { x / (c * c) }
+    let mut lower = y.max(y.sqrt());
+    let mut upper = y / lower.tanh();
+    if upper - lower <= ROOT_TOLERANCE * upper {
+        return upper;
+    }
+    // 1 − e^{−z} as −expm1(−z): no cancellation in shallow water (y → 0, x → √y).
+    let guess = y * (-(-y.powf(1.25)).exp_m1()).powf(-0.4);
+    let mut x = if guess > lower && guess < upper {
+        guess
+    } else {
+        0.5 * (lower + upper)
     };
-    safeguarded_newton(residual, slope, lower, upper, upper)
+    for _ in 0..MAXIMUM_ROOT_ITERATIONS {
+        let t = x.tanh();
+        let r = x * t - y;
+        if r == 0.0 {
+            return x;
+        }
+        // x tanh x − y rises with x: a positive residual bounds the root from above.
+        if r > 0.0 {
+            upper = x;
+        } else {
+            lower = x;
+        }
+        let slope = t + x * (1.0 - t * t);
+        let newton = x - r / slope;
+        let next = if newton > lower && newton < upper {
+            newton
+        } else {
+            0.5 * (lower + upper)
+        };
+        if (next - x).abs() <= ROOT_TOLERANCE * next.abs() || upper - lower <= ROOT_TOLERANCE * upper {
+            return next;
+        }
+        x = next;
+    }
+    x
 }
 
 /// n-th root of x sin x + y cos x = 0 on ((n − ½)π, nπ) (x = κ_n h).
