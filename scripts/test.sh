@@ -29,7 +29,8 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
 .venv/bin/python -m pip install --quiet -r python/requirements-test.txt
-# The test profile (opt-level 3) shares the engine's compiled dependencies with `cargo test`.
+# Release, not the test profile: cargo's `test` profile makes maturin pick a test executable
+# instead of the extension module ("cannot dynamically load position-independent executable").
 VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" \
-    .venv/bin/maturin develop --quiet --profile test -m crates/owc-py/Cargo.toml
+    .venv/bin/maturin develop --quiet --release -m crates/owc-py/Cargo.toml
 cd python/tests && ../../.venv/bin/python -m pytest -q .
