@@ -119,8 +119,9 @@ impl Checker<'_> {
         Ok(out)
     }
 
-    /// A non-empty list of finite, positive, strictly increasing values.
-    pub(crate) fn increasing(&self, field: &str, values: &[f64], unit: &str) -> Result<()> {
+    /// A non-empty list of finite, positive, strictly increasing values (`noun` names them in
+    /// messages: `values`, `bins`).
+    pub(crate) fn increasing(&self, field: &str, values: &[f64], unit: &str, noun: &str) -> Result<()> {
         if values.is_empty() {
             return Err(self.invalid(field, "the list is empty".into()));
         }
@@ -130,7 +131,7 @@ impl Checker<'_> {
                 return Err(self.invalid(
                     &format!("{field}[{k}]"),
                     format!(
-                        "values must be strictly increasing (no duplicates): {} {unit} follows {} {unit}",
+                        "{noun} must be strictly increasing (no duplicates): {} {unit} follows {} {unit}",
                         Number(v),
                         Number(values[k - 1])
                     ),
@@ -228,7 +229,7 @@ impl Checker<'_> {
                 )),
             };
         };
-        self.increasing(field, values, unit)?;
+        self.increasing(field, values, unit, "values")?;
         let omega: Vec<f64> = if field == "waves.periods_s" {
             values.iter().map(|&t| waves::omega_from_period(t)).collect()
         } else {

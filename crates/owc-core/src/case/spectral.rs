@@ -198,7 +198,7 @@ impl Checker<'_> {
             ("power_matrix.hm0_m", &section.hm0_m, "m"),
             ("power_matrix.te_s", &section.te_s, "s"),
         ] {
-            self.increasing(field, values, unit)?;
+            self.increasing(field, values, unit, "bins")?;
         }
         let largest = section.hm0_m[section.hm0_m.len() - 1];
         self.depth_limited(
