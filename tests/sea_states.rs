@@ -194,7 +194,7 @@ te_s = [0.9, 1.2, 1.5, 1.8]
 fn every_power_matrix_bin_equals_a_standalone_sea_state() {
     let dir = tempfile::tempdir().expect("tempdir");
     let matrix_case = Case::from_file(&wide_band_case(dir.path(), MATRIX)).expect("valid");
-    let matrix = owc_core::sea_state::sweep(&matrix_case).expect("solves").power_matrix;
+    let matrix = owc_core::sweep::sea_states(&matrix_case).expect("solves").power_matrix;
     assert_eq!(matrix.len(), 2 * 12);
     for row in &matrix {
         let te = row.target_te_s.expect("a matrix bin has Te");
@@ -204,7 +204,7 @@ fn every_power_matrix_bin_equals_a_standalone_sea_state() {
             row.model.name()
         );
         let case = Case::from_file(&wide_band_case(dir.path(), &single)).expect("valid");
-        let alone = owc_core::sea_state::sweep(&case).expect("solves").sea_states;
+        let alone = owc_core::sweep::sea_states(&case).expect("solves").sea_states;
         assert_eq!(alone.len(), 1);
         let difference = relative_difference(alone[0].response.mean_power_w, row.response.mean_power_w);
         assert!(difference <= 1e-12, "{difference:e}");
@@ -232,7 +232,7 @@ fn annual_energy_is_the_occurrence_weighted_sum_of_the_matrix() {
         &format!("{MATRIX}\n[scatter]\nfile = \"scatter.csv\"\n"),
     ))
     .expect("valid");
-    let results = owc_core::sea_state::sweep(&case).expect("solves");
+    let results = owc_core::sweep::sea_states(&case).expect("solves");
     let settings = case.spectral.as_ref().expect("spectral");
     let (_, bins) = settings.scatter.as_ref().expect("scatter");
     for model in &case.models {
@@ -273,8 +273,8 @@ fn a_csv_spectrum_equal_to_the_built_in_one_gives_the_same_answer() {
         "[sea_state]\nspectrum = \"jonswap\"\nhm0_m = 0.05\ntp_s = 1.3\ngamma = 3.3\n",
     ))
     .expect("valid");
-    let a = owc_core::sea_state::sweep(&from_file).expect("solves").sea_states;
-    let b = owc_core::sea_state::sweep(&parametric).expect("solves").sea_states;
+    let a = owc_core::sweep::sea_states(&from_file).expect("solves").sea_states;
+    let b = owc_core::sweep::sea_states(&parametric).expect("solves").sea_states;
     for (a, b) in a.iter().zip(&b) {
         // Linear interpolation of a 0.005 rad/s table: O(Δω²) ≈ 1e-5 of the peak's curvature.
         let difference = relative_difference(a.response.mean_power_w, b.response.mean_power_w);

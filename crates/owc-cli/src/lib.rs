@@ -23,6 +23,8 @@ use clap::{Parser, Subcommand};
 /// One subcommand per module.
 pub mod commands;
 mod error;
+/// Result file names and atomic writes.
+pub mod files;
 
 pub use error::CliError;
 

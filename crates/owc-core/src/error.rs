@@ -66,7 +66,7 @@ pub enum Error {
         scaled_correction: f64,
     },
     /// Memory for a buffer whose size comes from the input could not be had.
-    #[error("cannot allocate {} of memory for the {what}", crate::case::limits::Bytes(*bytes))]
+    #[error("cannot allocate {} of memory for the {what}", Bytes(*bytes))]
     Allocation {
         /// What the memory was for.
         what: String,
@@ -127,6 +127,43 @@ impl std::fmt::Display for Number {
             write!(f, "{x}")
         } else {
             write!(f, "{x:e}")
+        }
+    }
+}
+
+/// A count held as f64, printed whole below a million and with four digits above.
+#[derive(Debug, Clone, Copy)]
+pub struct Count(pub f64);
+
+impl std::fmt::Display for Count {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.0.is_finite() && self.0.abs() < 1e6 {
+            write!(f, "{:.0}", self.0)
+        } else {
+            write!(f, "{:.3e}", self.0)
+        }
+    }
+}
+
+/// A byte count printed with a decimal prefix (kB, MB, GB).
+#[derive(Debug, Clone, Copy)]
+pub struct Bytes(pub f64);
+
+impl std::fmt::Display for Bytes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let b = self.0;
+        if !b.is_finite() {
+            return write!(f, "{b} B");
+        }
+        let (value, unit) = [(1e12, "TB"), (1e9, "GB"), (1e6, "MB"), (1e3, "kB")]
+            .into_iter()
+            .find(|(scale, _)| b >= *scale)
+            .map(|(scale, unit)| (b / scale, unit))
+            .unwrap_or((b, "B"));
+        if value >= 1e4 {
+            write!(f, "{} {unit}", Number(value))
+        } else {
+            write!(f, "{value:.3} {unit}")
         }
     }
 }

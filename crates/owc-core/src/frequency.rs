@@ -1,11 +1,11 @@
 //! Frequency-domain solution of the coupled system (PHYSICS.md §5): linear turbine directly,
 //! orifice by the describing function iterated to its fixed point.
 //!
-//! Two paths give the same answer. [`solve`] works on a [`CoupledSystem`] and makes one
-//! (n+1)×(n+1) LU solve per describing-function evaluation. [`solve_fixed`] (the sweep's path)
-//! works on a stack [`FixedSystem`]: the pressure enters the motion equations only through f_p,
+//! Two paths give the same answer. [`solve`](crate::frequency::solve) works on a [`CoupledSystem`](crate::assembly::CoupledSystem) and makes one
+//! (n+1)×(n+1) LU solve per describing-function evaluation. [`solve_fixed`](crate::frequency::solve_fixed) (the sweep's path)
+//! works on a stack [`FixedSystem`](crate::assembly::FixedSystem): the pressure enters the motion equations only through f_p,
 //! so one LU of the mechanical impedance Z per frequency, with the right-hand sides X and f_p
-//! ([`SchurBasis`]), gives the response for every conductance G,
+//! ([`SchurBasis`](crate::frequency::SchurBasis)), gives the response for every conductance G,
 //!
 //! ```text
 //! Z u = X,  Z v = f_p,   p̂ = −iω a (f_p·u) / (G + iω (C_a + f_p·v)),   ξ̂ = a u + p̂ v,

@@ -27,6 +27,11 @@
 //!     results::ResponseRow::new           power, CWR, m*, c*, Z*, P*
 //!   ──► Vec<ResponseRow>, written by the front ends through results::frequency_domain_columns
 //!
+//! sweep::sea_states(case)                 (sea states, power matrix, scatter; rayon over sea states)
+//!   per model and quadrature ω: sea_state::ResponseBasis (one LU of Z for X and f_p)
+//!   per sea state: spectrum::Spectrum weights → sea_state::solve (Gaussian orifice fixed point)
+//!   ──► sea_state::SpectralResults, written through results::sea_state_columns
+//!
 //! sweep::time_domain(case, options, progress)        (parallel over (model, ω) with rayon)
 //!   for every model and ω: the same CoupledSystem, then
 //!     time_domain::simulate   Newmark-β + trapezoidal pressure, Newton per step (5×5 on the stack)

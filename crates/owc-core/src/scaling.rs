@@ -2,18 +2,18 @@
 //! a laboratory model becomes a prototype (λ > 1) or back (λ < 1) at equal ρ and g.
 //!
 //! Every quantity scales by the exponent its unit gives: a quantity of unit kg^a m^b s^c scales
-//! as λ^(3a + b + c/2) ([`Unit::froude_exponent`]), because Froude similarity at equal ρ, g
+//! as λ^(3a + b + c/2) ([`Unit::froude_exponent`](crate::scaling::Unit::froude_exponent)), because Froude similarity at equal ρ, g
 //! scales lengths by λ, times by √λ and masses by λ³. The per-DOF units of the coefficients
 //! follow from each DOF's coordinate (m for surge, heave and the piston, rad for pitch), so the
-//! exponents of A, B, C, X and f_p come out of the same rule ([`generalized_force`]).
+//! exponents of A, B, C, X and f_p come out of the same rule ([`generalized_force`](crate::scaling::generalized_force)).
 //!
 //! Atmospheric pressure, ρ, g, ρ_air and γ do not scale. Since p_atm is fixed, the chamber's
 //! air compliance C_a = V0/(γ p_atm) scales as V0: Froude similarity needs C_a ∝ (volume
 //! flux)/(pressure rate) = λ^2.5 / λ^0.5 = λ², so V0 must scale by λ² (Falcão & Henriques 2014),
-//! not by the geometric λ³ ([`AirVolumeRule`]).
+//! not by the geometric λ³ ([`AirVolumeRule`](crate::scaling::AirVolumeRule)).
 //!
 //! The case is scaled as a TOML document: every key the scaler knows has its rule
-//! ([`rule_for`]); a key it does not know is refused, so that a field added later is never
+//! ([`rule_for`](crate::scaling::rule_for)); a key it does not know is refused, so that a field added later is never
 //! copied unscaled.
 
 use std::path::{Path, PathBuf};

@@ -5,7 +5,7 @@
 //! Spectra are one-sided densities S(f) in m²/Hz; S(ω) = S(f)/2π in m²·s/rad. The parametric
 //! shapes are normalized numerically so that 4√m0 equals the target Hm0 exactly: the usual
 //! closed-form JONSWAP factor 1 − 0.287 ln γ is only an approximation of that normalization
-//! ([`Spectrum::normalization_error_of_closed_form`] reports how far it is off).
+//! ([`Spectrum::normalization_error_of_closed_form`](crate::spectrum::Spectrum::normalization_error_of_closed_form) reports how far it is off).
 
 use std::f64::consts::PI;
 

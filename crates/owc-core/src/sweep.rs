@@ -10,6 +10,7 @@ use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::frequency::{self, FixedResponse, SchurBasis};
 use crate::results::{ComparisonRow, ResponseRow, RowContext};
+use crate::sea_state::{self, AnnualEnergyRow, ResponseBasis, SeaState, SeaStateRow, SpectralResults, HOURS_PER_YEAR};
 use crate::time_domain::{self, InitialState, Sample, TimeDomainInputs, TimeDomainOptions, TimeDomainRun};
 use crate::waves;
 
@@ -267,4 +268,104 @@ pub fn compare(frequency_domain: &[ResponseRow], time_domain: &[ResponseRow]) ->
             time_domain: t.clone(),
         })
         .collect()
+}
+
+/// Solves every sea state of the case for every model (in parallel over the sea states; the
+/// order of the rows and every number are those of a serial run).
+pub fn sea_states(case: &Case) -> Result<SpectralResults> {
+    let Some(settings) = &case.spectral else {
+        return Ok(SpectralResults::default());
+    };
+    let env = &case.environment;
+    let mut results = SpectralResults::default();
+    for &model in &case.models {
+        let bases: Vec<ResponseBasis> = settings
+            .quadrature
+            .par_iter()
+            .map(|&(omega, _)| ResponseBasis::new(&system(case, model, omega)?))
+            .collect::<Result<_>>()?;
+        let solve_one = |state: &SeaState| -> Result<SeaStateRow> {
+            let weights: Vec<f64> = settings
+                .quadrature
+                .iter()
+                .map(|&(omega, width)| state.spectrum.density_rad(omega) * width)
+                .collect();
+            let response = sea_state::solve(
+                &bases,
+                &weights,
+                &case.device.power_take_off,
+                env.air_density_kg_m3,
+                case.device.chamber.free_surface_area_m2,
+                case.frequency_domain.describing_function_tolerance,
+                case.frequency_domain.maximum_describing_function_iterations,
+            )?;
+            let m0: f64 = weights.iter().sum();
+            let inverse: f64 = settings
+                .quadrature
+                .iter()
+                .zip(&weights)
+                .map(|(&(omega, _), w)| w / omega)
+                .sum();
+            let mut displacement_std = [None; 4];
+            for (k, dof) in model.dofs().iter().enumerate() {
+                displacement_std[dof.index()] = Some(response.displacement_std[k]);
+            }
+            Ok(SeaStateRow {
+                model,
+                shape_name: state.shape_name,
+                target_hm0_m: state.spectrum.target_hm0_m(),
+                achieved_hm0_m: 4.0 * m0.sqrt(),
+                target_te_s: state.target_energy_period_s,
+                achieved_te_s: 2.0 * std::f64::consts::PI * inverse / m0,
+                tp_s: state.spectrum.peak_period_s,
+                gamma: state.spectrum.peak_enhancement(),
+                band_energy_fraction: m0 / state.spectrum.moment(0),
+                power_flux_w_m: state.spectrum.power_flux_w_m(
+                    env.water_depth_m,
+                    env.water_density_kg_m3,
+                    env.gravity_m_s2,
+                ),
+                reference_width_m: case.reference_width_m,
+                response,
+                displacement_std,
+            })
+        };
+        let rows: Vec<SeaStateRow> = settings.sea_states.par_iter().map(solve_one).collect::<Result<_>>()?;
+        results.sea_states.extend(rows);
+        if let Some(matrix) = &settings.power_matrix {
+            let rows: Vec<SeaStateRow> = matrix.bins.par_iter().map(solve_one).collect::<Result<_>>()?;
+            if let Some((_, scatter)) = &settings.scatter {
+                let mut total_energy = 0.0;
+                let mut total_hours = 0.0;
+                for bin in scatter {
+                    let power = rows[bin.matrix_bin].response.mean_power_w;
+                    let energy = power * bin.hours_per_year / 1000.0;
+                    total_energy += energy;
+                    total_hours += bin.hours_per_year;
+                    results.annual_energy.push(AnnualEnergyRow {
+                        model,
+                        row: "bin",
+                        hm0_m: Some(bin.hm0_m),
+                        te_s: Some(bin.te_s),
+                        hours_per_year: bin.hours_per_year,
+                        occurrence: bin.hours_per_year / HOURS_PER_YEAR,
+                        mean_power_w: power,
+                        energy_kwh_per_year: energy,
+                    });
+                }
+                results.annual_energy.push(AnnualEnergyRow {
+                    model,
+                    row: "total",
+                    hm0_m: None,
+                    te_s: None,
+                    hours_per_year: total_hours,
+                    occurrence: total_hours / HOURS_PER_YEAR,
+                    mean_power_w: total_energy * 1000.0 / HOURS_PER_YEAR,
+                    energy_kwh_per_year: total_energy,
+                });
+            }
+            results.power_matrix.extend(rows);
+        }
+    }
+    Ok(results)
 }

@@ -130,7 +130,7 @@ impl Case {
         let has_matrix = settings.power_matrix.is_some();
         let has_scatter = settings.scatter.is_some();
         let results = py
-            .detach(|| owc_core::sea_state::sweep(&self.inner))
+            .detach(|| owc_core::sweep::sea_states(&self.inner))
             .map_err(errors::to_py)?;
         let out = PyDict::new(py);
         let sea_state_columns = owc_core::sea_state_columns();

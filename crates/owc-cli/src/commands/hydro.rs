@@ -24,7 +24,7 @@ pub fn run(args: &HydroArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         .output
         .clone()
         .unwrap_or_else(|| crate::default_output_directory(&args.case).join("hydro.csv"));
-    crate::commands::run::write_text_atomically(&path, &owc_core::hydro::table::format_table(&database))?;
+    crate::files::write_text_atomically(&path, &owc_core::hydro::table::format_table(&database))?;
     writeln!(
         stdout,
         "{}: wrote {} ({} frequencies, DOFs {})",

@@ -20,7 +20,7 @@ pub mod table;
 use chart::{HeatMap, LineFigure, Panel, Series, Stroke};
 use table::{Model, Table};
 
-use super::run::{
+use crate::files::{
     ANNUAL_ENERGY_FILE, COMPARISON_FILE, FREQUENCY_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE, TIME_DOMAIN_FILE,
 };
 
@@ -59,7 +59,7 @@ pub fn plot(run_dir: &Path, output: &Path, stdout: &mut dyn Write) -> Result<(),
         reason: format!("cannot create it: {e}"),
     })?;
     for (path, svg) in &rendered {
-        super::run::write_text_atomically(path, svg)?;
+        crate::files::write_text_atomically(path, svg)?;
         writeln!(stdout, "wrote {}", path.display())?;
     }
     for (name, reason) in &plan.skipped {

@@ -5,7 +5,7 @@
 use std::fmt;
 use std::mem::size_of;
 
-use crate::error::Number;
+pub use crate::error::{Bytes, Count};
 use crate::results::ResponseRow;
 use crate::time_domain::Sample;
 
@@ -94,43 +94,6 @@ impl fmt::Display for WorkEstimate {
             )?;
         }
         write!(f, "; peak memory ≈ {}", Bytes(self.peak_memory_bytes()))
-    }
-}
-
-/// A count held as f64, printed whole below a million and with four digits above.
-#[derive(Debug, Clone, Copy)]
-pub struct Count(pub f64);
-
-impl fmt::Display for Count {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.0.is_finite() && self.0.abs() < 1e6 {
-            write!(f, "{:.0}", self.0)
-        } else {
-            write!(f, "{:.3e}", self.0)
-        }
-    }
-}
-
-/// A byte count printed with a decimal prefix (kB, MB, GB).
-#[derive(Debug, Clone, Copy)]
-pub struct Bytes(pub f64);
-
-impl fmt::Display for Bytes {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let b = self.0;
-        if !b.is_finite() {
-            return write!(f, "{b} B");
-        }
-        let (value, unit) = [(1e12, "TB"), (1e9, "GB"), (1e6, "MB"), (1e3, "kB")]
-            .into_iter()
-            .find(|(scale, _)| b >= *scale)
-            .map(|(scale, unit)| (b / scale, unit))
-            .unwrap_or((b, "B"));
-        if value >= 1e4 {
-            write!(f, "{} {unit}", Number(value))
-        } else {
-            write!(f, "{value:.3} {unit}")
-        }
     }
 }
 
