@@ -184,6 +184,17 @@ use common::{wide_band_case, write_file};
 use owc_core::sea_state::HOURS_PER_YEAR;
 use owc_core::Case;
 
+/// `owc run CASE --output OUT --quiet`, in-process.
+fn run_case(case: &std::path::Path, out: &std::path::Path) -> common::Outcome {
+    common::owc(&[
+        "run",
+        case.to_str().expect("utf-8"),
+        "--output",
+        out.to_str().expect("utf-8"),
+        "--quiet",
+    ])
+}
+
 const MATRIX: &str = r#"
 [power_matrix]
 hm0_m = [0.02, 0.04, 0.06]
@@ -296,23 +307,9 @@ fn owc_run_writes_the_spectral_files_and_the_aep() {
         &format!("[sea_state]\nspectrum = \"pierson_moskowitz\"\nhm0_m = 0.03\ntp_s = 1.4\n{MATRIX}\n[scatter]\nfile = \"scatter.csv\"\n"),
     );
     let out = dir.path().join("out");
-    let mut stdout = Vec::new();
-    let mut stderr = Vec::new();
-    let code = owc_cli::main_with_args(
-        [
-            "owc",
-            "run",
-            case.to_str().expect("utf-8"),
-            "--output",
-            out.to_str().expect("utf-8"),
-            "--quiet",
-        ],
-        &mut stdout,
-        &mut stderr,
-    );
-    let stdout = String::from_utf8_lossy(&stdout);
-    assert_eq!(code, 0, "{}", String::from_utf8_lossy(&stderr));
-    assert!(stdout.contains("AEP = "), "{stdout}");
+    let result = run_case(&case, &out);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    assert!(result.stdout.contains("AEP = "), "{}", result.stdout);
     for (file, rows) in [
         ("sea_states.csv", 2),
         ("power_matrix.csv", 24),
@@ -512,21 +509,7 @@ fn bad_spectral_input_stops_with_exit_2_naming_the_file_and_field() {
         }
         let case = wide_band_case(dir.path(), extra);
         let out = dir.path().join("out");
-        let mut stdout = Vec::new();
-        let mut stderr = Vec::new();
-        let code = owc_cli::main_with_args(
-            [
-                "owc",
-                "run",
-                case.to_str().expect("utf-8"),
-                "--output",
-                out.to_str().expect("utf-8"),
-                "--quiet",
-            ],
-            &mut stdout,
-            &mut stderr,
-        );
-        let stderr = String::from_utf8_lossy(&stderr);
+        let common::Outcome { code, stderr, .. } = run_case(&case, &out);
         if code != 2
             || !stderr.contains(names)
             || out.exists()

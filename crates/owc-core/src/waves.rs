@@ -79,66 +79,40 @@ fn propagating_root(y: f64) -> f64 {
         return 0.0;
     }
     // x tanh x < min(x, x²) gives x > max(y, √y); x = y / tanh x then bounds it above.
-    let mut lower = y.max(y.sqrt());
-    let mut upper = y / lower.tanh();
+    let lower = y.max(y.sqrt());
+    let upper = y / lower.tanh();
     if upper - lower <= ROOT_TOLERANCE * upper {
         return upper;
     }
     // 1 − e^{−z} as −expm1(−z): no cancellation in shallow water (y → 0, x → √y).
     let guess = y * (-(-y.powf(1.25)).exp_m1()).powf(-0.4);
-    let mut x = if guess > lower && guess < upper {
+    let start = if guess > lower && guess < upper {
         guess
     } else {
         0.5 * (lower + upper)
     };
-    for _ in 0..MAXIMUM_ROOT_ITERATIONS {
+    let step = |x: f64| {
         let t = x.tanh();
-        let r = x * t - y;
-        if r == 0.0 {
-            return x;
-        }
-        // x tanh x − y rises with x: a positive residual bounds the root from above.
-        if r > 0.0 {
-            upper = x;
-        } else {
-            lower = x;
-        }
-        let slope = t + x * (1.0 - t * t);
-        let newton = x - r / slope;
-        let next = if newton > lower && newton < upper {
-            newton
-        } else {
-            0.5 * (lower + upper)
-        };
-        if (next - x).abs() <= ROOT_TOLERANCE * next.abs() || upper - lower <= ROOT_TOLERANCE * upper {
-            return next;
-        }
-        x = next;
-    }
-    x
+        (x * t - y, t + x * (1.0 - t * t))
+    };
+    safeguarded_newton(step, lower, upper, start)
 }
 
 /// n-th root of x sin x + y cos x = 0 on ((n − ½)π, nπ) (x = κ_n h).
 fn evanescent_root(y: f64, n: usize) -> f64 {
     let lower = (n as f64 - 0.5) * PI;
     let upper = n as f64 * PI;
-    let residual = |x: f64| x * x.sin() + y * x.cos();
-    let slope = |x: f64| (1.0 - y) * x.sin() + x * x.cos();
-    safeguarded_newton(residual, slope, lower, upper, 0.5 * (lower + upper))
+    let step = |x: f64| (x * x.sin() + y * x.cos(), (1.0 - y) * x.sin() + x * x.cos());
+    safeguarded_newton(step, lower, upper, 0.5 * (lower + upper))
 }
 
-/// Newton's method kept inside a sign-changing bracket [lower, upper] by bisection.
-fn safeguarded_newton(
-    residual: impl Fn(f64) -> f64,
-    slope: impl Fn(f64) -> f64,
-    mut lower: f64,
-    mut upper: f64,
-    start: f64,
-) -> f64 {
-    let lower_sign = residual(lower).signum();
+/// Newton's method kept inside a sign-changing bracket [lower, upper] by bisection; `step(x)`
+/// gives the residual and its slope together (so that they can share a tanh or a sin/cos).
+fn safeguarded_newton(step: impl Fn(f64) -> (f64, f64), mut lower: f64, mut upper: f64, start: f64) -> f64 {
+    let lower_sign = step(lower).0.signum();
     let mut x = start;
     for _ in 0..MAXIMUM_ROOT_ITERATIONS {
-        let r = residual(x);
+        let (r, slope) = step(x);
         if r == 0.0 {
             return x;
         }
@@ -147,7 +121,7 @@ fn safeguarded_newton(
         } else {
             upper = x;
         }
-        let newton = x - r / slope(x);
+        let newton = x - r / slope;
         let next = if newton > lower && newton < upper {
             newton
         } else {

@@ -394,7 +394,6 @@ pub(crate) fn read_spectrum(path: &Path, check: &Checker<'_>) -> Result<Tabulate
     if table.density_m2_hz.iter().all(|&s| s == 0.0) {
         return Err(Error::invalid(path, "rows", "every density is 0: no sea".to_string()));
     }
-    let _ = check;
     Ok(table)
 }
 
