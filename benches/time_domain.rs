@@ -1,6 +1,9 @@
 //! Time-domain speed: one regular-wave run of the MDOF with orifice (isentropic and linearized
 //! chamber), by the reduced step (`time_domain::simulate`) and by the previous 5×5 Newton
-//! (`time_domain::reference::simulate`); and the whole default sweep in parallel.
+//! (`time_domain::reference::simulate`); the whole default sweep in parallel; and a full-scale
+//! 3-hour irregular sea state (JONSWAP Hm0 = 3 m, Tp = 10 s, Δt = Tp/100: 111 000 steps with
+//! a 300 s transient) on the frequency-independent plant of tests/common/irregular_sea.rs,
+//! including the excitation's synthesis, and that synthesis alone.
 //! Throughput = Newton-converged time steps. The machine is shared with other builds, so each
 //! run is also timed in the thread's own CPU time (`…_cpu_time`, /proc/thread-self/schedstat).
 //! Figures: docs/PERFORMANCE.md.
@@ -10,8 +13,17 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use owc_core::spectrum::Spectrum;
+use owc_core::time_domain::excitation::Excitation;
+use owc_core::time_domain::irregular::{
+    discretize, integrate_irregular, DiscretizationSettings, IrregularOptions, IrregularWave,
+};
+use owc_core::time_domain::plant::{NoMemory, Plant};
 use owc_core::time_domain::{self, ChamberLaw, InitialState, TimeDomainOptions, TimeStep};
 use owc_core::{sweep, Case, Model};
+
+#[path = "../tests/common/irregular_sea.rs"]
+mod irregular_sea;
 
 fn default_case() -> Case {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/lab_buoy.toml");
@@ -86,5 +98,96 @@ fn benchmarks(c: &mut Criterion) {
     sweep_group.finish();
 }
 
-criterion_group!(benches, benchmarks);
+/// The 3-hour sea state: (name, components, randomized frequencies, PTO, chamber law).
+fn irregular_benchmarks(c: &mut Criterion) {
+    let cpu_clock = thread_cpu_time().is_some();
+    let spectrum = Spectrum::jonswap(3.0, 10.0, 3.3);
+    let dt = 0.1;
+    let options = |chamber_law| IrregularOptions {
+        time_step_s: dt,
+        duration_s: 3.0 * 3600.0 + 300.0,
+        transient_s: 300.0,
+        chamber_law,
+        newton_tolerance: 1e-6,
+        maximum_newton_iterations: 30,
+        water_column_drag_coefficient: 0.0,
+    };
+    let steps = ((3.0 * 3600.0 + 300.0) / dt) as u64;
+    let plant = Plant::constant_coefficients(&irregular_sea::system(1.0));
+    let mut group = c.benchmark_group("time_domain_irregular");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(steps));
+    // 4000 bin-centred components: a repeat period of 11 230 s, just over the 3-hour record
+    // (the fewest that may be used without randomized frequencies); 500 randomized ones.
+    for (name, count, randomize, pto, law) in [
+        (
+            "3h_4000_components_turbine_linearized",
+            4000,
+            false,
+            irregular_sea::turbine(),
+            ChamberLaw::Linearized,
+        ),
+        (
+            "3h_4000_components_orifice_isentropic",
+            4000,
+            false,
+            irregular_sea::orifice(),
+            ChamberLaw::Isentropic,
+        ),
+        (
+            "3h_500_randomized_components_orifice_isentropic",
+            500,
+            true,
+            irregular_sea::orifice(),
+            ChamberLaw::Isentropic,
+        ),
+    ] {
+        let settings = DiscretizationSettings {
+            seed: 1,
+            component_count: count,
+            randomize_frequencies: randomize,
+            ..DiscretizationSettings::default()
+        };
+        let components = discretize(&spectrum, (0.2, 4.0), &settings).expect("discretizes");
+        let x = vec![irregular_sea::excitation_per_amplitude(); count];
+        let inputs = irregular_sea::inputs(pto);
+        let options = options(law);
+        let run = || {
+            let wave = IrregularWave::new(&components, &x, 100.0);
+            integrate_irregular(
+                &plant,
+                &mut NoMemory,
+                &wave,
+                &inputs,
+                &options,
+                &InitialState::default(),
+                false,
+            )
+            .expect("converges")
+        };
+        group.bench_function(name, |b| b.iter(run));
+        if cpu_clock {
+            group.bench_function(format!("{name}/cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, run))
+            });
+        }
+        if law == ChamberLaw::Linearized {
+            let wave = IrregularWave::new(&components, &x, 100.0);
+            let synthesis = || {
+                let mut sampler = wave.sampler_with_elevation(dt);
+                let mut sum = 0.0;
+                for _ in 0..steps {
+                    sum += sampler().1;
+                }
+                sum
+            };
+            group.bench_function(format!("{name}/synthesis_only_cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, synthesis))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, benchmarks, irregular_benchmarks);
 criterion_main!(benches);

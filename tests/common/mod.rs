@@ -200,3 +200,5 @@ pub fn owc(args: &[&str]) -> Outcome {
         stderr: String::from_utf8_lossy(&stderr).into_owned(),
     }
 }
+/// The full-scale plant with frequency-independent coefficients of the irregular-sea tests.
+pub mod irregular_sea;

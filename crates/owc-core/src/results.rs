@@ -585,12 +585,20 @@ macro_rules! series_dof {
 
 /// Columns of the time-series files.
 pub fn time_series_columns() -> Vec<Column<Sample>> {
-    let mut columns: Vec<Column<Sample>> = vec![Column {
-        name: "time_s",
-        unit: "s",
-        description: "time t",
-        value: |s| Cell::Number(s.time_s),
-    }];
+    let mut columns: Vec<Column<Sample>> = vec![
+        Column {
+            name: "time_s",
+            unit: "s",
+            description: "time t",
+            value: |s| Cell::Number(s.time_s),
+        },
+        Column {
+            name: "wave_elevation_m",
+            unit: "m",
+            description: "incident wave elevation η(t) at x = 0 (with the excitation's ramp)",
+            value: |s| Cell::Number(s.elevation_m),
+        },
+    ];
     columns.extend(series_dof!(0, "surge", "m"));
     columns.extend(series_dof!(1, "heave", "m"));
     columns.extend(series_dof!(2, "pitch", "rad"));

@@ -1,6 +1,6 @@
 //! Sources of wave excitation: the force F_exc(t) on the canonical DOFs and the incident
-//! elevation η(t) at the reference point. Regular waves today; an irregular sea is a sum of
-//! such components (PHYSICS §11) behind the same trait.
+//! elevation η(t) at the reference point. Regular waves here; an irregular sea, a sum of such
+//! components (PHYSICS §11), behind the same trait in [`super::irregular`].
 
 use std::f64::consts::PI;
 
@@ -15,15 +15,39 @@ pub trait Excitation {
     fn force(&self, time_s: f64) -> Vector4<f64>;
     /// Incident wave elevation η(t) at the reference point x = 0, m.
     fn elevation_m(&self, time_s: f64) -> f64;
-    /// F_exc at t_n = n Δt for n = 1, 2, … on successive calls: what the integrator uses (a
+    /// The scales of the source for the Newton convergence test: a typical frequency (rad/s)
+    /// and amplitude (m) — ω and a of a regular wave, the energy-weighted mean frequency and the
+    /// significant amplitude Hm0/2 of an irregular sea.
+    fn scales(&self) -> ExcitationScales;
+    /// The longest record (s) that holds no repeat of the source: 2π/Δω for equally spaced
+    /// components (beyond it the components realign), ∞ when no such limit applies.
+    fn repeat_period_s(&self) -> f64 {
+        f64::INFINITY
+    }
+    /// (F_exc, η) at t_n = n Δt for n = 1, 2, … on successive calls: what the integrators use (a
     /// source may step its phases instead of evaluating them, see [`PhaseRotor`]).
-    fn sampler(&self, dt: f64) -> impl FnMut() -> Vector4<f64> + '_ {
+    fn sampler_with_elevation(&self, dt: f64) -> impl FnMut() -> (Vector4<f64>, f64) + '_ {
         let mut n = 0usize;
         move || {
             n += 1;
-            self.force(n as f64 * dt)
+            let time_s = n as f64 * dt;
+            (self.force(time_s), self.elevation_m(time_s))
         }
     }
+    /// F_exc alone at t_n = n Δt for n = 1, 2, … on successive calls.
+    fn sampler(&self, dt: f64) -> impl FnMut() -> Vector4<f64> + '_ {
+        let mut sampler = self.sampler_with_elevation(dt);
+        move || sampler().0
+    }
+}
+
+/// The scales of an excitation (see [`Excitation::scales`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExcitationScales {
+    /// A typical frequency, rad/s.
+    pub omega_rad_s: f64,
+    /// A typical amplitude, m.
+    pub amplitude_m: f64,
 }
 
 /// Steps evaluated anew every this many steps by [`PhaseRotor`].
@@ -67,6 +91,17 @@ impl PhaseRotor {
     }
 }
 
+/// The smooth ramp r(t) = ½(1 − cos(πt/T_r)) for t < T_r, then 1 (T_r = `ramp_s`, s; 0: no
+/// ramp), dimensionless: zero value and slope at t = 0, unit value and zero slope at T_r.
+#[inline]
+pub fn ramp(time_s: f64, ramp_s: f64) -> f64 {
+    if time_s >= ramp_s || ramp_s <= 0.0 {
+        1.0
+    } else {
+        0.5 * (1.0 - (PI * time_s / ramp_s).cos())
+    }
+}
+
 /// A regular wave ramped in smoothly (PHYSICS §6):
 /// F_exc(t) = r(t) Re{a X e^{iωt}}, η(t) = r(t) a cos ωt, r(t) = ½(1 − cos(πt/T_r)) for t < T_r.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,11 +133,7 @@ impl RegularWave {
 
     /// The ramp r(t), dimensionless.
     pub fn ramp(&self, time_s: f64) -> f64 {
-        if time_s >= self.ramp_s || self.ramp_s <= 0.0 {
-            1.0
-        } else {
-            0.5 * (1.0 - (PI * time_s / self.ramp_s).cos())
-        }
+        ramp(time_s, self.ramp_s)
     }
 }
 
@@ -121,11 +152,21 @@ impl Excitation for RegularWave {
         self.force_at_phase(time_s, Complex64::new(0.0, self.omega_rad_s * time_s).exp())
     }
 
-    fn sampler(&self, dt: f64) -> impl FnMut() -> Vector4<f64> + '_ {
+    fn scales(&self) -> ExcitationScales {
+        ExcitationScales {
+            omega_rad_s: self.omega_rad_s,
+            amplitude_m: self.amplitude_m,
+        }
+    }
+
+    fn sampler_with_elevation(&self, dt: f64) -> impl FnMut() -> (Vector4<f64>, f64) + '_ {
         let mut rotor = PhaseRotor::new(self.omega_rad_s, dt);
         move || {
             let (time_s, phase) = rotor.advance();
-            self.force_at_phase(time_s, phase)
+            (
+                self.force_at_phase(time_s, phase),
+                self.ramp(time_s) * self.amplitude_m * phase.re,
+            )
         }
     }
 

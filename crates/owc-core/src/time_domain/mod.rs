@@ -3,7 +3,9 @@
 //!
 //! The stages of a run, each in its own module:
 //! - [`excitation`]: the wave source, F_exc(t) and η(t) ([`excitation::Excitation`]; regular
-//!   waves today);
+//!   waves);
+//! - [`irregular`]: irregular seas — a spectrum cut into components, their sum as an
+//!   excitation, and irregular runs with their statistics and energy balance;
 //! - [`plant`]: the linear mechanics (M + A, B, C, f_p), the water-column drag, and the
 //!   [`plant::Memory`] hook through which radiation memory states join the step;
 //! - [`chamber`]: the PTO law and the chamber's pressure law;
@@ -16,6 +18,7 @@
 
 pub mod chamber;
 pub mod excitation;
+pub mod irregular;
 pub mod plant;
 pub mod recorder;
 pub mod reference;
@@ -29,10 +32,10 @@ use num_complex::Complex64;
 use crate::assembly::CoupledSystem;
 use crate::device::PowerTakeOff;
 use crate::error::{Error, Result};
-use excitation::{Excitation, RegularWave};
+use excitation::{Excitation, ExcitationScales, RegularWave};
 use plant::{Memory, NoMemory, Plant, WaterColumnDrag};
 use recorder::{Recorder, StepPowers, Windows};
-use step::{CorrectionScales, NewmarkStep, NewtonSettings};
+use step::{CorrectionScales, NewmarkStep, NewtonSettings, State};
 
 /// Newmark's β (average acceleration).
 pub const NEWMARK_BETA: f64 = 0.25;
@@ -133,6 +136,8 @@ pub struct InitialState {
 pub struct Sample {
     /// Time, s.
     pub time_s: f64,
+    /// Incident wave elevation η(t) at the reference point x = 0 (with the ramp), m.
+    pub elevation_m: f64,
     /// Displacements (canonical order), m or rad.
     pub displacement: [f64; 4],
     /// Velocities, m/s or rad/s.
@@ -245,54 +250,27 @@ pub fn integrate<E: Excitation, M: Memory>(
     let period = 2.0 * PI / omega;
     let dt = time_step_s(options.time_step, period);
     let windows = Windows::new(period, dt, options.periods, options.averaging_periods);
-    let pneumatic = chamber::Pneumatic::new(inputs.power_take_off, inputs.air_density_kg_m3);
-    let chamber = chamber::Chamber::new(
-        options.chamber_law,
-        plant.compliance_m3_pa,
-        inputs.air_volume_m3,
-        inputs.adiabatic_index,
-        inputs.atmospheric_pressure_pa,
-    );
-    let drag = WaterColumnDrag {
-        coefficient_kg_m: 0.5
-            * inputs.water_density_kg_m3
-            * options.water_column_drag_coefficient
-            * inputs.free_surface_area_m2,
-        free_surface_area_m2: inputs.free_surface_area_m2,
+    let settings = RunSettings {
+        chamber_law: options.chamber_law,
+        newton_tolerance: options.newton_tolerance,
+        maximum_newton_iterations: options.maximum_newton_iterations,
+        water_column_drag_coefficient: options.water_column_drag_coefficient,
     };
-    // Scales of the scaled corrections: ω² a (acceleration), ρ g a (pressure), ω a S_w (flux).
-    let initial_amplitude = initial.displacement.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
-    let amplitude_scale = inputs.wave_amplitude_m.max(initial_amplitude).max(1e-12);
-    let scales = CorrectionScales {
-        acceleration: omega * omega * amplitude_scale,
-        pneumatic: match pneumatic {
-            chamber::Pneumatic::Linear { .. } => inputs.water_density_kg_m3 * inputs.gravity_m_s2 * amplitude_scale,
-            chamber::Pneumatic::Orifice { .. } => omega * amplitude_scale * inputs.free_surface_area_m2,
-        },
+    let scales = ExcitationScales {
+        omega_rad_s: omega,
+        amplitude_m: inputs.wave_amplitude_m,
     };
-    let newton = NewtonSettings {
-        tolerance: options.newton_tolerance,
-        maximum_iterations: options.maximum_newton_iterations,
-        scales,
-    };
-    let singular = || Error::SingularSystem { omega_rad_s: omega };
-    let step = NewmarkStep::new(plant, memory, drag, pneumatic, chamber, dt, newton).ok_or_else(singular)?;
-
-    let displacement = Vector4::from(initial.displacement);
-    let velocity = Vector4::from(initial.velocity);
-    let mut state = step.state(displacement, velocity, Vector4::zeros(), initial.pressure_pa);
-    state.acceleration =
-        NewmarkStep::initial_acceleration(plant, memory, &drag, &excitation.force(0.0), &state).ok_or_else(singular)?;
+    let (step, drag, mut state) = start_run(plant, memory, excitation, inputs, &settings, scales, dt, initial)?;
 
     let mut recorder = Recorder::new(omega, windows, record)?;
-    recorder.keep(0.0, &state);
-    let mut excitation_at_next_step = excitation.sampler(dt);
+    recorder.keep(0.0, excitation.elevation_m(0.0), &state);
+    let mut excitation_at_next_step = excitation.sampler_with_elevation(dt);
     for n in 1..=windows.total_steps {
         let t = n as f64 * dt;
-        let force = excitation_at_next_step();
+        let (force, elevation) = excitation_at_next_step();
         let iterations = step.advance(&mut state, memory, &force, t)?;
         recorder.count(iterations);
-        recorder.keep(t, &state);
+        recorder.keep(t, elevation, &state);
         recorder.observe(n, t, &state, || {
             let v = &state.velocity;
             let mut radiation_w = v.dot(&(plant.damping * v));
@@ -307,4 +285,67 @@ pub fn integrate<E: Excitation, M: Memory>(
         });
     }
     Ok(recorder.finish(dt))
+}
+
+/// The options of a run that its step needs, whatever its statistics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RunSettings {
+    pub chamber_law: ChamberLaw,
+    pub newton_tolerance: f64,
+    pub maximum_newton_iterations: usize,
+    pub water_column_drag_coefficient: f64,
+}
+
+/// The factored step of a run, its drag, and the initial state with its acceleration from the
+/// equations of motion at t = 0. `scales` (the excitation's frequency and amplitude) set the
+/// Newton corrections' scales: ω² a (acceleration), ρ g a (pressure), ω a S_w (flux).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn start_run<E: Excitation, M: Memory>(
+    plant: &Plant,
+    memory: &mut M,
+    excitation: &E,
+    inputs: &TimeDomainInputs,
+    settings: &RunSettings,
+    scales: ExcitationScales,
+    dt: f64,
+    initial: &InitialState,
+) -> Result<(NewmarkStep, WaterColumnDrag, State)> {
+    let omega = scales.omega_rad_s;
+    let pneumatic = chamber::Pneumatic::new(inputs.power_take_off, inputs.air_density_kg_m3);
+    let chamber = chamber::Chamber::new(
+        settings.chamber_law,
+        plant.compliance_m3_pa,
+        inputs.air_volume_m3,
+        inputs.adiabatic_index,
+        inputs.atmospheric_pressure_pa,
+    );
+    let drag = WaterColumnDrag {
+        coefficient_kg_m: 0.5
+            * inputs.water_density_kg_m3
+            * settings.water_column_drag_coefficient
+            * inputs.free_surface_area_m2,
+        free_surface_area_m2: inputs.free_surface_area_m2,
+    };
+    let initial_amplitude = initial.displacement.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+    let amplitude_scale = scales.amplitude_m.max(initial_amplitude).max(1e-12);
+    let correction_scales = CorrectionScales {
+        acceleration: omega * omega * amplitude_scale,
+        pneumatic: match pneumatic {
+            chamber::Pneumatic::Linear { .. } => inputs.water_density_kg_m3 * inputs.gravity_m_s2 * amplitude_scale,
+            chamber::Pneumatic::Orifice { .. } => omega * amplitude_scale * inputs.free_surface_area_m2,
+        },
+    };
+    let newton = NewtonSettings {
+        tolerance: settings.newton_tolerance,
+        maximum_iterations: settings.maximum_newton_iterations,
+        scales: correction_scales,
+    };
+    let singular = || Error::SingularSystem { omega_rad_s: omega };
+    let step = NewmarkStep::new(plant, memory, drag, pneumatic, chamber, dt, newton).ok_or_else(singular)?;
+    let displacement = Vector4::from(initial.displacement);
+    let velocity = Vector4::from(initial.velocity);
+    let mut state = step.state(displacement, velocity, Vector4::zeros(), initial.pressure_pa);
+    state.acceleration =
+        NewmarkStep::initial_acceleration(plant, memory, &drag, &excitation.force(0.0), &state).ok_or_else(singular)?;
+    Ok((step, drag, state))
 }

@@ -49,62 +49,43 @@ pub struct StepPowers {
     pub drag_w: f64,
 }
 
-/// Accumulates a run's statistics step by step.
+/// What every run keeps whatever its statistics: each step's sample (when asked) and the Newton
+/// counts. Shared by this recorder and the irregular one (`irregular::statistics`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Recorder {
-    omega_rad_s: f64,
-    windows: Windows,
-    harmonic_displacement: Vector4<Complex64>,
-    harmonic_pressure: Complex64,
-    harmonic_flux: Complex64,
-    energy: EnergyBalance,
-    previous_power: f64,
-    peak_pressure: f64,
+pub struct Trace {
     newton: NewtonStatistics,
     samples: Option<Vec<Sample>>,
 }
 
-impl Recorder {
-    /// A recorder of a wave of frequency ω (rad/s); `record` keeps every step's sample (memory
+impl Trace {
+    /// A trace of a run of `total_steps` steps; `record` keeps every step's sample (memory
     /// reserved up front: a failure is an error, not an abort).
-    pub fn new(omega_rad_s: f64, windows: Windows, record: bool) -> Result<Recorder> {
+    pub fn new(total_steps: usize, record: bool) -> Result<Trace> {
         let samples = if record {
             let mut list = Vec::new();
-            list.try_reserve_exact(windows.total_steps.saturating_add(1))
+            list.try_reserve_exact(total_steps.saturating_add(1))
                 .map_err(|_| Error::Allocation {
                     what: "time-series samples".into(),
-                    bytes: (windows.total_steps as f64 + 1.0) * std::mem::size_of::<Sample>() as f64,
+                    bytes: (total_steps as f64 + 1.0) * std::mem::size_of::<Sample>() as f64,
                 })?;
             Some(list)
         } else {
             None
         };
-        Ok(Recorder {
-            omega_rad_s,
-            windows,
-            harmonic_displacement: Vector4::zeros(),
-            harmonic_pressure: Complex64::new(0.0, 0.0),
-            harmonic_flux: Complex64::new(0.0, 0.0),
-            energy: EnergyBalance::default(),
-            previous_power: 0.0,
-            peak_pressure: 0.0,
+        Ok(Trace {
             newton: NewtonStatistics::default(),
             samples,
         })
     }
 
-    /// Whether the step's powers are needed (the averaging window).
+    /// Keeps the sample of a state at time t (s) with the incident elevation η(t) (m) when
+    /// recording.
     #[inline]
-    pub fn in_window(&self, step: usize) -> bool {
-        step > self.windows.window_start
-    }
-
-    /// Keeps the sample of a state at time t (s) when recording.
-    #[inline]
-    pub fn keep(&mut self, time_s: f64, state: &State) {
+    pub fn keep(&mut self, time_s: f64, elevation_m: f64, state: &State) {
         if let Some(list) = self.samples.as_mut() {
             list.push(Sample {
                 time_s,
+                elevation_m,
                 displacement: state.displacement.into(),
                 velocity: state.velocity.into(),
                 pressure_pa: state.pressure_pa,
@@ -120,6 +101,60 @@ impl Recorder {
         self.newton.steps += 1;
         self.newton.iterations += iterations;
         self.newton.maximum_iterations_per_step = self.newton.maximum_iterations_per_step.max(iterations);
+    }
+
+    /// The Newton statistics and the samples.
+    pub fn finish(self) -> (NewtonStatistics, Option<Vec<Sample>>) {
+        (self.newton, self.samples)
+    }
+}
+
+/// Accumulates a run's statistics step by step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recorder {
+    omega_rad_s: f64,
+    windows: Windows,
+    harmonic_displacement: Vector4<Complex64>,
+    harmonic_pressure: Complex64,
+    harmonic_flux: Complex64,
+    energy: EnergyBalance,
+    previous_power: f64,
+    peak_pressure: f64,
+    trace: Trace,
+}
+
+impl Recorder {
+    /// A recorder of a wave of frequency ω (rad/s); `record` keeps every step's sample.
+    pub fn new(omega_rad_s: f64, windows: Windows, record: bool) -> Result<Recorder> {
+        Ok(Recorder {
+            omega_rad_s,
+            windows,
+            harmonic_displacement: Vector4::zeros(),
+            harmonic_pressure: Complex64::new(0.0, 0.0),
+            harmonic_flux: Complex64::new(0.0, 0.0),
+            energy: EnergyBalance::default(),
+            previous_power: 0.0,
+            peak_pressure: 0.0,
+            trace: Trace::new(windows.total_steps, record)?,
+        })
+    }
+
+    /// Whether the step's powers are needed (the averaging window).
+    #[inline]
+    pub fn in_window(&self, step: usize) -> bool {
+        step > self.windows.window_start
+    }
+
+    /// Keeps the sample of a state at time t (s) with η(t) (m) when recording.
+    #[inline]
+    pub fn keep(&mut self, time_s: f64, elevation_m: f64, state: &State) {
+        self.trace.keep(time_s, elevation_m, state);
+    }
+
+    /// Counts one step's Newton iterations.
+    #[inline]
+    pub fn count(&mut self, iterations: usize) {
+        self.trace.count(iterations);
     }
 
     /// Adds step `step` at time t (s) to the whole-period sums: samples n = start + 1 ..=
@@ -157,6 +192,7 @@ impl Recorder {
         energy.drag_w /= n;
         let previous_steps = (w.window_start - w.previous_start).max(1) as f64;
         let x = self.harmonic_displacement;
+        let (newton, samples) = self.trace.finish();
         TimeDomainRun {
             omega_rad_s: self.omega_rad_s,
             time_step_s,
@@ -167,8 +203,8 @@ impl Recorder {
             previous_mean_power_w: self.previous_power / previous_steps,
             peak_pressure_pa: self.peak_pressure,
             energy,
-            newton: self.newton,
-            samples: self.samples,
+            newton,
+            samples,
         }
     }
 }
@@ -215,7 +251,7 @@ mod tests {
                 pressure_rate_pa_s: 0.0,
                 previous_unknowns: [p; 2],
             };
-            recorder.keep(t, &state);
+            recorder.keep(t, 0.0, &state);
             recorder.count(2);
             recorder.observe(step, t, &state, || StepPowers {
                 excitation_w: 1.0,

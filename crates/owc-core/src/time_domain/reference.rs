@@ -185,14 +185,16 @@ pub fn simulate(
         let jacobian = stroke_direction * stroke_direction.transpose() * (2.0 * drag * u.abs());
         (force, jacobian, drag * u.abs() * u * u)
     };
-    let excitation = |t: f64| -> Vector4<f64> {
-        let ramp = if t >= ramp_time || ramp_time <= 0.0 {
+    let ramp = |t: f64| -> f64 {
+        if t >= ramp_time || ramp_time <= 0.0 {
             1.0
         } else {
             0.5 * (1.0 - (PI * t / ramp_time).cos())
-        };
+        }
+    };
+    let excitation = |t: f64| -> Vector4<f64> {
         let phase = Complex64::new(0.0, omega * t).exp();
-        plant.excitation.map(|x| (x * phase).re * a_wave * ramp)
+        plant.excitation.map(|x| (x * phase).re * a_wave * ramp(t))
     };
     let isentropic = chamber.compressible && chamber.law == ChamberLaw::Isentropic;
     let fp = plant.pressure_force;
@@ -237,6 +239,7 @@ pub fn simulate(
         if let Some(list) = samples.as_mut() {
             list.push(Sample {
                 time_s: t,
+                elevation_m: ramp(t) * a_wave * (omega * t).cos(),
                 displacement: (*x).into(),
                 velocity: (*v).into(),
                 pressure_pa: p,
