@@ -15,8 +15,8 @@ use owc_core::time_domain::irregular::{
     WaveComponents,
 };
 use owc_core::time_domain::plant::{NoMemory, Plant};
-use owc_core::time_domain::InitialState;
-use owc_core::{ChamberLaw, Error, PowerTakeOff};
+use owc_core::time_domain::{self, InitialState};
+use owc_core::{ChamberLaw, Error, PowerTakeOff, TimeDomainOptions, TimeStep};
 
 use common::irregular_sea as sea;
 
@@ -284,6 +284,36 @@ fn the_energy_balance_closes_over_the_record() {
             result.mean_power_w
         );
         eprintln!("{name}: energy residual {:e}", e.relative_residual);
+    }
+}
+
+#[test]
+fn regular_runs_record_the_incident_elevation() {
+    // Sample.elevation_m of a regular run is r(t) a cos ωt, the ramped incident wave at x = 0.
+    let omega = 0.7;
+    let system = sea::system(omega);
+    let mut inputs = sea::inputs(sea::turbine());
+    inputs.wave_amplitude_m = 1.5;
+    let options = TimeDomainOptions {
+        time_step: TimeStep::StepsPerPeriod(50),
+        periods: 12,
+        ramp_periods: 3.0,
+        averaging_periods: 2,
+        ..TimeDomainOptions::default()
+    };
+    let result = time_domain::simulate(&system, &inputs, &options, &InitialState::default(), true).expect("runs");
+    let samples = result.samples.expect("recorded");
+    assert_eq!(samples.len(), 12 * 50 + 1);
+    let ramp_s = 3.0 * 2.0 * PI / omega;
+    for sample in &samples {
+        let t = sample.time_s;
+        let ramp = if t < ramp_s { 0.5 * (1.0 - (PI * t / ramp_s).cos()) } else { 1.0 };
+        // The rotor's rounding (≤ 64 products since its last exact phase) and that of ωt.
+        assert!(
+            (sample.elevation_m - ramp * 1.5 * (omega * t).cos()).abs() < 1e-12,
+            "t = {t}: {}",
+            sample.elevation_m
+        );
     }
 }
 

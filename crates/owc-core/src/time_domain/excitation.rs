@@ -216,14 +216,21 @@ mod tests {
         let dt = 2.0 * PI / 4.0 / 200.0;
         let mut sampler = wave.sampler(dt);
         let scale = wave.excitation.iter().map(|x| x.norm()).fold(0.0, f64::max) * wave.amplitude_m;
+        let mut with_elevation = wave.sampler_with_elevation(dt);
         let mut worst: f64 = 0.0;
+        let mut worst_elevation: f64 = 0.0;
         for n in 1..=20_000 {
             let stepped = sampler();
             let direct = wave.force(n as f64 * dt);
             worst = worst.max((stepped - direct).amax() / scale);
+            let (force, elevation) = with_elevation();
+            assert_eq!(force, stepped);
+            worst_elevation =
+                worst_elevation.max((elevation - wave.elevation_m(n as f64 * dt)).abs() / wave.amplitude_m);
         }
         let bound = 2.0 * (2.0 * 64.0 + 4.0 * 20_000.0 * dt) * f64::EPSILON;
         assert!(worst < bound, "{worst:e} (bound {bound:e})");
+        assert!(worst_elevation < bound, "η: {worst_elevation:e} (bound {bound:e})");
     }
 
     #[test]
