@@ -19,6 +19,7 @@ use owc_core::time_domain::{self, InitialState};
 use owc_core::{ChamberLaw, Error, PowerTakeOff, TimeDomainOptions, TimeStep};
 
 use common::irregular_sea as sea;
+use common::one_state_memory::OneStateMemory;
 
 /// The test sea: JONSWAP Hm0 = 3 m, Tp = 10 s, γ = 3.3.
 fn spectrum() -> Spectrum {
@@ -288,6 +289,91 @@ fn the_energy_balance_closes_over_the_record() {
 }
 
 #[test]
+fn radiation_memory_plugs_into_irregular_runs() {
+    // A one-state memory K(iω) = c b/(iω + λ) + d on the piston makes the coefficients depend on
+    // ω: A + Im K/ω and B + Re K at each ω_k (Im K/ω = −30 % of the piston's A at the peak
+    // frequency, d = 20 % of its B). The time domain with constant A, B plus the memory must then
+    // give the spectral P̄ of those per-frequency coefficients (over seeds, within 3 standard
+    // errors; the memory's own discretization error, (ωΔt)²/12 ≤ 2e-3, is far below that), and
+    // the energy balance must still close to rounding: E_rad = Σ Δt ξ̇̄·(B ξ̇̄ + μ̄) is the work of
+    // the whole radiation force, which the step's motion equation holds at every step.
+    let base = sea::system(1.0);
+    let (added_mass, damping) = (base.added_mass[(3, 3)], base.radiation_damping[(3, 3)]);
+    let peak = 2.0 * PI / 10.0;
+    let memory = || OneStateMemory {
+        decay: peak,
+        input: 1.0,
+        output: 0.3 * added_mass * 2.0 * peak * peak,
+        feedthrough: 0.2 * damping,
+        dt: 0.1,
+        state: 0.0,
+    };
+    let reference = components(0, 600);
+    let bases = |with_memory: bool| -> Vec<ResponseBasis> {
+        reference
+            .omega_rad_s
+            .iter()
+            .map(|&omega| {
+                let mut system = sea::system(omega);
+                if with_memory {
+                    let kernel = memory().kernel(omega);
+                    system.added_mass[(3, 3)] += kernel.im / omega;
+                    system.radiation_damping[(3, 3)] += kernel.re;
+                }
+                ResponseBasis::new(&system).expect("regular")
+            })
+            .collect()
+    };
+    let weights: Vec<f64> = reference.amplitude_m.iter().map(|a| 0.5 * a * a).collect();
+    let solve = |bases: &[ResponseBasis]| {
+        sea_state::solve(
+            bases,
+            &weights,
+            &sea::turbine(),
+            1.225,
+            sea::FREE_SURFACE_AREA_M2,
+            1e-12,
+            100,
+        )
+        .expect("linear turbine")
+        .mean_power_w
+    };
+    let (expected, without) = (solve(&bases(true)), solve(&bases(false)));
+    let plant = Plant::constant_coefficients(&base);
+    let mut powers = Vec::new();
+    for seed in 0..6 {
+        let wave = wave(&components(seed, 600), 100.0);
+        let result = integrate_irregular(
+            &plant,
+            &mut memory(),
+            &wave,
+            &sea::inputs(sea::turbine()),
+            &options(1500.0, 300.0, 0.0),
+            &InitialState::default(),
+            false,
+        )
+        .expect("the run converges");
+        assert!(
+            result.energy.relative_residual.abs() < 1e-8,
+            "seed {seed}: residual {:e}",
+            result.energy.relative_residual
+        );
+        powers.push(result.mean_power_w);
+    }
+    let (mean, standard_error) = mean_and_standard_error(&powers);
+    eprintln!("with memory: TD P̄ {mean:.6e} ± {standard_error:.3e} W, spectral {expected:.6e} W (without memory {without:.6e} W)");
+    assert!(
+        (mean - expected).abs() <= 3.0 * standard_error,
+        "TD P̄ {mean} ± {standard_error} W vs spectral {expected} W"
+    );
+    // The test can tell: without the memory the spectral P̄ is further off than that.
+    assert!(
+        (without - expected).abs() > 3.0 * standard_error,
+        "{without} vs {expected}"
+    );
+}
+
+#[test]
 fn regular_runs_record_the_incident_elevation() {
     // Sample.elevation_m of a regular run is r(t) a cos ωt, the ramped incident wave at x = 0.
     let omega = 0.7;
@@ -307,7 +393,11 @@ fn regular_runs_record_the_incident_elevation() {
     let ramp_s = 3.0 * 2.0 * PI / omega;
     for sample in &samples {
         let t = sample.time_s;
-        let ramp = if t < ramp_s { 0.5 * (1.0 - (PI * t / ramp_s).cos()) } else { 1.0 };
+        let ramp = if t < ramp_s {
+            0.5 * (1.0 - (PI * t / ramp_s).cos())
+        } else {
+            1.0
+        };
         // The rotor's rounding (≤ 64 products since its last exact phase) and that of ωt.
         assert!(
             (sample.elevation_m - ramp * 1.5 * (omega * t).cos()).abs() < 1e-12,

@@ -3,6 +3,7 @@
 
 mod common;
 
+use common::one_state_memory::OneStateMemory;
 use common::{default_case, relative_difference};
 use num_complex::Complex64;
 use owc_core::time_domain::{
@@ -501,58 +502,6 @@ fn the_reduced_step_equals_the_reference_integrator_on_every_shipped_case() {
         );
     }
     eprintln!("largest over every shipped case (powers, harmonics, energy): {worst:?}");
-}
-
-/// A one-state radiation memory on the piston, ẋ_r = −λ x_r + b ξ̇w, μ = c x_r + d ξ̇w,
-/// discretized as docs/TIME_DOMAIN.md ("Radiation memory: how it plugs in") says: the trapezoidal
-/// rule on the state, μ_n+1 = μ_known + D_eff ξ̇_n+1. A test of the `Memory` hook, not a
-/// radiation model.
-struct OneStateMemory {
-    decay: f64,
-    input: f64,
-    output: f64,
-    feedthrough: f64,
-    dt: f64,
-    state: f64,
-}
-
-impl OneStateMemory {
-    const PISTON: usize = 3;
-
-    /// g = 1/(1 + ½Δtλ): the trapezoidal rule's (I − ½Δt A_r)⁻¹.
-    fn gain(&self) -> f64 {
-        1.0 / (1.0 + 0.5 * self.dt * self.decay)
-    }
-
-    /// K(iω) = c b / (iω + λ) + d: μ̂ = K ξ̂̇.
-    fn kernel(&self, omega: f64) -> Complex64 {
-        self.output * self.input / Complex64::new(self.decay, omega) + self.feedthrough
-    }
-}
-
-impl time_domain::plant::Memory for OneStateMemory {
-    const ACTIVE: bool = true;
-    fn instantaneous_damping(&self) -> nalgebra::Matrix4<f64> {
-        let mut d = nalgebra::Matrix4::zeros();
-        d[(Self::PISTON, Self::PISTON)] = self.feedthrough + self.output * self.gain() * 0.5 * self.dt * self.input;
-        d
-    }
-    fn history_force(&self, velocity: &nalgebra::Vector4<f64>) -> nalgebra::Vector4<f64> {
-        let mut f = nalgebra::Vector4::zeros();
-        f[Self::PISTON] = self.output
-            * self.gain()
-            * ((1.0 - 0.5 * self.dt * self.decay) * self.state + 0.5 * self.dt * self.input * velocity[Self::PISTON]);
-        f
-    }
-    fn advance(&mut self, velocity: &nalgebra::Vector4<f64>, new_velocity: &nalgebra::Vector4<f64>) {
-        let v = velocity[Self::PISTON] + new_velocity[Self::PISTON];
-        self.state = self.gain() * ((1.0 - 0.5 * self.dt * self.decay) * self.state + 0.5 * self.dt * self.input * v);
-    }
-    fn force(&self, velocity: &nalgebra::Vector4<f64>) -> nalgebra::Vector4<f64> {
-        let mut f = nalgebra::Vector4::zeros();
-        f[Self::PISTON] = self.output * self.state + self.feedthrough * velocity[Self::PISTON];
-        f
-    }
 }
 
 #[test]

@@ -202,3 +202,5 @@ pub fn owc(args: &[&str]) -> Outcome {
 }
 /// The full-scale plant with frequency-independent coefficients of the irregular-sea tests.
 pub mod irregular_sea;
+/// A one-state test memory on the piston.
+pub mod one_state_memory;
