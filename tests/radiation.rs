@@ -4,14 +4,16 @@
 
 mod common;
 
+use common::Analytic;
+
 use std::path::Path;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use num_complex::Complex64;
 use owc_core::hydro::table::read_table;
 use owc_core::radiation::state_space::{realization_response, smallest_scaled_hermitian_eigenvalue};
 use owc_core::radiation::{AddedMassInfiniteSource, ConvolutionMemory, RadiationModel, RadiationSettings};
-use owc_core::{Dof, HydroDatabase, TableMetadata};
+use owc_core::{Dof, HydroDatabase};
 
 fn shipped(table: &str) -> HydroDatabase {
     // The lab buoy's case reads its table with symmetry_tolerance = 0.10.
@@ -20,69 +22,6 @@ fn shipped(table: &str) -> HydroDatabase {
 
 fn build(database: &HydroDatabase, dofs: &[Dof]) -> Result<RadiationModel, owc_core::Error> {
     RadiationModel::build(database, Path::new("table.csv"), dofs, &RadiationSettings::default())
-}
-
-/// K̃(s) of the analytic model: Σ_k R_k 2 a_k s / ((s + a_k)² + b_k²), R_k = v_k v_kᵀ ≥ 0, so
-/// every term is passive (Re = R_k 4 a_k² ω² / |(iω + a_k)² + b_k²|² ≥ 0) and B(0) = 0.
-struct Analytic {
-    terms: Vec<(f64, f64, [f64; 2])>,
-    added_mass_infinite: DMatrix<f64>,
-}
-
-impl Analytic {
-    fn new() -> Self {
-        Analytic {
-            terms: vec![(0.5, 1.2, [3.0, 1.0]), (0.8, 3.0, [1.0, -2.0])],
-            added_mass_infinite: DMatrix::from_row_slice(2, 2, &[12.0, 1.5, 1.5, 7.0]),
-        }
-    }
-    fn response(&self, omega: f64) -> DMatrix<Complex64> {
-        let s = Complex64::new(0.0, omega);
-        let mut k = DMatrix::zeros(2, 2);
-        for &(a, b, v) in &self.terms {
-            let shape = 2.0 * a * s / ((s + a) * (s + a) + b * b);
-            for i in 0..2 {
-                for j in 0..2 {
-                    k[(i, j)] += shape * v[i] * v[j];
-                }
-            }
-        }
-        k
-    }
-    fn kernel(&self, t: f64) -> DMatrix<f64> {
-        let mut k = DMatrix::zeros(2, 2);
-        for &(a, b, v) in &self.terms {
-            let shape = 2.0 * a * (-a * t).exp() * ((b * t).cos() - a / b * (b * t).sin());
-            for i in 0..2 {
-                for j in 0..2 {
-                    k[(i, j)] += shape * v[i] * v[j];
-                }
-            }
-        }
-        k
-    }
-    /// The table: ω from 0.1 to 30 rad/s (0.025 apart to 6 rad/s, 0.1 above), A = A∞ + Im K̃/ω,
-    /// B = Re K̃, DOFs heave and piston.
-    fn database(&self, with_infinite: bool) -> HydroDatabase {
-        let mut omega: Vec<f64> = (4..240).map(|k| 0.025 * k as f64).collect();
-        omega.extend((60..=300).map(|k| 0.1 * k as f64));
-        let added_mass = omega
-            .iter()
-            .map(|&w| &self.added_mass_infinite + self.response(w).map(|k| k.im / w))
-            .collect();
-        let radiation_damping = omega.iter().map(|&w| self.response(w).map(|k| k.re)).collect();
-        HydroDatabase {
-            dofs: vec![Dof::Heave, Dof::Piston],
-            excitation: omega.iter().map(|_| DVector::zeros(2)).collect(),
-            omega_rad_s: omega,
-            added_mass,
-            radiation_damping,
-            excitation_towards_negative_x: None,
-            hydrostatic_stiffness: DMatrix::zeros(2, 2),
-            added_mass_infinite_frequency: with_infinite.then(|| self.added_mass_infinite.clone()),
-            metadata: TableMetadata::default(),
-        }
-    }
 }
 
 #[test]

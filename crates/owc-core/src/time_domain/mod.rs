@@ -19,6 +19,7 @@
 pub mod chamber;
 pub mod excitation;
 pub mod irregular;
+pub mod memory;
 pub mod plant;
 pub mod recorder;
 pub mod reference;
@@ -32,7 +33,9 @@ use num_complex::Complex64;
 use crate::assembly::CoupledSystem;
 use crate::device::PowerTakeOff;
 use crate::error::{Error, Result};
+use crate::radiation::RadiationModel;
 use excitation::{Excitation, ExcitationScales, RegularWave};
+use memory::{KernelMemory, StateSpaceMemory};
 use plant::{Memory, NoMemory, Plant, WaterColumnDrag};
 use recorder::{Recorder, StepPowers, Windows};
 use step::{CorrectionScales, NewmarkStep, NewtonSettings, State};
@@ -223,6 +226,67 @@ pub fn simulate(
         initial,
         record,
     )
+}
+
+/// `[time_domain] radiation`: how the radiation force is modelled in the time domain.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum RadiationKind {
+    /// A and B of the wave frequency held constant (regular waves only).
+    #[default]
+    Constant,
+    /// Cummins' equation with the fitted state space (`memory::StateSpaceMemory`).
+    StateSpace,
+    /// Cummins' equation with the direct convolution of the kernel (`memory::KernelMemory`).
+    Convolution,
+}
+
+/// Simulates regular waves of frequency `system.omega_rad_s` with the radiation force of `kind`:
+/// Cummins' equation (inertia M + A∞, memory force μ of the state space or the convolution,
+/// `Plant::cummins`) for [`RadiationKind::StateSpace`] and [`RadiationKind::Convolution`], the
+/// constant-coefficient model (exactly [`simulate`]) for [`RadiationKind::Constant`]. The excitation
+/// is the system's X(ω) with its ramp, as in [`simulate`]. `Err` when the model's DOFs are not
+/// the system's or Δt breaks [`memory::check_time_step`].
+pub fn simulate_with_memory(
+    system: &CoupledSystem,
+    model: &RadiationModel,
+    kind: RadiationKind,
+    inputs: &TimeDomainInputs,
+    options: &TimeDomainOptions,
+    initial: &InitialState,
+    record: bool,
+) -> Result<TimeDomainRun> {
+    if kind == RadiationKind::Constant {
+        return simulate(system, inputs, options, initial, record);
+    }
+    if model.dofs() != system.model.dofs() {
+        return Err(Error::invalid(
+            "<memory>",
+            "radiation model",
+            format!(
+                "holds DOFs {:?}, the {} model needs {:?}",
+                model.dofs(),
+                system.model.name(),
+                system.model.dofs()
+            ),
+        ));
+    }
+    let period = 2.0 * PI / system.omega_rad_s;
+    let dt = time_step_s(options.time_step, period);
+    memory::check_time_step(model, kind, dt).map_err(|rule| Error::invalid("<memory>", "time_step", rule))?;
+    let wave = RegularWave::new(system, inputs.wave_amplitude_m, options.ramp_periods * period);
+    let plant = Plant::cummins(system, model);
+    let omega = system.omega_rad_s;
+    match kind {
+        RadiationKind::StateSpace => {
+            let mut memory = StateSpaceMemory::new(model, dt)?;
+            integrate(&plant, &mut memory, &wave, omega, inputs, options, initial, record)
+        }
+        RadiationKind::Convolution => {
+            let mut memory = KernelMemory::new(model, dt)?;
+            integrate(&plant, &mut memory, &wave, omega, inputs, options, initial, record)
+        }
+        RadiationKind::Constant => simulate(system, inputs, options, initial, record),
+    }
 }
 
 /// The time step of a run of period T (s).

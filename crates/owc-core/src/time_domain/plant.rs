@@ -8,6 +8,7 @@
 use nalgebra::{Matrix4, Vector4};
 
 use crate::assembly::CoupledSystem;
+use crate::radiation::RadiationModel;
 
 /// The linear part of the equations of motion, constant for a run (PHYSICS §6):
 /// (M + A) ξ̈ + B ξ̇ + (C + C_moor) ξ = F_exc(t) + f_p p (+ memory, − drag).
@@ -44,6 +45,28 @@ impl Plant {
                 plant.stiffness[(r, c)] = system.stiffness[(i, j)];
             }
             plant.pressure_force[di.index()] = system.pressure_force[i];
+        }
+        plant
+    }
+
+    /// The plant of Cummins' equation (PHYSICS §6): inertia M + A∞ (A∞ of `model`), no damping
+    /// (the radiation force beyond −A∞ ξ̈ is the memory's μ), the stiffness and f_p of the
+    /// system. `model.dofs()` must be `system.model.dofs()` (`simulate_with_memory` checks it);
+    /// A∞ is placed by DOF, so a DOF the radiation model lacks gets none.
+    pub fn cummins(system: &CoupledSystem, model: &RadiationModel) -> Plant {
+        debug_assert_eq!(model.dofs(), system.model.dofs());
+        let mut plant = Plant::constant_coefficients(system);
+        plant.damping = Matrix4::zeros();
+        let dofs = system.model.dofs();
+        let position = |d| model.dofs().iter().position(|m| *m == d);
+        for (i, &di) in dofs.iter().enumerate() {
+            for (j, &dj) in dofs.iter().enumerate() {
+                let infinite = match (position(di), position(dj)) {
+                    (Some(a), Some(b)) => model.added_mass_infinite[(a, b)],
+                    _ => 0.0,
+                };
+                plant.inertia[(di.index(), dj.index())] = system.mass[(i, j)] + infinite;
+            }
         }
         plant
     }

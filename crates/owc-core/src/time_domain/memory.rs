@@ -1,0 +1,630 @@
+//! Radiation memory in the time-domain step (Cummins' equation, PHYSICS §6): the model's state
+//! space or its kernel, discretized at the run's Δt, behind the [`Memory`] hook of the step.
+//!
+//! Both map the model's DOFs (SDOF: piston; MDOF: surge, heave, pitch, piston) to the canonical
+//! four as [`super::plant::Plant::constant_coefficients`] does; a DOF the model does not hold gets
+//! no memory force.
+//!
+//! **State space** ([`StateSpaceMemory`]): ẋ = A x + B ξ̇, μ = C x + D ξ̇ by the trapezoidal
+//! rule (docs/TIME_DOMAIN.md, "Radiation memory: how it plugs in"), with h = Δt/2,
+//!     x_n+1 = P x_n + Q (ξ̇_n + ξ̇_n+1),   P = (I − hA)⁻¹(I + hA),   Q = h (I − hA)⁻¹ B,
+//!     μ_n+1 = (C P) x_n + (C Q) ξ̇_n + D_eff ξ̇_n+1,   D_eff = D + C Q.
+//! A is block diagonal (1×1 blocks for real poles, 2×2 for complex pairs), so P is too: a step
+//! costs O(r) for P x and O(r n) for the products with Q, C P and C (r states, n DOFs), never
+//! O(r²).
+//!
+//! **Convolution** ([`KernelMemory`]): μ_n+1 = Δt [½K₀ ξ̇_n+1 + Σ K_k ξ̇_n+1−k + ½K_m ξ̇_n+1−m]
+//! with K sampled at the run's own Δt (`RadiationModel::kernel_at_time_step`); D_eff = ½Δt K₀
+//! in every step (μ₀ = 0: the integral over [0, 0] is empty; μ₁ = Δt [½K₀ ξ̇₁ + ½K₁ ξ̇₀]).
+
+use nalgebra::{Matrix2, Matrix4, Vector4};
+
+use super::plant::Memory;
+use super::RadiationKind;
+use crate::error::{Error, Number, Result};
+use crate::radiation::{ConvolutionMemory, RadiationModel};
+
+/// The rule [`check_time_step`] applies to the state space: the trapezoidal rule maps a pole λ
+/// to z = (1 + λΔt/2)/(1 − λΔt/2) = e^{λ'Δt} with λ' = λ (1 + (λΔt)²/12 + O((λΔt)⁴)): the
+/// discrete model has the pole moved by the relative amount (|λ|Δt)²/12 (a damped resonance's
+/// frequency and decay both). Requiring that this stays within the fit's own relative error
+/// target ε (`RadiationReport::fit_error_target`, 1e-2 by default) on the fastest pole keeps
+/// the discretized memory as accurate as the fitted one: |λ|_max Δt ≤ √(12 ε) (0.346 for ε =
+/// 1e-2, i.e. ≥ 18 steps per period of the fastest pole).
+pub fn largest_state_space_time_step_s(model: &RadiationModel) -> f64 {
+    let fastest = model.report.fastest_pole_rad_s;
+    if fastest > 0.0 {
+        (12.0 * model.report.fit_error_target).sqrt() / fastest
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The rule [`check_time_step`] applies to the convolution: the samples K(kΔt) must resolve the
+/// table's band, Δt ω_max ≤ π. The trapezoidal sum Δt Σ' K_k e^{−iωkΔt} is the transform of the
+/// sampled kernel, which folds B(ω + 2πj/Δt) into B(ω); with Δt ≤ π/ω_max every folded
+/// frequency lies above the band, where only the extension's tail (≤ 5 % of ∫B dω by the build's
+/// rule) remains. Finer steps reduce the rule's O(Δt²) error (Δt²/12) iω K(0) further.
+pub fn largest_convolution_time_step_s(model: &RadiationModel) -> f64 {
+    std::f64::consts::PI / model.report.band_rad_s.1
+}
+
+/// Whether Δt (s) resolves the fitted poles (state space, rule of
+/// [`largest_state_space_time_step_s`]) or the kernel (convolution, rule of
+/// [`largest_convolution_time_step_s`]); `Err` states the rule broken with the numbers; the
+/// caller adds file and field. [`RadiationKind::Constant`] needs nothing.
+pub fn check_time_step(
+    model: &RadiationModel,
+    kind: RadiationKind,
+    time_step_s: f64,
+) -> std::result::Result<(), String> {
+    if !(time_step_s.is_finite() && time_step_s > 0.0) {
+        return Err(format!(
+            "the time step must be finite and > 0 s, got {}",
+            Number(time_step_s)
+        ));
+    }
+    match kind {
+        RadiationKind::Constant => Ok(()),
+        RadiationKind::StateSpace => {
+            let largest = largest_state_space_time_step_s(model);
+            if time_step_s <= largest {
+                Ok(())
+            } else {
+                let fastest = model.report.fastest_pole_rad_s;
+                Err(format!(
+                    "Δt = {} s is too large for the radiation state space: its fastest pole |λ| = {} rad/s needs \
+                     |λ|Δt ≤ √(12 ε) = {} (the trapezoidal rule moves a pole by (|λ|Δt)²/12, here {}, at most the \
+                     fit's error target ε = {}), i.e. Δt ≤ {} s",
+                    Number::significant(time_step_s, 4),
+                    Number::significant(fastest, 4),
+                    Number::significant((12.0 * model.report.fit_error_target).sqrt(), 3),
+                    Number::significant((fastest * time_step_s).powi(2) / 12.0, 3),
+                    Number::significant(model.report.fit_error_target, 3),
+                    Number::significant(largest, 4)
+                ))
+            }
+        }
+        RadiationKind::Convolution => {
+            let largest = largest_convolution_time_step_s(model);
+            if time_step_s <= largest {
+                Ok(())
+            } else {
+                Err(format!(
+                    "Δt = {} s is too large for the radiation convolution: the kernel must resolve the table's band, \
+                     Δt ω_max ≤ π with ω_max = {} rad/s (here {}), i.e. Δt ≤ {} s",
+                    Number::significant(time_step_s, 4),
+                    Number::significant(model.report.band_rad_s.1, 4),
+                    Number::significant(time_step_s * model.report.band_rad_s.1, 3),
+                    Number::significant(largest, 4)
+                ))
+            }
+        }
+    }
+}
+
+/// Canonical index of each of the model's DOFs.
+fn canonical_indices(model: &RadiationModel) -> Result<Vec<usize>> {
+    let indices: Vec<usize> = model.dofs().iter().map(|d| d.index()).collect();
+    if indices.len() > 4 || indices.windows(2).any(|w| w[0] >= w[1]) {
+        return Err(Error::invalid(
+            "<memory>",
+            "radiation model DOFs",
+            "must be distinct canonical DOFs in canonical order",
+        ));
+    }
+    Ok(indices)
+}
+
+fn check_step(time_step_s: f64) -> Result<()> {
+    if time_step_s.is_finite() && time_step_s > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            "<memory>",
+            "time_step_s",
+            format!("must be finite and > 0 s, got {}", Number(time_step_s)),
+        ))
+    }
+}
+
+/// The state-space memory discretized by the trapezoidal rule at a fixed Δt (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSpaceMemory {
+    /// Canonical index of each model DOF (n ≤ 4).
+    dofs: Vec<usize>,
+    /// States x (r).
+    state: Vec<f64>,
+    /// 1×1 blocks of P: (state index, p).
+    singles: Vec<(usize, f64)>,
+    /// 2×2 blocks of P: (first state index, [p00, p01, p10, p11]).
+    pairs: Vec<(usize, [f64; 4])>,
+    /// Q = h (I − hA)⁻¹ B, r×n row-major.
+    input: Vec<f64>,
+    /// C P, n×r row-major.
+    output_propagated: Vec<f64>,
+    /// C, n×r row-major.
+    output: Vec<f64>,
+    /// C Q on the model's DOFs, n×n row-major.
+    output_input: Vec<f64>,
+    /// D on the model's DOFs, n×n row-major.
+    feedthrough: Vec<f64>,
+    /// D_eff = D + C Q on the canonical DOFs.
+    instantaneous: Matrix4<f64>,
+}
+
+impl StateSpaceMemory {
+    /// Discretizes `model.state_space` at Δt = `time_step_s` (s), states at rest. `Err` when Δt is
+    /// not positive, or A is not block diagonal with 1×1 and 2×2 blocks, or a block of I − ½ΔtA is
+    /// singular (never for stable poles).
+    pub fn new(model: &RadiationModel, time_step_s: f64) -> Result<Self> {
+        check_step(time_step_s)?;
+        let dofs = canonical_indices(model)?;
+        let n = dofs.len();
+        let system = &model.state_space;
+        let r = system.order();
+        let h = 0.5 * time_step_s;
+        let structure = |rule: &str| Error::invalid("<memory>", "radiation state space A", rule.to_string());
+        if system.b.shape() != (r, n) || system.c.shape() != (n, r) || system.d.shape() != (n, n) {
+            return Err(structure("B, C, D must be r×n, n×r, n×n"));
+        }
+        // The blocks of A, checked to be all of it.
+        let mut blocks = Vec::new();
+        let mut k = 0;
+        while k < r {
+            let size = if k + 1 < r && (system.a[(k, k + 1)] != 0.0 || system.a[(k + 1, k)] != 0.0) {
+                2
+            } else {
+                1
+            };
+            blocks.push((k, size));
+            k += size;
+        }
+        let mut block_of = vec![0; r];
+        for (b, &(start, size)) in blocks.iter().enumerate() {
+            block_of[start..start + size].fill(b);
+        }
+        for i in 0..r {
+            for j in 0..r {
+                if block_of[i] != block_of[j] && system.a[(i, j)] != 0.0 {
+                    return Err(structure("must be block diagonal with 1×1 and 2×2 blocks"));
+                }
+            }
+        }
+        // P and (I − hA)⁻¹ per block; Q = h (I − hA)⁻¹ B.
+        let mut singles = Vec::new();
+        let mut pairs = Vec::new();
+        let mut input = vec![0.0; r * n];
+        let mut propagation = vec![[0.0; 4]; blocks.len()];
+        for (b, &(start, size)) in blocks.iter().enumerate() {
+            if size == 1 {
+                let a = system.a[(start, start)];
+                let denominator = 1.0 - h * a;
+                if denominator == 0.0 || !denominator.is_finite() {
+                    return Err(structure("I − ½Δt A must be invertible"));
+                }
+                let p = (1.0 + h * a) / denominator;
+                singles.push((start, p));
+                propagation[b] = [p, 0.0, 0.0, 0.0];
+                for j in 0..n {
+                    input[start * n + j] = h * system.b[(start, j)] / denominator;
+                }
+            } else {
+                let a = Matrix2::new(
+                    system.a[(start, start)],
+                    system.a[(start, start + 1)],
+                    system.a[(start + 1, start)],
+                    system.a[(start + 1, start + 1)],
+                );
+                let inverse = (Matrix2::identity() - a * h)
+                    .try_inverse()
+                    .ok_or_else(|| structure("I − ½Δt A must be invertible"))?;
+                let p = inverse * (Matrix2::identity() + a * h);
+                let entries = [p[(0, 0)], p[(0, 1)], p[(1, 0)], p[(1, 1)]];
+                pairs.push((start, entries));
+                propagation[b] = entries;
+                for j in 0..n {
+                    let (b0, b1) = (system.b[(start, j)], system.b[(start + 1, j)]);
+                    input[start * n + j] = h * (inverse[(0, 0)] * b0 + inverse[(0, 1)] * b1);
+                    input[(start + 1) * n + j] = h * (inverse[(1, 0)] * b0 + inverse[(1, 1)] * b1);
+                }
+            }
+        }
+        // C P: column block by column block.
+        let mut output_propagated = vec![0.0; n * r];
+        let output: Vec<f64> = (0..n).flat_map(|i| (0..r).map(move |k| system.c[(i, k)])).collect();
+        for (b, &(start, size)) in blocks.iter().enumerate() {
+            let p = propagation[b];
+            for i in 0..n {
+                if size == 1 {
+                    output_propagated[i * r + start] = output[i * r + start] * p[0];
+                } else {
+                    let (c0, c1) = (output[i * r + start], output[i * r + start + 1]);
+                    output_propagated[i * r + start] = c0 * p[0] + c1 * p[2];
+                    output_propagated[i * r + start + 1] = c0 * p[1] + c1 * p[3];
+                }
+            }
+        }
+        let mut output_input = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                output_input[i * n + j] = (0..r).map(|k| output[i * r + k] * input[k * n + j]).sum();
+            }
+        }
+        let feedthrough: Vec<f64> = (0..n).flat_map(|i| (0..n).map(move |j| system.d[(i, j)])).collect();
+        let mut instantaneous = Matrix4::zeros();
+        for i in 0..n {
+            for j in 0..n {
+                instantaneous[(dofs[i], dofs[j])] = feedthrough[i * n + j] + output_input[i * n + j];
+            }
+        }
+        if instantaneous.iter().any(|v| !v.is_finite()) {
+            return Err(structure("gives a non-finite discrete model"));
+        }
+        Ok(StateSpaceMemory {
+            dofs,
+            state: vec![0.0; r],
+            singles,
+            pairs,
+            input,
+            output_propagated,
+            output,
+            output_input,
+            feedthrough,
+            instantaneous,
+        })
+    }
+
+    /// Number of states r.
+    pub fn order(&self) -> usize {
+        self.state.len()
+    }
+
+    /// The states x (r), unit of the pair's K times m (or rad).
+    pub fn states(&self) -> &[f64] {
+        &self.state
+    }
+
+    /// The model DOFs' velocities out of the canonical four.
+    #[inline]
+    fn gather(&self, velocity: &Vector4<f64>) -> [f64; 4] {
+        let mut v = [0.0; 4];
+        for (slot, &dof) in v.iter_mut().zip(&self.dofs) {
+            *slot = velocity[dof];
+        }
+        v
+    }
+
+    /// Σ_k rows(matrix)·x + square·v on the model DOFs, scattered to the canonical four.
+    #[inline]
+    fn read(&self, states_matrix: &[f64], square: &[f64], v: &[f64; 4]) -> Vector4<f64> {
+        let (n, r) = (self.dofs.len(), self.state.len());
+        let mut out = Vector4::zeros();
+        for i in 0..n {
+            let row = &states_matrix[i * r..(i + 1) * r];
+            let mut sum: f64 = row.iter().zip(&self.state).map(|(c, x)| c * x).sum();
+            for j in 0..n {
+                sum += square[i * n + j] * v[j];
+            }
+            out[self.dofs[i]] = sum;
+        }
+        out
+    }
+}
+
+impl Memory for StateSpaceMemory {
+    const ACTIVE: bool = true;
+
+    fn instantaneous_damping(&self) -> Matrix4<f64> {
+        self.instantaneous
+    }
+
+    /// μ_known = (C P) x_n + (C Q) ξ̇_n.
+    fn history_force(&self, velocity: &Vector4<f64>) -> Vector4<f64> {
+        let v = self.gather(velocity);
+        self.read(&self.output_propagated, &self.output_input, &v)
+    }
+
+    /// x_n+1 = P x_n + Q (ξ̇_n + ξ̇_n+1).
+    fn advance(&mut self, velocity: &Vector4<f64>, new_velocity: &Vector4<f64>) {
+        let (v0, v1) = (self.gather(velocity), self.gather(new_velocity));
+        let n = self.dofs.len();
+        let mut sum = [0.0; 4];
+        for j in 0..n {
+            sum[j] = v0[j] + v1[j];
+        }
+        for &(k, p) in &self.singles {
+            self.state[k] *= p;
+        }
+        for &(k, p) in &self.pairs {
+            let (x0, x1) = (self.state[k], self.state[k + 1]);
+            self.state[k] = p[0] * x0 + p[1] * x1;
+            self.state[k + 1] = p[2] * x0 + p[3] * x1;
+        }
+        for (x, row) in self.state.iter_mut().zip(self.input.chunks_exact(n.max(1))) {
+            *x += row.iter().zip(&sum).map(|(q, v)| q * v).sum::<f64>();
+        }
+    }
+
+    /// μ = C x + D ξ̇.
+    fn force(&self, velocity: &Vector4<f64>) -> Vector4<f64> {
+        let v = self.gather(velocity);
+        self.read(&self.output, &self.feedthrough, &v)
+    }
+}
+
+/// The memory force by direct convolution with the kernel sampled at the run's Δt (module docs),
+/// wrapping [`ConvolutionMemory`]. Cost L n² per step (L samples).
+#[derive(Debug, Clone)]
+pub struct KernelMemory {
+    dofs: Vec<usize>,
+    convolution: ConvolutionMemory,
+    instantaneous: Matrix4<f64>,
+}
+
+impl KernelMemory {
+    /// Samples the model's kernel at Δt = `time_step_s` (s) (exactly, from the extended B) and
+    /// starts with no history.
+    pub fn new(model: &RadiationModel, time_step_s: f64) -> Result<Self> {
+        check_step(time_step_s)?;
+        let dofs = canonical_indices(model)?;
+        let kernel = model.kernel_at_time_step(time_step_s)?;
+        let convolution = ConvolutionMemory::new(&kernel);
+        let mut instantaneous = Matrix4::zeros();
+        let half = convolution.instantaneous_matrix();
+        for (i, &di) in dofs.iter().enumerate() {
+            for (j, &dj) in dofs.iter().enumerate() {
+                instantaneous[(di, dj)] = half[(i, j)];
+            }
+        }
+        Ok(KernelMemory {
+            dofs,
+            convolution,
+            instantaneous,
+        })
+    }
+
+    #[inline]
+    fn gather(&self, velocity: &Vector4<f64>) -> [f64; 4] {
+        let mut v = [0.0; 4];
+        for (slot, &dof) in v.iter_mut().zip(&self.dofs) {
+            *slot = velocity[dof];
+        }
+        v
+    }
+
+    #[inline]
+    fn scatter(&self, values: &[f64; 4]) -> Vector4<f64> {
+        let mut out = Vector4::zeros();
+        for (value, &dof) in values.iter().zip(&self.dofs) {
+            out[dof] = *value;
+        }
+        out
+    }
+}
+
+impl Memory for KernelMemory {
+    const ACTIVE: bool = true;
+
+    /// ½ Δt K(0).
+    fn instantaneous_damping(&self) -> Matrix4<f64> {
+        self.instantaneous
+    }
+
+    /// The lags k ≥ 1 of μ_n+1: ξ̇_n (given) and the stored history.
+    fn history_force(&self, velocity: &Vector4<f64>) -> Vector4<f64> {
+        let n = self.dofs.len();
+        let v = self.gather(velocity);
+        let mut out = [0.0; 4];
+        self.convolution.history_force_ahead(&v[..n], &mut out[..n]);
+        self.scatter(&out)
+    }
+
+    /// Stores ξ̇_n; ξ̇_n+1 joins the history at the next step.
+    fn advance(&mut self, velocity: &Vector4<f64>, _new_velocity: &Vector4<f64>) {
+        let n = self.dofs.len();
+        let v = self.gather(velocity);
+        self.convolution.push_slice(&v[..n]);
+    }
+
+    /// μ_n = (stored lags) + ½ΔtK₀ ξ̇_n (0 at t = 0).
+    fn force(&self, velocity: &Vector4<f64>) -> Vector4<f64> {
+        let n = self.dofs.len();
+        let v = self.gather(velocity);
+        let mut out = [0.0; 4];
+        self.convolution.history_force_into(&mut out[..n]);
+        if self.convolution.instantaneous_applies() {
+            let half = self.convolution.instantaneous_matrix();
+            for i in 0..n {
+                for j in 0..n {
+                    out[i] += half[(i, j)] * v[j];
+                }
+            }
+        }
+        self.scatter(&out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dof::Dof;
+    use crate::hydro::{HydroDatabase, TableMetadata};
+    use crate::radiation::state_space::realization_response;
+    use crate::radiation::RadiationSettings;
+    use nalgebra::{DMatrix, DVector};
+    use num_complex::Complex64;
+
+    /// K̃(s) = 2as/((s + a)² + b²) on the piston (a damped oscillator's memory, passive, B(0) = 0)
+    /// sampled into a table 0.1–30 rad/s, A∞ = 5 kg given.
+    fn piston_model(a: f64, b: f64) -> RadiationModel {
+        let response = |w: f64| {
+            let s = Complex64::new(0.0, w);
+            2.0 * a * s / ((s + a) * (s + a) + b * b)
+        };
+        let mut omega: Vec<f64> = (2..120).map(|k| 0.05 * k as f64).collect();
+        omega.extend((30..=150).map(|k| 0.2 * k as f64));
+        let database = HydroDatabase {
+            dofs: vec![Dof::Piston],
+            excitation: omega.iter().map(|_| DVector::zeros(1)).collect(),
+            added_mass: omega
+                .iter()
+                .map(|&w| DMatrix::from_element(1, 1, 5.0 + response(w).im / w))
+                .collect(),
+            radiation_damping: omega
+                .iter()
+                .map(|&w| DMatrix::from_element(1, 1, response(w).re))
+                .collect(),
+            omega_rad_s: omega,
+            excitation_towards_negative_x: None,
+            hydrostatic_stiffness: DMatrix::zeros(1, 1),
+            added_mass_infinite_frequency: Some(DMatrix::from_element(1, 1, 5.0)),
+            metadata: TableMetadata::default(),
+        };
+        RadiationModel::build(
+            &database,
+            std::path::Path::new("table.csv"),
+            &[Dof::Piston],
+            &RadiationSettings::default(),
+        )
+        .expect("the analytic table builds")
+    }
+
+    fn piston(v: f64) -> Vector4<f64> {
+        Vector4::new(0.0, 0.0, 0.0, v)
+    }
+
+    #[test]
+    fn state_space_steady_state_is_the_fit_at_the_trapezoidal_warped_frequency() {
+        // The trapezoidal rule is the bilinear map s = (2/Δt)(z − 1)/(z + 1): in steady state under
+        // ξ̇ = Re{e^{iωt}} the discrete μ is exactly Re{K̃_fit(iω') e^{iωt}} with
+        // ω' = (2/Δt) tan(ωΔt/2), whatever Δt. A coarse Δt (ωΔt = 0.5, warp 2 %) makes that
+        // distinguishable from K̃_fit(iω) itself; the transients decay as e^{−0.6 t}, so after
+        // 80 s they are < 1e-20.
+        let model = piston_model(0.6, 2.0);
+        let w = Dof::Piston.index();
+        for omega in [0.7, 2.0, 4.0] {
+            let dt = 0.5 / omega;
+            let mut memory = StateSpaceMemory::new(&model, dt).expect("discretizes");
+            let warped = 2.0 / dt * (0.5 * omega * dt).tan();
+            let exact = realization_response(&model.state_space, warped).expect("solves")[(0, 0)];
+            let unwarped = realization_response(&model.state_space, omega).expect("solves")[(0, 0)];
+            let steps = (80.0 / dt) as usize;
+            let mut worst = 0.0f64;
+            let mut velocity = piston(1.0);
+            for n in 1..=steps + 200 {
+                let t = n as f64 * dt;
+                let new_velocity = piston((omega * t).cos());
+                let predicted =
+                    memory.history_force(&velocity)[w] + memory.instantaneous_damping()[(w, w)] * new_velocity[w];
+                memory.advance(&velocity, &new_velocity);
+                let after = memory.force(&new_velocity)[w];
+                assert!(
+                    (predicted - after).abs() <= 1e-12 * (1.0 + after.abs()),
+                    "μ_known + D_eff ξ̇ = μ"
+                );
+                velocity = new_velocity;
+                if n > steps {
+                    let expected = (exact * Complex64::new(0.0, omega * t).exp()).re;
+                    worst = worst.max((after - expected).abs() / exact.norm());
+                }
+            }
+            assert!(worst < 1e-10, "ω = {omega}: {worst:e}");
+            assert!((exact - unwarped).norm() > 1e-3 * exact.norm(), "the warp is visible");
+        }
+    }
+
+    #[test]
+    fn kernel_memory_is_the_trapezoidal_convolution() {
+        // The hook's split (history at t_n with ξ̇_n given, then ξ̇_n+1 with ½ΔtK₀) must equal the
+        // convolution sum written out: μ_n = Δt [½K₀ξ̇_n + Σ_{k=1}^{n−1} K_k ξ̇_{n−k} + ½K_n ξ̇_0]
+        // while n < L.
+        let model = piston_model(0.6, 2.0);
+        let dt = 0.05;
+        let kernel = model.kernel_at_time_step(dt).expect("samples");
+        let mut memory = KernelMemory::new(&model, dt).expect("builds");
+        let w = Dof::Piston.index();
+        let velocities: Vec<f64> = (0..200)
+            .map(|n| (0.3 * n as f64).sin() + 0.1 * (n as f64).cos())
+            .collect();
+        assert_eq!(memory.force(&piston(velocities[0]))[w], 0.0, "μ₀ = 0");
+        for n in 1..velocities.len() {
+            let predicted = memory.history_force(&piston(velocities[n - 1]))[w]
+                + memory.instantaneous_damping()[(w, w)] * velocities[n];
+            memory.advance(&piston(velocities[n - 1]), &piston(velocities[n]));
+            let force = memory.force(&piston(velocities[n]))[w];
+            let k = |lag: usize| kernel.values[lag][(0, 0)];
+            let mut sum = 0.5 * k(0) * velocities[n] + 0.5 * k(n) * velocities[0];
+            for lag in 1..n {
+                sum += k(lag) * velocities[n - lag];
+            }
+            let expected = dt * sum;
+            assert!(
+                (force - expected).abs() < 1e-12 * k(0),
+                "n = {n}: {force} vs {expected}"
+            );
+            assert!((predicted - force).abs() < 1e-12 * k(0), "n = {n}");
+        }
+    }
+
+    #[test]
+    fn time_step_rules_refuse_steps_that_do_not_resolve_the_poles_or_the_band() {
+        let model = piston_model(0.6, 2.0);
+        let fastest = model.report.fastest_pole_rad_s;
+        assert!(fastest > 1.9, "the fit holds the pole |−0.6 ± 2i| = 2.09: {fastest}");
+        let limit = (12.0 * model.report.fit_error_target).sqrt() / fastest;
+        assert!(check_time_step(&model, RadiationKind::StateSpace, 0.99 * limit).is_ok());
+        let refused = check_time_step(&model, RadiationKind::StateSpace, 1.01 * limit).expect_err("refused");
+        assert!(
+            refused.contains("fastest pole") && refused.contains("Δt ≤"),
+            "{refused}"
+        );
+        // The rule's reason: at its limit the trapezoidal map moves the fastest pole by ε.
+        let lambda = model
+            .report
+            .pairs
+            .iter()
+            .flat_map(|p| p.poles.iter())
+            .copied()
+            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+            .expect("poles");
+        let x = lambda * (0.5 * limit);
+        let mapped = ((Complex64::new(1.0, 0.0) + x) / (Complex64::new(1.0, 0.0) - x)).ln() / limit;
+        let moved = (mapped - lambda).norm() / lambda.norm();
+        let target = model.report.fit_error_target;
+        assert!(
+            moved > 0.8 * target && moved < 1.2 * target,
+            "moved {moved}, ε {target}"
+        );
+
+        let band_limit = std::f64::consts::PI / model.report.band_rad_s.1;
+        assert!(check_time_step(&model, RadiationKind::Convolution, band_limit).is_ok());
+        let refused = check_time_step(&model, RadiationKind::Convolution, 1.01 * band_limit).expect_err("refused");
+        assert!(refused.contains("ω_max"), "{refused}");
+        assert!(check_time_step(&model, RadiationKind::Constant, 10.0).is_ok());
+        for bad in [0.0, -1.0, f64::NAN] {
+            assert!(check_time_step(&model, RadiationKind::StateSpace, bad).is_err());
+            assert!(StateSpaceMemory::new(&model, bad).is_err());
+            assert!(KernelMemory::new(&model, bad).is_err());
+        }
+    }
+
+    #[test]
+    fn state_space_memory_maps_the_model_dofs_to_the_canonical_four() {
+        let model = piston_model(0.6, 2.0);
+        let mut memory = StateSpaceMemory::new(&model, 0.01).expect("builds");
+        let d = memory.instantaneous_damping();
+        let w = Dof::Piston.index();
+        for i in 0..4 {
+            for j in 0..4 {
+                assert_eq!(d[(i, j)] != 0.0, (i, j) == (w, w), "({i}, {j})");
+            }
+        }
+        // Surge, heave and pitch velocities drive nothing and receive nothing.
+        memory.advance(&Vector4::new(1.0, 2.0, 3.0, 0.0), &Vector4::new(1.0, 2.0, 3.0, 0.0));
+        assert!(memory.states().iter().all(|&x| x == 0.0));
+        memory.advance(&piston(1.0), &piston(1.0));
+        let f = memory.force(&piston(1.0));
+        assert!(f[w] != 0.0 && f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0);
+    }
+}

@@ -1,0 +1,479 @@
+//! Cummins' equation in the time domain (time_domain::memory): regular waves with radiation
+//! memory against the frequency domain (an analytic kernel, the shipped BBDB prototype table),
+//! free decay against the frequency-domain pole, and the energy identity of a run with memory.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use common::{relative_difference, Analytic};
+use nalgebra::{DMatrix, DVector, Vector4};
+use num_complex::Complex64;
+use owc_core::radiation::{RadiationModel, RadiationSettings};
+use owc_core::time_domain::excitation::{Excitation, RegularWave};
+use owc_core::time_domain::memory::{KernelMemory, StateSpaceMemory};
+use owc_core::time_domain::plant::{Memory, Plant, WaterColumnDrag};
+use owc_core::time_domain::step::{CorrectionScales, NewmarkStep, NewtonSettings};
+use owc_core::time_domain::{
+    self, chamber, ChamberLaw, InitialState, RadiationKind, TimeDomainInputs, TimeDomainOptions, TimeStep,
+};
+use owc_core::{frequency, sweep, Case, CoupledSystem, Dof, FrequencyDomainOptions, Model, PowerTakeOff};
+
+const AIR_DENSITY: f64 = 1.225;
+
+fn linear(conductance_m3_s_pa: f64) -> PowerTakeOff {
+    PowerTakeOff::LinearTurbine { conductance_m3_s_pa }
+}
+
+/// The analytic kernel's piston alone (tests/common: two passive damped-oscillator terms) as a
+/// radiation model, and an SDOF system on it: a massless piston of area S_w = 2.8e-3 m² with
+/// ρ g S_w of stiffness, A(ω) = A∞ + Im K̃/ω and B(ω) = Re K̃ exactly (the frequency domain has
+/// the analytic coefficients, not the table's interpolation), X = 10 N/m.
+struct AnalyticPiston {
+    model: RadiationModel,
+    analytic: Analytic,
+    area_m2: f64,
+}
+
+impl AnalyticPiston {
+    fn new() -> Self {
+        let analytic = Analytic::new();
+        let model = RadiationModel::build(
+            &analytic.database(false),
+            std::path::Path::new("analytic.csv"),
+            &[Dof::Piston],
+            &RadiationSettings::default(),
+        )
+        .expect("the analytic table builds");
+        AnalyticPiston {
+            model,
+            analytic,
+            area_m2: 2.8e-3,
+        }
+    }
+
+    fn system(&self, omega: f64) -> CoupledSystem {
+        let k = self.analytic.response(omega)[(1, 1)];
+        CoupledSystem {
+            model: Model::Sdof,
+            omega_rad_s: omega,
+            mass: DMatrix::zeros(1, 1),
+            added_mass: DMatrix::from_element(1, 1, self.analytic.added_mass_infinite[(1, 1)] + k.im / omega),
+            radiation_damping: DMatrix::from_element(1, 1, k.re),
+            stiffness: DMatrix::from_element(1, 1, 1025.0 * 9.81 * self.area_m2),
+            excitation: DVector::from_element(1, Complex64::new(10.0, 0.0)),
+            pressure_force: DVector::from_element(1, -self.area_m2),
+            air_compliance_m3_pa: 0.0,
+        }
+    }
+
+    fn inputs(&self, conductance: f64, amplitude_m: f64) -> TimeDomainInputs {
+        TimeDomainInputs {
+            wave_amplitude_m: amplitude_m,
+            power_take_off: linear(conductance),
+            air_volume_m3: 0.0,
+            adiabatic_index: 1.4,
+            atmospheric_pressure_pa: 101_325.0,
+            air_density_kg_m3: AIR_DENSITY,
+            water_density_kg_m3: 1025.0,
+            gravity_m_s2: 9.81,
+            free_surface_area_m2: self.area_m2,
+        }
+    }
+}
+
+/// Options of a regular-wave run of at least `duration_s` at `steps_per_period`, the ramp at least
+/// `ramp_s` long.
+fn options(omega: f64, steps_per_period: usize, duration_s: f64, ramp_s: f64) -> TimeDomainOptions {
+    let period = 2.0 * PI / omega;
+    TimeDomainOptions {
+        time_step: TimeStep::StepsPerPeriod(steps_per_period),
+        periods: ((duration_s / period).ceil() as usize).max(30),
+        ramp_periods: (ramp_s / period).ceil().max(3.0),
+        averaging_periods: 10,
+        chamber_law: ChamberLaw::Linearized,
+        ..Default::default()
+    }
+}
+
+/// First-order bound on |δP̄|/P̄ when K̃ is off by at most `errors` (n×n, N·s/m …) entry by
+/// entry: the response's perturbation δξ = −Z⁻¹ (iω δK̃ ξ̂) moves p̂ = −iω f_p·ξ̂/(G + iωC_a) by
+/// |f_p·δξ|/|f_p·ξ̂| ≤ ω ‖Z⁻ᵀ f_p‖ ‖δK̃‖₂ ‖ξ̂‖ / |f_p·ξ̂| =: x (‖δK̃‖₂ ≤ ‖errors‖_F), and
+/// P̄ = ½ G |p̂|² by at most 2x + x². Z is the total impedance, the chamber included:
+/// −ω²(M + A) + iωB + C + iω f_p f_pᵀ/(G + iωC_a).
+fn power_bound(
+    system: &CoupledSystem,
+    conductance: f64,
+    displacement: &DVector<Complex64>,
+    errors: &DMatrix<f64>,
+) -> f64 {
+    let w = system.omega_rad_s;
+    let n = system.mass.nrows();
+    let chamber = Complex64::new(0.0, w) / Complex64::new(conductance, w * system.air_compliance_m3_pa);
+    let z = DMatrix::from_fn(n, n, |i, j| {
+        Complex64::new(
+            -w * w * (system.mass[(i, j)] + system.added_mass[(i, j)]) + system.stiffness[(i, j)],
+            w * system.radiation_damping[(i, j)],
+        ) + chamber * system.pressure_force[i] * system.pressure_force[j]
+    });
+    let fp = system.pressure_force.map(Complex64::from);
+    let row = z.transpose().lu().solve(&fp).expect("Z invertible");
+    let x = w * row.norm() * errors.norm() * displacement.norm() / (fp.transpose() * displacement)[(0, 0)].norm();
+    2.0 * x + x * x
+}
+
+/// max over the table frequencies of |K̃_ij| = |B_ij + iω(A_ij − A∞_ij)| (the scale of the
+/// report's relative errors), on the model's DOFs.
+fn pair_scales(database: &owc_core::HydroDatabase, model: &RadiationModel) -> DMatrix<f64> {
+    let index: Vec<usize> = model
+        .dofs()
+        .iter()
+        .map(|&d| database.dof_index(d).expect("dof"))
+        .collect();
+    let n = index.len();
+    DMatrix::from_fn(n, n, |i, j| {
+        database
+            .omega_rad_s
+            .iter()
+            .enumerate()
+            .map(|(k, &w)| {
+                let (a, b) = (index[i], index[j]);
+                let damping = 0.5 * (database.radiation_damping[k][(a, b)] + database.radiation_damping[k][(b, a)]);
+                let added = 0.5 * (database.added_mass[k][(a, b)] + database.added_mass[k][(b, a)]);
+                Complex64::new(damping, w * (added - model.added_mass_infinite[(i, j)])).norm()
+            })
+            .fold(0.0, f64::max)
+    })
+}
+
+/// Entry (i, j): the report's relative error of pair (i, j) (symmetric) times its scale.
+fn absolute_errors(
+    model: &RadiationModel,
+    scales: &DMatrix<f64>,
+    error: impl Fn(&owc_core::radiation::PairReport) -> f64,
+) -> DMatrix<f64> {
+    let n = model.dofs().len();
+    let mut errors = DMatrix::zeros(n, n);
+    for pair in &model.report.pairs {
+        let i = model.dofs().iter().position(|&d| d == pair.dof_i).expect("dof");
+        let j = model.dofs().iter().position(|&d| d == pair.dof_j).expect("dof");
+        // A pair held at zero is off by its whole (negligible) size.
+        let e = if pair.negligible { 1.0 } else { error(pair) };
+        errors[(i, j)] = e * scales[(i, j)];
+        errors[(j, i)] = e * scales[(i, j)];
+    }
+    errors
+}
+
+#[test]
+fn regular_waves_with_memory_reproduce_the_frequency_domain_on_an_analytic_kernel() {
+    // The frequency domain has the exact K̃; the time domain sees it through the kernel built
+    // from the sampled table. Convolution at 1000 steps per period: Newmark's warp (ωΔt)²/12 =
+    // 3.3e-6 and the convolution's (Δt²/12) ω K(0) (≤ 2e-6 of K̃ here) times the resonance's
+    // amplification (≲ 30) leave ≤ 1e-4 in P̄ and ξ̂. The run lasts the kernel's length plus
+    // 60 s: the ramp's start must have left the convolution's window (K's low-frequency tail
+    // decays only algebraically, ∝ t⁻³ for B ∝ ω²) before the averaging starts. The state space to its fit: the report's
+    // error of K̃ against the table through the first-order bound `power_bound` (≤ 1e-2 of P̄,
+    // the fit's target, asserted too).
+    let setup = AnalyticPiston::new();
+    let conductance = setup.area_m2 * setup.area_m2 / 2.0;
+    let amplitude = 0.05;
+    let scales = DMatrix::from_element(
+        1,
+        1,
+        (0..600)
+            .map(|k| setup.analytic.response(0.05 * k as f64)[(1, 1)].norm())
+            .fold(0.0, f64::max),
+    );
+    let fit_errors = absolute_errors(&setup.model, &scales, |p| p.frequency_error);
+    let duration = setup.model.report.kernel_duration_s + 60.0;
+    for omega in [0.8, 1.4] {
+        let system = setup.system(omega);
+        let fd = frequency::solve(
+            &system,
+            amplitude,
+            &linear(conductance),
+            AIR_DENSITY,
+            &FrequencyDomainOptions::default(),
+        )
+        .expect("fd");
+        let inputs = setup.inputs(conductance, amplitude);
+        let run = |kind, steps| {
+            time_domain::simulate_with_memory(
+                &system,
+                &setup.model,
+                kind,
+                &inputs,
+                &options(omega, steps, duration, 0.0),
+                &InitialState::default(),
+                false,
+            )
+            .expect("runs")
+        };
+        let convolution = run(RadiationKind::Convolution, 1000);
+        let power = relative_difference(convolution.mean_power_w, fd.mean_power_w);
+        let piston =
+            (convolution.displacement[Dof::Piston.index()] - fd.displacement[0]).norm() / fd.displacement[0].norm();
+        let e = convolution.energy;
+        let balance = (e.excitation_w - e.radiation_w - e.pneumatic_w) / e.pneumatic_w;
+        eprintln!(
+            "analytic ω = {omega}: convolution P̄ {power:.2e}, ξ̂ {piston:.2e}, balance {balance:.1e}, steady {:.1e}",
+            relative_difference(convolution.mean_power_w, convolution.previous_mean_power_w)
+        );
+        assert!(power < 1e-4 && piston < 1e-4, "ω = {omega}: P̄ {power:e}, ξ̂ {piston:e}");
+        assert!(balance.abs() < 1e-3, "ω = {omega}: {e:?}");
+
+        let state_space = run(RadiationKind::StateSpace, 400);
+        let power = relative_difference(state_space.mean_power_w, fd.mean_power_w);
+        // Newmark at 400 steps per period: (ωΔt)²/12 = 2e-5, times ≲ 30.
+        let bound = power_bound(&system, conductance, &fd.displacement, &fit_errors) + 1e-3;
+        eprintln!("analytic ω = {omega}: state space P̄ {power:.2e} (bound {bound:.2e})");
+        assert!(
+            power < bound && power < 1e-2,
+            "ω = {omega}: P̄ {power:e}, bound {bound:e}"
+        );
+    }
+}
+
+/// The shipped BBDB prototype with a linear turbine whose pneumatic damping S_w²/G is the
+/// piston's table B at 0.8 rad/s (mid-band of its sea states).
+fn prototype() -> (Case, f64) {
+    let mut case = Case::from_file(&common::workspace().join("cases/bbdb_prototype.toml")).expect("loads");
+    let system = sweep::system(&case, Model::Sdof, 0.8).expect("system");
+    let area = case.device.chamber.free_surface_area_m2;
+    let conductance = area * area / system.radiation_damping[(0, 0)];
+    case.device.power_take_off = linear(conductance);
+    (case, conductance)
+}
+
+fn prototype_model(case: &Case, model: Model) -> RadiationModel {
+    RadiationModel::build(
+        &case.hydrodynamics,
+        &common::workspace().join("cases/bbdb_prototype_hydro.csv"),
+        model.dofs(),
+        &RadiationSettings::default(),
+    )
+    .expect("the prototype table builds a kernel")
+}
+
+/// The system of `model_kind` at ω with the state space's own K̃ at the trapezoidal rule's
+/// warped frequency ω' = (2/Δt) tan(ωΔt/2), X kept at X(ω): every part of the step (average
+/// acceleration, the chamber's and the memory's trapezoidal rule) is the bilinear map of the
+/// continuous system, so its steady state under e^{iωt} is the continuous response at ω'
+/// exactly.
+fn warped_fitted_system(case: &Case, model: &RadiationModel, model_kind: Model, omega: f64, dt: f64) -> CoupledSystem {
+    let mut system = sweep::system(case, model_kind, omega).expect("system");
+    let warped = 2.0 / dt * (0.5 * omega * dt).tan();
+    let k = model.fitted_response(warped);
+    system.omega_rad_s = warped;
+    system.added_mass = &model.added_mass_infinite + k.map(|v| v.im / warped);
+    system.radiation_damping = k.map(|v| v.re);
+    system
+}
+
+/// Shipped table, one model: TD with memory against the table's frequency domain within the
+/// report's consistency bound, and the state space against its own warped response.
+fn shipped_table_check(model_kind: Model, frequencies: &[f64], convolution_at: &[f64]) {
+    // The frequency domain uses the table's A(ω), B(ω); any causal memory model reproduces the
+    // table's K̃ only to the table's own Ogilvie residual (A and B are a Hilbert pair only that
+    // closely), which the radiation report gives per pair: ogilvie A + B for the convolution,
+    // the fit's error against the table for the state space. Through `power_bound` that gives
+    // the allowed |δP̄|/P̄; Newmark at 200 steps per period adds (ωΔt)²/12 ≈ 8e-5 times the
+    // amplification: 2e-3 more. The ramp lasts 150 s: with memory the MDOF's surge on its
+    // mooring (≈ 60 s period, nearly undamped at that frequency, as it physically is) would
+    // otherwise be excited by the start and stay in the averaging window, which the
+    // constant-coefficient model (surge damped with B(ω)) does not have. The state space must
+    // moreover equal the frequency domain of its own K̃ at the warped frequency (an identity of
+    // the discretization) but for what is left of the start's transients.
+    let (case, conductance) = prototype();
+    let amplitude = 0.5;
+    let inputs = TimeDomainInputs {
+        wave_amplitude_m: amplitude,
+        ..sweep::time_domain_inputs(&case)
+    };
+    let model = prototype_model(&case, model_kind);
+    let scales = pair_scales(&case.hydrodynamics, &model);
+    let ogilvie = absolute_errors(&model, &scales, |p| {
+        p.ogilvie_added_mass_error + p.ogilvie_damping_error
+    });
+    let fit = absolute_errors(&model, &scales, |p| p.frequency_error);
+    let fd_options = FrequencyDomainOptions::default();
+    for &omega in frequencies {
+        let system = sweep::system(&case, model_kind, omega).expect("system");
+        let fd = frequency::solve(&system, amplitude, &linear(conductance), AIR_DENSITY, &fd_options).expect("fd");
+        let opts = options(omega, 200, 700.0, 150.0);
+        let dt = 2.0 * PI / omega / 200.0;
+        for (kind, errors) in [
+            (RadiationKind::Convolution, &ogilvie),
+            (RadiationKind::StateSpace, &fit),
+        ] {
+            if kind == RadiationKind::Convolution && !convolution_at.contains(&omega) {
+                continue;
+            }
+            let run = time_domain::simulate_with_memory(
+                &system,
+                &model,
+                kind,
+                &inputs,
+                &opts,
+                &InitialState::default(),
+                false,
+            )
+            .expect("runs");
+            let power = relative_difference(run.mean_power_w, fd.mean_power_w);
+            let bound = power_bound(&system, conductance, &fd.displacement, errors) + 2e-3;
+            let e = run.energy;
+            let balance = (e.excitation_w - e.radiation_w - e.pneumatic_w) / e.pneumatic_w;
+            eprintln!(
+                "{} ω = {omega} {kind:?}: P̄ {power:.2e} (bound {bound:.2e}), steady {:.1e}, balance {balance:.1e}",
+                model_kind.name(),
+                relative_difference(run.mean_power_w, run.previous_mean_power_w)
+            );
+            assert!(
+                power < bound,
+                "{model_kind:?} ω = {omega} {kind:?}: P̄ {power:e}, bound {bound:e}"
+            );
+            assert!(balance.abs() < 1e-3, "{e:?}");
+            if kind == RadiationKind::StateSpace {
+                let warped = warped_fitted_system(&case, &model, model_kind, omega, dt);
+                let own =
+                    frequency::solve(&warped, amplitude, &linear(conductance), AIR_DENSITY, &fd_options).expect("fd");
+                let identity = relative_difference(run.mean_power_w, own.mean_power_w);
+                eprintln!(
+                    "{} ω = {omega}: state space vs its own warped K̃ {identity:.2e}",
+                    model_kind.name()
+                );
+                // What is left of the start's transient the run shows itself: P̄'s change over
+                // the last two windows.
+                let transient = relative_difference(run.mean_power_w, run.previous_mean_power_w);
+                assert!(
+                    identity < 1e-9 + 3.0 * transient,
+                    "{model_kind:?} ω = {omega}: {identity:e}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn regular_waves_with_memory_on_the_shipped_sdof_table_stay_within_its_ogilvie_consistency() {
+    shipped_table_check(Model::Sdof, &[0.6, 1.2], &[0.6, 1.2]);
+}
+
+#[test]
+fn regular_waves_with_memory_on_the_shipped_mdof_table_stay_within_its_ogilvie_consistency() {
+    // The report's bound is above 1 for the MDOF (the table's heave–piston coupling is
+    // consistent only to 11 %, near the body's resonances): the tight check is the identity.
+    shipped_table_check(Model::Mdof, &[0.6], &[0.6]);
+}
+
+/// The stored energy of Cummins' plant: ½ ξ̇ᵀ(M + A∞)ξ̇ + ½ ξᵀ C ξ + ½ C_a p² (linearized chamber).
+fn stored_energy(plant: &Plant, displacement: &Vector4<f64>, velocity: &Vector4<f64>, pressure: f64) -> f64 {
+    0.5 * velocity.dot(&(plant.inertia * velocity))
+        + 0.5 * displacement.dot(&(plant.stiffness * displacement))
+        + 0.5 * plant.compliance_m3_pa * pressure * pressure
+}
+
+/// Runs `memory` from rest under a ramped regular wave and sums, by the trapezoidal rule on each
+/// step's power, the excitation work, the PTO energy ∫pQ, the radiated energy ∫ξ̇·μ and the
+/// change of stored energy.
+#[allow(clippy::too_many_arguments)]
+fn energy_terms<M: Memory>(
+    plant: &Plant,
+    memory: &mut M,
+    system: &CoupledSystem,
+    pto: PowerTakeOff,
+    dt: f64,
+    steps: usize,
+    amplitude: f64,
+) -> ([f64; 4], Vector4<f64>) {
+    let period = 2.0 * PI / system.omega_rad_s;
+    let wave = RegularWave::new(system, amplitude, 2.0 * period);
+    let pneumatic = chamber::Pneumatic::new(pto, AIR_DENSITY);
+    let chamber = chamber::Chamber::new(ChamberLaw::Linearized, plant.compliance_m3_pa, 1.0, 1.4, 101_325.0);
+    let drag = WaterColumnDrag {
+        coefficient_kg_m: 0.0,
+        free_surface_area_m2: 1.0,
+    };
+    let newton = NewtonSettings {
+        tolerance: 1e-10,
+        maximum_iterations: 30,
+        scales: CorrectionScales {
+            acceleration: 1.0,
+            pneumatic: 1.0,
+        },
+    };
+    let step = NewmarkStep::new(plant, memory, drag, pneumatic, chamber, dt, newton).expect("factors");
+    let mut state = step.state(Vector4::zeros(), Vector4::zeros(), Vector4::zeros(), 0.0);
+    let power = |force: &Vector4<f64>, mu: &Vector4<f64>, s: &owc_core::time_domain::step::State| {
+        [
+            force.dot(&s.velocity),
+            s.pressure_pa * s.volume_flux_m3_s,
+            s.velocity.dot(mu),
+        ]
+    };
+    let mut previous = power(&wave.force(0.0), &memory.force(&state.velocity), &state);
+    let mut totals = [0.0; 4];
+    for n in 1..=steps {
+        let t = n as f64 * dt;
+        let force = wave.force(t);
+        step.advance(&mut state, memory, &force, t).expect("converges");
+        let now = power(&force, &memory.force(&state.velocity), &state);
+        for k in 0..3 {
+            totals[k] += 0.5 * dt * (previous[k] + now[k]);
+        }
+        previous = now;
+    }
+    totals[3] = stored_energy(plant, &state.displacement, &state.velocity, state.pressure_pa);
+    (totals, state.velocity)
+}
+
+#[test]
+fn energy_with_memory_balances_with_the_infinite_frequency_inertia_stored() {
+    // ∫F_exc·ξ̇ dt = ∫pQ dt + ∫ξ̇·μ dt + ΔE, E = ½ξ̇ᵀ(M + A∞)ξ̇ + ½ξᵀCξ + ½C_a p², from rest, over a
+    // transient (ramp of 2 periods, 12 periods run): the powers summed by the trapezoidal rule
+    // differ from the scheme's exact discrete work (average acceleration conserves energy
+    // exactly for ½(F_n + F_n+1)·Δξ) by O((ωΔt)²) ≈ 1e-4 at 200 steps per period, within
+    // 1e-3 of the PTO energy. Without A∞ in E the balance misses ½ξ̇ᵀA∞ξ̇ at the end, and
+    // without ∫ξ̇·μ the radiated energy: both far more than 1e-3 (checked).
+    let (case, conductance) = prototype();
+    for model_kind in Model::ALL {
+        let model = prototype_model(&case, model_kind);
+        let omega = 0.9;
+        let system = sweep::system(&case, model_kind, omega).expect("system");
+        let plant = Plant::cummins(&system, &model);
+        let dt = 2.0 * PI / omega / 200.0;
+        let steps = 2400;
+        for kind in [RadiationKind::StateSpace, RadiationKind::Convolution] {
+            let pto_law = linear(conductance);
+            let ([work, pto, radiated, stored], velocity) = match kind {
+                RadiationKind::StateSpace => {
+                    let mut memory = StateSpaceMemory::new(&model, dt).expect("builds");
+                    energy_terms(&plant, &mut memory, &system, pto_law, dt, steps, 0.5)
+                }
+                _ => {
+                    let mut memory = KernelMemory::new(&model, dt).expect("builds");
+                    energy_terms(&plant, &mut memory, &system, pto_law, dt, steps, 0.5)
+                }
+            };
+            let residual = (work - pto - radiated - stored) / pto;
+            let mut infinite = Vector4::zeros();
+            for (i, d) in model.dofs().iter().enumerate() {
+                for (j, e) in model.dofs().iter().enumerate() {
+                    infinite[d.index()] += model.added_mass_infinite[(i, j)] * velocity[e.index()];
+                }
+            }
+            let infinite_kinetic = 0.5 * velocity.dot(&infinite);
+            eprintln!(
+                "{} {kind:?}: work {work:.6e} J, PTO {pto:.6e}, radiated {radiated:.6e}, stored {stored:.6e} (½ξ̇ᵀA∞ξ̇ {infinite_kinetic:.3e}); residual {residual:.2e}",
+                model_kind.name()
+            );
+            assert!(residual.abs() < 1e-3, "{model_kind:?} {kind:?}: {residual:e}");
+            // Leaving out either term breaks the 1e-3 bound.
+            assert!(
+                radiated > 1e-3 * pto && infinite_kinetic > 1e-3 * pto,
+                "the terms checked matter"
+            );
+        }
+    }
+}
