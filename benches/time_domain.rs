@@ -6,6 +6,10 @@
 //! including the excitation's synthesis, and that synthesis alone.
 //! Throughput = Newton-converged time steps. The machine is shared with other builds, so each
 //! run is also timed in the thread's own CPU time (`…_cpu_time`, /proc/thread-self/schedstat).
+//! With radiation memory (Cummins' equation, `time_domain::simulate_with_memory`): the BBDB
+//! prototype's MDOF with a linear turbine, the state space at total order 116 (the default fit)
+//! and at a coarser fit (`fit_error_target` 0.05, order printed), the SDOF's order 10, and the
+//! direct convolution (L n² per step).
 //! Figures: docs/PERFORMANCE.md.
 
 use std::hint::black_box;
@@ -13,14 +17,15 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use owc_core::radiation::{RadiationModel, RadiationSettings};
 use owc_core::spectrum::Spectrum;
 use owc_core::time_domain::excitation::Excitation;
 use owc_core::time_domain::irregular::{
     discretize, integrate_irregular, DiscretizationSettings, IrregularOptions, IrregularWave,
 };
 use owc_core::time_domain::plant::{NoMemory, Plant};
-use owc_core::time_domain::{self, ChamberLaw, InitialState, TimeDomainOptions, TimeStep};
-use owc_core::{sweep, Case, Model};
+use owc_core::time_domain::{self, ChamberLaw, InitialState, RadiationKind, TimeDomainOptions, TimeStep};
+use owc_core::{sweep, Case, Model, PowerTakeOff};
 
 #[path = "../tests/common/irregular_sea.rs"]
 mod irregular_sea;
@@ -189,5 +194,75 @@ fn irregular_benchmarks(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, benchmarks, irregular_benchmarks);
+/// Runs with radiation memory on the BBDB prototype (linear turbine, ω = 0.9 rad/s, 200 steps
+/// per period, 30 periods = 6000 steps).
+fn memory_benchmarks(c: &mut Criterion) {
+    let cpu_clock = thread_cpu_time().is_some();
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut case = Case::from_file(&root.join("cases/bbdb_prototype.toml")).expect("prototype case loads");
+    case.device.power_take_off = PowerTakeOff::LinearTurbine {
+        conductance_m3_s_pa: 0.2,
+    };
+    let table = root.join("cases/bbdb_prototype_hydro.csv");
+    let omega = 0.9;
+    let periods = 30;
+    let options = TimeDomainOptions {
+        time_step: TimeStep::StepsPerPeriod(200),
+        periods,
+        averaging_periods: 5,
+        chamber_law: ChamberLaw::Linearized,
+        ..Default::default()
+    };
+    let inputs = time_domain::TimeDomainInputs {
+        wave_amplitude_m: 0.5,
+        ..sweep::time_domain_inputs(&case)
+    };
+    let coarse = RadiationSettings {
+        fit_error_target: 0.05,
+        ..Default::default()
+    };
+    let mut group = c.benchmark_group("time_domain_memory");
+    group.throughput(Throughput::Elements(200 * periods as u64));
+    group.sample_size(10);
+    for (model_kind, settings, kind) in [
+        (Model::Mdof, &coarse, RadiationKind::StateSpace),
+        (Model::Mdof, &RadiationSettings::default(), RadiationKind::StateSpace),
+        (Model::Sdof, &RadiationSettings::default(), RadiationKind::StateSpace),
+        (Model::Mdof, &RadiationSettings::default(), RadiationKind::Convolution),
+        (Model::Mdof, &RadiationSettings::default(), RadiationKind::Constant),
+    ] {
+        let model = RadiationModel::build(&case.hydrodynamics, &table, model_kind.dofs(), settings).expect("kernel");
+        let system = sweep::system(&case, model_kind, omega).expect("system");
+        let name = match kind {
+            RadiationKind::StateSpace => format!("{}_state_space_order{}", model_kind.name(), model.report.total_order),
+            RadiationKind::Convolution => format!(
+                "{}_convolution_{}lags",
+                model_kind.name(),
+                (model.report.kernel_duration_s / (2.0 * std::f64::consts::PI / omega / 200.0)).ceil() as usize + 1
+            ),
+            RadiationKind::Constant => format!("{}_constant_coefficients", model_kind.name()),
+        };
+        let run = || {
+            time_domain::simulate_with_memory(
+                black_box(&system),
+                &model,
+                kind,
+                &inputs,
+                &options,
+                &InitialState::default(),
+                false,
+            )
+            .expect("runs")
+        };
+        group.bench_function(&name, |b| b.iter(run));
+        if cpu_clock {
+            group.bench_function(format!("{name}/cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, run))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, benchmarks, irregular_benchmarks, memory_benchmarks);
 criterion_main!(benches);

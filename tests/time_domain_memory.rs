@@ -477,3 +477,161 @@ fn energy_with_memory_balances_with_the_infinite_frequency_inertia_stored() {
         }
     }
 }
+
+/// K̃_fit(s) = C (sI − A)⁻¹ B + D of the state space at a complex s (its analytic continuation).
+fn fitted_response_at(model: &RadiationModel, s: Complex64) -> DMatrix<Complex64> {
+    let ss = &model.state_space;
+    let r = ss.order();
+    let shifted = DMatrix::<Complex64>::identity(r, r) * s - ss.a.map(Complex64::from);
+    let x = shifted.lu().solve(&ss.b.map(Complex64::from)).expect("s is not a pole");
+    ss.c.map(Complex64::from) * x + ss.d.map(Complex64::from)
+}
+
+/// det Z(s), Z(s) = s²(M + A∞) + s K̃_fit(s) + C + s f_p f_pᵀ/(G + sC_a): the free motions'
+/// characteristic function (Laplace form of the frequency domain's impedance, s = iω).
+fn characteristic(system: &CoupledSystem, model: &RadiationModel, conductance: f64, s: Complex64) -> Complex64 {
+    let n = system.mass.nrows();
+    let k = fitted_response_at(model, s);
+    let chamber = s / (Complex64::new(conductance, 0.0) + s * system.air_compliance_m3_pa);
+    let z = DMatrix::from_fn(n, n, |i, j| {
+        s * s * (system.mass[(i, j)] + model.added_mass_infinite[(i, j)])
+            + s * k[(i, j)]
+            + system.stiffness[(i, j)]
+            + chamber * system.pressure_force[i] * system.pressure_force[j]
+    });
+    z.determinant()
+}
+
+/// The root of `characteristic` near `start` (secant iterations in the complex plane).
+fn pole_near(system: &CoupledSystem, model: &RadiationModel, conductance: f64, start: Complex64) -> Complex64 {
+    let f = |s| characteristic(system, model, conductance, s);
+    let (mut s0, mut s1) = (start, start * 1.01);
+    let (mut f0, mut f1) = (f(s0), f(s1));
+    for _ in 0..100 {
+        if (s1 - s0).norm() < 1e-13 * s1.norm() || f1 == f0 {
+            break;
+        }
+        let s2 = s1 - f1 * (s1 - s0) / (f1 - f0);
+        (s0, f0) = (s1, f1);
+        s1 = s2;
+        f1 = f(s1);
+    }
+    s1
+}
+
+/// Free decay of `system` with the state-space memory from ξw(0) = `initial_m`, no waves, a
+/// linear turbine: the pole s* of `characteristic` near the constant-coefficient estimate, and
+/// the run's decay rate σ (1/s) and period (s) from its positive peaks `first_peak` … last over
+/// `periods` periods.
+fn free_decay(
+    system: &CoupledSystem,
+    model: &RadiationModel,
+    inputs: &TimeDomainInputs,
+    conductance: f64,
+    periods: usize,
+    first_peak: usize,
+) -> (Complex64, f64, f64) {
+    let w = system.mass.nrows() - 1;
+    let inertia = system.mass[(w, w)] + system.added_mass[(w, w)];
+    let area = inputs.free_surface_area_m2;
+    let damping = system.radiation_damping[(w, w)] + area * area / conductance;
+    let natural = (system.stiffness[(w, w)] / inertia).sqrt();
+    let start = Complex64::new(-0.5 * damping / inertia, natural);
+    let pole = pole_near(system, model, conductance, start);
+    assert!(
+        characteristic(system, model, conductance, pole).norm()
+            < 1e-9 * characteristic(system, model, conductance, start).norm(),
+        "the root converged"
+    );
+    let period = 2.0 * PI / pole.im;
+    let mut run_system = system.clone();
+    run_system.omega_rad_s = pole.im;
+    let options = TimeDomainOptions {
+        time_step: TimeStep::Fixed(period / 1000.0),
+        periods,
+        ramp_periods: 0.0,
+        averaging_periods: 1,
+        chamber_law: ChamberLaw::Linearized,
+        ..Default::default()
+    };
+    let inputs = TimeDomainInputs {
+        wave_amplitude_m: 0.0,
+        power_take_off: linear(conductance),
+        ..*inputs
+    };
+    let initial = InitialState {
+        displacement: [0.0, 0.0, 0.0, 0.01],
+        ..Default::default()
+    };
+    let run = time_domain::simulate_with_memory(
+        &run_system,
+        model,
+        RadiationKind::StateSpace,
+        &inputs,
+        &options,
+        &initial,
+        true,
+    )
+    .expect("runs");
+    let samples = run.samples.expect("recorded");
+    let x: Vec<f64> = samples.iter().map(|s| s.displacement[Dof::Piston.index()]).collect();
+    let dt = samples[1].time_s - samples[0].time_s;
+    let mut peaks = Vec::new();
+    for k in 1..x.len() - 1 {
+        if x[k] > x[k - 1] && x[k] >= x[k + 1] && x[k] > 0.0 {
+            let curvature = x[k - 1] - 2.0 * x[k] + x[k + 1];
+            let shift = 0.5 * (x[k - 1] - x[k + 1]) / curvature;
+            peaks.push((
+                samples[k].time_s + shift * dt,
+                x[k] - 0.25 * (x[k - 1] - x[k + 1]) * shift,
+            ));
+        }
+    }
+    assert!(peaks.len() > first_peak + 3, "{} peaks", peaks.len());
+    let (t0, x0) = peaks[first_peak];
+    let (t1, x1) = peaks[peaks.len() - 1];
+    let measured_sigma = (x0 / x1).ln() / (t1 - t0);
+    let measured_period = (t1 - t0) / (peaks.len() - 1 - first_peak) as f64;
+    eprintln!(
+        "pole s* = {pole:.6} (constant-coefficient estimate {start:.5}): σ {:.6} vs run {measured_sigma:.6}; period {period:.6} s vs run {measured_period:.6} s",
+        -pole.re
+    );
+    (pole, measured_sigma, measured_period)
+}
+
+#[test]
+fn free_decay_with_memory_follows_the_frequency_domain_pole() {
+    // No waves, an initial piston displacement, a linear turbine (incompressible chamber), the
+    // state-space memory of the analytic table's piston: the free oscillation decays at the
+    // rate and period of the root s* = −σ + iω_d of
+    // det[s²(M + A∞) + s K̃(s) + C + s f_p f_pᵀ/(G + sC_a)] = 0 with the fitted K̃ continued to
+    // complex s — the frequency domain's resonance as a complex frequency (s = iω). The run's σ
+    // and period come from its positive peaks (log decrement between the 5th and the last,
+    // parabolic interpolation). Errors: the discretization moves the pole by (|s*|Δt)²/12 ≈
+    // 3e-6 (1000 steps per period); the memory's own modes, excited by the start, decay at
+    // a ≥ 0.5/s against σ ≈ 0.1/s, so by the 5th peak (≈ 5 periods of 3.2 s) their share of the
+    // peaks is below e^{−(0.5 − σ)·16} ≈ 2e-3, which moves ln(x₅/x_last) (over ≈ 15 periods,
+    // ≈ 48 s) by ≲ 2e-3, σ by ≲ 5e-5/s (5e-4 relative), and the peak times by ≲ 2e-3/ω_d:
+    // σ within 5e-3 and the period within 1e-3 allowed.
+    let setup = AnalyticPiston::new();
+    let conductance = setup.area_m2 * setup.area_m2 / 0.5;
+    let system = setup.system(2.0);
+    let (pole, sigma, period) = free_decay(
+        &system,
+        &setup.model,
+        &setup.inputs(conductance, 0.0),
+        conductance,
+        20,
+        4,
+    );
+    assert!(
+        relative_difference(sigma, -pole.re) < 5e-3,
+        "σ: run {sigma}, pole {}",
+        -pole.re
+    );
+    assert!(
+        relative_difference(period, 2.0 * PI / pole.im) < 1e-3,
+        "period: run {period}, pole {}",
+        2.0 * PI / pole.im
+    );
+}
