@@ -1,6 +1,7 @@
 //! Cummins' equation in the time domain (time_domain::memory): regular waves with radiation
 //! memory against the frequency domain (an analytic kernel, the shipped BBDB prototype table),
-//! free decay against the frequency-domain pole, and the energy identity of a run with memory.
+//! free decay against the frequency-domain pole, the energy identity of a run with memory, and
+//! irregular seas with memory against the spectral frequency domain.
 
 mod common;
 
@@ -10,8 +11,13 @@ use common::{relative_difference, Analytic};
 use nalgebra::{DMatrix, DVector, Vector4};
 use num_complex::Complex64;
 use owc_core::radiation::{RadiationModel, RadiationSettings};
+use owc_core::sea_state::{self, ResponseBasis};
+use owc_core::spectrum::Spectrum;
 use owc_core::time_domain::excitation::{Excitation, RegularWave};
-use owc_core::time_domain::memory::{KernelMemory, StateSpaceMemory};
+use owc_core::time_domain::irregular::{
+    discretize, integrate_irregular, DiscretizationSettings, IrregularOptions, IrregularWave,
+};
+use owc_core::time_domain::memory::{check_time_step, KernelMemory, StateSpaceMemory};
 use owc_core::time_domain::plant::{Memory, Plant, WaterColumnDrag};
 use owc_core::time_domain::step::{CorrectionScales, NewmarkStep, NewtonSettings};
 use owc_core::time_domain::{
@@ -634,4 +640,226 @@ fn free_decay_with_memory_follows_the_frequency_domain_pole() {
         "period: run {period}, pole {}",
         2.0 * PI / pole.im
     );
+}
+
+/// X(ω) of `system` on the canonical DOFs, N/m (N·m/m for pitch).
+fn canonical_excitation(system: &CoupledSystem) -> Vector4<Complex64> {
+    let mut x = Vector4::zeros();
+    for (i, d) in system.model.dofs().iter().enumerate() {
+        x[d.index()] = system.excitation[i];
+    }
+    x
+}
+
+/// Mean and standard error of the mean of samples.
+fn mean_and_standard_error(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let variance = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0);
+    (mean, (variance / n).sqrt())
+}
+
+/// One irregular sea on the BBDB prototype with the state-space memory: the mean over `seeds`
+/// records of the TD P̄ with its standard error, the spectral P̄ (`sea_state::solve` on the
+/// table's coefficients at the components' frequencies, as the frequency-domain sea-state code
+/// builds its bases), and, when `model_error` is asked for, the memory's own model error of the
+/// spectral P̄: the per-component `power_bound` of the fit's error against the table, weighted
+/// by each component's share of P̄ (δP̄ = Σ w_k δP_k).
+struct IrregularComparison {
+    mean_w: f64,
+    standard_error_w: f64,
+    spectral_w: f64,
+    /// The spectral P̄ with the fitted model's own coefficients A∞ + Im K̃_fit/ω, Re K̃_fit.
+    fitted_spectral_w: f64,
+    model_error: f64,
+}
+
+fn irregular_comparison(
+    case: &Case,
+    model: &RadiationModel,
+    model_kind: Model,
+    spectrum: &Spectrum,
+    power_take_off: PowerTakeOff,
+    seeds: u64,
+) -> IrregularComparison {
+    let settings = |seed| DiscretizationSettings {
+        seed,
+        component_count: 600,
+        ..DiscretizationSettings::default()
+    };
+    let reference = discretize(spectrum, model.report.band_rad_s, &settings(0)).expect("the sea discretizes");
+    let systems: Vec<CoupledSystem> = reference
+        .omega_rad_s
+        .iter()
+        .map(|&w| sweep::system(case, model_kind, w).expect("system"))
+        .collect();
+    let excitation: Vec<Vector4<Complex64>> = systems.iter().map(canonical_excitation).collect();
+    let bases: Vec<ResponseBasis> = systems
+        .iter()
+        .map(|s| ResponseBasis::new(s).expect("regular"))
+        .collect();
+    let weights: Vec<f64> = reference.amplitude_m.iter().map(|a| 0.5 * a * a).collect();
+    let area = case.device.chamber.free_surface_area_m2;
+    let spectral =
+        sea_state::solve(&bases, &weights, &power_take_off, AIR_DENSITY, area, 1e-10, 200).expect("spectral");
+    let fitted_bases: Vec<ResponseBasis> = systems
+        .iter()
+        .map(|s| {
+            let mut fitted = s.clone();
+            let k = model.fitted_response(s.omega_rad_s);
+            fitted.added_mass = &model.added_mass_infinite + k.map(|v| v.im / s.omega_rad_s);
+            fitted.radiation_damping = k.map(|v| v.re);
+            ResponseBasis::new(&fitted).expect("regular")
+        })
+        .collect();
+    let fitted_spectral =
+        sea_state::solve(&fitted_bases, &weights, &power_take_off, AIR_DENSITY, area, 1e-10, 200).expect("spectral");
+    let model_error = match power_take_off {
+        PowerTakeOff::LinearTurbine { conductance_m3_s_pa } => {
+            let scales = pair_scales(&case.hydrodynamics, model);
+            let errors = absolute_errors(model, &scales, |p| p.frequency_error);
+            let (mut weighted, mut total) = (0.0, 0.0);
+            for (system, w) in systems.iter().zip(&weights) {
+                let fd = frequency::solve(
+                    system,
+                    1.0,
+                    &power_take_off,
+                    AIR_DENSITY,
+                    &FrequencyDomainOptions::default(),
+                )
+                .expect("fd");
+                weighted += w * fd.mean_power_w * power_bound(system, conductance_m3_s_pa, &fd.displacement, &errors);
+                total += w * fd.mean_power_w;
+            }
+            weighted / total
+        }
+        PowerTakeOff::Orifice { .. } => f64::NAN,
+    };
+    let plant = Plant::cummins(&systems[0], model);
+    let inputs = TimeDomainInputs {
+        power_take_off,
+        ..sweep::time_domain_inputs(case)
+    };
+    let options = IrregularOptions {
+        time_step_s: 0.1,
+        duration_s: 1500.0,
+        transient_s: 300.0,
+        chamber_law: ChamberLaw::Linearized,
+        newton_tolerance: 1e-8,
+        maximum_newton_iterations: 50,
+        water_column_drag_coefficient: 0.0,
+    };
+    let powers: Vec<f64> = (0..seeds)
+        .map(|seed| {
+            let components = discretize(spectrum, model.report.band_rad_s, &settings(seed)).expect("discretizes");
+            assert_eq!(components.omega_rad_s, reference.omega_rad_s);
+            let wave = IrregularWave::new(&components, &excitation, 100.0);
+            let mut memory = StateSpaceMemory::new(model, options.time_step_s).expect("memory");
+            let run = integrate_irregular(
+                &plant,
+                &mut memory,
+                &wave,
+                &inputs,
+                &options,
+                &InitialState::default(),
+                false,
+            )
+            .expect("the run converges");
+            assert!(
+                run.energy.relative_residual.abs() < 1e-6,
+                "seed {seed}: {:?}",
+                run.energy
+            );
+            run.mean_power_w
+        })
+        .collect();
+    let (mean_w, standard_error_w) = mean_and_standard_error(&powers);
+    IrregularComparison {
+        mean_w,
+        standard_error_w,
+        spectral_w: spectral.mean_power_w,
+        fitted_spectral_w: fitted_spectral.mean_power_w,
+        model_error,
+    }
+}
+
+/// The irregular-sea check of one model: JONSWAP Hm0 = 2 m, Tp = 9 s, linear turbine.
+fn irregular_sea_check(model_kind: Model) {
+    // Cummins' equation with the fitted state space is a linear plant: over phases, the
+    // expected P̄ of a record is the spectral sum over the components. What may differ: the
+    // statistics (3 standard errors of the mean over the seeds) and the memory's own model
+    // error against the table (the fit's error through the impedance bound, weighted over the
+    // components); Newmark's (ωΔt)²/12 ≤ 1e-3 at Δt = 0.1 s and ω ≤ 1 rad/s (where the energy
+    // is) is far below both. Record 1200 s after a 300 s transient, 600 components (repeat
+    // period ≥ the record). For the MDOF that model error is > 1 (the table's heave–piston
+    // coupling, see the regular-wave test), so the check with teeth is the second: against the
+    // spectral P̄ of the fitted model's own coefficients, within 3 standard errors and Newmark's
+    // 1e-3.
+    let (case, conductance) = prototype();
+    let model = prototype_model(&case, model_kind);
+    assert!(check_time_step(&model, RadiationKind::StateSpace, 0.1).is_ok());
+    let comparison = irregular_comparison(
+        &case,
+        &model,
+        model_kind,
+        &Spectrum::jonswap(2.0, 9.0, 3.3),
+        linear(conductance),
+        6,
+    );
+    let c = &comparison;
+    let allowed = 3.0 * c.standard_error_w + c.model_error * c.spectral_w;
+    eprintln!(
+        "{} irregular: TD P̄ {:.6e} ± {:.3e} W, spectral {:.6e} W (fitted coefficients {:.6e} W); model error {:.2e}, allowed {allowed:.3e} W",
+        model_kind.name(),
+        c.mean_w,
+        c.standard_error_w,
+        c.spectral_w,
+        c.fitted_spectral_w,
+        c.model_error
+    );
+    assert!((c.mean_w - c.spectral_w).abs() <= allowed, "{model_kind:?}");
+    assert!(
+        (c.mean_w - c.fitted_spectral_w).abs() <= 3.0 * c.standard_error_w + 1e-3 * c.fitted_spectral_w,
+        "{model_kind:?}"
+    );
+}
+
+#[test]
+fn irregular_sea_with_memory_matches_the_spectral_power_sdof() {
+    irregular_sea_check(Model::Sdof);
+}
+
+#[test]
+fn irregular_sea_with_memory_matches_the_spectral_power_mdof() {
+    irregular_sea_check(Model::Mdof);
+}
+
+#[test]
+#[ignore = "study for docs/TIME_DOMAIN.md: cargo test --release --test time_domain_memory orifice_study -- --ignored --nocapture"]
+fn orifice_study_time_domain_against_the_gaussian_linearization() {
+    // The orifice's P̄ in irregular seas by the time domain (Cummins' equation, state space,
+    // the exact quadratic law) against the spectral solve's Gaussian (stochastic) linearization,
+    // over sea states of the prototype's power matrix: a table of results, no bound.
+    let case = Case::from_file(&common::workspace().join("cases/bbdb_prototype.toml")).expect("loads");
+    let orifice = case.device.power_take_off;
+    println!(
+        "| model | Hm0 (m) | Tp (s) | TD P̄ (kW, 4 seeds) | ± SE (kW) | Gaussian linearization (kW) | TD / linearized |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for model_kind in Model::ALL {
+        let model = prototype_model(&case, model_kind);
+        for hm0 in [1.0, 2.0, 3.0, 4.0] {
+            for tp in [7.0, 9.0, 11.0, 13.0] {
+                let c = irregular_comparison(&case, &model, model_kind, &Spectrum::jonswap(hm0, tp, 3.3), orifice, 4);
+                println!(
+                    "| {} | {hm0} | {tp} | {:.1} | {:.1} | {:.1} | {:.3} |",
+                    model_kind.name(),
+                    c.mean_w / 1e3,
+                    c.standard_error_w / 1e3,
+                    c.spectral_w / 1e3,
+                    c.mean_w / c.spectral_w
+                );
+            }
+        }
+    }
 }
