@@ -17,6 +17,8 @@ enum Base {
     TwoWall,
     /// cases/bbdb_section.toml: polygons, the orifice, time domain.
     Bbdb,
+    /// cases/bbdb_prototype_irregular.toml: a table, sea states, irregular time-domain runs.
+    Irregular,
 }
 
 /// One edit of the base case: a dotted path set to a TOML value (given as TOML text), or
@@ -45,6 +47,7 @@ fn base_document(base: Base) -> toml::Table {
         Base::LabBuoy => "cases/lab_buoy.toml",
         Base::TwoWall => "cases/two_wall_owc.toml",
         Base::Bbdb => "cases/bbdb_section.toml",
+        Base::Irregular => "cases/bbdb_prototype_irregular.toml",
     };
     let text = std::fs::read_to_string(workspace().join(file)).expect("shipped case");
     let mut document: toml::Table = text.parse().expect("shipped case parses");
@@ -664,6 +667,129 @@ fn catalogue() -> Vec<Bad> {
             TwoWall,
             &[("hydrodynamics.table", Some("\"lab_buoy_hydro.csv\""))],
             "hydrodynamics",
+        ),
+        // Radiation memory and irregular runs (docs/TIME_DOMAIN.md).
+        bad(
+            "an unknown radiation model",
+            LabBuoy,
+            &[("time_domain.radiation", Some("\"memory\""))],
+            "time_domain.radiation",
+        ),
+        bad(
+            "radiation memory from a table whose surge damping does not decay (lab buoy, mdof)",
+            LabBuoy,
+            &[("time_domain.radiation", Some("\"state_space\""))],
+            "time_domain.radiation",
+        ),
+        bad(
+            "a regular-wave time step too long for the fitted poles",
+            Irregular,
+            &[("time_domain.steps_per_period", Some("8"))],
+            "time_domain.steps_per_period",
+        ),
+        bad(
+            "sea states with the constant-coefficient model",
+            Irregular,
+            &[("time_domain.radiation", Some("\"constant\""))],
+            "time_domain.radiation",
+        ),
+        bad(
+            "sea states with the radiation model left out (constant)",
+            Irregular,
+            &[("time_domain.radiation", None)],
+            "time_domain.radiation",
+        ),
+        bad(
+            "irregular-run fields without a sea state",
+            LabBuoy,
+            &[("time_domain.seeds", Some("[1, 2]"))],
+            "time_domain.seeds",
+        ),
+        bad(
+            "a duration no longer than the transient",
+            Irregular,
+            &[("time_domain.duration_s", Some("100.0"))],
+            "time_domain.duration_s",
+        ),
+        bad(
+            "no duration",
+            Irregular,
+            &[("time_domain.duration_s", None)],
+            "time_domain.duration_s",
+        ),
+        bad(
+            "no transient",
+            Irregular,
+            &[("time_domain.transient_s", None)],
+            "time_domain.transient_s",
+        ),
+        bad(
+            "a ramp longer than the transient",
+            Irregular,
+            &[("time_domain.ramp_s", Some("150.0"))],
+            "time_domain.ramp_s",
+        ),
+        bad(
+            "a seed listed twice",
+            Irregular,
+            &[("time_domain.seeds", Some("[1, 2, 1]"))],
+            "time_domain.seeds[2]",
+        ),
+        bad(
+            "seeds and seed",
+            Irregular,
+            &[("time_domain.seed", Some("4"))],
+            "time_domain.seeds",
+        ),
+        bad(
+            "no realization",
+            Irregular,
+            &[("time_domain.seeds", None), ("time_domain.realizations", Some("0"))],
+            "time_domain.realizations",
+        ),
+        bad(
+            "10 steps per peak period leave fewer than 8 in the band's shortest period",
+            Irregular,
+            &[("time_domain.steps_per_peak_period", Some("10"))],
+            "time_domain.steps_per_peak_period",
+        ),
+        bad(
+            "a record longer than the repeat period of the components",
+            Irregular,
+            &[("time_domain.component_count", Some("100"))],
+            "time_domain.component_count",
+        ),
+        bad(
+            "no wave component",
+            Irregular,
+            &[("time_domain.component_count", Some("0"))],
+            "time_domain.component_count",
+        ),
+        bad(
+            "a time series of a sea state the case does not have",
+            Irregular,
+            &[("time_domain.time_series_sea_states", Some("[0, 5]"))],
+            "time_domain.time_series_sea_states[1]",
+        ),
+        bad(
+            "a convolution whose multiply-adds exceed the time-step limit",
+            Irregular,
+            &[
+                ("time_domain.radiation", Some("\"convolution\"")),
+                ("time_domain.duration_s", Some("2e5")),
+                ("time_domain.time_series_sea_states", Some("[]")),
+            ],
+            "time_domain.radiation",
+        ),
+        bad(
+            "irregular runs of 1e9 steps, refused from the estimate",
+            Irregular,
+            &[
+                ("time_domain.duration_s", Some("1e7")),
+                ("time_domain.component_count", Some("200")),
+                ("time_domain.randomize_frequencies", Some("true")),
+            ],
+            "time_domain",
         ),
     ]
 }

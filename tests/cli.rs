@@ -60,6 +60,18 @@ fn every_shipped_case_runs_and_writes_every_column() {
             assert_eq!(header(&comparison), names(&owc_core::comparison_columns()));
             assert_eq!(data_rows(&comparison), rows);
         }
+        let irregular = out.path().join(owc_cli::commands::run::IRREGULAR_TIME_DOMAIN_FILE);
+        assert_eq!(irregular.exists(), loaded.irregular.is_some());
+        if let Some(settings) = &loaded.irregular {
+            assert_eq!(header(&irregular), names(&owc_core::irregular_time_domain_columns()));
+            let runs = owc_core::sweep::irregular::run_count(&loaded);
+            let means = if settings.seeds.len() > 1 {
+                runs / settings.seeds.len()
+            } else {
+                0
+            };
+            assert_eq!(data_rows(&irregular), runs + means);
+        }
         for model in &loaded.models {
             for &omega in &loaded.time_series_omega_rad_s {
                 let series = out.path().join(owc_cli::commands::run::time_series_file(*model, omega));

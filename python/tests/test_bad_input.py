@@ -28,6 +28,9 @@ def load(name):
 
 LAB = load("lab_buoy.toml")
 BBDB = load("bbdb_section.toml")
+# Irregular runs in the time domain (the shipped case asks for them).
+IRREGULAR = load("bbdb_prototype_irregular.toml")
+IRREGULAR["solve"]["time_domain"] = True
 # The lab buoy on two catenary lines (`[[body.catenary]]` is a list of dicts in a case dict).
 MOORED = copy.deepcopy(LAB)
 MOORED["body"]["catenary"] = [
@@ -108,6 +111,12 @@ DICT_CASES = [
     (MOORED, "body.catenary.0.line_length_m", 0.5, ValueError, "field `body.catenary[0]`: line 0 cannot reach"),
     (MOORED, "body.catenary.1.line_length_m", 0.5, ValueError, "field `body.catenary[0]`: line 0 is inextensible and would have to be taut"),
     (MOORED, "body.catenary.0.anchor_m", [1.0, -0.75], ValueError, "field `body.catenary`: every anchor lies on the downwave (+x) side"),
+    (IRREGULAR, "time_domain.radiation", "constant", ValueError, "field `time_domain.radiation`: the case's sea states are run in the time domain"),
+    (IRREGULAR, "time_domain.radiation", 2, TypeError, "field `time_domain.radiation`: wrong type"),
+    (IRREGULAR, "time_domain.seeds", [1, 1], ValueError, "field `time_domain.seeds[1]`: seed 1 is listed twice"),
+    (IRREGULAR, "time_domain.seeds", [1.5], TypeError, "field `time_domain.seeds[0]`"),
+    (IRREGULAR, "time_domain.duration_s", 50.0, ValueError, "field `time_domain.duration_s`: 50 s leaves no record after the transient"),
+    (IRREGULAR, "time_domain.time_series_sea_states", [9], ValueError, "field `time_domain.time_series_sea_states[0]`"),
     (LAB, "validation", {"file": "missing.csv", "source": "nowhere"}, ValueError, "field `validation.file`: cannot read"),
     (LAB, "validation", {"file": "lab_buoy_hydro.csv"}, ValueError, "field `validation.source`: missing field"),
 ]

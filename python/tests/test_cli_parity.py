@@ -24,17 +24,18 @@ def cli_outputs(tmp_path_factory):
     return outputs
 
 
-def assert_same(columns, csv_path):
+def assert_same(columns, csv_path, key="omega_rad_s"):
     with open(csv_path, newline="") as f:
         rows = list(csv.DictReader(f))
-    assert len(rows) == len(columns["omega_rad_s"])
+    assert len(rows) == len(columns[key])
     for name, values in columns.items():
         for row, value in zip(rows, values):
             text = row[name]
             if isinstance(value, str):
                 assert text == value, name
             elif text == "":
-                assert math.isnan(value), name
+                # An empty cell: NaN for a number, -1 for a count (the seed of a mean row).
+                assert math.isnan(value) or value == -1, name
             else:
                 # The CSV holds the shortest round-trip form: parsing it gives the same f64.
                 assert float(text) == float(value), (name, text, value)
@@ -52,7 +53,7 @@ def test_time_domain_equals_cli(case, cli_outputs):
     path = cli_outputs[case] / "time_domain.csv"
     if not path.exists():
         pytest.skip("the case asks for no time domain")
-    rows, series = owc_py.Case.from_toml(case).run_time_domain()
+    rows, series = owc_py.Case.from_toml(case).run_time_domain(seas="regular")
     assert_same(rows, path)
     for item in series:
         name = f"time_series_{item['model']}_omega_{item['omega_rad_s']:.4f}.csv"
@@ -60,3 +61,25 @@ def test_time_domain_equals_cli(case, cli_outputs):
             rows_csv = list(csv.DictReader(f))
         assert len(rows_csv) == len(item["series"]["time_s"])
         assert np.array_equal(np.array([float(r["chamber_pressure_pa"]) for r in rows_csv]), item["series"]["chamber_pressure_pa"])
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.stem for c in CASES])
+def test_irregular_time_domain_equals_cli(case, cli_outputs):
+    path = cli_outputs[case] / "irregular_time_domain.csv"
+    loaded = owc_py.Case.from_toml(case)
+    if not path.exists():
+        with pytest.raises(ValueError, match="no irregular runs"):
+            loaded.run_time_domain(seas="irregular")
+        return
+    # The default for a case with irregular runs.
+    rows, series = loaded.run_time_domain()
+    assert list(rows) == [name for name, _, _ in owc_py.columns("irregular_time_domain")]
+    assert_same(rows, path, key="model")
+    assert series, "the case names sea states to record"
+    for item in series:
+        name = f"time_series_{item['model']}_sea_state_{item['sea_state']}_seed_{item['seed']}.csv"
+        with open(cli_outputs[case] / name, newline="") as f:
+            rows_csv = list(csv.DictReader(f))
+        assert len(rows_csv) == len(item["series"]["time_s"])
+        for column in ("wave_elevation_m", "chamber_pressure_pa"):
+            assert np.array_equal(np.array([float(r[column]) for r in rows_csv]), item["series"][column]), column

@@ -21,6 +21,18 @@ pub const POWER_MATRIX_FILE: &str = "power_matrix.csv";
 /// File name of the annual energy.
 pub const ANNUAL_ENERGY_FILE: &str = "annual_energy.csv";
 
+/// File name of the irregular time-domain runs.
+pub const IRREGULAR_TIME_DOMAIN_FILE: &str = "irregular_time_domain.csv";
+
+/// Name of the time-series file of one model, sea state (its index in
+/// irregular_time_domain.csv) and seed.
+pub fn irregular_time_series_file(model: Model, sea_state_index: usize, seed: u64) -> String {
+    format!(
+        "time_series_{}_sea_state_{sea_state_index}_seed_{seed}.csv",
+        model.name()
+    )
+}
+
 /// Name of the time-series file of one model and frequency.
 pub fn time_series_file(model: Model, omega_rad_s: f64) -> String {
     format!("time_series_{}_omega_{omega_rad_s:.4}.csv", model.name())

@@ -68,6 +68,8 @@ pub mod error;
 pub mod frequency;
 /// Hydrodynamic database, its checks and its table format.
 pub mod hydro;
+/// Irregular seas in the time domain: settings, result rows, `irregular_time_domain.csv`.
+pub mod irregular_time_domain;
 /// Quasi-static catenary mooring lines, linearized into the body's mooring stiffness.
 pub mod mooring;
 /// Radiation memory: A∞, the kernel K(t) and its state-space model (Cummins' equation).
@@ -100,6 +102,7 @@ pub use environment::Environment;
 pub use error::{Error, Number, Result};
 pub use frequency::{FrequencyDomainOptions, FrequencyResponse};
 pub use hydro::{HydroCoefficients, HydroDatabase, TableMetadata};
+pub use irregular_time_domain::{irregular_time_domain_columns, IrregularRow, IrregularSettings};
 pub use results::{
     annual_energy_columns, comparison_columns, frequency_domain_columns, sea_state_columns, time_domain_columns,
     time_series_columns, Cell, Column, ComparisonRow, ResponseRow,

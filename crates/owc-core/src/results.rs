@@ -243,7 +243,7 @@ pub struct Column<R> {
     pub value: fn(&R) -> Cell,
 }
 
-fn number(v: Option<f64>) -> Cell {
+pub(crate) fn number(v: Option<f64>) -> Cell {
     v.map(Cell::Number).unwrap_or(Cell::Empty)
 }
 
@@ -261,7 +261,7 @@ pub fn ratio(numerator: f64, denominator: f64) -> Option<f64> {
 }
 
 /// A number where it is finite, an empty cell where it is undefined (NaN or ±∞).
-fn finite(v: f64) -> Cell {
+pub(crate) fn finite(v: f64) -> Cell {
     number(Some(v).filter(|v| v.is_finite()))
 }
 

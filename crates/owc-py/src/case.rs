@@ -165,9 +165,50 @@ impl Case {
         Ok(out)
     }
 
-    /// Time domain (the case's [time_domain] settings, or the defaults): a tuple
-    /// ({column: array} like time_domain.csv, [{"model", "omega_rad_s", "series": {column: array}}]).
-    fn run_time_domain<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+    /// Time domain (the case's [time_domain] settings, or the defaults). `seas="regular"`: a
+    /// tuple ({column: array} like time_domain.csv, [{"model", "omega_rad_s", "series":
+    /// {column: array}}]) of the regular waves at the case's frequencies. `seas="irregular"`:
+    /// ({column: array} like irregular_time_domain.csv, [{"model", "sea_state", "seed",
+    /// "series": {column: array}}]) of the sea states (a case with `solve.time_domain = true`
+    /// and `[sea_state]` or `[power_matrix]`). Default: irregular when the case has irregular
+    /// runs, else regular. The GIL is released while it runs.
+    #[pyo3(signature = (seas=None))]
+    fn run_time_domain<'py>(&self, py: Python<'py>, seas: Option<&str>) -> PyResult<Bound<'py, PyTuple>> {
+        let irregular = match seas {
+            None => self.inner.irregular.is_some(),
+            Some("regular") => false,
+            Some("irregular") => true,
+            Some(other) => {
+                return Err(PyValueError::new_err(format!(
+                    "seas: unknown `{other}`; expected \"regular\" or \"irregular\""
+                )))
+            }
+        };
+        if irregular {
+            if self.inner.irregular.is_none() {
+                return Err(PyValueError::new_err(format!(
+                    "case `{}`: no irregular runs: they need `solve.time_domain = true` and `[sea_state]` or `[power_matrix]` (docs/TIME_DOMAIN.md)",
+                    self.inner.name
+                )));
+            }
+            let results = py
+                .detach(|| owc_core::sweep::irregular::irregular(&self.inner, &|| {}))
+                .map_err(errors::to_py)?;
+            let rows = convert::columns_to_dict(py, &owc_core::irregular_time_domain_columns(), &results.rows)?;
+            let series = PyList::empty(py);
+            for s in &results.series {
+                let item = PyDict::new(py);
+                item.set_item("model", s.model.name())?;
+                item.set_item("sea_state", s.sea_state_index)?;
+                item.set_item("seed", s.seed)?;
+                item.set_item(
+                    "series",
+                    convert::columns_to_dict(py, &owc_core::time_series_columns(), &s.samples)?,
+                )?;
+                series.append(item)?;
+            }
+            return PyTuple::new(py, [rows.into_any(), series.into_any()]);
+        }
         let options = self.inner.time_domain.unwrap_or_default();
         let results = py
             .detach(|| owc_core::sweep::time_domain(&self.inner, &options, &|| {}))
@@ -209,7 +250,7 @@ impl Case {
 
 /// The columns of a result file: [(name, unit, description)] for "frequency_domain",
 /// "time_domain", "comparison", "time_series", "sea_states", "power_matrix" (the same columns as
-/// "sea_states") or "annual_energy".
+/// "sea_states"), "annual_energy" or "irregular_time_domain".
 #[pyfunction]
 pub fn columns(kind: &str) -> PyResult<Vec<(&'static str, &'static str, &'static str)>> {
     fn list<R>(columns: Vec<owc_core::Column<R>>) -> Vec<(&'static str, &'static str, &'static str)> {
@@ -222,8 +263,9 @@ pub fn columns(kind: &str) -> PyResult<Vec<(&'static str, &'static str, &'static
         "time_series" => Ok(list(owc_core::time_series_columns())),
         "sea_states" | "power_matrix" => Ok(list(owc_core::sea_state_columns())),
         "annual_energy" => Ok(list(owc_core::annual_energy_columns())),
+        "irregular_time_domain" => Ok(list(owc_core::irregular_time_domain_columns())),
         other => Err(PyValueError::new_err(format!(
-            "unknown result kind `{other}`; expected frequency_domain, time_domain, comparison, time_series, sea_states, power_matrix or annual_energy"
+            "unknown result kind `{other}`; expected frequency_domain, time_domain, comparison, time_series, sea_states, power_matrix, annual_energy or irregular_time_domain"
         ))),
     }
 }

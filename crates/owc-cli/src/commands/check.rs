@@ -161,6 +161,34 @@ fn radiation(
         CoefficientSource::Table { path, .. } | CoefficientSource::Bem { path, .. } => path.clone(),
         _ => args.case.clone(),
     };
+    // With radiation memory in the time domain, a table that cannot support the kernel (or a
+    // time step too long for its poles) is refused, as `owc run` refuses it.
+    let built = case.radiation_models(database)?;
+    if !built.is_empty() {
+        writeln!(
+            stdout,
+            "  time domain: radiation `{}` (Cummins' equation), time steps checked against the kernel and the poles",
+            match case.radiation {
+                owc_core::time_domain::RadiationKind::StateSpace => "state_space",
+                owc_core::time_domain::RadiationKind::Convolution => "convolution",
+                owc_core::time_domain::RadiationKind::Constant => "constant",
+            }
+        )?;
+    }
+    if let (Some(settings), Some(spectral)) = (&case.irregular, &case.spectral) {
+        let states = owc_core::irregular_time_domain::sea_states(spectral).len();
+        writeln!(
+            stdout,
+            "  irregular runs: {} models × {states} sea states × {} seeds, {} s each ({} s discarded, ramp {} s), {} components{}",
+            case.models.len(),
+            settings.seeds.len(),
+            owc_core::Number(settings.duration_s),
+            owc_core::Number(settings.transient_s),
+            owc_core::Number(settings.ramp_s),
+            settings.component_count,
+            if settings.randomize_frequencies { " (randomized frequencies)" } else { "" }
+        )?;
+    }
     let settings = RadiationSettings::default();
     let mut rows = Vec::new();
     let mut first_error = None;

@@ -24,6 +24,11 @@ pub fn run(stdout: &mut dyn Write) -> Result<(), CliError> {
     table(stdout, "annual_energy.csv", &owc_core::annual_energy_columns())?;
     writeln!(
         stdout,
+        "\n### irregular_time_domain.csv\n\nOne row per model, sea state and seed (then, with two seeds or more, their mean); the time-series files `time_series_<model>_sea_state_<k>_seed_<s>.csv` have the columns of `time_series_<model>_omega_<ω>.csv`.\n"
+    )?;
+    rows(stdout, &owc_core::irregular_time_domain_columns())?;
+    writeln!(
+        stdout,
         "\n### {}\n\nThe `[validation]` points of the case (docs/CASE_FORMAT.md), for `owc plot`'s Figure 13.\n",
         owc_core::validation::VALIDATION_FILE
     )?;

@@ -812,7 +812,21 @@ fn describe_series(stem: &str) -> String {
                 _ => format!("{model} at ω = {omega} rad/s"),
             }
         }
-        None => stem.to_string(),
+        // An irregular run: `time_series_mdof_sea_state_0_seed_1`.
+        None => match stem
+            .strip_prefix("time_series_")
+            .and_then(|rest| rest.split_once("_sea_state_"))
+            .and_then(|(model, rest)| rest.split_once("_seed_").map(|(k, seed)| (model, k, seed)))
+        {
+            Some((model, k, seed)) => {
+                let model = Model::ALL
+                    .into_iter()
+                    .find(|m| m.name() == model)
+                    .map_or(model.to_string(), |m| m.label().to_string());
+                format!("{model} in sea state {k} (irregular_time_domain.csv), seed {seed}")
+            }
+            None => stem.to_string(),
+        },
     }
 }
 

@@ -7,8 +7,9 @@ use owc_core::{Column, Model, ResponseRow};
 
 use crate::files::write_csv;
 pub use crate::files::{
-    time_series_file, write_csv_atomically, write_text_atomically, ANNUAL_ENERGY_FILE, COMPARISON_FILE,
-    FREQUENCY_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE, TIME_DOMAIN_FILE,
+    irregular_time_series_file, time_series_file, write_csv_atomically, write_text_atomically, ANNUAL_ENERGY_FILE,
+    COMPARISON_FILE, FREQUENCY_DOMAIN_FILE, IRREGULAR_TIME_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE,
+    TIME_DOMAIN_FILE,
 };
 use crate::CliError;
 
@@ -55,7 +56,8 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     let time_results = match &case.time_domain {
         None => None,
         Some(options) => {
-            let tasks = (case.models.len() * case.omega_rad_s.len()) as u64;
+            let irregular_runs = owc_core::sweep::irregular::run_count(&case);
+            let tasks = (case.models.len() * case.omega_rad_s.len() + irregular_runs) as u64;
             let bar = if !args.quiet && std::io::stderr().is_terminal() {
                 let bar = indicatif::ProgressBar::new(tasks);
                 if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -67,7 +69,10 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
             } else {
                 indicatif::ProgressBar::hidden()
             };
-            let results = owc_core::sweep::time_domain(&case, options, &|| bar.inc(1));
+            let results = owc_core::sweep::time_domain(&case, options, &|| bar.inc(1)).and_then(|regular| {
+                let irregular = owc_core::sweep::irregular::irregular(&case, &|| bar.inc(1))?;
+                Ok((regular, irregular))
+            });
             bar.finish_and_clear();
             Some(results?)
         }
@@ -92,7 +97,21 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
             )?;
         }
     }
-    if let Some(results) = &time_results {
+    if let Some((results, irregular)) = &time_results {
+        if case.irregular.is_some() {
+            staging.write_csv(
+                IRREGULAR_TIME_DOMAIN_FILE,
+                &owc_core::irregular_time_domain_columns(),
+                &irregular.rows,
+            )?;
+        }
+        for series in &irregular.series {
+            staging.write_csv(
+                &irregular_time_series_file(series.model, series.sea_state_index, series.seed),
+                &owc_core::time_series_columns(),
+                &series.samples,
+            )?;
+        }
         staging.write_csv(TIME_DOMAIN_FILE, &owc_core::time_domain_columns(), &results.rows)?;
         if let Some(rows) = &frequency_rows {
             staging.write_csv(
@@ -118,7 +137,7 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     }
     for (label, rows) in [
         ("frequency domain", frequency_rows.as_ref()),
-        ("time domain", time_results.as_ref().map(|r| &r.rows)),
+        ("time domain", time_results.as_ref().map(|r| &r.0.rows)),
     ] {
         let Some(rows) = rows else { continue };
         for model in &case.models {
@@ -154,6 +173,24 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
             )?;
         }
     }
+    if let Some((_, irregular)) = &time_results {
+        // One line per model and sea state: the mean over the seeds with two seeds or more.
+        let several = case.irregular.as_ref().is_some_and(|s| s.seeds.len() > 1);
+        for row in irregular.rows.iter().filter(|r| (r.row == "mean") == several) {
+            writeln!(
+                stdout,
+                "  irregular time domain, {}, sea state {} (Hm0 = {} m, Tp = {:.3} s): P̄ = {:.4} W ± {:.2e} W ({} seeds), spectral {:.4} W",
+                row.model.name(),
+                row.sea_state_index,
+                owc_core::Number(row.spectral.target_hm0_m),
+                row.spectral.tp_s,
+                row.mean_power_w,
+                row.mean_power_standard_error_w,
+                row.realizations,
+                row.spectral.response.mean_power_w
+            )?;
+        }
+    }
     if args.plot {
         super::plot::plot(&directory, &directory.join("figures"), stdout)?;
     }
@@ -181,6 +218,16 @@ pub fn planned_files(case: &owc_core::Case) -> Vec<String> {
         names.push(owc_core::validation::VALIDATION_FILE.to_string());
     }
     if case.time_domain.is_some() {
+        if let Some(settings) = &case.irregular {
+            names.push(IRREGULAR_TIME_DOMAIN_FILE.to_string());
+            for model in &case.models {
+                for &k in &settings.time_series_sea_states {
+                    for &seed in &settings.seeds {
+                        names.push(irregular_time_series_file(*model, k, seed));
+                    }
+                }
+            }
+        }
         names.push(TIME_DOMAIN_FILE.to_string());
         if case.solve_frequency_domain {
             names.push(COMPARISON_FILE.to_string());

@@ -381,6 +381,31 @@ pub struct TimeDomainSection {
     pub time_series_periods_s: Option<Vec<f64>>,
     /// Frequencies whose time series are written, rad/s (each one of the case's).
     pub time_series_omega_rad_s: Option<Vec<f64>>,
+    /// The radiation force: `constant` (default: A and B of the wave frequency), `state_space`
+    /// or `convolution` (Cummins' equation with A∞ and the kernel K(t) of the table).
+    pub radiation: Option<String>,
+    /// Irregular runs: the seeds of the random phases, one realization each (not with `seed`).
+    pub seeds: Option<Vec<WholeNumber>>,
+    /// Irregular runs: the first seed (default 1) of `realizations` consecutive ones.
+    pub seed: Option<WholeNumber>,
+    /// Irregular runs: realizations from `seed` (default 1).
+    pub realizations: Option<WholeNumber>,
+    /// Irregular runs: simulated duration from t = 0, s (required for irregular runs).
+    pub duration_s: Option<f64>,
+    /// Irregular runs: the start discarded before the statistics, s (required).
+    pub transient_s: Option<f64>,
+    /// Irregular runs: the excitation ramp, s (default half the transient).
+    pub ramp_s: Option<f64>,
+    /// Irregular runs: Δt = Tp / n (default 100; not with `time_step_s`, which sets Δt of every run).
+    pub steps_per_peak_period: Option<WholeNumber>,
+    /// Irregular runs: wave components per realization (default: the fewest whose repeat period
+    /// holds the duration, at least 200).
+    pub component_count: Option<WholeNumber>,
+    /// Irregular runs: each component's frequency drawn within its bin (default false).
+    pub randomize_frequencies: Option<bool>,
+    /// Irregular runs written step by step: indices of the sea states (`[sea_state]` first, then
+    /// the `[power_matrix]` bins, Hm0-major), as in irregular_time_domain.csv.
+    pub time_series_sea_states: Option<Vec<WholeNumber>>,
 }
 
 /// `[limits]`: the work and memory a case may ask for before anything is allocated

@@ -17,6 +17,7 @@ pub mod file;
 pub mod formats;
 pub mod limits;
 pub mod spectral;
+pub mod time_domain;
 
 use std::path::{Path, PathBuf};
 
@@ -33,10 +34,11 @@ use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
 use crate::frequency::FrequencyDomainOptions;
 use crate::hydro::{table, HydroDatabase};
+use crate::irregular_time_domain::IrregularSettings;
 use crate::mooring::CatenaryMooring;
 use crate::sea_state::SpectralSettings;
 use crate::section::SectionModel;
-use crate::time_domain::{TimeDomainOptions, TimeStep};
+use crate::time_domain::{RadiationKind, TimeDomainOptions, TimeStep};
 use crate::validation::Validation;
 use checks::Checker;
 use limits::Bytes;
@@ -141,6 +143,10 @@ pub struct CheckedCase {
     pub time_series_omega_rad_s: Vec<f64>,
     /// Irregular sea states, when the case names any.
     pub spectral: Option<SpectralSettings>,
+    /// The radiation force of the time domain (`time_domain.radiation`).
+    pub radiation: RadiationKind,
+    /// The irregular runs of the time domain, when it is asked for and the case has sea states.
+    pub irregular: Option<IrregularSettings>,
     /// The `[[body.catenary]]` lines and their linearization (already added to the body's
     /// mooring stiffness).
     pub catenary: Option<CatenaryMooring>,
@@ -185,6 +191,12 @@ pub struct Case {
     pub time_series_omega_rad_s: Vec<f64>,
     /// Irregular sea states, when the case names any.
     pub spectral: Option<SpectralSettings>,
+    /// The radiation force of the time domain (`time_domain.radiation`).
+    pub radiation: RadiationKind,
+    /// The irregular runs of the time domain, when it is asked for and the case has sea states.
+    pub irregular: Option<IrregularSettings>,
+    /// The radiation model of each of `models` (built once; empty for `radiation = "constant"`).
+    pub radiation_models: Vec<crate::radiation::RadiationModel>,
     /// The `[[body.catenary]]` lines and their linearization (already in the body's mooring
     /// stiffness).
     pub catenary: Option<CatenaryMooring>,
@@ -287,6 +299,7 @@ impl CheckedCase {
             ),
         };
         let spectral = check.spectral(&file, &environment, band)?;
+        let (radiation, irregular) = check.memory_and_irregular(&file, solve_time_domain, spectral.as_ref(), band)?;
         let validation = file
             .validation
             .as_ref()
@@ -324,6 +337,8 @@ impl CheckedCase {
             time_domain,
             time_series_omega_rad_s,
             spectral,
+            radiation,
+            irregular,
             catenary,
             validation,
             limits,
@@ -357,6 +372,11 @@ impl CheckedCase {
                 .fold(0.0, |sum, &w| sum + steps_per_run(w) + 1.0);
             work.time_series_samples = recorded * self.models.len() as f64;
         }
+        if let (Some(irregular), Some(spectral)) = (&self.irregular, &self.spectral) {
+            let (steps, recorded) = irregular.work(spectral);
+            work.time_steps += steps * self.models.len() as f64;
+            work.time_series_samples += recorded * self.models.len() as f64;
+        }
         work
     }
 
@@ -372,6 +392,14 @@ impl CheckedCase {
                 (database, true)
             }
         };
+        let radiation_models = Checker { path: &self.path }.radiation_models(
+            self.radiation,
+            &hydrodynamics,
+            &self.models,
+            self.time_domain.as_ref().map(|o| (o, self.omega_rad_s.as_slice())),
+            self.irregular.as_ref().zip(self.spectral.as_ref()),
+            (self.work.time_steps, self.limits.maximum_time_steps),
+        )?;
         Ok(Case {
             path: self.path,
             name: self.name,
@@ -388,6 +416,9 @@ impl CheckedCase {
             time_domain: self.time_domain,
             time_series_omega_rad_s: self.time_series_omega_rad_s,
             spectral: self.spectral,
+            radiation: self.radiation,
+            irregular: self.irregular,
+            radiation_models,
             catenary: self.catenary,
             validation: self.validation,
         })
@@ -412,7 +443,7 @@ fn check_work(check: &Checker<'_>, work: &WorkEstimate, limits: &Limits, runs: u
         return Err(check.invalid(
             "time_domain",
             format!(
-                "the time domain would take {} steps over its {runs} runs, more than the limit of {} (raise `limits.maximum_time_steps` on purpose, or reduce periods, steps_per_period or time_step_s)",
+                "the time domain would take {} steps over its {runs} runs, more than the limit of {} (raise `limits.maximum_time_steps` on purpose, or reduce periods, steps_per_period or time_step_s; for irregular runs duration_s, the seeds or steps_per_peak_period)",
                 Number(work.time_steps),
                 Number(limits.maximum_time_steps)
             ),

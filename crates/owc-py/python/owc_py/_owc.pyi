@@ -1,6 +1,6 @@
 """Type stubs of the compiled module. Units: SI; complex amplitudes e^{+iωt}."""
 from os import PathLike
-from typing import Any, Optional, Sequence
+from typing import Any, Literal, Optional, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -126,9 +126,15 @@ class Case:
         sea_states.csv, power_matrix.csv, annual_energy.csv (owc_py.columns("sea_states"), …;
         Hm0 m, Te s, J W/m, P̄ W, σ m/rad/Pa/m³·s⁻¹, energy kWh/year), or None where the case has no
         [sea_state], [power_matrix] or [scatter]. ValueError if it has no sea state at all."""
-    def run_time_domain(self) -> tuple[dict[str, Any], list[dict[str, Any]]]:
-        """(rows like time_domain.csv, [{"model", "omega_rad_s", "series": {column: array}}])."""
+    def run_time_domain(
+        self, seas: Literal["regular", "irregular"] | None = None
+    ) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+        """Regular waves: (rows like time_domain.csv, [{"model", "omega_rad_s", "series": {column:
+        array}}]); irregular (the default for a case with irregular runs): (rows like
+        irregular_time_domain.csv, [{"model", "sea_state", "seed", "series": {column: array}}]).
+        Time s, displacements m or rad, pressure Pa, flux m³/s, power W, elevation m."""
 
 def columns(kind: str) -> list[tuple[str, str, str]]:
     """(name, unit, description) of the columns of "frequency_domain", "time_domain", "comparison",
-    "time_series", "sea_states", "power_matrix" (the same as "sea_states") or "annual_energy"."""
+    "time_series", "sea_states", "power_matrix" (the same as "sea_states"), "annual_energy" or
+    "irregular_time_domain"."""

@@ -1,5 +1,8 @@
 //! Sweeps of a case: every model at every wave frequency, in the frequency domain (serial: a
-//! sweep takes under a millisecond) and in the time domain (in parallel over all cores).
+//! sweep takes under a millisecond) and in the time domain (in parallel over all cores); the
+//! time domain's irregular runs are [`irregular`]'s.
+
+pub mod irregular;
 
 use rayon::prelude::*;
 
@@ -237,8 +240,19 @@ pub fn time_domain(
         .map(|(model, omega)| {
             let system = system(case, model, omega)?;
             let record = case.time_series_omega_rad_s.contains(&omega);
-            let run: TimeDomainRun =
-                time_domain::simulate(&system, &inputs, options, &InitialState::default(), record)?;
+            let initial = InitialState::default();
+            let run: TimeDomainRun = match radiation_model(case, model) {
+                None => time_domain::simulate(&system, &inputs, options, &initial, record)?,
+                Some(radiation) => time_domain::simulate_with_memory(
+                    &system,
+                    radiation,
+                    case.radiation,
+                    &inputs,
+                    options,
+                    &initial,
+                    record,
+                )?,
+            };
             let row = ResponseRow::from_time_domain(&system, &run, &row_context(case, omega));
             progress();
             Ok((
@@ -256,6 +270,15 @@ pub fn time_domain(
         rows,
         series: series.into_iter().flatten().collect(),
     })
+}
+
+/// The radiation model of `model` (built with the case), or `None` for the constant-coefficient
+/// model.
+pub fn radiation_model(case: &Case, model: Model) -> Option<&crate::radiation::RadiationModel> {
+    case.models
+        .iter()
+        .position(|&m| m == model)
+        .and_then(|k| case.radiation_models.get(k))
 }
 
 /// Pairs frequency- and time-domain rows of the same model and frequency.

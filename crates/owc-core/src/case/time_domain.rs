@@ -1,0 +1,442 @@
+//! Checks of the `[time_domain]` fields of radiation memory and irregular runs
+//! (docs/TIME_DOMAIN.md): `radiation`, and for a case with sea states the seeds, duration,
+//! transient, ramp, time step, components and time series of its irregular runs.
+
+use super::checks::{Checker, MINIMUM_STEPS_PER_PERIOD};
+use super::file::{CaseFile, TimeDomainSection, WholeNumber};
+use crate::assembly::Model;
+use crate::error::{Error, Number, Result};
+use crate::hydro::HydroDatabase;
+use crate::irregular_time_domain::{
+    self, IrregularSettings, IrregularTimeStep, DEFAULT_STEPS_PER_PEAK_PERIOD, MINIMUM_DEFAULT_COMPONENTS,
+};
+use crate::radiation::{RadiationModel, RadiationSettings};
+use crate::sea_state::SpectralSettings;
+use crate::time_domain::irregular::components::{
+    energy_band_rad_s, DEFAULT_ENERGY_FRACTION, MAXIMUM_COMPONENT_COUNT as MAXIMUM_COMPONENTS,
+};
+use crate::time_domain::irregular::discretize;
+use crate::time_domain::{self as td, memory, RadiationKind, TimeDomainOptions, TimeStep};
+
+/// Most realizations (seeds) a case may ask for per sea state.
+pub const MAXIMUM_REALIZATIONS: usize = 10_000;
+/// Operations a time step of the memory-free model costs, as the limit on time steps counts
+/// them (≈ 800–950 instructions measured, docs/TIME_DOMAIN.md "The step"): the radiation
+/// memory's multiply-adds per step count as this many steps' worth.
+pub const OPERATIONS_PER_STEP: f64 = 1000.0;
+
+impl super::CheckedCase {
+    /// The radiation model of every model of the case from its coefficients `database` (in the
+    /// order of `models`; none for `radiation = "constant"`), with the time steps of the runs
+    /// checked against its poles and kernel. [`build`](Self::build) keeps them in the case;
+    /// `owc check` builds them to refuse what `owc run` would.
+    pub fn radiation_models(&self, database: &HydroDatabase) -> Result<Vec<RadiationModel>> {
+        Checker { path: &self.path }.radiation_models(
+            self.radiation,
+            database,
+            &self.models,
+            self.time_domain.as_ref().map(|o| (o, self.omega_rad_s.as_slice())),
+            self.irregular.as_ref().zip(self.spectral.as_ref()),
+            (self.work.time_steps, self.limits.maximum_time_steps),
+        )
+    }
+}
+
+impl Checker<'_> {
+    /// The radiation model of the time domain and the irregular runs (`None` when the case names
+    /// no sea state or does not ask for the time domain). `band` is the coefficients' band
+    /// (rad/s), over which the components are spread.
+    pub(crate) fn memory_and_irregular(
+        &self,
+        file: &CaseFile,
+        solve_time_domain: bool,
+        spectral: Option<&SpectralSettings>,
+        band: (f64, f64),
+    ) -> Result<(RadiationKind, Option<IrregularSettings>)> {
+        let section = &file.time_domain;
+        if !solve_time_domain {
+            return Ok((RadiationKind::Constant, None));
+        }
+        let radiation = match section.radiation.as_deref() {
+            None | Some("constant") => RadiationKind::Constant,
+            Some("state_space") => RadiationKind::StateSpace,
+            Some("convolution") => RadiationKind::Convolution,
+            Some(other) => {
+                return Err(self.invalid(
+                    "time_domain.radiation",
+                    format!(
+                        "unknown model `{}`; expected `constant`, `state_space` or `convolution`",
+                        other.chars().take(40).collect::<String>()
+                    ),
+                ))
+            }
+        };
+        let Some(spectral) = spectral else {
+            if let Some(field) = irregular_fields_given(section).first() {
+                return Err(self.invalid(
+                    &format!("time_domain.{field}"),
+                    "belongs to irregular runs: give `[sea_state]` or `[power_matrix]`".into(),
+                ));
+            }
+            return Ok((radiation, None));
+        };
+        if radiation == RadiationKind::Constant {
+            return Err(self.invalid(
+                "time_domain.radiation",
+                "the case's sea states are run in the time domain, which needs radiation memory: the constant-coefficient model holds A and B of one wave frequency, which has no meaning in a sea of many frequencies; set `radiation = \"state_space\"` or `\"convolution\"` (Cummins' equation)".into(),
+            ));
+        }
+        Ok((radiation, Some(self.irregular(section, spectral, band)?)))
+    }
+
+    /// The radiation model of every model of the case (in the order of `models`; none for the
+    /// constant-coefficient model), built once from the coefficients, and the time steps of the
+    /// runs checked against its poles and kernel: refusals name `time_domain.radiation` (a table
+    /// that cannot support a kernel) or the field that sets Δt. `(steps, limit)`: the time steps
+    /// of every run and `limits.maximum_time_steps`, which the memory's cost counts towards.
+    pub(crate) fn radiation_models(
+        &self,
+        kind: RadiationKind,
+        database: &HydroDatabase,
+        models: &[Model],
+        regular: Option<(&TimeDomainOptions, &[f64])>,
+        irregular: Option<(&IrregularSettings, &SpectralSettings)>,
+        (steps, limit): (f64, f64),
+    ) -> Result<Vec<RadiationModel>> {
+        if kind == RadiationKind::Constant {
+            return Ok(Vec::new());
+        }
+        // The largest Δt of the runs resolves the poles least: (Δt, the field that sets it, what).
+        let mut steps_of_runs: Vec<(f64, &str, String)> = Vec::new();
+        if let Some((options, omega_rad_s)) = regular {
+            let longest = omega_rad_s.iter().copied().fold(f64::INFINITY, f64::min);
+            let period = 2.0 * std::f64::consts::PI / longest;
+            let field = match options.time_step {
+                TimeStep::Fixed(_) => "time_domain.time_step_s",
+                TimeStep::StepsPerPeriod(_) => "time_domain.steps_per_period",
+            };
+            let dt = td::time_step_s(options.time_step, period);
+            steps_of_runs.push((
+                dt,
+                field,
+                format!("the regular wave of T = {} s", Number::significant(period, 5)),
+            ));
+        }
+        if let Some((settings, spectral)) = irregular {
+            let field = match settings.time_step {
+                IrregularTimeStep::Fixed(_) => "time_domain.time_step_s",
+                IrregularTimeStep::StepsPerPeakPeriod(_) => "time_domain.steps_per_peak_period",
+            };
+            let longest = irregular_time_domain::sea_states(spectral)
+                .iter()
+                .map(|s| s.spectrum.peak_period_s)
+                .fold(0.0, f64::max);
+            steps_of_runs.push((
+                settings.time_step_s(longest),
+                field,
+                format!("the sea state of Tp = {} s", Number::significant(longest, 5)),
+            ));
+        }
+        let mut built = Vec::with_capacity(models.len());
+        for &model in models {
+            let radiation = RadiationModel::build(database, self.path, model.dofs(), &RadiationSettings::default())
+                .map_err(|error| match error {
+                    Error::Invalid { field, rule, .. } => self.invalid(
+                        "time_domain.radiation",
+                        format!(
+                            "the coefficients cannot support a radiation kernel for model `{}` ({field}: {rule})",
+                            model.name()
+                        ),
+                    ),
+                    other => other,
+                })?;
+            for (dt, field, what) in &steps_of_runs {
+                memory::check_time_step(&radiation, kind, *dt).map_err(|rule| {
+                    self.invalid(
+                        field,
+                        format!(
+                            "Δt = {} s of {what}, model `{}`: {rule}",
+                            Number::significant(*dt, 5),
+                            model.name()
+                        ),
+                    )
+                })?;
+            }
+            built.push(radiation);
+        }
+        // The memory's cost per step: the block-diagonal state space about r (4 + 2n)
+        // multiply-adds (its 2×2 blocks, B_r ξ̇ and C_r x), the convolution L n² with
+        // L = kernel length / Δt at the shortest Δt of the runs.
+        let shortest = steps_of_runs.iter().map(|s| s.0).fold(f64::INFINITY, f64::min);
+        let per_step: f64 = built
+            .iter()
+            .map(|radiation| {
+                let n = radiation.dofs().len() as f64;
+                match kind {
+                    RadiationKind::StateSpace => radiation.report.total_order as f64 * (4.0 + 2.0 * n),
+                    RadiationKind::Convolution => (radiation.report.kernel_duration_s / shortest).ceil() * n * n,
+                    RadiationKind::Constant => 0.0,
+                }
+            })
+            .sum::<f64>()
+            / built.len().max(1) as f64;
+        let equivalent = steps * (1.0 + per_step / OPERATIONS_PER_STEP);
+        if equivalent > limit {
+            return Err(self.invalid(
+                "time_domain.radiation",
+                format!(
+                    "the time domain's {} steps with the radiation memory's {} multiply-adds per step cost as much as {} steps of the memory-free model, more than the limit of {} (raise `limits.maximum_time_steps` on purpose, use `state_space` instead of `convolution`, or take fewer or longer steps)",
+                    Number::significant(steps, 4),
+                    Number::significant(per_step, 4),
+                    Number::significant(equivalent, 4),
+                    Number(limit)
+                ),
+            ));
+        }
+        Ok(built)
+    }
+
+    fn irregular(
+        &self,
+        section: &TimeDomainSection,
+        spectral: &SpectralSettings,
+        (lo, hi): (f64, f64),
+    ) -> Result<IrregularSettings> {
+        let seeds: Vec<u64> = match (&section.seeds, section.seed, section.realizations) {
+            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+                return Err(self.invalid(
+                    "time_domain.seeds",
+                    "give `seeds` or `seed` with `realizations`, not both".into(),
+                ))
+            }
+            (Some(list), None, None) => {
+                if list.is_empty() || list.len() > MAXIMUM_REALIZATIONS {
+                    return Err(self.invalid(
+                        "time_domain.seeds",
+                        format!("must list 1 to {MAXIMUM_REALIZATIONS} seeds, got {}", list.len()),
+                    ));
+                }
+                let seeds: Vec<u64> = list.iter().map(|s| s.0).collect();
+                for (k, seed) in seeds.iter().enumerate() {
+                    if seeds[..k].contains(seed) {
+                        return Err(self.invalid(
+                            &format!("time_domain.seeds[{k}]"),
+                            format!("seed {seed} is listed twice (the same realization)"),
+                        ));
+                    }
+                }
+                seeds
+            }
+            (None, first, count) => {
+                let first = first.map_or(1, |s| s.0);
+                let count = match count {
+                    Some(n) => self.count(
+                        "time_domain.realizations",
+                        n,
+                        1,
+                        MAXIMUM_REALIZATIONS,
+                        "(realizations per sea state)",
+                    )?,
+                    None => 1,
+                };
+                if first.checked_add(count as u64 - 1).is_none() {
+                    return Err(self.invalid(
+                        "time_domain.seed",
+                        format!("{first} + {count} realizations overflows the seeds' range"),
+                    ));
+                }
+                (0..count as u64).map(|k| first + k).collect()
+            }
+        };
+        let duration_s = match section.duration_s {
+            Some(d) => self.positive("time_domain.duration_s", d, "s")?,
+            None => {
+                return Err(self.invalid(
+                    "time_domain.duration_s",
+                    "missing: the simulated duration of the irregular runs, s".into(),
+                ))
+            }
+        };
+        let transient_s = match section.transient_s {
+            Some(t) => self.non_negative("time_domain.transient_s", t, "s")?,
+            None => {
+                return Err(self.invalid(
+                    "time_domain.transient_s",
+                    "missing: the start of the irregular runs discarded before the statistics, s".into(),
+                ))
+            }
+        };
+        if transient_s >= duration_s {
+            return Err(self.invalid(
+                "time_domain.duration_s",
+                format!(
+                    "{} s leaves no record after the transient of {} s",
+                    Number(duration_s),
+                    Number(transient_s)
+                ),
+            ));
+        }
+        let ramp_s = match section.ramp_s {
+            Some(r) => self.non_negative("time_domain.ramp_s", r, "s")?,
+            None => 0.5 * transient_s,
+        };
+        if ramp_s > transient_s {
+            return Err(self.invalid(
+                "time_domain.ramp_s",
+                format!(
+                    "{} s ends after the transient of {} s: the statistics would see the ramp",
+                    Number(ramp_s),
+                    Number(transient_s)
+                ),
+            ));
+        }
+        let shortest_period = 2.0 * std::f64::consts::PI / hi;
+        let time_step = match (section.time_step_s, section.steps_per_peak_period) {
+            (Some(_), Some(_)) => {
+                return Err(self.invalid(
+                    "time_domain",
+                    "give `steps_per_peak_period` or `time_step_s`, not both".into(),
+                ))
+            }
+            (Some(dt), None) => {
+                // `time_step_s` is checked against the case's periods with the regular runs.
+                if dt > shortest_period / MINIMUM_STEPS_PER_PERIOD as f64 {
+                    return Err(self.invalid(
+                        "time_domain.time_step_s",
+                        format!(
+                            "{} s leaves fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the period {} s of the highest wave component (ω = {} rad/s, the top of the coefficients' band)",
+                            Number(dt),
+                            Number::significant(shortest_period, 5),
+                            Number(hi)
+                        ),
+                    ));
+                }
+                IrregularTimeStep::Fixed(dt)
+            }
+            (None, n) => {
+                let n = match n {
+                    Some(n) => self.count(
+                        "time_domain.steps_per_peak_period",
+                        n,
+                        MINIMUM_STEPS_PER_PERIOD,
+                        usize::MAX,
+                        "(at least 8 to resolve the peak)",
+                    )?,
+                    None => DEFAULT_STEPS_PER_PEAK_PERIOD,
+                };
+                for state in irregular_time_domain::sea_states(spectral) {
+                    let tp = state.spectrum.peak_period_s;
+                    if tp / n as f64 > shortest_period / MINIMUM_STEPS_PER_PERIOD as f64 {
+                        return Err(self.invalid(
+                            "time_domain.steps_per_peak_period",
+                            format!(
+                                "{n} steps per peak period Tp = {} s leave fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the period {} s of the highest wave component (ω = {} rad/s, the top of the coefficients' band)",
+                                Number::significant(tp, 5),
+                                Number::significant(shortest_period, 5),
+                                Number(hi)
+                            ),
+                        ));
+                    }
+                }
+                IrregularTimeStep::StepsPerPeakPeriod(n)
+            }
+        };
+        let component_count = match section.component_count {
+            Some(n) => self.count(
+                "time_domain.component_count",
+                n,
+                1,
+                MAXIMUM_COMPONENTS,
+                "(wave components per realization)",
+            )?,
+            // The fewest components whose repeat period 2π/Δω holds the duration in every sea
+            // state: Δω = band / N over the band that holds 99.5 % of m0 within the coefficients'.
+            None => {
+                let widest = irregular_time_domain::sea_states(spectral)
+                    .iter()
+                    .map(|state| {
+                        let (a, b) = energy_band_rad_s(&state.spectrum, DEFAULT_ENERGY_FRACTION);
+                        (b.min(hi) - a.max(lo)).max(0.0)
+                    })
+                    .fold(0.0, f64::max);
+                let needed = (duration_s * widest / (2.0 * std::f64::consts::PI)).ceil();
+                if needed > MAXIMUM_COMPONENTS as f64 {
+                    return Err(self.invalid(
+                        "time_domain.duration_s",
+                        format!(
+                            "{} s would need {} wave components for a repeat period that holds it, more than {MAXIMUM_COMPONENTS}; shorten it, or give `component_count` with `randomize_frequencies = true`",
+                            Number(duration_s),
+                            Number(needed)
+                        ),
+                    ));
+                }
+                (needed as usize).max(MINIMUM_DEFAULT_COMPONENTS)
+            }
+        };
+        let count = irregular_time_domain::sea_states(spectral).len();
+        let mut time_series_sea_states = Vec::new();
+        for (k, index) in section.time_series_sea_states.iter().flatten().enumerate() {
+            let field = format!("time_domain.time_series_sea_states[{k}]");
+            let WholeNumber(index) = *index;
+            let index = usize::try_from(index).ok().filter(|&i| i < count).ok_or_else(|| {
+                self.invalid(
+                    &field,
+                    format!("{index} is not a sea state of the case (0 to {}: the `[sea_state]`, then the `[power_matrix]` bins, Hm0-major)", count - 1),
+                )
+            })?;
+            if time_series_sea_states.contains(&index) {
+                return Err(self.invalid(&field, format!("sea state {index} is listed twice")));
+            }
+            time_series_sea_states.push(index);
+        }
+        let settings = IrregularSettings {
+            seeds,
+            duration_s,
+            transient_s,
+            ramp_s,
+            time_step,
+            component_count,
+            randomize_frequencies: section.randomize_frequencies.unwrap_or(false),
+            time_series_sea_states,
+        };
+        // Without randomized frequencies the excitation repeats after 2π/Δω: a longer record
+        // would count the same waves twice. (The repeat period does not depend on the seed.)
+        if !settings.randomize_frequencies {
+            for state in irregular_time_domain::sea_states(spectral) {
+                let components = discretize(&state.spectrum, (lo, hi), &settings.discretization(settings.seeds[0]))
+                    .map_err(|error| irregular_time_domain::in_case_file(self.path, error))?;
+                if settings.record_s() > components.repeat_period_s {
+                    return Err(self.invalid(
+                        if section.component_count.is_some() { "time_domain.component_count" } else { "time_domain.duration_s" },
+                        format!(
+                            "the record of {} s (duration − transient) is longer than the repeat period {} s of {} components over the band: give more components, or `randomize_frequencies = true`",
+                            Number(settings.record_s()),
+                            Number::significant(components.repeat_period_s, 6),
+                            components.omega_rad_s.len()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(settings)
+    }
+}
+
+/// The irregular-run fields a section gives (refused without a sea state).
+fn irregular_fields_given(section: &TimeDomainSection) -> Vec<&'static str> {
+    [
+        (section.seeds.is_some(), "seeds"),
+        (section.seed.is_some(), "seed"),
+        (section.realizations.is_some(), "realizations"),
+        (section.duration_s.is_some(), "duration_s"),
+        (section.transient_s.is_some(), "transient_s"),
+        (section.ramp_s.is_some(), "ramp_s"),
+        (section.steps_per_peak_period.is_some(), "steps_per_peak_period"),
+        (section.component_count.is_some(), "component_count"),
+        (section.randomize_frequencies.is_some(), "randomize_frequencies"),
+        (section.time_series_sea_states.is_some(), "time_series_sea_states"),
+    ]
+    .into_iter()
+    .filter_map(|(given, name)| given.then_some(name))
+    .collect()
+}

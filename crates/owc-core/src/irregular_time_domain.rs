@@ -1,0 +1,514 @@
+//! Irregular seas in the time domain (PHYSICS.md §6, §11): what a case asks of its irregular
+//! runs, one result row per model × sea state × seed (and the mean over the seeds), and the
+//! columns of `irregular_time_domain.csv`. The runs themselves are `sweep::irregular`'s; the
+//! integrator is `time_domain::irregular`'s.
+
+use crate::assembly::Model;
+use crate::error::Error;
+use crate::results::{finite, number, ratio, Cell, Column};
+use crate::sea_state::{SeaState, SeaStateRow, SpectralSettings};
+use crate::time_domain::irregular::components::DEFAULT_ENERGY_FRACTION;
+use crate::time_domain::irregular::{DiscretizationSettings, IrregularEnergy};
+
+/// Default time steps per peak period of an irregular run.
+pub const DEFAULT_STEPS_PER_PEAK_PERIOD: usize = 100;
+/// Fewest wave components of the default discretization.
+pub const MINIMUM_DEFAULT_COMPONENTS: usize = 200;
+
+/// The time step of the irregular runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IrregularTimeStep {
+    /// Δt given, s (`time_domain.time_step_s`).
+    Fixed(f64),
+    /// Δt = Tp / n (`time_domain.steps_per_peak_period`).
+    StepsPerPeakPeriod(usize),
+}
+
+/// The `[time_domain]` settings of a case's irregular runs (docs/TIME_DOMAIN.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct IrregularSettings {
+    /// One realization per seed of the random phases.
+    pub seeds: Vec<u64>,
+    /// Simulated duration from t = 0, s.
+    pub duration_s: f64,
+    /// Start discarded before the statistics, s (< duration).
+    pub transient_s: f64,
+    /// Excitation ramp ½(1 − cos πt/T_r), s (≤ the transient).
+    pub ramp_s: f64,
+    /// The time step.
+    pub time_step: IrregularTimeStep,
+    /// Wave components per realization.
+    pub component_count: usize,
+    /// Whether each component's frequency is drawn within its bin (no repeat period).
+    pub randomize_frequencies: bool,
+    /// Sea states (indices into [`sea_states`]) whose runs are written step by step.
+    pub time_series_sea_states: Vec<usize>,
+}
+
+impl IrregularSettings {
+    /// Δt of a sea state of peak period Tp (s), s.
+    pub fn time_step_s(&self, peak_period_s: f64) -> f64 {
+        match self.time_step {
+            IrregularTimeStep::Fixed(dt) => dt,
+            IrregularTimeStep::StepsPerPeakPeriod(n) => peak_period_s / n as f64,
+        }
+    }
+
+    /// Time steps of one run in a sea state of peak period Tp (s), as f64 (no overflow for absurd
+    /// inputs).
+    pub fn steps(&self, peak_period_s: f64) -> f64 {
+        (self.duration_s / self.time_step_s(peak_period_s)).round()
+    }
+
+    /// Time steps of every irregular run of one model, and the samples kept for the time series
+    /// written (steps + 1 per recorded run).
+    pub fn work(&self, spectral: &SpectralSettings) -> (f64, f64) {
+        let seeds = self.seeds.len() as f64;
+        let mut steps = 0.0;
+        let mut recorded = 0.0;
+        for (k, state) in sea_states(spectral).iter().enumerate() {
+            let per_run = self.steps(state.spectrum.peak_period_s);
+            steps += per_run * seeds;
+            if self.time_series_sea_states.contains(&k) {
+                recorded += (per_run + 1.0) * seeds;
+            }
+        }
+        (steps, recorded)
+    }
+
+    /// The discretization of the realization of `seed`.
+    pub fn discretization(&self, seed: u64) -> DiscretizationSettings {
+        DiscretizationSettings {
+            seed,
+            component_count: self.component_count,
+            randomize_frequencies: self.randomize_frequencies,
+            energy_fraction: DEFAULT_ENERGY_FRACTION,
+        }
+    }
+
+    /// The record the statistics are taken over, s.
+    pub fn record_s(&self) -> f64 {
+        self.duration_s - self.transient_s
+    }
+}
+
+/// The sea states of a case in the order of `irregular_time_domain.csv`: the `[sea_state]`,
+/// then the `[power_matrix]` bins, Hm0-major.
+pub fn sea_states(settings: &SpectralSettings) -> Vec<&SeaState> {
+    settings
+        .sea_states
+        .iter()
+        .chain(settings.power_matrix.iter().flat_map(|m| m.bins.iter()))
+        .collect()
+}
+
+/// An error of the irregular engine (`time_domain::irregular`, which names `<memory>` and its
+/// option, e.g. `component_count`) as the case file's `time_domain` field.
+pub(crate) fn in_case_file(path: &std::path::Path, error: Error) -> Error {
+    match error {
+        Error::Invalid { field, rule, file } if file.as_os_str() == "<memory>" => {
+            Error::invalid(path, format!("time_domain.{field}"), rule)
+        }
+        other => other,
+    }
+}
+
+/// The band the components span, rad/s: the spectral quadrature's ends (the coefficients' band).
+pub fn band_rad_s(spectral: &SpectralSettings) -> (f64, f64) {
+    let first = spectral.quadrature.first().map_or(0.0, |q| q.0);
+    let last = spectral.quadrature.last().map_or(0.0, |q| q.0);
+    (first, last)
+}
+
+/// Results of one irregular run, or their mean over the seeds of a model and sea state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IrregularRow {
+    /// The model.
+    pub model: Model,
+    /// `seed` (one realization) or `mean` (over the seeds).
+    pub row: &'static str,
+    /// Index of the sea state ([`sea_states`]).
+    pub sea_state_index: usize,
+    /// The seed of the phases (`None` for a mean row).
+    pub seed: Option<u64>,
+    /// Realizations the row stands for (1, or the seeds of a mean row).
+    pub realizations: usize,
+    /// Time step, s.
+    pub time_step_s: f64,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Discarded transient, s.
+    pub transient_s: f64,
+    /// Wave components.
+    pub components: usize,
+    /// Share of the spectrum's m0 the components hold.
+    pub fraction_of_m0: f64,
+    /// Repeat period of the excitation, s (∞ with randomized frequencies).
+    pub repeat_period_s: f64,
+    /// 4√m0 of the simulated incident elevation over the record, m.
+    pub simulated_hm0_m: f64,
+    /// Mean pneumatic power P̄ over the record, W.
+    pub mean_power_w: f64,
+    /// Standard deviation of p Q over the record, W.
+    pub power_std_w: f64,
+    /// Standard error of P̄ (a run: from the record's correlation; a mean row: over the seeds), W.
+    pub mean_power_standard_error_w: f64,
+    /// Largest |p| over the record, Pa.
+    pub peak_pressure_pa: f64,
+    /// Standard deviation of the chamber pressure, Pa.
+    pub pressure_std_pa: f64,
+    /// 4σ of each DOF (canonical order; `None` where the model holds it fixed), m or rad.
+    pub significant_amplitude: [Option<f64>; 4],
+    /// 4σ of the stroke, m.
+    pub significant_stroke_m: f64,
+    /// Newton iterations per step, mean.
+    pub mean_newton_iterations: f64,
+    /// Most Newton iterations of one step.
+    pub maximum_newton_iterations: usize,
+    /// The energy balance over the record (a mean row: means; its residual the largest).
+    pub energy: IrregularEnergy,
+    /// The spectral frequency-domain results of the same model and sea state.
+    pub spectral: SeaStateRow,
+}
+
+impl IrregularRow {
+    /// The mean of `rows` (the seeds of one model and sea state; at least one): every quantity
+    /// averaged, the standard error of P̄ over the seeds (sample standard deviation / √n; the
+    /// single run's own for one seed), the largest peak pressure and iteration count, and the
+    /// residual largest in magnitude.
+    pub fn mean(rows: &[IrregularRow]) -> IrregularRow {
+        let n = rows.len() as f64;
+        let mean = |f: fn(&IrregularRow) -> f64| rows.iter().map(f).sum::<f64>() / n;
+        let first = &rows[0];
+        let mean_power_w = mean(|r| r.mean_power_w);
+        let standard_error = if rows.len() > 1 {
+            let variance = rows
+                .iter()
+                .map(|r| (r.mean_power_w - mean_power_w).powi(2))
+                .sum::<f64>()
+                / (n - 1.0);
+            (variance / n).sqrt()
+        } else {
+            first.mean_power_standard_error_w
+        };
+        let mut significant_amplitude = [None; 4];
+        for (k, slot) in significant_amplitude.iter_mut().enumerate() {
+            if first.significant_amplitude[k].is_some() {
+                *slot = Some(
+                    rows.iter()
+                        .map(|r| r.significant_amplitude[k].unwrap_or(0.0))
+                        .sum::<f64>()
+                        / n,
+                );
+            }
+        }
+        IrregularRow {
+            row: "mean",
+            seed: None,
+            realizations: rows.len(),
+            fraction_of_m0: mean(|r| r.fraction_of_m0),
+            simulated_hm0_m: mean(|r| r.simulated_hm0_m),
+            mean_power_w,
+            power_std_w: mean(|r| r.power_std_w),
+            mean_power_standard_error_w: standard_error,
+            peak_pressure_pa: rows.iter().map(|r| r.peak_pressure_pa).fold(0.0, f64::max),
+            pressure_std_pa: mean(|r| r.pressure_std_pa),
+            significant_amplitude,
+            significant_stroke_m: mean(|r| r.significant_stroke_m),
+            mean_newton_iterations: mean(|r| r.mean_newton_iterations),
+            maximum_newton_iterations: rows.iter().map(|r| r.maximum_newton_iterations).max().unwrap_or(0),
+            energy: IrregularEnergy {
+                excitation_work_j: mean(|r| r.energy.excitation_work_j),
+                pto_energy_j: mean(|r| r.energy.pto_energy_j),
+                radiated_energy_j: mean(|r| r.energy.radiated_energy_j),
+                drag_energy_j: mean(|r| r.energy.drag_energy_j),
+                stored_energy_change_j: mean(|r| r.energy.stored_energy_change_j),
+                relative_residual: rows
+                    .iter()
+                    .map(|r| r.energy.relative_residual)
+                    .fold(0.0, |worst: f64, x| if x.abs() > worst.abs() { x } else { worst }),
+            },
+            ..first.clone()
+        }
+    }
+
+    /// 4σ of the stroke in the frequency domain, m.
+    fn spectral_significant_stroke_m(&self) -> f64 {
+        4.0 * self.spectral.response.stroke_std_m
+    }
+}
+
+/// (TD − FD) / FD where it has a value.
+fn relative_difference(time_domain: f64, frequency_domain: f64) -> Cell {
+    number(ratio(time_domain - frequency_domain, frequency_domain))
+}
+
+macro_rules! significant_columns {
+    ($dof:literal, $name:literal, $unit:literal) => {
+        [
+            Column {
+                name: concat!($name, "_significant_", $unit),
+                unit: $unit,
+                description: concat!(
+                    "significant amplitude 4σ of ",
+                    $name,
+                    " over the record (empty where the model holds it fixed)"
+                ),
+                value: |r: &IrregularRow| number(r.significant_amplitude[$dof]),
+            },
+            Column {
+                name: concat!("spectral_", $name, "_significant_", $unit),
+                unit: $unit,
+                description: concat!("4σ of ", $name, " in the spectral frequency domain (sea_states.csv)"),
+                value: |r: &IrregularRow| number(r.spectral.displacement_std[$dof].map(|s| 4.0 * s)),
+            },
+            Column {
+                name: concat!($name, "_significant_relative_difference"),
+                unit: "-",
+                description: concat!("(TD − FD) / FD of the 4σ of ", $name),
+                value: |r: &IrregularRow| match (r.significant_amplitude[$dof], r.spectral.displacement_std[$dof]) {
+                    (Some(t), Some(f)) => relative_difference(t, 4.0 * f),
+                    _ => Cell::Empty,
+                },
+            },
+        ]
+    };
+}
+
+/// Columns of `irregular_time_domain.csv`, in order.
+pub fn irregular_time_domain_columns() -> Vec<Column<IrregularRow>> {
+    let mut columns: Vec<Column<IrregularRow>> = vec![
+        Column {
+            name: "model",
+            unit: "text",
+            description: "`sdof` or `mdof`",
+            value: |r| Cell::Text(r.model.name()),
+        },
+        Column {
+            name: "row",
+            unit: "text",
+            description: "`seed`: one realization; `mean`: the mean over the seeds of the model and sea state (written with two seeds or more)",
+            value: |r| Cell::Text(r.row),
+        },
+        Column {
+            name: "sea_state",
+            unit: "-",
+            description: "index of the sea state: 0 the `[sea_state]` if any, then the `[power_matrix]` bins, Hm0-major (`time_domain.time_series_sea_states` names these)",
+            value: |r| Cell::Count(r.sea_state_index),
+        },
+        Column {
+            name: "spectrum",
+            unit: "text",
+            description: "`jonswap`, `pierson_moskowitz` or `file`",
+            value: |r| Cell::Text(r.spectral.shape_name),
+        },
+        Column {
+            name: "hm0_m",
+            unit: "m",
+            description: "target significant wave height Hm0 (the bin centre in a power matrix)",
+            value: |r| Cell::Number(r.spectral.target_hm0_m),
+        },
+        Column {
+            name: "te_s",
+            unit: "s",
+            description: "target energy period Te (empty when the case gave Tp or a file)",
+            value: |r| number(r.spectral.target_te_s),
+        },
+        Column {
+            name: "tp_s",
+            unit: "s",
+            description: "peak period Tp",
+            value: |r| Cell::Number(r.spectral.tp_s),
+        },
+        Column {
+            name: "seed",
+            unit: "-",
+            description: "seed of the random phases (empty on a mean row)",
+            value: |r| match r.seed {
+                Some(s) => usize::try_from(s).map(Cell::Count).unwrap_or(Cell::Number(s as f64)),
+                None => Cell::Empty,
+            },
+        },
+        Column {
+            name: "realizations",
+            unit: "-",
+            description: "realizations the row stands for (1 on a seed row)",
+            value: |r| Cell::Count(r.realizations),
+        },
+        Column {
+            name: "time_step_s",
+            unit: "s",
+            description: "time step Δt",
+            value: |r| Cell::Number(r.time_step_s),
+        },
+        Column {
+            name: "duration_s",
+            unit: "s",
+            description: "simulated duration from t = 0",
+            value: |r| Cell::Number(r.duration_s),
+        },
+        Column {
+            name: "transient_s",
+            unit: "s",
+            description: "start discarded before the statistics (the record is the rest)",
+            value: |r| Cell::Number(r.transient_s),
+        },
+        Column {
+            name: "components",
+            unit: "-",
+            description: "wave components of the realization",
+            value: |r| Cell::Count(r.components),
+        },
+        Column {
+            name: "fraction_of_m0",
+            unit: "-",
+            description: "share of the spectrum's m0 the components hold",
+            value: |r| Cell::Number(r.fraction_of_m0),
+        },
+        Column {
+            name: "repeat_period_s",
+            unit: "s",
+            description: "repeat period 2π/Δω of the excitation (empty with randomized frequencies: none)",
+            value: |r| finite(r.repeat_period_s),
+        },
+        Column {
+            name: "simulated_hm0_m",
+            unit: "m",
+            description: "4√m0 of the simulated incident elevation η(t) at x = 0 over the record",
+            value: |r| Cell::Number(r.simulated_hm0_m),
+        },
+        Column {
+            name: "spectral_hm0_m",
+            unit: "m",
+            description: "Hm0 of the spectrum inside the coefficients' band (sea_states.csv `achieved_hm0_m`)",
+            value: |r| Cell::Number(r.spectral.achieved_hm0_m),
+        },
+        Column {
+            name: "mean_power_w",
+            unit: "W",
+            description: "mean pneumatic power P̄ = mean of p Q over the record",
+            value: |r| Cell::Number(r.mean_power_w),
+        },
+        Column {
+            name: "mean_power_standard_error_w",
+            unit: "W",
+            description: "standard error of P̄: of one record (from its correlation) on a seed row, over the seeds on a mean row",
+            value: |r| Cell::Number(r.mean_power_standard_error_w),
+        },
+        Column {
+            name: "spectral_mean_power_w",
+            unit: "W",
+            description: "P̄ of the spectral frequency domain (Gaussian linearization for the orifice)",
+            value: |r| Cell::Number(r.spectral.response.mean_power_w),
+        },
+        Column {
+            name: "power_relative_difference",
+            unit: "-",
+            description: "(TD − FD) / FD of P̄",
+            value: |r| relative_difference(r.mean_power_w, r.spectral.response.mean_power_w),
+        },
+        Column {
+            name: "power_std_w",
+            unit: "W",
+            description: "standard deviation of the instantaneous power p Q over the record",
+            value: |r| Cell::Number(r.power_std_w),
+        },
+        Column {
+            name: "peak_pressure_abs_pa",
+            unit: "Pa",
+            description: "largest |p| over the record (a mean row: over every seed)",
+            value: |r| Cell::Number(r.peak_pressure_pa),
+        },
+        Column {
+            name: "pressure_std_pa",
+            unit: "Pa",
+            description: "standard deviation σ_p of the chamber pressure over the record",
+            value: |r| Cell::Number(r.pressure_std_pa),
+        },
+        Column {
+            name: "spectral_pressure_std_pa",
+            unit: "Pa",
+            description: "σ_p of the spectral frequency domain (of the linearized law for the orifice)",
+            value: |r| Cell::Number(r.spectral.response.pressure_std_pa),
+        },
+        Column {
+            name: "pressure_std_relative_difference",
+            unit: "-",
+            description: "(TD − FD) / FD of σ_p",
+            value: |r| relative_difference(r.pressure_std_pa, r.spectral.response.pressure_std_pa),
+        },
+    ];
+    columns.extend(significant_columns!(0, "surge", "m"));
+    columns.extend(significant_columns!(1, "heave", "m"));
+    columns.extend(significant_columns!(2, "pitch", "rad"));
+    columns.extend(significant_columns!(3, "piston", "m"));
+    columns.extend([
+        Column {
+            name: "stroke_significant_m",
+            unit: "m",
+            description: "4σ of the stroke −f_p·ξ / S_w (water relative to the chamber) over the record",
+            value: |r: &IrregularRow| Cell::Number(r.significant_stroke_m),
+        },
+        Column {
+            name: "spectral_stroke_significant_m",
+            unit: "m",
+            description: "4σ of the stroke in the spectral frequency domain",
+            value: |r: &IrregularRow| Cell::Number(r.spectral_significant_stroke_m()),
+        },
+        Column {
+            name: "stroke_significant_relative_difference",
+            unit: "-",
+            description: "(TD − FD) / FD of the stroke's 4σ",
+            value: |r: &IrregularRow| relative_difference(r.significant_stroke_m, r.spectral_significant_stroke_m()),
+        },
+        Column {
+            name: "mean_newton_iterations",
+            unit: "-",
+            description: "evaluations of the scalar pressure equation per step, mean",
+            value: |r: &IrregularRow| Cell::Number(r.mean_newton_iterations),
+        },
+        Column {
+            name: "maximum_newton_iterations",
+            unit: "-",
+            description: "most evaluations in one step",
+            value: |r: &IrregularRow| Cell::Count(r.maximum_newton_iterations),
+        },
+        Column {
+            name: "excitation_work_j",
+            unit: "J",
+            description: "work of the wave excitation ∫ F_exc·ξ̇ dt over the record",
+            value: |r: &IrregularRow| Cell::Number(r.energy.excitation_work_j),
+        },
+        Column {
+            name: "pto_energy_j",
+            unit: "J",
+            description: "energy through the PTO ∫ p Q dt over the record",
+            value: |r: &IrregularRow| Cell::Number(r.energy.pto_energy_j),
+        },
+        Column {
+            name: "radiated_energy_j",
+            unit: "J",
+            description: "radiated energy ∫ ξ̇ᵀ F_rad dt (memory included) over the record",
+            value: |r: &IrregularRow| Cell::Number(r.energy.radiated_energy_j),
+        },
+        Column {
+            name: "drag_energy_j",
+            unit: "J",
+            description: "energy dissipated by the water-column drag over the record",
+            value: |r: &IrregularRow| Cell::Number(r.energy.drag_energy_j),
+        },
+        Column {
+            name: "stored_energy_change_j",
+            unit: "J",
+            description: "change of the stored (kinetic, potential, air-spring) energy over the record",
+            value: |r: &IrregularRow| Cell::Number(r.energy.stored_energy_change_j),
+        },
+        Column {
+            name: "energy_balance_residual",
+            unit: "-",
+            description: "(work − PTO − radiated − drag − stored change) / PTO energy (a mean row: the largest in magnitude over the seeds)",
+            value: |r: &IrregularRow| finite(r.energy.relative_residual),
+        },
+    ]);
+    columns
+}
