@@ -92,7 +92,7 @@ fn check_reports_the_tensions_and_the_linearized_stiffness() {
         assert!(result.stdout.contains(needle), "{needle:?} not in {}", result.stdout);
     }
     let case = owc_core::CheckedCase::from_file(&path).expect("checks");
-    let k = case.catenary.expect("lines").linearization.stiffness;
+    let k = case.settings.catenary.expect("lines").linearization.stiffness;
     assert!(
         result.stdout.contains(&format!("[{:.6e}, ", k[(0, 0)])),
         "{}",

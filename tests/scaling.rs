@@ -747,6 +747,7 @@ fn catenary_lines_scale_with_the_case_and_so_does_their_stiffness() {
     let mooring = |path: &Path| {
         owc_core::CheckedCase::from_file(path)
             .expect("checks")
+            .settings
             .catenary
             .expect("lines")
             .linearization

@@ -8,18 +8,22 @@
 //! ## Data flow
 //!
 //! ```text
-//! case.toml ──► case::file::CaseFile        the TOML as written (serde mirror)
-//!          ──► case::checks                 every field checked, full field paths in errors;
-//!                 │                         [[body.catenary]] lines: mooring::linearize (mean
-//!                 │                         surge offset, 3×3 stiffness added to C_moor)
-//!          ──► case::CoefficientSource      a table read now (hydro::table::read_table), a
-//!                 │                         database handed in, or a 2D section (not solved yet)
-//!          ──► case::CheckedCase            + case::limits::WorkEstimate: panels, memory, time
-//!                 │                         steps, checked against case::Limits  (`owc check`)
-//!          ──► CheckedCase::build ──► validated Case
-//!                 │  a section: section::SectionModel::database ─► HydroDatabase
-//!                 │       per mesh level: bem::Mesh, bem::Influence, solver::Solver (once),
-//!                 │       then per ω solver::Solver::body_integrals (rayon over ω)
+//! case.toml ──► case::file            read and parsed: CaseFile, the TOML as written (serde mirror)
+//!          ──► case::checks          every field checked into domain types, full field paths in
+//!                 │                  errors: environment and waves, device (body, [[body.catenary]]
+//!                 │                  via mooring::linearize, chamber, PTO), solve and time domain,
+//!                 │                  spectral (sea states)
+//!          ──► case::source          the coefficient source, CoefficientSource: owc's table
+//!                 │                  (hydro::table), WAMIT or Nemoh files (source::bem), a database
+//!                 │                  handed in, or a 2D section (source::section, not solved yet)
+//!          ──► case::limits          WorkEstimate: panels, memory, time steps, against Limits
+//!          ──► case::CheckedCase     CaseSettings + the source + the estimate      (`owc check`)
+//!          ──► CheckedCase::build ──► Case: the same CaseSettings + its HydroDatabase (+ the
+//!                 │  radiation models case::time_domain builds when `radiation` asks for memory)
+//!                 │  CoefficientSource::into_database; a section through source::section::solve:
+//!                 │       section::SectionModel ─► per mesh level: bem::Mesh, bem::Influence,
+//!                 │       solver::Solver (once), then per ω solver::Solver::body_integrals
+//!                 │       (rayon over ω)
 //!                 ▼
 //! sweep::frequency_domain(case)
 //!   for every model (SDOF, MDOF) and wave frequency ω:
@@ -54,7 +58,7 @@
 
 /// The coupled system of a model at one frequency.
 pub mod assembly;
-/// Case files: parsing and validation.
+/// Case files, in stages: the file, its checks, the coefficient source, the limits, the `Case`.
 pub mod case;
 /// Body, chamber and power take-off.
 pub mod device;
@@ -95,7 +99,7 @@ pub mod validation;
 pub mod waves;
 
 pub use assembly::{CoupledSystem, LinearResponse, Model};
-pub use case::{Case, CheckedCase};
+pub use case::{Case, CaseSettings, CheckedCase};
 pub use device::{Body, Chamber, Device, PowerTakeOff};
 pub use dof::Dof;
 pub use environment::Environment;

@@ -69,12 +69,7 @@ pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
             validation.source
         )?;
     }
-    let mut database = match &case.source {
-        CoefficientSource::Table { database, .. }
-        | CoefficientSource::Bem { database, .. }
-        | CoefficientSource::Database(database) => Some(database.clone()),
-        CoefficientSource::Section(_) => None,
-    };
+    let mut database = case.source.database().cloned();
     if !args.estimate_only && matches!(case.source, CoefficientSource::Section(_)) {
         let built = case.clone().build()?;
         database = Some(built.hydrodynamics.clone());

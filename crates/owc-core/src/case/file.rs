@@ -1,14 +1,16 @@
-//! The case file as written: a serde mirror of the TOML (docs/CASE_FORMAT.md), nothing checked
+//! Stage 1 of a case, the case file as written: read ([`read_case_text`]), parsed
+//! ([`parse_case_file`]) into a serde mirror of the TOML (docs/CASE_FORMAT.md), nothing checked
 //! beyond the TOML types. Arrays whose length is a rule (a point, a 3×3 matrix) are read as
 //! lists and their shape is checked in [`super::checks`], so that a longer list is refused with
 //! its field named instead of being cut.
 
 use std::fmt;
+use std::path::Path;
 
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
 
-use crate::error::Number;
+use crate::error::{Error, Number};
 
 /// A count written as a TOML integer (≥ 0). Its own visitor keeps the messages short: a float
 /// such as 8e201 is named compactly instead of in 202 digits.
@@ -40,6 +42,26 @@ impl<'de> Deserialize<'de> for WholeNumber {
         }
         deserializer.deserialize_u64(WholeNumberVisitor)
     }
+}
+
+/// Reads a case file as text (a UTF-8 byte-order mark is dropped).
+pub(crate) fn read_case_text(path: &Path) -> crate::error::Result<String> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_owned(),
+        None => text,
+    })
+}
+
+/// Parses case text into the mirror.
+pub fn parse_case_file(text: &str, path: &Path) -> crate::error::Result<CaseFile> {
+    toml::from_str(text.strip_prefix('\u{feff}').unwrap_or(text)).map_err(|e| Error::Parse {
+        file: path.to_path_buf(),
+        message: crate::error::compact_numbers(&e.to_string()),
+    })
 }
 
 /// The TOML document as written.

@@ -1,13 +1,20 @@
-//! Work and memory of a case, estimated from the checked settings before anything is allocated,
-//! and the limits it must stay within (docs/RELIABILITY.md). A case beyond a limit is refused
-//! with the field that drives the estimate, the estimate and the limit; `[limits]` raises them.
+//! Work and memory of a case, estimated from the checked settings and the coefficient source
+//! before anything is allocated, and the limits it must stay within (docs/RELIABILITY.md). A
+//! case beyond a limit is refused with the field that drives the estimate, the estimate and the
+//! limit; `[limits]` raises them.
 
 use std::fmt;
 use std::mem::size_of;
 
+use super::checked::CaseSettings;
+use super::checks::Checker;
+use super::file::LimitsSection;
+use super::source::CoefficientSource;
 pub use crate::error::{Bytes, Count};
+use crate::error::{Number, Result};
 use crate::results::ResponseRow;
-use crate::time_domain::Sample;
+use crate::section::SectionModel;
+use crate::time_domain::{Sample, TimeDomainOptions, TimeStep};
 
 /// Default largest estimated peak memory, bytes.
 pub const DEFAULT_MAXIMUM_MEMORY_BYTES: f64 = 4e9;
@@ -94,6 +101,120 @@ impl fmt::Display for WorkEstimate {
             )?;
         }
         write!(f, "; peak memory ≈ {}", Bytes(self.peak_memory_bytes()))
+    }
+}
+
+impl Checker<'_> {
+    /// `[limits]`, each limit defaulting to the `DEFAULT_MAXIMUM_*` above.
+    pub(crate) fn limits(&self, section: &LimitsSection) -> Result<Limits> {
+        let defaults = Limits::default();
+        let maximum_panels_per_mesh = match section.maximum_panels_per_mesh {
+            None => defaults.maximum_panels_per_mesh,
+            Some(n) => self.count("limits.maximum_panels_per_mesh", n, 1, usize::MAX, "(panels)")?,
+        };
+        Ok(Limits {
+            maximum_memory_bytes: self.positive(
+                "limits.maximum_memory_bytes",
+                section.maximum_memory_bytes.unwrap_or(defaults.maximum_memory_bytes),
+                "bytes",
+            )?,
+            maximum_panels_per_mesh,
+            maximum_time_steps: self.positive(
+                "limits.maximum_time_steps",
+                section.maximum_time_steps.unwrap_or(defaults.maximum_time_steps),
+                "(steps)",
+            )?,
+        })
+    }
+}
+
+/// What a case of `settings` whose coefficients come from `source` will cost.
+pub(crate) fn estimate(settings: &CaseSettings, source: &CoefficientSource) -> WorkEstimate {
+    let mut work = match source {
+        CoefficientSource::Section(model) => section_work(model, settings.omega_rad_s.len()),
+        _ => WorkEstimate::default(),
+    };
+    work.frequency_domain_points = settings.models.len() * settings.omega_rad_s.len();
+    if let Some(options) = &settings.time_domain {
+        let steps_per_run = |omega: f64| time_steps(options, omega);
+        // fold from +0 (an empty f64 sum is −0).
+        let per_model = settings.omega_rad_s.iter().fold(0.0, |sum, &w| sum + steps_per_run(w));
+        work.time_steps = per_model * settings.models.len() as f64;
+        let recorded = settings
+            .time_series_omega_rad_s
+            .iter()
+            .fold(0.0, |sum, &w| sum + steps_per_run(w) + 1.0);
+        work.time_series_samples = recorded * settings.models.len() as f64;
+    }
+    if let (Some(irregular), Some(spectral)) = (&settings.irregular, &settings.spectral) {
+        let (steps, recorded) = irregular.work(spectral);
+        work.time_steps += steps * settings.models.len() as f64;
+        work.time_series_samples += recorded * settings.models.len() as f64;
+    }
+    work
+}
+
+/// Refuses work beyond a limit, naming the field that drives the estimate; `runs` is the number of
+/// time-domain runs (models × frequencies).
+pub(crate) fn check_work(check: &Checker<'_>, work: &WorkEstimate, limits: &Limits, runs: usize) -> Result<()> {
+    if let Some(&panels) = work.section_panels_per_level.iter().max() {
+        if panels > limits.maximum_panels_per_mesh {
+            return Err(check.invalid(
+                "hydrodynamics.mesh",
+                format!(
+                    "the section's finest mesh level would have {panels} panels, more than the limit of {} (raise `limits.maximum_panels_per_mesh` on purpose, or coarsen the mesh: panels_per_wavelength, panels_per_feature, minimum_panels_per_edge, truncation_distance_m, or the highest wave frequency)",
+                    limits.maximum_panels_per_mesh
+                ),
+            ));
+        }
+    }
+    if work.time_steps > limits.maximum_time_steps {
+        return Err(check.invalid(
+            "time_domain",
+            format!(
+                "the time domain would take {} steps over its {runs} runs, more than the limit of {} (raise `limits.maximum_time_steps` on purpose, or reduce periods, steps_per_period or time_step_s; for irregular runs duration_s, the seeds or steps_per_peak_period)",
+                Number(work.time_steps),
+                Number(limits.maximum_time_steps)
+            ),
+        ));
+    }
+    let peak = work.peak_memory_bytes();
+    if peak > limits.maximum_memory_bytes {
+        let driver = if work.section_memory_bytes >= work.result_bytes() + work.time_series_bytes() {
+            "hydrodynamics.mesh"
+        } else if work.time_series_bytes() > work.result_bytes() {
+            "time_domain.time_series_periods_s"
+        } else {
+            "waves"
+        };
+        return Err(check.invalid(
+            driver,
+            format!(
+                "the run would need about {} of memory ({work}), more than the limit of {} (raise `limits.maximum_memory_bytes` on purpose)",
+                Bytes(peak),
+                Bytes(limits.maximum_memory_bytes)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Time steps of one run at ω (rad/s), as f64 (no overflow for absurd inputs).
+fn time_steps(options: &TimeDomainOptions, omega_rad_s: f64) -> f64 {
+    let period = crate::waves::period_from_omega(omega_rad_s);
+    match options.time_step {
+        TimeStep::StepsPerPeriod(n) => options.periods as f64 * n as f64,
+        TimeStep::Fixed(dt) => (options.periods as f64 * period / dt).round(),
+    }
+}
+
+/// The section solver's share of the estimate ([`SectionModel::work_estimate`]).
+pub(crate) fn section_work(model: &SectionModel, frequencies: usize) -> WorkEstimate {
+    let estimate = model.work_estimate(frequencies);
+    WorkEstimate {
+        section_panels_per_level: estimate.panels_per_level,
+        section_memory_bytes: estimate.peak_memory_bytes as f64,
+        ..WorkEstimate::default()
     }
 }
 

@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::checks::{Checker, DEPTH_LIMITED_HEIGHT_RATIO};
-use super::file::{CaseFile, PowerMatrixSection, SeaStateSection};
+use super::{Checker, DEPTH_LIMITED_HEIGHT_RATIO};
+use crate::case::file::{CaseFile, PowerMatrixSection, SeaStateSection};
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
 use crate::sea_state::{self, PowerMatrix, ScatterBin, SeaState, SpectralSettings, HOURS_PER_YEAR};
@@ -308,23 +308,12 @@ fn build(shape_name: &str, hm0: f64, period: Period, gamma: Option<f64>) -> Spec
 /// densities finite and ≥ 0, not all zero.
 pub(crate) fn read_spectrum(path: &Path, check: &Checker<'_>) -> Result<TabulatedSpectrum> {
     let rows = read_csv_rows(path, check, "sea_state.spectrum_file")?;
-    let Some((header_line, header)) = rows.first() else {
-        return Err(Error::invalid(path, "header", "the file holds no header and no data"));
-    };
-    let in_omega = match header.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
-        ["frequency_hz", "density_m2_hz"] => false,
-        ["omega_rad_s", "density_m2_s_rad"] => true,
-        other => {
-            return Err(Error::invalid(
-                path,
-                format!("line {header_line}"),
-                format!(
-                    "the header must name the units: `frequency_hz,density_m2_hz` or `omega_rad_s,density_m2_s_rad`, got `{}`",
-                    other.join(",")
-                ),
-            ))
-        }
-    };
+    let in_omega = header_layout(
+        path,
+        &rows,
+        [&["frequency_hz", "density_m2_hz"], &["omega_rad_s", "density_m2_s_rad"]],
+        "the header must name the units: `frequency_hz,density_m2_hz` or `omega_rad_s,density_m2_s_rad`",
+    )?;
     let mut table = TabulatedSpectrum {
         frequency_hz: Vec::new(),
         density_m2_hz: Vec::new(),
@@ -401,23 +390,12 @@ pub(crate) fn read_spectrum(path: &Path, check: &Checker<'_>) -> Result<Tabulate
 /// `hm0_m,te_s,hours_per_year`, then one row per bin of the power matrix that occurs.
 pub(crate) fn read_scatter(path: &Path, matrix: &PowerMatrix, check: &Checker<'_>) -> Result<Vec<ScatterBin>> {
     let rows = read_csv_rows(path, check, "scatter.file")?;
-    let Some((header_line, header)) = rows.first() else {
-        return Err(Error::invalid(path, "header", "the file holds no header and no data"));
-    };
-    let hours = match header.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
-        ["hm0_m", "te_s", "occurrence"] => false,
-        ["hm0_m", "te_s", "hours_per_year"] => true,
-        other => {
-            return Err(Error::invalid(
-                path,
-                format!("line {header_line}"),
-                format!(
-                    "the header must be `hm0_m,te_s,occurrence` or `hm0_m,te_s,hours_per_year`, got `{}`",
-                    other.join(",")
-                ),
-            ))
-        }
-    };
+    let hours = header_layout(
+        path,
+        &rows,
+        [&["hm0_m", "te_s", "occurrence"], &["hm0_m", "te_s", "hours_per_year"]],
+        "the header must be `hm0_m,te_s,occurrence` or `hm0_m,te_s,hours_per_year`",
+    )?;
     let weight_column = if hours { "hours_per_year" } else { "occurrence" };
     let matches = |bins: &[f64], v: f64| bins.iter().position(|&b| (b - v).abs() <= 1e-9 * b.abs().max(1.0));
     let mut bins: Vec<ScatterBin> = Vec::new();
@@ -485,6 +463,12 @@ pub(crate) fn read_scatter(path: &Path, matrix: &PowerMatrix, check: &Checker<'_
     if bins.is_empty() {
         return Err(Error::invalid(path, "rows", "the scatter diagram holds no bin"));
     }
+    check_scatter_total(path, hours, total)?;
+    Ok(bins)
+}
+
+/// The weights of a scatter diagram must sum to a year (`hours`) or to 1 (occurrences).
+fn check_scatter_total(path: &Path, hours: bool, total: f64) -> Result<()> {
     if hours {
         if ((total - HOURS_PER_YEAR) / HOURS_PER_YEAR).abs() > HOURS_SUM_TOLERANCE {
             return Err(Error::invalid(
@@ -503,7 +487,27 @@ pub(crate) fn read_scatter(path: &Path, matrix: &PowerMatrix, check: &Checker<'_
             format!("the occurrences sum to {}, not 1 (within 1e-6)", Number(total)),
         ));
     }
-    Ok(bins)
+    Ok(())
+}
+
+/// Which of the two `layouts` the header (the first row of `rows`) of `path` is (false: the
+/// first, true: the second); `rule` says what the header must be.
+fn header_layout(path: &Path, rows: &[(usize, Vec<String>)], layouts: [&[&str]; 2], rule: &str) -> Result<bool> {
+    let Some((header_line, header)) = rows.first() else {
+        return Err(Error::invalid(path, "header", "the file holds no header and no data"));
+    };
+    let names: Vec<&str> = header.iter().map(String::as_str).collect();
+    if names == layouts[0] {
+        Ok(false)
+    } else if names == layouts[1] {
+        Ok(true)
+    } else {
+        Err(Error::invalid(
+            path,
+            format!("line {header_line}"),
+            format!("{rule}, got `{}`", names.join(",")),
+        ))
+    }
 }
 
 fn shorten(text: &str) -> String {

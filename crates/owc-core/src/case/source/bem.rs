@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
 
-use super::checks::Checker;
-use super::file::HydrodynamicsSection;
+use crate::case::checks::Checker;
+use crate::case::file::HydrodynamicsSection;
 use crate::dof::Dof;
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
@@ -93,6 +93,32 @@ pub(crate) fn bem_source(
     hydro: &HydrodynamicsSection,
     environment: &Environment,
 ) -> Result<BemSource> {
+    let format = bem_format(check, hydro)?;
+    let files = hydro.files.as_deref().unwrap_or_default();
+    let path = check.path.parent().unwrap_or(Path::new("")).join(files);
+    let entries = dof_map(check, hydro, format)?;
+    let reference_point_m = match &hydro.reference_point_m {
+        Some(point) => check.array::<2>("hydrodynamics.reference_point_m", point, "[x, z] in m")?,
+        None => [0.0, 0.0],
+    };
+    let heading_deg = heading_deg(check, hydro)?;
+    let hydrostatic_stiffness = hydrostatic_stiffness(check, hydro, &entries)?;
+    let wamit = wamit_options(check, hydro, environment)?;
+    Ok(BemSource {
+        format,
+        path,
+        import: ImportOptions {
+            modes: ModeMap { entries },
+            reference_point_m,
+            heading_deg,
+            hydrostatic_stiffness,
+        },
+        wamit,
+    })
+}
+
+/// `hydrodynamics.format` of `files`, and no WAMIT-only field with Nemoh files.
+fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFormat> {
     let format = match hydro.format.as_deref() {
         Some("wamit") => BemFormat::Wamit,
         Some("nemoh") => BemFormat::Nemoh,
@@ -126,8 +152,12 @@ pub(crate) fn bem_source(
             }
         }
     }
-    let files = hydro.files.as_deref().unwrap_or_default();
-    let path = check.path.parent().unwrap_or(Path::new("")).join(files);
+    Ok(format)
+}
+
+/// The DOF map `hydrodynamics.modes`: (owc DOF, mode of the files), in owc's DOF order, each
+/// mode used once.
+fn dof_map(check: &Checker<'_>, hydro: &HydrodynamicsSection, format: BemFormat) -> Result<Vec<(Dof, usize)>> {
     let Some(modes) = &hydro.modes else {
         return Err(check.invalid(
             "hydrodynamics.modes",
@@ -162,10 +192,11 @@ pub(crate) fn bem_source(
         return Err(check.invalid("hydrodynamics.modes", "the DOF map names no DOF".into()));
     }
     entries.sort();
-    let reference_point_m = match &hydro.reference_point_m {
-        Some(point) => check.array::<2>("hydrodynamics.reference_point_m", point, "[x, z] in m")?,
-        None => [0.0, 0.0],
-    };
+    Ok(entries)
+}
+
+/// `hydrodynamics.heading_deg`: 0 or 180°.
+fn heading_deg(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<f64> {
     let heading_deg = match hydro.heading_deg {
         None => 0.0,
         Some(h) if h == 0.0 || h == 180.0 => h,
@@ -179,6 +210,16 @@ pub(crate) fn bem_source(
             ))
         }
     };
+    Ok(heading_deg)
+}
+
+/// `hydrodynamics.hydrostatic_stiffness`, SI, over the mapped DOFs `entries` (`None` when the
+/// files' own is used).
+fn hydrostatic_stiffness(
+    check: &Checker<'_>,
+    hydro: &HydrodynamicsSection,
+    entries: &[(Dof, usize)],
+) -> Result<Option<DMatrix<f64>>> {
     let n = entries.len();
     let hydrostatic_stiffness = match &hydro.hydrostatic_stiffness {
         None => None,
@@ -214,6 +255,12 @@ pub(crate) fn bem_source(
             Some(c)
         }
     };
+    Ok(hydrostatic_stiffness)
+}
+
+/// WAMIT's reading options: ρ, g and depth of the case, and `length_scale_m`, `iperout`,
+/// `rotational_modes` when given.
+fn wamit_options(check: &Checker<'_>, hydro: &HydrodynamicsSection, environment: &Environment) -> Result<WamitOptions> {
     let mut wamit = WamitOptions::new(
         environment.water_density_kg_m3,
         environment.gravity_m_s2,
@@ -248,17 +295,7 @@ pub(crate) fn bem_source(
             })
             .collect::<Result<_>>()?;
     }
-    Ok(BemSource {
-        format,
-        path,
-        import: ImportOptions {
-            modes: ModeMap { entries },
-            reference_point_m,
-            heading_deg,
-            hydrostatic_stiffness,
-        },
-        wamit,
-    })
+    Ok(wamit)
 }
 
 /// Reads and checks a BEM source; a file that cannot be read, or a DOF map the files do not

@@ -1,0 +1,241 @@
+//! The checked case: every field of the mirror through its check ([`super::checks`]), the
+//! coefficient source chosen and read ([`super::source`]) and the work estimated
+//! ([`super::limits`]), with nothing solved yet. [`CheckedCase::build`] then turns the source into
+//! the coefficients and gives the [`Case`].
+
+use std::path::{Path, PathBuf};
+
+use super::checks::Checker;
+use super::file::{parse_case_file, read_case_text, CaseFile};
+use super::limits::{self, Limits, WorkEstimate};
+use super::source::CoefficientSource;
+use super::Case;
+use crate::assembly::Model;
+use crate::device::Device;
+use crate::environment::Environment;
+use crate::error::Result;
+use crate::frequency::FrequencyDomainOptions;
+use crate::hydro::HydroDatabase;
+use crate::irregular_time_domain::IrregularSettings;
+use crate::mooring::CatenaryMooring;
+use crate::sea_state::SpectralSettings;
+use crate::time_domain::{RadiationKind, TimeDomainOptions};
+use crate::validation::Validation;
+
+/// The checked settings of a case: everything but its coefficients. A [`CheckedCase`] holds them
+/// beside the coefficient source, a [`Case`] beside the coefficients; both read them as their own
+/// fields (`case.omega_rad_s`) through `Deref`.
+#[derive(Debug, Clone)]
+pub struct CaseSettings {
+    /// File the case came from.
+    pub path: PathBuf,
+    /// Case name (file stem if not given).
+    pub name: String,
+    /// Water and air.
+    pub environment: Environment,
+    /// Regular wave height H, m.
+    pub wave_height_m: f64,
+    /// Reference width B, m.
+    pub reference_width_m: f64,
+    /// Wave frequencies ω, rad/s.
+    pub omega_rad_s: Vec<f64>,
+    /// The device.
+    pub device: Device,
+    /// Models to solve.
+    pub models: Vec<Model>,
+    /// Frequency-domain solver options.
+    pub frequency_domain: FrequencyDomainOptions,
+    /// Whether to solve the frequency domain.
+    pub solve_frequency_domain: bool,
+    /// Time-domain options, when the time domain is asked for.
+    pub time_domain: Option<TimeDomainOptions>,
+    /// Frequencies (rad/s, among `omega_rad_s`) whose time series are written.
+    pub time_series_omega_rad_s: Vec<f64>,
+    /// Irregular sea states, when the case names any.
+    pub spectral: Option<SpectralSettings>,
+    /// The radiation force of the time domain (`time_domain.radiation`).
+    pub radiation: RadiationKind,
+    /// The irregular runs of the time domain, when it is asked for and the case has sea states.
+    pub irregular: Option<IrregularSettings>,
+    /// The `[[body.catenary]]` lines and their linearization (already added to the body's
+    /// mooring stiffness).
+    pub catenary: Option<CatenaryMooring>,
+    /// The `[validation]` points, read and checked.
+    pub validation: Option<Validation>,
+}
+
+/// A case whose every field is checked and whose cost is estimated, with nothing solved yet.
+#[derive(Debug, Clone)]
+pub struct CheckedCase {
+    /// The checked settings (also read as `checked.omega_rad_s` etc.).
+    pub settings: CaseSettings,
+    /// Where the coefficients come from.
+    pub source: CoefficientSource,
+    /// Relative tolerance of the A and B symmetry check.
+    pub symmetry_tolerance: f64,
+    /// The limits in force.
+    pub limits: Limits,
+    /// What the case will cost.
+    pub work: WorkEstimate,
+}
+
+/// `Deref` and `DerefMut` to the [`CaseSettings`] of a type that holds them in `settings`, so
+/// that `case.omega_rad_s` reads the same on a [`CheckedCase`] and on a [`Case`].
+macro_rules! settings_deref {
+    ($holder:ty) => {
+        impl std::ops::Deref for $holder {
+            type Target = CaseSettings;
+            fn deref(&self) -> &CaseSettings {
+                &self.settings
+            }
+        }
+
+        impl std::ops::DerefMut for $holder {
+            fn deref_mut(&mut self) -> &mut CaseSettings {
+                &mut self.settings
+            }
+        }
+    };
+}
+
+settings_deref!(CheckedCase);
+settings_deref!(Case);
+
+impl CheckedCase {
+    /// Reads, parses and checks a case file (and the table it references), solving nothing.
+    pub fn from_file(path: &Path) -> Result<CheckedCase> {
+        CheckedCase::from_toml_str(&read_case_text(path)?, path)
+    }
+
+    /// Parses and checks case text; `path` names the file and anchors relative table paths.
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<CheckedCase> {
+        CheckedCase::from_case_file(parse_case_file(text, path)?, path, None)
+    }
+
+    /// Checks a parsed document. With `database`, the coefficients come from it (built in
+    /// memory, e.g. from arrays or a Capytaine dataset) instead of the `[hydrodynamics]`
+    /// sources, which must then be absent; it is checked like a table file.
+    ///
+    /// The order of the checks is the order of the stages: the environment and limits, the
+    /// coefficient source (read now unless a section), the waves against its band, the device
+    /// and models against its DOFs, the solve options, the sea states, `[validation]`, and last
+    /// the work estimate against the limits.
+    pub fn from_case_file(file: CaseFile, path: &Path, database: Option<HydroDatabase>) -> Result<CheckedCase> {
+        let check = Checker { path };
+        let environment = check.environment(&file.environment)?;
+        let limits = check.limits(&file.limits)?;
+        let symmetry_tolerance = check.symmetry_tolerance(&file.hydrodynamics)?;
+        let source = CoefficientSource::choose(&check, &file, &environment, symmetry_tolerance, database)?;
+        source.check_metadata(&check, &environment)?;
+
+        let waves = check.waves(&file.waves, &environment, source.table_frequencies())?;
+        let source = source.for_frequencies(&check, &file, &environment, &waves.omega_rad_s)?;
+        let models = check.models(&file.solve, &source.dofs(), &source.describe())?;
+        let (device, catenary) = check.device(&file, &environment, source.section(), source.piston_stiffness())?;
+        let solve = check.solve_options(&file.solve, &file.time_domain, &waves.omega_rad_s)?;
+        let band = spectral_band(&source, &waves.omega_rad_s);
+        let spectral = check.spectral(&file, &environment, band)?;
+        let (radiation, irregular) =
+            check.memory_and_irregular(&file, solve.time_domain.is_some(), spectral.as_ref(), band)?;
+        let validation = validation(&file, path)?;
+        let settings = CaseSettings {
+            path: path.to_path_buf(),
+            name: case_name(&file, path),
+            environment,
+            wave_height_m: waves.height_m,
+            reference_width_m: waves.reference_width_m,
+            omega_rad_s: waves.omega_rad_s,
+            device,
+            models,
+            frequency_domain: solve.frequency_domain,
+            solve_frequency_domain: solve.solve_frequency_domain,
+            time_domain: solve.time_domain,
+            time_series_omega_rad_s: solve.time_series_omega_rad_s,
+            spectral,
+            radiation,
+            irregular,
+            catenary,
+            validation,
+        };
+        let work = limits::estimate(&settings, &source);
+        limits::check_work(
+            &check,
+            &work,
+            &limits,
+            settings.models.len() * settings.omega_rad_s.len(),
+        )?;
+        Ok(CheckedCase {
+            settings,
+            source,
+            symmetry_tolerance,
+            limits,
+            work,
+        })
+    }
+
+    /// What the case will cost (see [`WorkEstimate`]).
+    pub fn estimate(&self) -> WorkEstimate {
+        limits::estimate(&self.settings, &self.source)
+    }
+
+    /// Computes the coefficients (solving the section, if any) and checks them, then builds the
+    /// radiation model of each model when the time domain asks for memory.
+    pub fn build(self) -> Result<Case> {
+        let (hydrodynamics, hydrodynamics_computed) =
+            self.source
+                .into_database(&self.settings.omega_rad_s, &self.settings.path, self.symmetry_tolerance)?;
+        let settings = &self.settings;
+        let radiation_models = Checker { path: &settings.path }.radiation_models(
+            settings.radiation,
+            &hydrodynamics,
+            &settings.models,
+            settings
+                .time_domain
+                .as_ref()
+                .map(|o| (o, settings.omega_rad_s.as_slice())),
+            settings.irregular.as_ref().zip(settings.spectral.as_ref()),
+            (self.work.time_steps, self.limits.maximum_time_steps),
+        )?;
+        Ok(Case {
+            settings: self.settings,
+            hydrodynamics,
+            hydrodynamics_computed,
+            radiation_models,
+        })
+    }
+}
+
+/// The case's name: `case.name`, or the file stem.
+pub(crate) fn case_name(file: &CaseFile, path: &Path) -> String {
+    file.case.name.clone().unwrap_or_else(|| {
+        path.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    })
+}
+
+/// The band (rad/s) the sea states must fall in: the table's, or a section's frequencies.
+fn spectral_band(source: &CoefficientSource, omega_rad_s: &[f64]) -> (f64, f64) {
+    match source.table_frequencies() {
+        Some(table) => (table[0], table[table.len() - 1]),
+        None => (
+            omega_rad_s.iter().copied().fold(f64::INFINITY, f64::min),
+            omega_rad_s.iter().copied().fold(0.0, f64::max),
+        ),
+    }
+}
+
+/// The `[validation]` points, read and checked (`None` without the section).
+fn validation(file: &CaseFile, path: &Path) -> Result<Option<Validation>> {
+    file.validation
+        .as_ref()
+        .map(|section| {
+            let spec = crate::validation::ValidationSpec {
+                file: &section.file,
+                source: &section.source,
+                label: section.label.as_deref(),
+            };
+            crate::validation::read(&spec, path)
+        })
+        .transpose()
+}

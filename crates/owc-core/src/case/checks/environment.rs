@@ -1,0 +1,171 @@
+//! Checks of `[environment]` and `[waves]`: the fluid, the wave frequencies (within the
+//! coefficients' band) and the wave height (below breaking at every frequency).
+
+use super::Checker;
+use crate::case::file::{EnvironmentSection, WavesSection};
+use crate::environment::{self, Environment};
+use crate::error::{Number, Result};
+use crate::waves;
+
+/// Miche's limiting steepness coefficient: a regular wave breaks when H/L > 0.142 tanh(kh).
+pub const MICHE_STEEPNESS: f64 = 0.142;
+/// Depth-limited breaking: a regular wave breaks when H ≥ 0.78 h (McCowan).
+pub const DEPTH_LIMITED_HEIGHT_RATIO: f64 = 0.78;
+
+/// The checked `[waves]` of a case.
+pub(crate) struct Waves {
+    /// Wave frequencies ω, rad/s.
+    pub(crate) omega_rad_s: Vec<f64>,
+    /// Regular wave height H, m.
+    pub(crate) height_m: f64,
+    /// Reference width B, m.
+    pub(crate) reference_width_m: f64,
+}
+
+impl Checker<'_> {
+    /// `[waves]`: the frequencies (within `table_frequencies`, the coefficients' band, if any),
+    /// the height against breaking and the reference width.
+    pub(crate) fn waves(
+        &self,
+        section: &WavesSection,
+        env: &Environment,
+        table_frequencies: Option<&[f64]>,
+    ) -> Result<Waves> {
+        let omega_rad_s = self.frequencies(section, table_frequencies)?;
+        let height_m = self.wave_height(section, &omega_rad_s, env)?;
+        let reference_width_m = self.positive("waves.reference_width_m", section.reference_width_m, "m")?;
+        Ok(Waves {
+            omega_rad_s,
+            height_m,
+            reference_width_m,
+        })
+    }
+
+    pub(crate) fn environment(&self, env: &EnvironmentSection) -> Result<Environment> {
+        Ok(Environment {
+            water_depth_m: self.positive("environment.water_depth_m", env.water_depth_m, "m")?,
+            water_density_kg_m3: self.positive(
+                "environment.water_density_kg_m3",
+                env.water_density_kg_m3.unwrap_or(environment::WATER_DENSITY_KG_M3),
+                "kg/m³",
+            )?,
+            gravity_m_s2: self.positive(
+                "environment.gravity_m_s2",
+                env.gravity_m_s2.unwrap_or(environment::GRAVITY_M_S2),
+                "m/s²",
+            )?,
+            air_density_kg_m3: self.positive(
+                "environment.air_density_kg_m3",
+                env.air_density_kg_m3.unwrap_or(environment::AIR_DENSITY_KG_M3),
+                "kg/m³",
+            )?,
+            atmospheric_pressure_pa: self.positive(
+                "environment.atmospheric_pressure_pa",
+                env.atmospheric_pressure_pa
+                    .unwrap_or(environment::ATMOSPHERIC_PRESSURE_PA),
+                "Pa",
+            )?,
+        })
+    }
+
+    /// The case's wave frequencies, rad/s; `table_range` is the coefficient table's band (none
+    /// for a section, which is solved at the case's frequencies).
+    pub(crate) fn frequencies(
+        &self,
+        waves_section: &WavesSection,
+        table_frequencies: Option<&[f64]>,
+    ) -> Result<Vec<f64>> {
+        let given = [
+            waves_section.omega_rad_s.is_some(),
+            waves_section.periods_s.is_some(),
+            waves_section.table_frequencies == Some(true),
+        ];
+        if given.iter().filter(|&&g| g).count() != 1 {
+            return Err(self.invalid(
+                "waves",
+                "give exactly one of `omega_rad_s`, `periods_s` or `table_frequencies = true`".into(),
+            ));
+        }
+        let (field, values, unit): (&str, &[f64], &str) = if let Some(w) = &waves_section.omega_rad_s {
+            ("waves.omega_rad_s", w, "rad/s")
+        } else if let Some(t) = &waves_section.periods_s {
+            ("waves.periods_s", t, "s")
+        } else {
+            return match table_frequencies {
+                Some(table) => Ok(table.to_vec()),
+                None => Err(self.invalid(
+                    "waves.table_frequencies",
+                    "a section has no table: give `omega_rad_s` or `periods_s`".into(),
+                )),
+            };
+        };
+        self.increasing(field, values, unit, "values")?;
+        let omega: Vec<f64> = if field == "waves.periods_s" {
+            values.iter().map(|&t| waves::omega_from_period(t)).collect()
+        } else {
+            values.to_vec()
+        };
+        let Some(table) = table_frequencies else {
+            return Ok(omega);
+        };
+        let (lo, hi) = (table[0], table[table.len() - 1]);
+        // Periods converted to ω may miss a table end by rounding; allow 1e-12 relative.
+        let slack = 1e-12;
+        for (k, (&w, &v)) in omega.iter().zip(values).enumerate() {
+            if w < lo * (1.0 - slack) || w > hi * (1.0 + slack) {
+                return Err(self.invalid(
+                    &format!("{field}[{k}]"),
+                    format!(
+                        "{} {unit} (ω = {} rad/s) lies outside the hydrodynamic table's [{}, {}] rad/s; owc does not extrapolate",
+                        Number(v),
+                        Number::significant(w, 7),
+                        Number(lo),
+                        Number(hi)
+                    ),
+                ));
+            }
+        }
+        Ok(omega.into_iter().map(|w| w.clamp(lo, hi)).collect())
+    }
+
+    /// The wave height, checked against breaking at every frequency: depth-limited H < 0.78 h
+    /// and Miche's steepness H/L ≤ 0.142 tanh(kh). A breaking wave is outside linear theory.
+    pub(crate) fn wave_height(&self, waves_section: &WavesSection, omega: &[f64], env: &Environment) -> Result<f64> {
+        let field = "waves.height_m";
+        let height = self.positive(field, waves_section.height_m, "m")?;
+        let depth = env.water_depth_m;
+        if height >= DEPTH_LIMITED_HEIGHT_RATIO * depth {
+            return Err(self.invalid(
+                field,
+                format!(
+                    "H = {} m breaks in h = {} m of water: depth-limited breaking at H ≥ 0.78 h = {} m",
+                    Number(height),
+                    Number(depth),
+                    Number(DEPTH_LIMITED_HEIGHT_RATIO * depth)
+                ),
+            ));
+        }
+        for &w in omega {
+            let k = waves::wavenumber(w, depth, env.gravity_m_s2);
+            let wavelength = 2.0 * std::f64::consts::PI / k;
+            let steepness = height / wavelength;
+            let limit = MICHE_STEEPNESS * (k * depth).tanh();
+            if steepness > limit {
+                return Err(self.invalid(
+                    field,
+                    format!(
+                        "H = {} m breaks at T = {} s (ω = {} rad/s): steepness H/L = {} exceeds Miche's limit 0.142 tanh(kh) = {} (L = {} m, kh = {})",
+                        Number(height),
+                        Number::significant(waves::period_from_omega(w), 5),
+                        Number::significant(w, 5),
+                        Number::significant(steepness, 4),
+                        Number::significant(limit, 4),
+                        Number::significant(wavelength, 5),
+                        Number::significant(k * depth, 5)
+                    ),
+                ));
+            }
+        }
+        Ok(height)
+    }
+}

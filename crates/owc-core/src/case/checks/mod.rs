@@ -1,0 +1,132 @@
+//! Stage 2 of a case, the checks: each function turns one part of the mirror
+//! ([`super::file`]) into domain types, or names the file, the full field path and the rule
+//! broken. One file per part of the case, in the order [`super::checked`] calls them:
+//!
+//! - [`environment`]: `[environment]` and `[waves]` (frequencies, wave height against breaking);
+//! - [`device`]: `[body]` (with its `[[body.catenary]]` lines), `[chamber]` and `[pto]`;
+//! - [`solve`]: `[solve]` (models, frequency-domain options) and `[time_domain]`;
+//! - [`spectral`]: `[sea_state]`, `[power_matrix]`, `[scatter]` and the files they name.
+//!
+//! Nothing here computes coefficients: the `[hydrodynamics]` fields are checked by the
+//! coefficient source ([`super::source`]), and the checks that need the source take what they
+//! need of it (its DOFs, its piston stiffness, its band); `[limits]` is checked beside the work
+//! estimate ([`super::limits`]).
+
+use std::path::Path;
+
+use super::file::WholeNumber;
+use crate::error::{Error, Number, Result};
+
+pub mod device;
+pub mod environment;
+pub mod solve;
+pub mod spectral;
+
+pub use device::CATENARY_SYMMETRY_TOLERANCE;
+pub use environment::{DEPTH_LIMITED_HEIGHT_RATIO, MICHE_STEEPNESS};
+pub use solve::{
+    DESCRIBING_FUNCTION_TOLERANCE_RANGE, MAXIMUM_DESCRIBING_FUNCTION_ITERATIONS, MAXIMUM_NEWTON_ITERATIONS,
+    MINIMUM_STEPS_PER_PERIOD, NEWTON_TOLERANCE_RANGE,
+};
+
+/// Validation helpers that name the case file.
+pub(crate) struct Checker<'a> {
+    pub(crate) path: &'a Path,
+}
+
+impl Checker<'_> {
+    pub(crate) fn invalid(&self, field: &str, rule: String) -> Error {
+        Error::invalid(self.path, field, rule)
+    }
+
+    pub(crate) fn finite(&self, field: &str, value: f64, unit: &str) -> Result<f64> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.invalid(
+                field,
+                format!("must be a finite number of {unit}, got {}", Number(value)),
+            ))
+        }
+    }
+
+    pub(crate) fn positive(&self, field: &str, value: f64, unit: &str) -> Result<f64> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(field, format!("must be finite and > 0 {unit}, got {}", Number(value))))
+        }
+    }
+
+    pub(crate) fn non_negative(&self, field: &str, value: f64, unit: &str) -> Result<f64> {
+        if value.is_finite() && value >= 0.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(field, format!("must be finite and ≥ 0 {unit}, got {}", Number(value))))
+        }
+    }
+
+    /// A value in the closed range [lo, hi].
+    pub(crate) fn within(&self, field: &str, value: f64, (lo, hi): (f64, f64), why: &str) -> Result<f64> {
+        if value.is_finite() && (lo..=hi).contains(&value) {
+            Ok(value)
+        } else {
+            Err(self.invalid(
+                field,
+                format!(
+                    "must lie in [{}, {}] {why}, got {}",
+                    Number(lo),
+                    Number(hi),
+                    Number(value)
+                ),
+            ))
+        }
+    }
+
+    /// An integer count in [lo, hi].
+    pub(crate) fn count(&self, field: &str, value: WholeNumber, lo: usize, hi: usize, why: &str) -> Result<usize> {
+        let value = value.0;
+        match usize::try_from(value) {
+            Ok(n) if (lo..=hi).contains(&n) => Ok(n),
+            _ if hi == usize::MAX => Err(self.invalid(field, format!("must be ≥ {lo} {why}, got {value}"))),
+            _ => Err(self.invalid(field, format!("must lie in [{lo}, {hi}] {why}, got {value}"))),
+        }
+    }
+
+    /// A list of exactly `N` finite numbers (a point, a vector).
+    pub(crate) fn array<const N: usize>(&self, field: &str, values: &[f64], meaning: &str) -> Result<[f64; N]> {
+        if values.len() != N {
+            return Err(self.invalid(
+                field,
+                format!("must be exactly {N} numbers {meaning}, got {}", values.len()),
+            ));
+        }
+        let mut out = [0.0; N];
+        for (k, (slot, &v)) in out.iter_mut().zip(values).enumerate() {
+            *slot = self.finite(&format!("{field}[{k}]"), v, "(see the field's unit)")?;
+        }
+        Ok(out)
+    }
+
+    /// A non-empty list of finite, positive, strictly increasing values (`noun` names them in
+    /// messages: `values`, `bins`).
+    pub(crate) fn increasing(&self, field: &str, values: &[f64], unit: &str, noun: &str) -> Result<()> {
+        if values.is_empty() {
+            return Err(self.invalid(field, "the list is empty".into()));
+        }
+        for (k, &v) in values.iter().enumerate() {
+            self.positive(&format!("{field}[{k}]"), v, unit)?;
+            if k > 0 && v <= values[k - 1] {
+                return Err(self.invalid(
+                    &format!("{field}[{k}]"),
+                    format!(
+                        "{noun} must be strictly increasing (no duplicates): {} {unit} follows {} {unit}",
+                        Number(v),
+                        Number(values[k - 1])
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
