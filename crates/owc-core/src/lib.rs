@@ -19,7 +19,7 @@
 //!          ──► case::limits          WorkEstimate: panels, memory, time steps, against Limits
 //!          ──► case::CheckedCase     CaseSettings + the source + the estimate      (`owc check`)
 //!          ──► CheckedCase::build ──► Case: the same CaseSettings + its HydroDatabase (+ the
-//!                 │  radiation models case::time_domain builds when `radiation` asks for memory)
+//!                 │  radiation models case::radiation builds when `radiation` asks for memory)
 //!                 │  CoefficientSource::into_database; a section through source::section::solve:
 //!                 │       section::SectionModel ─► per mesh level: bem::Mesh, bem::Influence,
 //!                 │       solver::Solver (once), then per ω solver::Solver::body_integrals

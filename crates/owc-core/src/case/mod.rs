@@ -12,15 +12,15 @@
 //! 6. [`Case`], built by [`CheckedCase::build`]: the source turned into a [`HydroDatabase`] (the
 //!    section solved, if any) beside the same settings, ready for the sweeps (`owc run`).
 //!
-//! [`time_domain`] holds the checks of `[time_domain]`'s radiation and irregular runs (step 2)
-//! and builds the radiation models of step 6 from the database.
+//!    With radiation memory, [`radiation`] builds the radiation model of each model from that
+//!    database and checks the runs' time steps against it (`owc check` runs it too).
 
 pub mod checked;
 pub mod checks;
 pub mod file;
 pub mod limits;
+pub mod radiation;
 pub mod source;
-pub mod time_domain;
 
 use std::path::Path;
 

@@ -5,7 +5,8 @@
 //! - [`environment`]: `[environment]` and `[waves]` (frequencies, wave height against breaking);
 //! - [`device`]: `[body]` (with its `[[body.catenary]]` lines), `[chamber]` and `[pto]`;
 //! - [`solve`]: `[solve]` (models, frequency-domain options) and `[time_domain]`;
-//! - [`spectral`]: `[sea_state]`, `[power_matrix]`, `[scatter]` and the files they name.
+//! - [`spectral`]: `[sea_state]`, `[power_matrix]`, `[scatter]` and the files they name;
+//! - [`time_domain`]: `[time_domain]`'s `radiation` and the fields of irregular runs.
 //!
 //! Nothing here computes coefficients: the `[hydrodynamics]` fields are checked by the
 //! coefficient source ([`super::source`]), and the checks that need the source take what they
@@ -21,6 +22,7 @@ pub mod device;
 pub mod environment;
 pub mod solve;
 pub mod spectral;
+pub mod time_domain;
 
 pub use device::CATENARY_SYMMETRY_TOLERANCE;
 pub use environment::{DEPTH_LIMITED_HEIGHT_RATIO, MICHE_STEEPNESS};
