@@ -176,7 +176,9 @@ fn irregular_benchmarks(c: &mut Criterion) {
                 b.iter_custom(|iters| cpu_timed(iters, run))
             });
         }
-        if law == ChamberLaw::Linearized {
+        // The sampler alone: chirp-z for the bin-centred components, stepped rotations for the
+        // randomized ones.
+        if law == ChamberLaw::Linearized || randomize {
             let wave = IrregularWave::new(&components, &x, 100.0);
             let synthesis = || {
                 let mut sampler = wave.sampler_with_elevation(dt);

@@ -1,11 +1,12 @@
 //! Irregular seas in the time domain (PHYSICS §11; docs/TIME_DOMAIN.md, "Irregular seas"):
 //! - [`components`]: a spectrum cut into components (`discretize`), seeded phases;
 //! - [`wave`]: `IrregularWave`, the sum of the components as an [`Excitation`], synthesized
-//!   in blocks of stepped phases;
+//!   in blocks (chirp-z transforms for equally spaced components, stepped phases otherwise);
 //! - [`statistics`]: the record's statistics and its energy balance;
 //! - here: [`integrate_irregular`], a run of any plant, memory and excitation with those
 //!   statistics.
 
+mod chirp_z;
 pub mod components;
 pub mod statistics;
 pub mod wave;

@@ -1,17 +1,21 @@
 //! An irregular sea as an excitation: F_exc(t) = r(t) Re Σ_k a_k X(ω_k) e^{i(ω_k t + φ_k)},
 //! η(t) = r(t) Re Σ_k a_k e^{i(ω_k t + φ_k)}, with the smooth ramp r(t) of regular waves.
 //!
-//! The sampler of a run synthesizes blocks of [`SYNTHESIS_BLOCK_STEPS`] steps: at the start of
-//! each block every e^{iω_k t} is evaluated exactly, then stepped by one complex rotation
-//! e^{iω_k Δt} per step (as [`PhaseRotor`](super::super::excitation::PhaseRotor) does), so
-//! rounding cannot drift (≤ 256 products, ≈ 1e-13 of each term). Components are processed in
-//! chunks of [`CHUNK`] over a whole block, so a chunk's rotors and coefficients stay in L1 and
-//! the inner loops are fixed-length (vectorized).
+//! The sampler of a run synthesizes blocks of steps. Equally spaced components (bin centres,
+//! ω_k = ω_0 + kΔω) go by the chirp-z transform of [`super::chirp_z`]: O(log K) per step, exact
+//! to the FFT's rounding. Others (randomized frequencies) go by blocks of
+//! [`SYNTHESIS_BLOCK_STEPS`] steps: at the start of each block every e^{iω_k t} is evaluated
+//! exactly, then stepped by one complex rotation e^{iω_k Δt} per step (as
+//! [`PhaseRotor`](super::super::excitation::PhaseRotor) does), so rounding cannot drift (≤ 256
+//! products, ≈ 1e-13 of each term). Components are processed in chunks of [`CHUNK`] over a whole
+//! block, so a chunk's rotors and coefficients stay in L1 and the inner loops are fixed-length
+//! (vectorized).
 
 use nalgebra::Vector4;
 use num_complex::Complex64;
 
 use super::super::excitation::{ramp, Excitation, ExcitationScales};
+use super::chirp_z::ChirpZ;
 use super::components::WaveComponents;
 
 /// Steps per synthesized block: each block starts from exactly evaluated phases.
@@ -22,6 +26,10 @@ const CHUNK: usize = 32;
 const LANES: usize = 4;
 /// Slot of η in a synthesized sample (slots 0–3: the canonical DOFs).
 const ELEVATION_SLOT: usize = 4;
+/// How far (in ε of the largest ω) ω_k may be from ω_0 + kΔω for the components to count as
+/// equally spaced: the rounding of lo + (k + ½)Δω. The chirp-z phases e^{iω_0 mΔt} w^{km} then
+/// differ from e^{iω_k mΔt} by ≤ 8ε ω_max L Δt rad (≈ 1e-12 for a block of 400 s).
+const GRID_TOLERANCE_EPSILONS: f64 = 8.0;
 
 /// One output channel: a DOF's force or η, as Re Σ_k c_k e^{iω_k t}.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,6 +48,10 @@ pub struct IrregularWave {
     omega_rad_s: Vec<f64>,
     /// The channels with any non-zero coefficient (fixed DOFs have none), and η.
     channels: Vec<Channel>,
+    /// K, the components (without the padding).
+    count: usize,
+    /// Δω, rad/s, when ω_k = ω_0 + kΔω (to rounding): synthesis by chirp-z.
+    grid_step_rad_s: Option<f64>,
     ramp_s: f64,
     repeat_period_s: f64,
     scales: ExcitationScales,
@@ -104,9 +116,21 @@ impl IrregularWave {
         } else {
             components.omega_rad_s.first().copied().unwrap_or(1.0)
         };
+        let step = components.frequency_step_rad_s;
+        let omega_max = components.omega_rad_s.iter().fold(0.0, |a: f64, &w| a.max(w.abs()));
+        let equally_spaced = count > 0
+            && step.is_finite()
+            && step > 0.0
+            && components.repeat_period_s.is_finite()
+            && components.omega_rad_s.iter().enumerate().all(|(k, &w)| {
+                (w - (components.omega_rad_s[0] + k as f64 * step)).abs()
+                    <= GRID_TOLERANCE_EPSILONS * f64::EPSILON * omega_max
+            });
         IrregularWave {
             omega_rad_s,
             channels,
+            count,
+            grid_step_rad_s: equally_spaced.then_some(step),
             ramp_s,
             repeat_period_s: components.repeat_period_s,
             scales: ExcitationScales {
@@ -120,6 +144,33 @@ impl IrregularWave {
     /// The ramp r(t), dimensionless.
     pub fn ramp(&self, time_s: f64) -> f64 {
         ramp(time_s, self.ramp_s)
+    }
+
+    /// Whether the sampler synthesizes by chirp-z (equally spaced components).
+    pub fn synthesizes_by_chirp_z(&self) -> bool {
+        self.grid_step_rad_s.is_some()
+    }
+
+    /// The block synthesizer of a run at step Δt = `dt` (s).
+    fn synthesizer(&self, dt: f64) -> Synthesizer {
+        match self.grid_step_rad_s {
+            Some(step) => Synthesizer::ChirpZ(Box::new(ChirpZ::new(&self.omega_rad_s[..self.count], step, dt))),
+            None => {
+                let (rotation_re, rotation_im) = self
+                    .omega_rad_s
+                    .iter()
+                    .map(|&omega| {
+                        let (sin, cos) = (omega * dt).sin_cos();
+                        (cos, sin)
+                    })
+                    .unzip();
+                Synthesizer::Rotation {
+                    dt,
+                    rotation_re,
+                    rotation_im,
+                }
+            }
+        }
     }
 
     /// Every channel at time t without the ramp, by direct evaluation ([η in slot 4]).
@@ -173,6 +224,49 @@ impl IrregularWave {
     }
 }
 
+/// The block synthesis of one run.
+enum Synthesizer {
+    /// Blocks of [`SYNTHESIS_BLOCK_STEPS`] stepped rotations (any frequencies).
+    Rotation {
+        dt: f64,
+        /// e^{iω_k Δt}.
+        rotation_re: Vec<f64>,
+        rotation_im: Vec<f64>,
+    },
+    /// Chirp-z blocks (equally spaced frequencies).
+    ChirpZ(Box<ChirpZ>),
+}
+
+impl Synthesizer {
+    fn block_steps(&self) -> usize {
+        match self {
+            Synthesizer::Rotation { .. } => SYNTHESIS_BLOCK_STEPS,
+            Synthesizer::ChirpZ(chirp_z) => chirp_z.block_steps(),
+        }
+    }
+
+    /// Fills `out[m]` (length [`Self::block_steps`]) with every channel of `wave` (without the
+    /// ramp) at step first_step + m.
+    fn fill(&mut self, wave: &IrregularWave, first_step: usize, out: &mut [[f64; 5]]) {
+        match self {
+            Synthesizer::Rotation {
+                dt,
+                rotation_re,
+                rotation_im,
+            } => wave.synthesize(first_step, *dt, rotation_re, rotation_im, out),
+            Synthesizer::ChirpZ(chirp_z) => {
+                for sample in out.iter_mut() {
+                    *sample = [0.0; 5];
+                }
+                chirp_z.start_block(first_step);
+                for channel in &wave.channels {
+                    chirp_z.synthesize_channel(&channel.re, &channel.im, channel.slot, out);
+                }
+            }
+        }
+    }
+}
+
 impl Excitation for IrregularWave {
     fn force(&self, time_s: f64) -> Vector4<f64> {
         let v = self.evaluate(time_s);
@@ -192,21 +286,15 @@ impl Excitation for IrregularWave {
     }
 
     fn sampler_with_elevation(&self, dt: f64) -> impl FnMut() -> (Vector4<f64>, f64) + '_ {
-        let (rotation_re, rotation_im): (Vec<f64>, Vec<f64>) = self
-            .omega_rad_s
-            .iter()
-            .map(|&omega| {
-                let (sin, cos) = (omega * dt).sin_cos();
-                (cos, sin)
-            })
-            .unzip();
-        let mut block = vec![[0.0; 5]; SYNTHESIS_BLOCK_STEPS];
+        let mut synthesizer = self.synthesizer(dt);
+        let block_steps = synthesizer.block_steps();
+        let mut block = vec![[0.0; 5]; block_steps];
         let mut n = 0usize;
         move || {
             n += 1;
-            let slot = (n - 1) % SYNTHESIS_BLOCK_STEPS;
+            let slot = (n - 1) % block_steps;
             if slot == 0 {
-                self.synthesize(n, dt, &rotation_re, &rotation_im, &mut block);
+                synthesizer.fill(self, n, &mut block);
             }
             let v = block[slot];
             let r = self.ramp(n as f64 * dt);
@@ -217,6 +305,7 @@ impl Excitation for IrregularWave {
 
 #[cfg(test)]
 mod tests {
+    use super::super::chirp_z::phase_factor;
     use super::*;
     use std::f64::consts::PI;
 
@@ -275,39 +364,127 @@ mod tests {
         assert_eq!(wave.repeat_period_s(), c.repeat_period_s);
     }
 
+    /// The sea of [`sea`] with each ω_k moved off the bin centre (as randomized frequencies are):
+    /// synthesized by stepped rotations.
+    fn unequal_sea() -> (WaveComponents, Vec<Vector4<Complex64>>) {
+        let (mut c, x) = sea();
+        for (k, omega) in c.omega_rad_s.iter_mut().enumerate() {
+            *omega += 0.3 * c.frequency_step_rad_s * (k as f64 * 1.7).sin();
+        }
+        c.repeat_period_s = f64::INFINITY;
+        (c, x)
+    }
+
+    /// Σ_k max over channels of |c_k|: the scale of the synthesis' rounding (N; m for η).
+    fn force_scale(c: &WaveComponents, x: &[Vector4<Complex64>]) -> f64 {
+        (0..c.omega_rad_s.len())
+            .map(|k| c.amplitude_m[k] * x[k].iter().map(|z| z.norm()).fold(0.0, f64::max))
+            .sum()
+    }
+
     #[test]
     fn the_block_sampler_steps_the_direct_sum() {
-        // Over 40 blocks: the stepped phases against direct evaluation. Both carry rounding: the
-        // rotor ≤ 256 products (≈ 2ε each) since its block's exact start, the direct sum the
-        // rounding of its arguments ω t (≈ ω t ε); relative to Σ_k |a_k X_k|.
-        let (c, x) = sea();
-        let wave = IrregularWave::new(&c, &x, 30.0);
-        let dt = 0.07;
-        let mut sampler = wave.sampler_with_elevation(dt);
-        let scale: f64 = (0..c.omega_rad_s.len())
-            .map(|k| c.amplitude_m[k] * x[k].iter().map(|z| z.norm()).fold(0.0, f64::max))
-            .sum();
-        let elevation_scale: f64 = c.amplitude_m.iter().sum();
-        let steps = 40 * SYNTHESIS_BLOCK_STEPS + 17;
-        let mut worst: f64 = 0.0;
-        let mut worst_elevation: f64 = 0.0;
-        for n in 1..=steps {
-            let (force, elevation) = sampler();
-            let t = n as f64 * dt;
-            worst = worst.max((force - wave.force(t)).amax() / scale);
-            worst_elevation = worst_elevation.max((elevation - wave.elevation_m(t)).abs() / elevation_scale);
+        // Over 40 rotation blocks (and ≥ 55 chirp-z blocks of 187 steps): the sampler against
+        // direct evaluation, for equally spaced (chirp-z) and unequal (rotation) frequencies.
+        // Both carry rounding: the rotor ≤ 256 products (≈ 2ε each) since its block's exact
+        // start, the chirp-z the FFT's ≈ ε log₂N √N (N = 256), the direct sum the rounding of its
+        // arguments ω t (≈ ω t ε); relative to Σ_k |a_k X_k|.
+        for ((c, x), chirp_z) in [(sea(), true), (unequal_sea(), false)] {
+            let wave = IrregularWave::new(&c, &x, 30.0);
+            assert_eq!(wave.synthesizes_by_chirp_z(), chirp_z);
+            let dt = 0.07;
+            let mut sampler = wave.sampler_with_elevation(dt);
+            let scale = force_scale(&c, &x);
+            let elevation_scale: f64 = c.amplitude_m.iter().sum();
+            let steps = 40 * SYNTHESIS_BLOCK_STEPS + 17;
+            let mut worst: f64 = 0.0;
+            let mut worst_elevation: f64 = 0.0;
+            for n in 1..=steps {
+                let (force, elevation) = sampler();
+                let t = n as f64 * dt;
+                worst = worst.max((force - wave.force(t)).amax() / scale);
+                worst_elevation = worst_elevation.max((elevation - wave.elevation_m(t)).abs() / elevation_scale);
+            }
+            let omega_max = c.omega_rad_s.iter().fold(0.0, |a: f64, &w| a.max(w));
+            let bound = 4.0 * (2.0 * SYNTHESIS_BLOCK_STEPS as f64 + omega_max * steps as f64 * dt) * f64::EPSILON;
+            assert!(
+                worst < bound && worst_elevation < bound,
+                "chirp-z {chirp_z}: {worst:e}, {worst_elevation:e} (bound {bound:e})"
+            );
+            // The plain force sampler is the same stream.
+            let mut plain = wave.sampler(dt);
+            let mut with = wave.sampler_with_elevation(dt);
+            for _ in 0..600 {
+                assert_eq!(plain(), with().0);
+            }
         }
-        let omega_max = c.band_rad_s.1;
-        let bound = 4.0 * (2.0 * SYNTHESIS_BLOCK_STEPS as f64 + omega_max * steps as f64 * dt) * f64::EPSILON;
-        assert!(
-            worst < bound && worst_elevation < bound,
-            "{worst:e}, {worst_elevation:e} (bound {bound:e})"
-        );
-        // The plain force sampler is the same stream.
-        let mut plain = wave.sampler(dt);
-        let mut with = wave.sampler_with_elevation(dt);
-        for _ in 0..600 {
-            assert_eq!(plain(), with().0);
+    }
+
+    /// The worst |chirp-z − exact direct sum| over channels and the given steps of the block at
+    /// `first_step`, relative to Σ_k |c_k| of each channel; the direct sum takes every phase
+    /// ω_k n Δt as the exact product ([`phase_factor`]), so it is exact to ≈ K ε.
+    fn chirp_z_error(wave: &IrregularWave, dt: f64, first_step: usize, stride: usize) -> f64 {
+        let mut synthesizer = wave.synthesizer(dt);
+        let mut block = vec![[0.0; 5]; synthesizer.block_steps()];
+        synthesizer.fill(wave, first_step, &mut block);
+        let mut worst: f64 = 0.0;
+        for m in (0..block.len()).step_by(stride) {
+            let factors: Vec<Complex64> = wave.omega_rad_s[..wave.count]
+                .iter()
+                .map(|&omega| phase_factor(omega, (first_step + m) as f64, dt))
+                .collect();
+            for channel in &wave.channels {
+                let mut exact = 0.0;
+                let mut scale = 0.0;
+                for (k, factor) in factors.iter().enumerate() {
+                    let c = Complex64::new(channel.re[k], channel.im[k]);
+                    exact += (c * factor).re;
+                    scale += c.norm();
+                }
+                worst = worst.max((block[m][channel.slot] - exact).abs() / scale);
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn the_chirp_z_blocks_are_the_exact_sum_far_from_zero() {
+        // Brief's bound 1e-12 of Σ|c_k|: the FFT's rounding ≈ ε log₂N √N ≈ 2e-14 (N = 256) to
+        // 1.3e-13 (N = 8192), phases exact to a few ε; the naive phases ω·(nΔt) alone would be
+        // off by ε ω t ≈ 5e-11 at t = 2e5 s. Several blocks, from t = Δt to t ≈ 2e5 s.
+        let (c, x) = sea();
+        let wave = IrregularWave::new(&c, &x, 0.0);
+        let dt = 0.07;
+        for first_step in [1, 188, 375, 1_000_001, 3_000_000] {
+            let error = chirp_z_error(&wave, dt, first_step, 1);
+            assert!(error < 1e-12, "block at step {first_step}: {error:e}");
+        }
+        // A full-scale sea: 4000 components of JONSWAP 3 m / 10 s (N = 8192, blocks of 4193
+        // steps), Δt = 0.1 s, blocks at the start and at the end of a 3-hour record.
+        let spectrum = crate::spectrum::Spectrum::jonswap(3.0, 10.0, 3.3);
+        let settings = super::super::DiscretizationSettings {
+            seed: 5,
+            component_count: 4000,
+            ..Default::default()
+        };
+        let c = super::super::discretize(&spectrum, (0.2, 4.0), &settings).expect("discretizes");
+        let x: Vec<_> = c
+            .omega_rad_s
+            .iter()
+            .map(|&w| {
+                Vector4::new(
+                    Complex64::new(0.0, 0.0),
+                    Complex64::new(1e5, -2e4 * w),
+                    Complex64::new(3e4, 5e5),
+                    Complex64::new(7e4 * w, 1e3),
+                )
+            })
+            .collect();
+        let wave = IrregularWave::new(&c, &x, 0.0);
+        assert!(wave.synthesizes_by_chirp_z());
+        for first_step in [1, 106_000] {
+            let error = chirp_z_error(&wave, 0.1, first_step, 97);
+            assert!(error < 1e-12, "4000 components, block at step {first_step}: {error:e}");
         }
     }
 
