@@ -337,10 +337,7 @@ fn check_prints_the_radiation_model_and_writes_radiation_csv() {
     );
     let text = std::fs::read_to_string(&out).expect("radiation.csv written");
     let mut lines = text.lines();
-    let header: Vec<&str> = owc_core::radiation::radiation_columns()
-        .iter()
-        .map(|c| c.name)
-        .collect();
+    let header: Vec<&str> = owc_core::results::radiation_columns().iter().map(|c| c.name).collect();
     assert_eq!(lines.next(), Some(header.join(",").as_str()));
     let model = build(&shipped("lab_buoy_hydro.csv"), &[Dof::Piston]).expect("builds");
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();

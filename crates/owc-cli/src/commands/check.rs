@@ -206,7 +206,7 @@ fn radiation(
                 return Err(error.into());
             }
         }
-        crate::files::write_csv_atomically(path, &owc_core::radiation::radiation_columns(), &rows)?;
+        crate::files::write_csv_atomically(path, &owc_core::results::radiation_columns(), &rows)?;
         writeln!(stdout, "  wrote {} ({} rows)", path.display(), rows.len())?;
     }
     Ok(())

@@ -40,7 +40,7 @@ pub fn run(stdout: &mut dyn Write) -> Result<(), CliError> {
     table(
         stdout,
         "radiation.csv (`owc check CASE --radiation FILE`)",
-        &owc_core::radiation::radiation_columns(),
+        &owc_core::results::radiation_columns(),
     )?;
     Ok(())
 }

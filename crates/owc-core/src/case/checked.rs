@@ -3,66 +3,17 @@
 //! ([`super::limits`]), with nothing solved yet. [`CheckedCase::build`] then turns the source into
 //! the coefficients and gives the [`Case`].
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::checks::Checker;
 use super::file::{parse_case_file, read_case_text, CaseFile};
 use super::limits::{self, Limits, WorkEstimate};
+use super::settings::{case_name, CaseSettings};
 use super::source::CoefficientSource;
 use super::Case;
-use crate::assembly::Model;
-use crate::device::Device;
-use crate::environment::Environment;
 use crate::error::Result;
-use crate::frequency::FrequencyDomainOptions;
 use crate::hydro::HydroDatabase;
-use crate::irregular_time_domain::IrregularSettings;
-use crate::mooring::CatenaryMooring;
-use crate::sea_state::SpectralSettings;
-use crate::time_domain::{RadiationKind, TimeDomainOptions};
 use crate::validation::Validation;
-
-/// The checked settings of a case: everything but its coefficients. A [`CheckedCase`] holds them
-/// beside the coefficient source, a [`Case`] beside the coefficients; both read them as their own
-/// fields (`case.omega_rad_s`) through `Deref`.
-#[derive(Debug, Clone)]
-pub struct CaseSettings {
-    /// File the case came from.
-    pub path: PathBuf,
-    /// Case name (file stem if not given).
-    pub name: String,
-    /// Water and air.
-    pub environment: Environment,
-    /// Regular wave height H, m.
-    pub wave_height_m: f64,
-    /// Reference width B, m.
-    pub reference_width_m: f64,
-    /// Wave frequencies ω, rad/s.
-    pub omega_rad_s: Vec<f64>,
-    /// The device.
-    pub device: Device,
-    /// Models to solve.
-    pub models: Vec<Model>,
-    /// Frequency-domain solver options.
-    pub frequency_domain: FrequencyDomainOptions,
-    /// Whether to solve the frequency domain.
-    pub solve_frequency_domain: bool,
-    /// Time-domain options, when the time domain is asked for.
-    pub time_domain: Option<TimeDomainOptions>,
-    /// Frequencies (rad/s, among `omega_rad_s`) whose time series are written.
-    pub time_series_omega_rad_s: Vec<f64>,
-    /// Irregular sea states, when the case names any.
-    pub spectral: Option<SpectralSettings>,
-    /// The radiation force of the time domain (`time_domain.radiation`).
-    pub radiation: RadiationKind,
-    /// The irregular runs of the time domain, when it is asked for and the case has sea states.
-    pub irregular: Option<IrregularSettings>,
-    /// The `[[body.catenary]]` lines and their linearization (already added to the body's
-    /// mooring stiffness).
-    pub catenary: Option<CatenaryMooring>,
-    /// The `[validation]` points, read and checked.
-    pub validation: Option<Validation>,
-}
 
 /// A case whose every field is checked and whose cost is estimated, with nothing solved yet.
 #[derive(Debug, Clone)]
@@ -203,15 +154,6 @@ impl CheckedCase {
             radiation_models,
         })
     }
-}
-
-/// The case's name: `case.name`, or the file stem.
-pub(crate) fn case_name(file: &CaseFile, path: &Path) -> String {
-    file.case.name.clone().unwrap_or_else(|| {
-        path.file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default()
-    })
 }
 
 /// The band (rad/s) the sea states must fall in: the table's, or a section's frequencies.

@@ -6,9 +6,9 @@
 use std::fmt;
 use std::mem::size_of;
 
-use super::checked::CaseSettings;
 use super::checks::Checker;
 use super::file::LimitsSection;
+use super::settings::CaseSettings;
 use super::source::CoefficientSource;
 pub use crate::error::{Bytes, Count};
 use crate::error::{Number, Result};

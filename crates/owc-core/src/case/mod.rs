@@ -8,27 +8,34 @@
 //!    checked, or for a section checked for its geometry and mesh without solving anything;
 //! 4. [`limits`]: the work and memory of the case, estimated before anything is allocated;
 //! 5. [`checked`]: the [`CheckedCase`], the stages 2–4 run in order on one file, with its
-//!    [`CaseSettings`] (`owc check` stops here);
+//!    [`CaseSettings`] ([`settings`]: what every stage after the checks reads; `owc check` stops
+//!    here);
 //! 6. [`Case`], built by [`CheckedCase::build`]: the source turned into a [`HydroDatabase`] (the
 //!    section solved, if any) beside the same settings, ready for the sweeps (`owc run`).
 //!
 //!    With radiation memory, [`radiation`] builds the radiation model of each model from that
 //!    database and checks the runs' time steps against it (`owc check` runs it too).
+//!
+//! [`section_case`] is `owc hydro`'s shorter path through the same stages: a section's
+//! environment, frequencies and geometry checked, its work estimated, and the solver run.
 
 pub mod checked;
 pub mod checks;
 pub mod file;
 pub mod limits;
 pub mod radiation;
+pub mod section_case;
+pub mod settings;
 pub mod source;
 
 use std::path::Path;
 
-pub use checked::{CaseSettings, CheckedCase};
+pub use checked::CheckedCase;
 pub use checks::MINIMUM_STEPS_PER_PERIOD;
 pub use file::*;
 pub use limits::{Limits, WorkEstimate};
-pub use source::section::SectionCase;
+pub use section_case::SectionCase;
+pub use settings::CaseSettings;
 pub use source::CoefficientSource;
 
 use crate::error::Result;

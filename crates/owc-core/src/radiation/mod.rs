@@ -38,7 +38,6 @@ use crate::assembly::Model;
 use crate::dof::Dof;
 use crate::error::{Error, Number, Result};
 use crate::hydro::HydroDatabase;
-use crate::results::{Cell, Column};
 
 pub use convolution::ConvolutionMemory;
 pub use extension::{DofExtension, ExtendedDamping};
@@ -564,55 +563,6 @@ pub fn kernel_unit(dof_i: Dof, dof_j: Dof) -> &'static str {
         (true, false) => "N",
         (true, true) => "N·m/rad",
     }
-}
-
-/// The columns of `radiation.csv`.
-pub fn radiation_columns() -> Vec<Column<KernelRow>> {
-    vec![
-        Column {
-            name: "model",
-            unit: "text",
-            description: "`sdof` (piston alone) or `mdof` (surge, heave, pitch, piston)",
-            value: |r| Cell::Text(r.model.name()),
-        },
-        Column {
-            name: "dof_i",
-            unit: "text",
-            description: "force DOF i of the kernel entry K_ij",
-            value: |r| Cell::Text(r.dof_i.name()),
-        },
-        Column {
-            name: "dof_j",
-            unit: "text",
-            description: "motion DOF j of K_ij (K_ji = K_ij)",
-            value: |r| Cell::Text(r.dof_j.name()),
-        },
-        Column {
-            name: "time_s",
-            unit: "s",
-            description: "time t after a unit velocity impulse",
-            value: |r| Cell::Number(r.time_s),
-        },
-        Column {
-            name: "kernel",
-            unit: "kernel_unit",
-            description:
-                "K_ij(t) = (2/π) ∫₀^∞ B_ij(ω) cos ωt dω of the table's B with its extensions (docs/TIME_DOMAIN.md)",
-            value: |r| Cell::Number(r.kernel),
-        },
-        Column {
-            name: "fitted_kernel",
-            unit: "kernel_unit",
-            description: "the state space's kernel (C e^{At} B)_ij, without the passivity feedthrough D",
-            value: |r| Cell::Number(r.fitted_kernel),
-        },
-        Column {
-            name: "kernel_unit",
-            unit: "text",
-            description: "unit of the two kernel columns: N/m, N/rad, N (moment per metre) or N·m/rad",
-            value: |r| Cell::Text(kernel_unit(r.dof_i, r.dof_j)),
-        },
-    ]
 }
 
 impl fmt::Display for RadiationReport {

@@ -1,16 +1,11 @@
 //! The built-in section solver as a coefficient source: `[hydrodynamics.two_wall]` or
 //! `[hydrodynamics.polygons]` checked into a [`SectionModel`] with its mesh, and the one place
-//! the solver is run ([`solve`]), for a case and for `owc hydro` ([`SectionCase`]).
+//! the solver is run ([`solve`]), for a case and for `owc hydro` ([`crate::case::SectionCase`]).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use super::exactly_one_source;
-use crate::case::checked::case_name;
 use crate::case::checks::Checker;
-use crate::case::file::{
-    parse_case_file, read_case_text, BodySection, HydrodynamicsSection, MeshSection, PolygonSection, TwoWallSection,
-};
-use crate::case::limits::{check_work, section_work, WorkEstimate};
+use crate::case::file::{BodySection, HydrodynamicsSection, MeshSection, PolygonSection, TwoWallSection};
 use crate::environment::Environment;
 use crate::error::{Number, Result};
 use crate::hydro::HydroDatabase;
@@ -190,61 +185,4 @@ pub fn solve(model: &SectionModel, omega_rad_s: &[f64], path: &Path, symmetry_to
     let (database, _) = model.database_with_error(omega_rad_s)?;
     database.check(path, symmetry_tolerance)?;
     Ok(database)
-}
-
-/// A section to be solved on its own (`owc hydro`): the environment, the frequencies and the
-/// geometry of a case, checked; the chamber, PTO and models are not needed (a plain hull).
-#[derive(Debug, Clone)]
-pub struct SectionCase {
-    /// File the case came from.
-    pub path: PathBuf,
-    /// Case name.
-    pub name: String,
-    /// The section and its mesh.
-    pub model: SectionModel,
-    /// Frequencies, rad/s.
-    pub omega_rad_s: Vec<f64>,
-    /// Relative tolerance of the A and B symmetry check.
-    pub symmetry_tolerance: f64,
-    /// What the solve will cost.
-    pub work: WorkEstimate,
-}
-
-impl SectionCase {
-    /// Reads and checks the section parts of a case file.
-    pub fn from_file(path: &Path) -> Result<SectionCase> {
-        let file = parse_case_file(&read_case_text(path)?, path)?;
-        let check = Checker { path };
-        let environment = check.environment(&file.environment)?;
-        let limits = check.limits(&file.limits)?;
-        let symmetry_tolerance = check.symmetry_tolerance(&file.hydrodynamics)?;
-        let hydro = &file.hydrodynamics;
-        exactly_one_source(&check, hydro)?;
-        if hydro.table.is_some() || hydro.files.is_some() {
-            return Err(check.invalid(
-                "hydrodynamics.table",
-                "`owc hydro` needs a section (`[hydrodynamics.two_wall]` or `[hydrodynamics.polygons]`), not a table"
-                    .into(),
-            ));
-        }
-        let omega_rad_s = check.frequencies(&file.waves, None)?;
-        let model = check.section_model(hydro, &environment, &file.body, &omega_rad_s)?;
-        check.body(&file.body, &environment, Some(&model.section))?;
-        let work = section_work(&model, omega_rad_s.len());
-        let case = SectionCase {
-            path: path.to_path_buf(),
-            name: case_name(&file, path),
-            model,
-            omega_rad_s,
-            symmetry_tolerance,
-            work,
-        };
-        check_work(&check, &case.work, &limits, 0)?;
-        Ok(case)
-    }
-
-    /// Solves the section and checks its coefficients.
-    pub fn solve(&self) -> Result<HydroDatabase> {
-        solve(&self.model, &self.omega_rad_s, &self.path, self.symmetry_tolerance)
-    }
 }
