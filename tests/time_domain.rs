@@ -271,19 +271,7 @@ fn free_decay_follows_the_damping() {
     let run = time_domain::simulate(&system, &inputs(&case, pto, 0.0), &opts, &initial, true).expect("runs");
     let samples = run.samples.expect("recorded");
     // Peaks of ξw by parabolic interpolation between samples.
-    let x: Vec<f64> = samples.iter().map(|s| s.displacement[Dof::Piston.index()]).collect();
-    let dt = samples[1].time_s - samples[0].time_s;
-    let mut peaks = Vec::new();
-    for k in 1..x.len() - 1 {
-        if x[k] > x[k - 1] && x[k] >= x[k + 1] && x[k] > 0.0 {
-            let curvature = x[k - 1] - 2.0 * x[k] + x[k + 1];
-            let shift = 0.5 * (x[k - 1] - x[k + 1]) / curvature;
-            peaks.push((
-                samples[k].time_s + shift * dt,
-                x[k] - 0.25 * (x[k - 1] - x[k + 1]) * shift,
-            ));
-        }
-    }
+    let peaks = common::positive_peaks(&samples, Dof::Piston);
     assert!(peaks.len() >= 3, "{} peaks", peaks.len());
     let (t0, x0) = peaks[0];
     let (t1, x1) = peaks[peaks.len() - 1];

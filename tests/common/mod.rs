@@ -270,3 +270,22 @@ impl Analytic {
         }
     }
 }
+
+/// The positive peaks (t in s, value) of one DOF of recorded samples, each refined by a parabola
+/// through the sample and its two neighbours (free-decay tests: logarithmic decrement, period).
+pub fn positive_peaks(samples: &[owc_core::time_domain::Sample], dof: Dof) -> Vec<(f64, f64)> {
+    let x: Vec<f64> = samples.iter().map(|s| s.displacement[dof.index()]).collect();
+    let dt = samples[1].time_s - samples[0].time_s;
+    let mut peaks = Vec::new();
+    for k in 1..x.len() - 1 {
+        if x[k] > x[k - 1] && x[k] >= x[k + 1] && x[k] > 0.0 {
+            let curvature = x[k - 1] - 2.0 * x[k] + x[k + 1];
+            let shift = 0.5 * (x[k - 1] - x[k + 1]) / curvature;
+            peaks.push((
+                samples[k].time_s + shift * dt,
+                x[k] - 0.25 * (x[k - 1] - x[k + 1]) * shift,
+            ));
+        }
+    }
+    peaks
+}
