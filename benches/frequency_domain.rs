@@ -25,7 +25,7 @@ use owc_core::spectrum::{Shape, Spectrum};
 use owc_core::{sweep, Case, CoupledSystem, Model, PowerTakeOff};
 
 fn default_case() -> Case {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/lab_buoy.toml");
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("cases/lab_buoy.toml");
     Case::from_file(&path).expect("default case loads")
 }
 

@@ -11,7 +11,9 @@ use owc_core::radiation::{ConvolutionMemory, RadiationModel, RadiationSettings};
 use owc_core::Dof;
 
 fn table(name: &str) -> owc_core::HydroDatabase {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases").join(name);
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .join("cases")
+        .join(name);
     read_table(&path, 0.1).expect("shipped table loads")
 }
 

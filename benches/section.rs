@@ -10,7 +10,7 @@ use owc_core::section::SectionModel;
 use owc_core::Case;
 
 fn section_model() -> SectionModel {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/two_wall_owc.toml");
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("cases/two_wall_owc.toml");
     let case = Case::from_file(&path).expect("the two-wall case loads");
     let longest = case.omega_rad_s.iter().copied().fold(0.0, f64::max);
     let lambda = 2.0 * std::f64::consts::PI / owc_core::waves::wavenumber(longest, 0.75, 9.81);

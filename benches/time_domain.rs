@@ -31,7 +31,7 @@ use owc_core::{sweep, Case, Model, PowerTakeOff};
 mod irregular_sea;
 
 fn default_case() -> Case {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/lab_buoy.toml");
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("cases/lab_buoy.toml");
     Case::from_file(&path).expect("default case loads")
 }
 
@@ -200,7 +200,7 @@ fn irregular_benchmarks(c: &mut Criterion) {
 /// per period, 30 periods = 6000 steps).
 fn memory_benchmarks(c: &mut Criterion) {
     let cpu_clock = thread_cpu_time().is_some();
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let root = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
     let mut case = Case::from_file(&root.join("cases/bbdb_prototype.toml")).expect("prototype case loads");
     case.device.power_take_off = PowerTakeOff::LinearTurbine {
         conductance_m3_s_pa: 0.2,

@@ -5,7 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{owc, shipped_cases, workspace, write_file};
+use common::{owc, owc_binary, shipped_cases, workspace, write_file};
 
 fn path_str(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
@@ -453,19 +453,6 @@ fn the_binary_reports_bad_input_with_exit_code_2() {
     assert!(!dir.path().join("out").exists());
     let output = Command::new(&binary).arg("--version").output().expect("runs");
     assert_eq!(output.status.code(), Some(0));
-}
-
-/// `target/debug/owc` (the test profile), built (or found up to date) by cargo first: integration tests of this
-/// package do not build other packages' binaries, and a stale binary would test old code.
-fn owc_binary() -> PathBuf {
-    let exe = std::env::current_exe().expect("test executable");
-    let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
-    // The test profile (opt-level 3, as these tests are built): its dependencies are built already.
-    let status = Command::new(env!("CARGO"))
-        .args(["build", "--quiet", "--profile", "test", "-p", "owc-cli", "--bin", "owc"])
-        .status();
-    assert!(status.expect("cargo runs").success());
-    profile_dir.join(format!("owc{}", std::env::consts::EXE_SUFFIX))
 }
 
 /// A copy of the shipped two-wall section case with `edit` applied.

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import owc_py
-from conftest import CASES, ROOT
+from conftest import CASES, ROOT, owc_command
 
 
 @pytest.fixture(scope="module")
@@ -16,7 +16,7 @@ def cli_outputs(tmp_path_factory):
     for case in CASES:
         out = tmp_path_factory.mktemp(case.stem)
         subprocess.run(
-            ["cargo", "run", "--quiet", "--release", "-p", "owc-cli", "--", "run", str(case), "--output", str(out), "--quiet"],
+            [*owc_command(), "run", str(case), "--output", str(out), "--quiet"],
             check=True,
             cwd=ROOT,
         )

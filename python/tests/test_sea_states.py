@@ -10,7 +10,7 @@ import pytest
 
 import owc_py
 import wide_band
-from conftest import ROOT
+from conftest import ROOT, owc_command
 from wide_band import MATRIX
 
 
@@ -119,7 +119,7 @@ file = "scatter.csv"
     )
     out = directory / "cli"
     subprocess.run(
-        ["cargo", "run", "--quiet", "--release", "-p", "owc-cli", "--", "run", str(toml), "--output", str(out), "--quiet"],
+        [*owc_command(), "run", str(toml), "--output", str(out), "--quiet"],
         check=True,
         cwd=ROOT,
     )

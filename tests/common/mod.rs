@@ -12,6 +12,43 @@ pub fn workspace() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The `owc` binary of the profile these tests are built in, built (or found up to date) by cargo
+/// once per test process: integration tests of this package do not build other packages'
+/// binaries, and a stale binary would test old code. It is built with the workspace's unified
+/// features (`--workspace --exclude owc-benches --bins --tests`, as scripts/test.sh builds
+/// everything first), so that
+/// no dependency is compiled a second time with another feature set (a `-p owc-cli` build
+/// recompiled faer and its kernels: about 150 s of a CI run).
+pub fn owc_binary() -> PathBuf {
+    static BINARY: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BINARY
+        .get_or_init(|| {
+            let exe = std::env::current_exe().expect("test executable");
+            let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
+            // cargo names the `test` profile's folder `debug`; other profiles by their name.
+            let profile = match profile_dir.file_name().and_then(|n| n.to_str()) {
+                Some("debug") => "test",
+                Some(name) => name,
+                None => "test",
+            };
+            let status = std::process::Command::new(env!("CARGO"))
+                .args([
+                    "build",
+                    "--quiet",
+                    "--profile",
+                    profile,
+                    "--workspace",
+                    "--exclude",
+                    "owc-benches",
+                ])
+                .args(["--bins", "--tests"])
+                .status();
+            assert!(status.expect("cargo runs").success(), "cargo build of the owc binary");
+            profile_dir.join(format!("owc{}", std::env::consts::EXE_SUFFIX))
+        })
+        .clone()
+}
+
 /// The shipped default case.
 pub fn default_case_path() -> PathBuf {
     workspace().join("cases/lab_buoy.toml")
