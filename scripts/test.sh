@@ -29,9 +29,9 @@ cargo test --profile "$PROFILE" "${WORKSPACE[@]}" --lib --bins --tests
 # 60 s of mutation fuzzing in all (docs/FUZZING.md), with the binary built above. A crash is saved
 # in fuzz/crashes/ and fails the suite; findings (numbers printed in full, known ones listed in
 # docs/FUZZING.md) go to target/ and do not. OWC_FUZZ_SEED picks another sequence of inputs.
-stage "fuzz: table parser, case checker and BEM readers, 20 s each"
-for target in table case bem; do
-    "target/$PROFILE/owc-fuzz" run "$target" --seconds 20 \
+stage "fuzz: table, case, BEM, spectrum, scatter and validation files, 10 s each"
+for target in table case bem spectrum scatter validation; do
+    "target/$PROFILE/owc-fuzz" run "$target" --seconds 10 \
         --seed "${OWC_FUZZ_SEED:-1}" --findings target/fuzz-findings
 done
 

@@ -1,4 +1,5 @@
-//! # owc-fuzz — mutation fuzzing of the case checker and the table parser (docs/FUZZING.md)
+//! # owc-fuzz — mutation fuzzing of the case checker, the table and BEM parsers and the files a
+//! case reads (docs/FUZZING.md)
 //!
 //! Stable toolchain, no instrumentation: a seed corpus (`fuzz/corpus/<target>/`) is mutated by
 //! structure-aware text operators ([`mutate`]), each input runs in process under
@@ -9,6 +10,9 @@
 //! Data flow: corpus → [`mutate::mutate`] (seeded [`Rng`]) → [`targets::Target::run`] →
 //! [`targets::Outcome`] (accepted, rejected with a message) or a panic (a crash, saved).
 
+/// The targets of a case's other input files (spectrum, scatter, validation), through a fixed
+/// case that reads them.
+pub mod input_files;
 /// Structure-aware mutation operators on text.
 pub mod mutate;
 /// What each fuzz target runs, and the properties it asserts.

@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 
 use owc_core::hydro::table::{format_table, parse_table};
 
+use crate::input_files::{self, InputFile};
+
 /// What a target made of one input.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Outcome {
@@ -31,6 +33,13 @@ pub enum Target {
     /// files): WAMIT `.1`, `.3`, `.hst`, `.out` or Nemoh `.tec` and `KH.dat`, then the DOF map
     /// and the load-time checks.
     Bem,
+    /// A tabulated spectrum CSV read by a fixed case (`[sea_state] spectrum = "file"`), whose
+    /// spectral solve must then write only finite cells (crate::input_files).
+    Spectrum,
+    /// A scatter diagram CSV over a fixed case's power matrix, solved likewise.
+    Scatter,
+    /// A `[validation]` CSV of measured points read by a fixed case.
+    Validation,
     /// The driver's own test: panics on `PANIC`, hangs on `HANG`, aborts on `ABORT`, allocates
     /// 1 GiB on `OOM` (to check that each guard catches what it should).
     #[value(hide = true)]
@@ -57,6 +66,9 @@ impl Target {
             Target::Table => "table",
             Target::Case => "case",
             Target::Bem => "bem",
+            Target::Spectrum => "spectrum",
+            Target::Scatter => "scatter",
+            Target::Validation => "validation",
             Target::SelfTest => "self-test",
         }
     }
@@ -64,7 +76,7 @@ impl Target {
     /// File extension of the target's inputs.
     pub fn extension(self) -> &'static str {
         match self {
-            Target::Table => "csv",
+            Target::Table | Target::Spectrum | Target::Scatter | Target::Validation => "csv",
             Target::Case => "toml",
             Target::Bem => "txt",
             Target::SelfTest => "in",
@@ -77,6 +89,9 @@ impl Target {
             Target::Table => table(input),
             Target::Case => case(input),
             Target::Bem => bem(input),
+            Target::Spectrum => input_files::run(InputFile::Spectrum, input),
+            Target::Scatter => input_files::run(InputFile::Scatter, input),
+            Target::Validation => input_files::run(InputFile::Validation, input),
             Target::SelfTest => self_test(input),
         }
     }
@@ -89,7 +104,7 @@ pub fn case_path() -> PathBuf {
 
 /// A refusal: an input error whose message starts with one of `files` (the input, or a file it
 /// names, such as a case's table).
-fn rejected(error: owc_core::Error, files: &[&str]) -> Outcome {
+pub(crate) fn rejected(error: owc_core::Error, files: &[&str]) -> Outcome {
     let message = error.to_string();
     assert!(
         error.is_input_error(),

@@ -19,7 +19,14 @@ fn seeds(target: Target) -> Vec<PathBuf> {
 
 #[test]
 fn every_seed_is_accepted() {
-    for target in [Target::Table, Target::Case, Target::Bem] {
+    for target in [
+        Target::Table,
+        Target::Case,
+        Target::Bem,
+        Target::Spectrum,
+        Target::Scatter,
+        Target::Validation,
+    ] {
         for seed in seeds(target) {
             let text = std::fs::read_to_string(&seed).expect("read");
             let outcome = target.run(&text);
