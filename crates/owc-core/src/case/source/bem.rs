@@ -117,6 +117,15 @@ pub(crate) fn bem_source(
     })
 }
 
+/// The same checks as [`bem_source`] for options given outside a case file (the Python
+/// module's `read_wamit` and `read_nemoh`): `origin` stands for the file in messages and `files`
+/// is taken as given; faults name the `hydrodynamics.` field of the option.
+pub fn check_bem_source(origin: &Path, hydro: &HydrodynamicsSection, environment: &Environment) -> Result<BemSource> {
+    let mut source = bem_source(&Checker { path: origin }, hydro, environment)?;
+    source.path = PathBuf::from(hydro.files.as_deref().unwrap_or_default());
+    Ok(source)
+}
+
 /// `hydrodynamics.format` of `files`, and no WAMIT-only field with Nemoh files.
 fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFormat> {
     let format = match hydro.format.as_deref() {
