@@ -232,8 +232,8 @@ NW, N = LAB_DB.added_mass.shape[0], LAB_DB.added_mass.shape[1]
 ARRAY_CASES = [
     (dict(water_depth=-0.75), ValueError, "`water_depth` must be finite and > 0 m, got -0.75"),
     (dict(water_depth=float("nan")), ValueError, "`water_depth` must be finite and > 0 m, got NaN"),
-    (dict(water_depth=True), TypeError, "`water_depth`: expected a number, got bool True"),
-    (dict(water_depth="0.75"), TypeError, "`water_depth`: expected a number"),
+    (dict(water_depth=True), TypeError, "`water_depth`: wrong type: expected f64, got boolean `true` (a bool is not a number here)"),
+    (dict(water_depth="0.75"), TypeError, "`water_depth`: wrong type: expected f64, got string \"0.75\""),
     (dict(rho=0.0), ValueError, "`rho` must be finite and > 0 kg/m³"),
     (dict(g=float("inf")), ValueError, "`g` must be finite and > 0 m/s²"),
     (dict(g=10**400), ValueError, "`g`: "),
@@ -257,6 +257,10 @@ ARRAY_CASES = [
     (dict(dofs=["surge", "heave", "heave", "piston"]), ValueError, "`dofs`: `heave` appears twice"),
     (dict(dofs=["surge", "heave", "roll", "piston"]), ValueError, "`dofs`: unknown DOF `roll`"),
     (dict(dofs=[1, 2, 3, 4]), TypeError, "`dofs`: expected a list of DOF names (str)"),
+    # numpy reads [0.5, True] as floats: the bool is found in the list itself.
+    (dict(hydrostatic_stiffness=[[0.0] * N] + [[0.0, True] + [0.0] * (N - 2)] + [[0.0] * N] * (N - 2)), TypeError, "`hydrostatic_stiffness`[1, 1]: wrong type: expected a number, got a bool"),
+    (dict(omega=[True] + LAB_DB.omega.tolist()[1:]), TypeError, "`omega`[0]: wrong type"),
+    (dict(source=3), TypeError, "`source`: wrong type: expected a string"),
 ]
 
 
@@ -377,6 +381,9 @@ CAPYTAINE_CASES = [
     (lambda: capytaine_like().assign_coords(water_depth=math.nan), {}, ValueError, "`water_depth` must be finite and > 0 m, got NaN"),
     (lambda: capytaine_like().assign_coords(omega=np.r_[LAB_DB.omega[:-1], LAB_DB.omega[0]]), {}, ValueError, "`omega` repeats a frequency"),
     (lambda: capytaine_like().assign_coords(omega=-LAB_DB.omega), {}, ValueError, "`omega`[0] = "),
+    (lambda: capytaine_like(rotation_center=None), {"rotation_center": (0.0, 0.0, True)}, TypeError, "`rotation_center`[2]: expected a number, got bool True"),
+    (lambda: capytaine_like(rotation_center=None), {"rotation_center": "0 0 0"}, TypeError, "`rotation_center`: expected a number, got str"),
+    (lambda: capytaine_like(), {"hydrostatic_stiffness": [[0.0] * 4] * 3 + [[0.0, 0.0, 0.0, True]]}, TypeError, "`hydrostatic_stiffness`[3, 3]: wrong type"),
 ]
 
 

@@ -8,8 +8,12 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
+use crate::arguments::Argument;
 use crate::hydro::HydroDatabase;
 use crate::{convert, dict, errors};
+
+/// The pseudo-file of a case built from a dict, in messages.
+const DICT: &str = "<dict>";
 
 /// A floating-OWC case (docs/CASE_FORMAT.md), validated by the engine.
 #[pyclass(name = "Case", module = "owc_py._owc", frozen)]
@@ -23,7 +27,12 @@ pub struct Case {
 impl Case {
     /// Reads and validates a case file; tables are found relative to it.
     #[staticmethod]
-    fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+    fn from_toml(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let path = Argument {
+            function: "Case.from_toml",
+            name: "path",
+        }
+        .path(path)?;
         let inner = py.detach(|| owc_core::Case::from_file(&path)).map_err(errors::to_py)?;
         let origin = PyTuple::new(
             py,
@@ -44,22 +53,44 @@ impl Case {
     /// scalars are taken as lists and numbers. A value of the wrong kind (a bool or text where a
     /// number is expected, a float for a count, …) raises TypeError; a wrong value (out of range,
     /// wrong length, unknown or missing field, or an engine rule) ValueError; both name the full
-    /// field path, e.g. `body.mass_kg` or `hydrodynamics.polygons.pieces[0][2]`.
+    /// field path, e.g. `body.mass_kg` or `hydrodynamics.polygons.pieces[0][2]`, in the
+    /// pseudo-file `<dict>`.
     #[staticmethod]
     #[pyo3(signature = (data, base_dir=None, hydrodynamics=None))]
     fn from_dict(
         py: Python<'_>,
         data: &Bound<'_, PyAny>,
-        base_dir: Option<PathBuf>,
-        hydrodynamics: Option<PyRef<'_, HydroDatabase>>,
+        base_dir: Option<&Bound<'_, PyAny>>,
+        hydrodynamics: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let base = base_dir.clone().unwrap_or_else(|| PathBuf::from("."));
-        let path = base.join("<dict>");
-        let file = dict::case_file(data).map_err(|fault| fault.into_py(&path.display().to_string()))?;
-        let database = hydrodynamics.as_ref().map(|h| h.inner.clone());
+        const FUNCTION: &str = "Case.from_dict";
+        let base_dir = base_dir
+            .filter(|b| !b.is_none())
+            .map(|b| {
+                Argument {
+                    function: FUNCTION,
+                    name: "base_dir",
+                }
+                .path(b)
+            })
+            .transpose()?;
+        let hydrodynamics = hydrodynamics
+            .filter(|h| !h.is_none())
+            .map(|h| {
+                Argument {
+                    function: FUNCTION,
+                    name: "hydrodynamics",
+                }
+                .instance::<HydroDatabase>(h, "HydroDatabase")
+            })
+            .transpose()?;
+        // The dict's relative paths resolve against base_dir/<dict>; messages show `<dict>`.
+        let path = base_dir.clone().unwrap_or_else(|| PathBuf::from(".")).join(DICT);
+        let file = dict::case_file(data).map_err(|fault| fault.into_py(DICT))?;
+        let database = hydrodynamics.map(|h| h.get().inner.clone());
         let inner = py
             .detach(|| owc_core::Case::from_case_file_with_database(file, &path, database))
-            .map_err(errors::to_py)?;
+            .map_err(|error| errors::to_py(errors::shown_as(error, &path, DICT)))?;
         let origin = PyTuple::new(
             py,
             [
@@ -67,8 +98,7 @@ impl Case {
                 data.clone(),
                 base_dir.into_pyobject(py)?.into_any(),
                 hydrodynamics
-                    .map(|h| h.into_pyobject(py))
-                    .transpose()?
+                    .map(|h| h.clone().into_any())
                     .into_pyobject(py)?
                     .into_any(),
             ],
@@ -100,9 +130,7 @@ impl Case {
     /// The hydrodynamic coefficients (read, given or computed by the section solver).
     #[getter]
     fn hydrodynamics(&self) -> HydroDatabase {
-        HydroDatabase {
-            inner: self.inner.hydrodynamics.clone(),
-        }
+        HydroDatabase::new(self.inner.hydrodynamics.clone())
     }
 
     /// Frequency domain: {column: array} with the columns of frequency_domain.csv.
@@ -110,7 +138,7 @@ impl Case {
         let rows = py
             .detach(|| owc_core::sweep::frequency_domain(&self.inner))
             .map_err(errors::to_py)?;
-        convert::columns_to_dict(py, &owc_core::frequency_domain_columns(), &rows)
+        convert::columns_to_dict(py, "frequency_domain", &owc_core::frequency_domain_columns(), &rows)
     }
 
     /// Irregular seas (docs/SEA_STATES.md): {"sea_states": {column: array} or None,
@@ -145,21 +173,26 @@ impl Case {
             "sea_states",
             part(
                 has_sea_state,
-                convert::columns_to_dict(py, &sea_state_columns, &results.sea_states),
+                convert::columns_to_dict(py, "sea_states", &sea_state_columns, &results.sea_states),
             )?,
         )?;
         out.set_item(
             "power_matrix",
             part(
                 has_matrix,
-                convert::columns_to_dict(py, &sea_state_columns, &results.power_matrix),
+                convert::columns_to_dict(py, "power_matrix", &sea_state_columns, &results.power_matrix),
             )?,
         )?;
         out.set_item(
             "annual_energy",
             part(
                 has_scatter,
-                convert::columns_to_dict(py, &owc_core::annual_energy_columns(), &results.annual_energy),
+                convert::columns_to_dict(
+                    py,
+                    "annual_energy",
+                    &owc_core::annual_energy_columns(),
+                    &results.annual_energy,
+                ),
             )?,
         )?;
         Ok(out)
@@ -173,16 +206,20 @@ impl Case {
     /// and `[sea_state]` or `[power_matrix]`). Default: irregular when the case has irregular
     /// runs, else regular. The GIL is released while it runs.
     #[pyo3(signature = (seas=None))]
-    fn run_time_domain<'py>(&self, py: Python<'py>, seas: Option<&str>) -> PyResult<Bound<'py, PyTuple>> {
+    fn run_time_domain<'py>(&self, py: Python<'py>, seas: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyTuple>> {
+        let seas = seas
+            .filter(|s| !s.is_none())
+            .map(|s| {
+                Argument {
+                    function: "Case.run_time_domain",
+                    name: "seas",
+                }
+                .choice(s, &["regular", "irregular"])
+            })
+            .transpose()?;
         let irregular = match seas {
             None => self.inner.irregular.is_some(),
-            Some("regular") => false,
-            Some("irregular") => true,
-            Some(other) => {
-                return Err(PyValueError::new_err(format!(
-                    "seas: unknown `{other}`; expected \"regular\" or \"irregular\""
-                )))
-            }
+            Some(seas) => seas == "irregular",
         };
         if irregular {
             if self.inner.irregular.is_none() {
@@ -194,7 +231,12 @@ impl Case {
             let results = py
                 .detach(|| owc_core::sweep::irregular::irregular(&self.inner, &|| {}))
                 .map_err(errors::to_py)?;
-            let rows = convert::columns_to_dict(py, &owc_core::irregular_time_domain_columns(), &results.rows)?;
+            let rows = convert::columns_to_dict(
+                py,
+                "irregular_time_domain",
+                &owc_core::irregular_time_domain_columns(),
+                &results.rows,
+            )?;
             let series = PyList::empty(py);
             for s in &results.series {
                 let item = PyDict::new(py);
@@ -203,7 +245,7 @@ impl Case {
                 item.set_item("seed", s.seed)?;
                 item.set_item(
                     "series",
-                    convert::columns_to_dict(py, &owc_core::time_series_columns(), &s.samples)?,
+                    convert::columns_to_dict(py, "time_series", &owc_core::time_series_columns(), &s.samples)?,
                 )?;
                 series.append(item)?;
             }
@@ -213,7 +255,7 @@ impl Case {
         let results = py
             .detach(|| owc_core::sweep::time_domain(&self.inner, &options, &|| {}))
             .map_err(errors::to_py)?;
-        let rows = convert::columns_to_dict(py, &owc_core::time_domain_columns(), &results.rows)?;
+        let rows = convert::columns_to_dict(py, "time_domain", &owc_core::time_domain_columns(), &results.rows)?;
         let series = PyList::empty(py);
         for s in &results.series {
             let item = PyDict::new(py);
@@ -221,7 +263,7 @@ impl Case {
             item.set_item("omega_rad_s", s.omega_rad_s)?;
             item.set_item(
                 "series",
-                convert::columns_to_dict(py, &owc_core::time_series_columns(), &s.samples)?,
+                convert::columns_to_dict(py, "time_series", &owc_core::time_series_columns(), &s.samples)?,
             )?;
             series.append(item)?;
         }
@@ -252,20 +294,34 @@ impl Case {
 /// "time_domain", "comparison", "time_series", "sea_states", "power_matrix" (the same columns as
 /// "sea_states"), "annual_energy" or "irregular_time_domain".
 #[pyfunction]
-pub fn columns(kind: &str) -> PyResult<Vec<(&'static str, &'static str, &'static str)>> {
+pub fn columns(kind: &Bound<'_, PyAny>) -> PyResult<Vec<(&'static str, &'static str, &'static str)>> {
     fn list<R>(columns: Vec<owc_core::Column<R>>) -> Vec<(&'static str, &'static str, &'static str)> {
         columns.iter().map(|c| (c.name, c.unit, c.description)).collect()
     }
-    match kind {
-        "frequency_domain" => Ok(list(owc_core::frequency_domain_columns())),
-        "time_domain" => Ok(list(owc_core::time_domain_columns())),
-        "comparison" => Ok(list(owc_core::comparison_columns())),
-        "time_series" => Ok(list(owc_core::time_series_columns())),
-        "sea_states" | "power_matrix" => Ok(list(owc_core::sea_state_columns())),
-        "annual_energy" => Ok(list(owc_core::annual_energy_columns())),
-        "irregular_time_domain" => Ok(list(owc_core::irregular_time_domain_columns())),
-        other => Err(PyValueError::new_err(format!(
-            "unknown result kind `{other}`; expected frequency_domain, time_domain, comparison, time_series, sea_states, power_matrix, annual_energy or irregular_time_domain"
-        ))),
+    let kind = Argument {
+        function: "columns",
+        name: "kind",
     }
+    .choice(
+        kind,
+        &[
+            "frequency_domain",
+            "time_domain",
+            "comparison",
+            "time_series",
+            "sea_states",
+            "power_matrix",
+            "annual_energy",
+            "irregular_time_domain",
+        ],
+    )?;
+    Ok(match kind {
+        "frequency_domain" => list(owc_core::frequency_domain_columns()),
+        "time_domain" => list(owc_core::time_domain_columns()),
+        "comparison" => list(owc_core::comparison_columns()),
+        "time_series" => list(owc_core::time_series_columns()),
+        "sea_states" | "power_matrix" => list(owc_core::sea_state_columns()),
+        "annual_energy" => list(owc_core::annual_energy_columns()),
+        _ => list(owc_core::irregular_time_domain_columns()),
+    })
 }

@@ -7,12 +7,62 @@ use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, Py
 use owc_core::{Cell, Column};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyString};
+use pyo3::types::{PyBool, PyDict, PyTuple};
 
-/// Columns of rows as a dict {name: array}: numbers as float64 (NaN where the CSV is empty),
-/// counts as int64, text as a list of str.
-pub fn columns_to_dict<'py, R>(py: Python<'py>, columns: &[Column<R>], rows: &[R]) -> PyResult<Bound<'py, PyDict>> {
-    let dict = PyDict::new(py);
+/// Result rows as {column: array}: a dict that says which result file's columns it holds
+/// (`kind`, as in `owc_py.columns(kind)`), so that `to_dataset` can tell sea-state rows from
+/// power-matrix rows (the same columns).
+#[pyclass(name = "Columns", module = "owc_py._owc", extends = PyDict, frozen)]
+pub struct Columns {
+    /// "frequency_domain", "time_domain", "sea_states", "power_matrix", ….
+    #[pyo3(get)]
+    kind: String,
+}
+
+#[pymethods]
+impl Columns {
+    #[new]
+    fn new(kind: String) -> Self {
+        Columns { kind }
+    }
+
+    /// Pickled as `Columns.__new__(Columns, kind)` and its items (`copyreg.__newobj__`: no
+    /// `dict.__init__`, which would take `kind` for items).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let newobj = py.import("copyreg")?.getattr("__newobj__")?;
+        let arguments = PyTuple::new(
+            py,
+            [
+                py.get_type::<Columns>().into_any(),
+                slf.get().kind.clone().into_pyobject(py)?.into_any(),
+            ],
+        )?;
+        let items = slf.as_any().cast::<PyDict>()?.items().into_any().try_iter()?;
+        PyTuple::new(
+            py,
+            [
+                newobj,
+                arguments.into_any(),
+                py.None().into_bound(py),
+                py.None().into_bound(py),
+                items.into_any(),
+            ],
+        )
+    }
+}
+
+/// Columns of rows as a [`Columns`] dict {name: array} of `kind`: numbers as float64 (NaN where
+/// the CSV is empty), counts as int64, text as a list of str.
+pub fn columns_to_dict<'py, R>(
+    py: Python<'py>,
+    kind: &str,
+    columns: &[Column<R>],
+    rows: &[R],
+) -> PyResult<Bound<'py, PyDict>> {
+    let dict = Bound::new(py, Columns { kind: kind.to_string() })?
+        .into_any()
+        .cast_into::<PyDict>()?;
     for column in columns {
         let cells: Vec<Cell> = rows.iter().map(|r| (column.value)(r)).collect();
         match cells.first() {
@@ -128,6 +178,14 @@ pub fn checked_array<'py>(
         ("c", Element::Real) => return Err(wrong_type("expected real numbers, got complex ones".into())),
         _ => return Err(wrong_type(format!("expected an array of numbers, got dtype {dtype}"))),
     }
+    // numpy makes [0.5, True] a float array: a bool inside a list is found element by element.
+    if !value.is_instance(&numpy.getattr("ndarray")?)? {
+        if let Some(index) = first_bool(&numpy.call_method1("asarray", (value, "object"))?)? {
+            return Err(PyTypeError::new_err(format!(
+                "{origin}: `{argument}`[{index}]: wrong type: expected a number, got a bool (a bool is not a number here)"
+            )));
+        }
+    }
     let target = if element == Element::Real {
         "float64"
     } else {
@@ -162,58 +220,22 @@ pub fn checked_array<'py>(
     Ok(array)
 }
 
-/// True for a Python or numpy bool (which Python would silently take as 0 or 1).
-pub fn is_bool(value: &Bound<'_, PyAny>) -> PyResult<bool> {
-    if value.is_instance_of::<PyBool>() {
-        return Ok(true);
-    }
-    let numpy_bool = value.py().import("numpy")?.getattr("bool_")?;
-    value.is_instance(&numpy_bool)
-}
-
-/// An optional number argument: `TypeError` for a bool, text or other non-number.
-pub fn optional_number(value: Option<&Bound<'_, PyAny>>, origin: &str, argument: &str) -> PyResult<Option<f64>> {
-    let Some(value) = value.filter(|v| !v.is_none()) else {
-        return Ok(None);
-    };
-    let type_name = || value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
-    if is_bool(value)? || value.is_instance_of::<PyString>() {
-        return Err(PyTypeError::new_err(format!(
-            "{origin}: `{argument}`: expected a number, got {} {}",
-            type_name(),
-            value.repr()?
-        )));
-    }
-    value.extract::<f64>().map(Some).map_err(|e| {
-        if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(value.py()) {
-            PyValueError::new_err(format!(
-                "{origin}: `{argument}`: {} is too large for a float",
-                value.repr().map(|r| r.to_string()).unwrap_or_default()
-            ))
-        } else {
-            PyTypeError::new_err(format!(
-                "{origin}: `{argument}`: expected a number, got {}",
-                type_name()
-            ))
+/// The index (`i, j, …`) of the first Python or numpy bool in an object array, if any.
+fn first_bool(objects: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
+    let numpy_bool = objects.py().import("numpy")?.getattr("bool_")?;
+    let shape: Vec<usize> = objects.getattr("shape")?.extract()?;
+    for (flat, item) in objects.call_method0("ravel")?.try_iter()?.enumerate() {
+        let item = item?;
+        if item.is_instance_of::<PyBool>() || item.is_instance(&numpy_bool)? {
+            let mut index = Vec::with_capacity(shape.len());
+            let mut rest = flat;
+            for &n in shape.iter().rev() {
+                index.push((rest % n.max(1)).to_string());
+                rest /= n.max(1);
+            }
+            index.reverse();
+            return Ok(Some(index.join(", ")));
         }
-    })
-}
-
-/// A required number that must be finite and > 0 (or ≥ 0 with `allow_zero`), with its unit.
-pub fn positive(value: f64, origin: &str, argument: &str, unit: &str, allow_zero: bool) -> PyResult<f64> {
-    let ok = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
-    if ok {
-        Ok(value)
-    } else {
-        let rule = if allow_zero {
-            "finite and ≥ 0"
-        } else {
-            "finite and > 0"
-        };
-        Err(PyValueError::new_err(format!(
-            "{origin}: `{argument}` must be {rule}{}{unit}, got {}",
-            if unit.is_empty() { "" } else { " " },
-            owc_core::Number(value)
-        )))
     }
+    Ok(None)
 }

@@ -75,6 +75,27 @@ impl Fault {
         text
     }
 
+    /// The argument path in Python's spelling, e.g. `modes["piston"]`, `rotational_modes[0]`.
+    fn argument_path(&self, argument: &str) -> String {
+        let mut text = argument.to_string();
+        for step in &self.path {
+            match step {
+                Step::Key(key) => text.push_str(&format!("[{key:?}]")),
+                Step::Index(i) => text.push_str(&format!("[{i}]")),
+            }
+        }
+        text
+    }
+
+    /// The Python exception for a function argument: ``function: `argument[…]`: message``.
+    pub fn into_argument_py(self, function: &str, argument: &str) -> PyErr {
+        let message = format!("{function}: `{}`: {}", self.argument_path(argument), self.message);
+        match self.kind {
+            Kind::Type => PyTypeError::new_err(message),
+            Kind::Value => PyValueError::new_err(message),
+        }
+    }
+
     /// The Python exception, its message prefixed with `origin` (the `<dict>` pseudo-file).
     pub fn into_py(self, origin: &str) -> PyErr {
         let message = if self.path.is_empty() {

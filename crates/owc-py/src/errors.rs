@@ -2,6 +2,8 @@
 //! message the CLI prints; solver failures → `SolverError` (a `RuntimeError`), Newton failures →
 //! `NewtonError` (a `SolverError`) carrying `time_s`, `iterations` and `scaled_correction`.
 
+use std::path::{Path, PathBuf};
+
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -32,4 +34,21 @@ pub fn to_py(error: owc_core::Error) -> PyErr {
         e if e.is_input_error() => PyValueError::new_err(message),
         _ => SolverError::new_err(message),
     }
+}
+
+/// The same error with the pseudo-file `path` (e.g. `base_dir/<dict>`, which the engine needs
+/// to resolve relative paths) named `shown` (`<dict>`): no message points at a file that does
+/// not exist. Errors about other files keep their paths.
+pub fn shown_as(mut error: owc_core::Error, path: &Path, shown: &str) -> owc_core::Error {
+    match &mut error {
+        owc_core::Error::Read { file, .. }
+        | owc_core::Error::Parse { file, .. }
+        | owc_core::Error::Invalid { file, .. }
+            if file == path =>
+        {
+            *file = PathBuf::from(shown);
+        }
+        _ => {}
+    }
+    error
 }

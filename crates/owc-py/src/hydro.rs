@@ -1,14 +1,16 @@
 //! `HydroDatabase`: hydrodynamic coefficients from arrays or table files, checked by the engine.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use num_complex::Complex64;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
+use owc_core::case::file::{HydrodynamicsSection, WholeNumber};
 use owc_core::{Dof, TableMetadata};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 
+use crate::arguments::{self, Argument};
 use crate::{convert, errors};
 
 /// Frequency-dependent added mass, radiation damping and excitation of a set of DOFs
@@ -18,40 +20,98 @@ use crate::{convert, errors};
 pub struct HydroDatabase {
     /// The engine's database.
     pub inner: owc_core::HydroDatabase,
+    /// The files it was read from (none when built from arrays, a case or a string): the
+    /// writers refuse to overwrite them.
+    pub sources: Vec<PathBuf>,
 }
 
-/// The DOF map and import options of `read_wamit` / `read_nemoh`.
-fn import_options(
-    modes: &Bound<'_, PyDict>,
-    reference_point: (f64, f64),
-    heading: f64,
-    hydrostatic_stiffness: Option<PyReadonlyArray2<'_, f64>>,
-) -> PyResult<owc_core::hydro::modes::ImportOptions> {
-    let mut entries = Vec::new();
-    for (key, value) in modes.iter() {
-        let name: String = key
-            .extract()
-            .map_err(|_| PyTypeError::new_err("`modes` keys must be owc DOF names (str)"))?;
-        let dof = Dof::from_name(&name).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "`modes` key {name:?} is not an owc DOF; expected surge, heave, pitch or piston"
-            ))
-        })?;
-        let mode: usize = value
-            .extract()
-            .map_err(|_| PyTypeError::new_err(format!("`modes[{name:?}]` must be a mode number (int ≥ 1)")))?;
-        entries.push((dof, mode));
+impl HydroDatabase {
+    /// A database with no source files.
+    pub fn new(inner: owc_core::HydroDatabase) -> HydroDatabase {
+        HydroDatabase {
+            inner,
+            sources: Vec::new(),
+        }
     }
-    let hydrostatic_stiffness = hydrostatic_stiffness.map(|c| {
-        let c = c.as_array();
-        nalgebra::DMatrix::from_fn(c.nrows(), c.ncols(), |i, j| c[(i, j)])
-    });
-    Ok(owc_core::hydro::modes::ImportOptions {
-        modes: owc_core::hydro::modes::ModeMap { entries },
-        reference_point_m: [reference_point.0, reference_point.1],
-        heading_deg: heading,
-        hydrostatic_stiffness,
+}
+
+/// The arguments `read_wamit` and `read_nemoh` share with a case file's `[hydrodynamics]` (the
+/// DOF map, the reference point, the heading, a replacing stiffness), read into its mirror so
+/// that the engine checks them by the case file's rules.
+fn bem_section(
+    function: &str,
+    format: &str,
+    files: &Path,
+    modes: &Bound<'_, PyAny>,
+    reference_point: Option<&Bound<'_, PyAny>>,
+    heading: Option<&Bound<'_, PyAny>>,
+    hydrostatic_stiffness: Option<&Bound<'_, PyAny>>,
+) -> PyResult<HydrodynamicsSection> {
+    let argument = |name| Argument { function, name };
+    Ok(HydrodynamicsSection {
+        table: None,
+        format: Some(format.to_string()),
+        files: Some(files.to_string_lossy().into_owned()),
+        modes: Some(argument("modes").extract(modes)?),
+        reference_point_m: argument("reference_point").optional(reference_point)?,
+        heading_deg: argument("heading").optional(heading)?,
+        length_scale_m: None,
+        iperout: None,
+        rotational_modes: None,
+        hydrostatic_stiffness: argument("hydrostatic_stiffness").optional(hydrostatic_stiffness)?,
+        symmetry_tolerance: None,
+        width_m: None,
+        two_wall: None,
+        polygons: None,
+        mesh: None,
     })
+}
+
+/// The engine's check of a BEM section given as arguments: its faults name the
+/// `hydrodynamics.` field, here the argument it came from.
+fn check_bem_section(
+    function: &str,
+    section: &HydrodynamicsSection,
+    environment: &owc_core::Environment,
+) -> PyResult<owc_core::case::source::bem::BemSource> {
+    owc_core::case::source::bem::check_bem_source(Path::new(function), section, environment).map_err(
+        |error| match error {
+            owc_core::Error::Invalid { file, field, rule } if file == Path::new(function) => {
+                let field = field.strip_prefix("hydrodynamics.").unwrap_or(&field);
+                PyValueError::new_err(format!("{function}: `{}`: {rule}", argument_of_field(field)))
+            }
+            other => errors::to_py(other),
+        },
+    )
+}
+
+/// The argument a `[hydrodynamics]` field stands for: `reference_point_m[1]` →
+/// `reference_point[1]`, `modes.piston` → `modes["piston"]`.
+fn argument_of_field(field: &str) -> String {
+    for (mirror, argument) in [
+        ("reference_point_m", "reference_point"),
+        ("heading_deg", "heading"),
+        ("length_scale_m", "length_scale"),
+    ] {
+        if let Some(rest) = field.strip_prefix(mirror) {
+            return format!("{argument}{rest}");
+        }
+    }
+    match field.strip_prefix("modes.") {
+        Some(dof) => format!("modes[{dof:?}]"),
+        None => field.to_string(),
+    }
+}
+
+/// Reads and checks the files of a BEM source; the database remembers them.
+fn read_bem_source(
+    source: &owc_core::case::source::bem::BemSource,
+    files: Vec<PathBuf>,
+    symmetry_tolerance: f64,
+) -> PyResult<HydroDatabase> {
+    let (origin, inner) = source.read().map_err(errors::to_py)?;
+    inner.check(&origin, symmetry_tolerance).map_err(errors::to_py)?;
+    Ok(HydroDatabase { inner, sources: files })
 }
 
 fn memory() -> PathBuf {
@@ -126,11 +186,16 @@ fn check_frequencies(omega: &[f64]) -> PyResult<()> {
     Ok(())
 }
 
-/// The relative symmetry tolerance: a finite number ≥ 0 (default when None).
-fn symmetry_tolerance_argument(value: Option<&Bound<'_, PyAny>>, default: f64) -> PyResult<f64> {
-    let origin = "<arguments>";
-    let value = convert::optional_number(value, origin, "symmetry_tolerance")?.unwrap_or(default);
-    convert::positive(value, origin, "symmetry_tolerance", "", true)
+/// The relative symmetry tolerance of `function`: a finite number ≥ 0 (the default when None).
+fn symmetry_tolerance_argument(function: &str, value: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
+    let argument = Argument {
+        function,
+        name: "symmetry_tolerance",
+    };
+    let value = argument
+        .optional(value)?
+        .unwrap_or(owc_core::hydro::DEFAULT_SYMMETRY_TOLERANCE);
+    argument.positive(value, "", true)
 }
 
 #[pymethods]
@@ -159,7 +224,7 @@ impl HydroDatabase {
         water_depth: Option<&Bound<'_, PyAny>>,
         rho: Option<&Bound<'_, PyAny>>,
         g: Option<&Bound<'_, PyAny>>,
-        source: Option<String>,
+        source: Option<&Bound<'_, PyAny>>,
         symmetry_tolerance: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let origin = "<arrays>";
@@ -193,16 +258,22 @@ impl HydroDatabase {
                 )
             })
             .transpose()?;
-        let metadata = |value, argument, unit| -> PyResult<Option<f64>> {
-            convert::optional_number(value, origin, argument)?
-                .map(|v| convert::positive(v, origin, argument, unit, false))
+        let metadata = |value, name, unit| -> PyResult<Option<f64>> {
+            let argument = Argument { function: origin, name };
+            argument
+                .optional(value)?
+                .map(|v| argument.positive(v, unit, false))
                 .transpose()
         };
         let water_depth = metadata(water_depth, "water_depth", "m")?;
         let rho = metadata(rho, "rho", "kg/m³")?;
         let g = metadata(g, "g", "m/s²")?;
-        let symmetry_tolerance =
-            symmetry_tolerance_argument(symmetry_tolerance, owc_core::hydro::DEFAULT_SYMMETRY_TOLERANCE)?;
+        let symmetry_tolerance = symmetry_tolerance_argument(origin, symmetry_tolerance)?;
+        let source: Option<String> = Argument {
+            function: origin,
+            name: "source",
+        }
+        .optional(source)?;
         // Canonical order: permute every array.
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by_key(|&i| parsed[i]);
@@ -234,146 +305,206 @@ impl HydroDatabase {
             },
         };
         inner.check(&memory(), symmetry_tolerance).map_err(errors::to_py)?;
-        Ok(HydroDatabase { inner })
+        Ok(HydroDatabase::new(inner))
     }
 
     /// Reads and checks an owc table file (docs/HYDRO_TABLE.md).
     #[staticmethod]
     #[pyo3(signature = (path, symmetry_tolerance=None))]
-    fn read_table(path: PathBuf, symmetry_tolerance: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        let symmetry_tolerance =
-            symmetry_tolerance_argument(symmetry_tolerance, owc_core::hydro::DEFAULT_SYMMETRY_TOLERANCE)?;
-        owc_core::hydro::table::read_table(&path, symmetry_tolerance)
-            .map(|inner| HydroDatabase { inner })
-            .map_err(errors::to_py)
+    fn read_table(path: &Bound<'_, PyAny>, symmetry_tolerance: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        const FUNCTION: &str = "HydroDatabase.read_table";
+        let path = Argument {
+            function: FUNCTION,
+            name: "path",
+        }
+        .path(path)?;
+        let symmetry_tolerance = symmetry_tolerance_argument(FUNCTION, symmetry_tolerance)?;
+        let inner = owc_core::hydro::table::read_table(&path, symmetry_tolerance).map_err(errors::to_py)?;
+        Ok(HydroDatabase {
+            inner,
+            sources: vec![path],
+        })
     }
 
     /// Reads WAMIT output (`STEM.1`, `STEM.3` or `.2`, `STEM.hst`, `STEM.out` if present) with the
-    /// same reader as case files (docs/HYDRO_FORMATS.md). `modes` maps owc DOF names to the files'
-    /// mode numbers, e.g. ``{"surge": 1, "heave": 3, "pitch": 5, "piston": 7}``; ``length_scale``
-    /// is ULEN in m (default: the `.out`'s); ``reference_point`` the (x, z) in m the files'
-    /// rotations are about; ``heading`` 0 or 180 degrees; ``iperout`` 1–4; ``rho``, ``g`` the
-    /// values to re-dimensionalize with; ``water_depth`` m (for IPEROUT 4);
-    /// ``hydrostatic_stiffness`` an (n, n) array over the mapped DOFs replacing the `.hst`.
+    /// same reader and the same checks as case files (docs/HYDRO_FORMATS.md). `modes` maps owc
+    /// DOF names to the files' mode numbers, e.g. ``{"surge": 1, "heave": 3, "pitch": 5,
+    /// "piston": 7}``; ``length_scale`` is ULEN in m (default: the `.out`'s);
+    /// ``reference_point`` the (x, z) in m the files' rotations are about (default (0, 0));
+    /// ``heading`` 0 (default) or 180 degrees; ``iperout`` 1 (default) to 4;
+    /// ``rotational_modes`` default [4, 5, 6]; ``rho`` (default 1000 kg/m³), ``g`` (default
+    /// 9.81 m/s²) the values to re-dimensionalize with; ``water_depth`` m (for IPEROUT 4;
+    /// default inf, deep water); ``hydrostatic_stiffness`` an (n, n) array over the mapped DOFs
+    /// replacing the `.hst`. Every argument is read strictly (a bool is not a number, a float
+    /// not a mode number: TypeError; a value out of range: ValueError, naming the argument).
     #[staticmethod]
-    #[pyo3(signature = (stem, modes, *, length_scale=None, reference_point=(0.0, 0.0), heading=0.0, iperout=1,
-        rotational_modes=vec![4, 5, 6], rho=1000.0, g=9.81, water_depth=f64::INFINITY, hydrostatic_stiffness=None,
+    #[pyo3(signature = (stem, modes, *, length_scale=None, reference_point=None, heading=None, iperout=None,
+        rotational_modes=None, rho=None, g=None, water_depth=None, hydrostatic_stiffness=None,
         symmetry_tolerance=None))]
     #[allow(clippy::too_many_arguments)]
     fn read_wamit(
-        stem: PathBuf,
-        modes: &Bound<'_, PyDict>,
-        length_scale: Option<f64>,
-        reference_point: (f64, f64),
-        heading: f64,
-        iperout: u64,
-        rotational_modes: Vec<usize>,
-        rho: f64,
-        g: f64,
-        water_depth: f64,
-        hydrostatic_stiffness: Option<PyReadonlyArray2<'_, f64>>,
+        stem: &Bound<'_, PyAny>,
+        modes: &Bound<'_, PyAny>,
+        length_scale: Option<&Bound<'_, PyAny>>,
+        reference_point: Option<&Bound<'_, PyAny>>,
+        heading: Option<&Bound<'_, PyAny>>,
+        iperout: Option<&Bound<'_, PyAny>>,
+        rotational_modes: Option<&Bound<'_, PyAny>>,
+        rho: Option<&Bound<'_, PyAny>>,
+        g: Option<&Bound<'_, PyAny>>,
+        water_depth: Option<&Bound<'_, PyAny>>,
+        hydrostatic_stiffness: Option<&Bound<'_, PyAny>>,
         symmetry_tolerance: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        use owc_core::hydro::wamit::{read_wamit, FirstColumn, WamitFiles, WamitOptions};
-        let symmetry_tolerance =
-            symmetry_tolerance_argument(symmetry_tolerance, owc_core::hydro::DEFAULT_SYMMETRY_TOLERANCE)?;
-        for (name, value) in [("rho", rho), ("g", g)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(PyValueError::new_err(format!(
-                    "`{name}` must be finite and > 0, got {value}"
-                )));
-            }
-        }
-        let mut options = WamitOptions::new(rho, g, water_depth);
-        options.length_scale_m = length_scale;
-        options.first_column = FirstColumn::from_iperout(iperout)
-            .ok_or_else(|| PyValueError::new_err(format!("`iperout` must be 1, 2, 3 or 4, got {iperout}")))?;
-        options.rotational_modes = rotational_modes;
-        let files = WamitFiles::from_stem(&stem);
-        let table = read_wamit(&files, &options).map_err(errors::to_py)?;
-        let import = import_options(modes, reference_point, heading, hydrostatic_stiffness)?;
-        let inner = table.to_database(&files.radiation, &import).map_err(errors::to_py)?;
-        inner
-            .check(&files.radiation, symmetry_tolerance)
-            .map_err(errors::to_py)?;
-        Ok(HydroDatabase { inner })
+        const FUNCTION: &str = "HydroDatabase.read_wamit";
+        let argument = |name| Argument {
+            function: FUNCTION,
+            name,
+        };
+        let stem = argument("stem").path(stem)?;
+        let mut section = bem_section(
+            FUNCTION,
+            "wamit",
+            &stem,
+            modes,
+            reference_point,
+            heading,
+            hydrostatic_stiffness,
+        )?;
+        section.length_scale_m = argument("length_scale").optional(length_scale)?;
+        section.iperout = argument("iperout").optional::<WholeNumber>(iperout)?;
+        section.rotational_modes = argument("rotational_modes").optional(rotational_modes)?;
+        let number = |name, value, default| -> PyResult<f64> { Ok(argument(name).optional(value)?.unwrap_or(default)) };
+        let mut environment = owc_core::Environment::with_depth(argument("water_depth").depth(number(
+            "water_depth",
+            water_depth,
+            f64::INFINITY,
+        )?)?);
+        environment.water_density_kg_m3 = argument("rho").positive(
+            number("rho", rho, owc_core::environment::WATER_DENSITY_KG_M3)?,
+            "kg/m³",
+            false,
+        )?;
+        environment.gravity_m_s2 =
+            argument("g").positive(number("g", g, owc_core::environment::GRAVITY_M_S2)?, "m/s²", false)?;
+        let symmetry_tolerance = symmetry_tolerance_argument(FUNCTION, symmetry_tolerance)?;
+        let source = check_bem_section(FUNCTION, &section, &environment)?;
+        let files = owc_core::hydro::wamit::WamitFiles::from_stem(&source.path);
+        let inputs = [
+            Some(files.radiation),
+            Some(files.excitation),
+            files.hydrostatics,
+            files.report,
+        ];
+        read_bem_source(&source, inputs.into_iter().flatten().collect(), symmetry_tolerance)
     }
 
     /// Reads Nemoh output (`RadiationCoefficients.tec`, `ExcitationForce.tec`, `KH.dat` in the
     /// directory or its `results/` and `mesh/`), Nemoh's e^{−iωt} phases conjugated. `modes` maps
-    /// owc DOF names to the files' mode numbers (zone order, 1-based).
+    /// owc DOF names to the files' mode numbers (zone order, 1-based); the other arguments as
+    /// for `read_wamit`.
     #[staticmethod]
-    #[pyo3(signature = (directory, modes, *, reference_point=(0.0, 0.0), heading=0.0, hydrostatic_stiffness=None,
+    #[pyo3(signature = (directory, modes, *, reference_point=None, heading=None, hydrostatic_stiffness=None,
         symmetry_tolerance=None))]
     fn read_nemoh(
-        directory: PathBuf,
-        modes: &Bound<'_, PyDict>,
-        reference_point: (f64, f64),
-        heading: f64,
-        hydrostatic_stiffness: Option<PyReadonlyArray2<'_, f64>>,
+        directory: &Bound<'_, PyAny>,
+        modes: &Bound<'_, PyAny>,
+        reference_point: Option<&Bound<'_, PyAny>>,
+        heading: Option<&Bound<'_, PyAny>>,
+        hydrostatic_stiffness: Option<&Bound<'_, PyAny>>,
         symmetry_tolerance: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        use owc_core::hydro::nemoh::{read_nemoh, NemohFiles};
-        let symmetry_tolerance =
-            symmetry_tolerance_argument(symmetry_tolerance, owc_core::hydro::DEFAULT_SYMMETRY_TOLERANCE)?;
-        let files = NemohFiles::from_directory(&directory);
-        let table = read_nemoh(&files).map_err(errors::to_py)?;
-        let import = import_options(modes, reference_point, heading, hydrostatic_stiffness)?;
-        let inner = table.to_database(&files.radiation, &import).map_err(errors::to_py)?;
-        inner
-            .check(&files.radiation, symmetry_tolerance)
-            .map_err(errors::to_py)?;
-        Ok(HydroDatabase { inner })
+        const FUNCTION: &str = "HydroDatabase.read_nemoh";
+        let directory = Argument {
+            function: FUNCTION,
+            name: "directory",
+        }
+        .path(directory)?;
+        let section = bem_section(
+            FUNCTION,
+            "nemoh",
+            &directory,
+            modes,
+            reference_point,
+            heading,
+            hydrostatic_stiffness,
+        )?;
+        let symmetry_tolerance = symmetry_tolerance_argument(FUNCTION, symmetry_tolerance)?;
+        // Nemoh's files are dimensional: the environment is not used to read them.
+        let source = check_bem_section(FUNCTION, &section, &owc_core::Environment::with_depth(f64::INFINITY))?;
+        let files = owc_core::hydro::nemoh::NemohFiles::from_directory(&source.path);
+        let inputs = [Some(files.radiation), Some(files.excitation), files.hydrostatics];
+        read_bem_source(&source, inputs.into_iter().flatten().collect(), symmetry_tolerance)
     }
 
     /// Writes the database as WAMIT files `STEM.1`, `STEM.3`, `STEM.hst` and `STEM.out` (ULEN =
     /// 1 m; owc's surge, heave, pitch, piston as WAMIT modes 1, 3, 5, 7), normalized with ``rho``
-    /// and ``g`` (default: the table's metadata). ``description`` goes into the `.out` header.
-    #[pyo3(signature = (stem, *, rho=None, g=None, water_depth=None, description="written by owc_py"))]
+    /// (kg/m³) and ``g`` (m/s²) (default: the table's metadata); ``water_depth`` in m (> 0, inf:
+    /// deep water; default: the table's). ``description`` goes into the `.out` header. All four
+    /// files or none are written; a stem that is empty, a directory or starts with a dot (hidden
+    /// files), or files the database was read from, are refused (ValueError).
+    #[pyo3(signature = (stem, *, rho=None, g=None, water_depth=None, description=None))]
     fn write_wamit(
         &self,
-        stem: PathBuf,
-        rho: Option<f64>,
-        g: Option<f64>,
-        water_depth: Option<f64>,
-        description: &str,
+        stem: &Bound<'_, PyAny>,
+        rho: Option<&Bound<'_, PyAny>>,
+        g: Option<&Bound<'_, PyAny>>,
+        water_depth: Option<&Bound<'_, PyAny>>,
+        description: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
-        let meta = &self.inner.metadata;
-        let rho = rho
-            .or(meta.water_density_kg_m3)
-            .ok_or_else(|| PyValueError::new_err("write_wamit: the database states no water density: pass rho="))?;
-        let g = g
-            .or(meta.gravity_m_s2)
-            .ok_or_else(|| PyValueError::new_err("write_wamit: the database states no gravity: pass g="))?;
-        for (name, value) in [("rho", rho), ("g", g)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(PyValueError::new_err(format!(
-                    "`{name}` must be finite and > 0, got {value}"
-                )));
-            }
-        }
-        let output =
-            owc_core::hydro::wamit::format_wamit(&self.inner, rho, g, water_depth.or(meta.water_depth_m), description);
-        for (ext, text) in [
-            ("1", &output.radiation),
-            ("3", &output.excitation),
-            ("hst", &output.hydrostatics),
-            ("out", &output.report),
-        ] {
+        const FUNCTION: &str = "HydroDatabase.write_wamit";
+        let argument = |name| Argument {
+            function: FUNCTION,
+            name,
+        };
+        let stem_argument = argument("stem");
+        let stem = stem_argument.output_path(stem, true)?;
+        let with_extension = |ext: &str| {
             let mut path = stem.clone().into_os_string();
             path.push(".");
             path.push(ext);
-            let path = PathBuf::from(path);
-            std::fs::write(&path, text)
-                .map_err(|e| PyValueError::new_err(format!("{}: cannot write: {e}", path.display())))?;
-        }
-        Ok(())
+            PathBuf::from(path)
+        };
+        let paths = ["1", "3", "hst", "out"].map(with_extension);
+        arguments::refuse_overwriting_inputs(stem_argument, &paths, &self.sources)?;
+        let meta = &self.inner.metadata;
+        let rho = argument("rho")
+            .optional(rho)?
+            .or(meta.water_density_kg_m3)
+            .ok_or_else(|| argument("rho").invalid("the database states no water density: pass rho= in kg/m³"))?;
+        let rho = argument("rho").positive(rho, "kg/m³", false)?;
+        let g = argument("g")
+            .optional(g)?
+            .or(meta.gravity_m_s2)
+            .ok_or_else(|| argument("g").invalid("the database states no gravity: pass g= in m/s²"))?;
+        let g = argument("g").positive(g, "m/s²", false)?;
+        let water_depth = match argument("water_depth").optional(water_depth)? {
+            Some(h) => Some(argument("water_depth").depth(h)?).filter(|h: &f64| h.is_finite()),
+            None => meta.water_depth_m,
+        };
+        let description: Option<String> = argument("description").optional(description)?;
+        let description = description.as_deref().unwrap_or("written by owc_py");
+        let output = owc_core::hydro::wamit::format_wamit(&self.inner, rho, g, water_depth, description);
+        let [radiation, excitation, hydrostatics, report] = paths;
+        let files = [
+            (radiation, output.radiation.as_str()),
+            (excitation, output.excitation.as_str()),
+            (hydrostatics, output.hydrostatics.as_str()),
+            (report, output.report.as_str()),
+        ];
+        arguments::write_all_or_nothing(stem_argument, &files)
     }
 
-    /// Writes the database as an owc table file.
-    fn write_table(&self, path: PathBuf) -> PyResult<()> {
-        std::fs::write(&path, owc_core::hydro::table::format_table(&self.inner))
-            .map_err(|e| PyValueError::new_err(format!("{}: cannot write: {e}", path.display())))
+    /// Writes the database as an owc table file (not over the file it was read from).
+    fn write_table(&self, path: &Bound<'_, PyAny>) -> PyResult<()> {
+        let argument = Argument {
+            function: "HydroDatabase.write_table",
+            name: "path",
+        };
+        let path = argument.output_path(path, false)?;
+        arguments::refuse_overwriting_inputs(argument, std::slice::from_ref(&path), &self.sources)?;
+        let text = owc_core::hydro::table::format_table(&self.inner);
+        arguments::write_all_or_nothing(argument, &[(path, text.as_str())])
     }
 
     /// DOF names, canonical order.
@@ -435,13 +566,18 @@ impl HydroDatabase {
     /// Rebuilds a database from `to_table_string()` (exact: numbers round-trip).
     #[staticmethod]
     #[pyo3(signature = (text, symmetry_tolerance=None))]
-    fn from_table_string(text: &str, symmetry_tolerance: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        let symmetry_tolerance =
-            symmetry_tolerance_argument(symmetry_tolerance, owc_core::hydro::DEFAULT_SYMMETRY_TOLERANCE)?;
+    fn from_table_string(text: &Bound<'_, PyAny>, symmetry_tolerance: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        const FUNCTION: &str = "HydroDatabase.from_table_string";
+        let text: String = Argument {
+            function: FUNCTION,
+            name: "text",
+        }
+        .extract(text)?;
+        let symmetry_tolerance = symmetry_tolerance_argument(FUNCTION, symmetry_tolerance)?;
         let origin = PathBuf::from("<table string>");
-        let inner = owc_core::hydro::table::parse_table(text, &origin).map_err(errors::to_py)?;
+        let inner = owc_core::hydro::table::parse_table(&text, &origin).map_err(errors::to_py)?;
         inner.check(&origin, symmetry_tolerance).map_err(errors::to_py)?;
-        Ok(HydroDatabase { inner })
+        Ok(HydroDatabase::new(inner))
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {

@@ -8,19 +8,24 @@ surge, heave, pitch, piston (PHYSICS.md of the project).
     >>> fd = case.run_frequency_domain()          # {column: numpy array}, columns as in the CSV
     >>> fd["capture_width_ratio"].max()
 
+Results are :class:`Columns` dicts {column: array} that know their result file (``.kind``).
+Every argument is checked: a bool is not a number, a float is not a count (TypeError), a value
+out of range is a ValueError (never OverflowError), each naming the function and the argument.
+
 Irregular seas: ``case.run_sea_states()`` (sea states, power matrix, annual energy), as a Dataset
 ``to_dataset(result, kind="power_matrix")``; a sweep of many cases on a Dask cluster:
 :func:`owc_py.sweep.power_matrices` (Dask itself is optional). Results as an ``xarray.Dataset``
 (when xarray is installed): :func:`to_dataset`. Coefficients from Capytaine:
 :func:`hydro_from_capytaine`.
 """
-from ._owc import Case, HydroDatabase, NewtonError, SolverError, __version__, columns
+from ._owc import Case, Columns, HydroDatabase, NewtonError, SolverError, __version__, columns
 from .capytaine import hydro_from_capytaine
 from .datasets import to_dataset
 from . import sweep
 
 __all__ = [
     "Case",
+    "Columns",
     "HydroDatabase",
     "NewtonError",
     "SolverError",

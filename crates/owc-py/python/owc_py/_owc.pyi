@@ -16,6 +16,13 @@ class NewtonError(SolverError):
     iterations: int
     scaled_correction: float
 
+class Columns(dict[str, Any]):
+    """Result rows as {column: array} (numbers float64, counts int64, text a list of str), with
+    the result file whose columns they are."""
+    kind: str
+    """"frequency_domain", "time_domain", "time_series", "sea_states", "power_matrix",
+    "annual_energy" or "irregular_time_domain" (the names of ``columns(kind)``)."""
+
 class HydroDatabase:
     """Added mass, radiation damping, excitation and hydrostatics of a set of DOFs."""
     @staticmethod
@@ -42,33 +49,38 @@ class HydroDatabase:
     def read_table(path: str | PathLike[str], symmetry_tolerance: Optional[float] = 0.05) -> HydroDatabase: ...
     @staticmethod
     def from_table_string(text: str, symmetry_tolerance: Optional[float] = 0.05) -> HydroDatabase: ...
-    def write_table(self, path: str | PathLike[str]) -> None: ...
+    def write_table(self, path: str | PathLike[str]) -> None:
+        """Not over the file the database was read from (ValueError); all or nothing."""
     @staticmethod
     def read_wamit(
         stem: str | PathLike[str],
         modes: dict[str, int],
         *,
         length_scale: Optional[float] = None,
-        reference_point: tuple[float, float] = (0.0, 0.0),
-        heading: float = 0.0,
-        iperout: int = 1,
-        rotational_modes: list[int] = [4, 5, 6],
-        rho: float = 1000.0,
-        g: float = 9.81,
-        water_depth: float = float("inf"),
+        reference_point: Optional[Sequence[float]] = None,
+        heading: Optional[float] = None,
+        iperout: Optional[int] = None,
+        rotational_modes: Optional[Sequence[int]] = None,
+        rho: Optional[float] = None,
+        g: Optional[float] = None,
+        water_depth: Optional[float] = None,
         hydrostatic_stiffness: Optional[npt.ArrayLike] = None,
         symmetry_tolerance: Optional[float] = 0.05,
     ) -> HydroDatabase:
         """WAMIT STEM.1, STEM.3 (or .2), STEM.hst, STEM.out (docs/HYDRO_FORMATS.md); modes maps owc
-        DOF names to WAMIT mode numbers; length_scale (ULEN) m, reference_point (x, z) m, heading
-        0 or 180 degrees, rho kg/m³, g m/s², water_depth m."""
+        DOF names to WAMIT mode numbers (1–600); length_scale (ULEN) m (default: the .out's),
+        reference_point (x, z) m (default (0, 0)), heading 0 (default) or 180 degrees, iperout 1
+        (default) to 4, rotational_modes (default [4, 5, 6]), rho kg/m³ (default 1000), g m/s²
+        (default 9.81), water_depth m (> 0; default inf, deep water). The case file's rules: a bool
+        or a float for a mode number is a TypeError, a value out of range a ValueError, each
+        naming the argument (`modes["piston"]`, `rotational_modes[0]`)."""
     @staticmethod
     def read_nemoh(
         directory: str | PathLike[str],
         modes: dict[str, int],
         *,
-        reference_point: tuple[float, float] = (0.0, 0.0),
-        heading: float = 0.0,
+        reference_point: Optional[Sequence[float]] = None,
+        heading: Optional[float] = None,
         hydrostatic_stiffness: Optional[npt.ArrayLike] = None,
         symmetry_tolerance: Optional[float] = 0.05,
     ) -> HydroDatabase:
@@ -80,9 +92,12 @@ class HydroDatabase:
         rho: Optional[float] = None,
         g: Optional[float] = None,
         water_depth: Optional[float] = None,
-        description: str = "written by owc_py",
+        description: Optional[str] = "written by owc_py",
     ) -> None:
-        """STEM.1, STEM.3, STEM.hst, STEM.out with ULEN = 1 m, modes 1, 3, 5, 7."""
+        """STEM.1, STEM.3, STEM.hst, STEM.out with ULEN = 1 m, modes 1, 3, 5, 7; rho kg/m³, g m/s²,
+        water_depth m (> 0, inf: deep water) default to the table's. All four files or none; a
+        stem that is empty, a directory or hidden (`.x`), or the files the database was read
+        from, are a ValueError."""
     def to_table_string(self) -> str: ...
     @property
     def dofs(self) -> list[str]: ...
@@ -110,7 +125,8 @@ class Case:
     @staticmethod
     def from_dict(data: dict[str, Any], base_dir: Optional[str | PathLike[str]] = None, hydrodynamics: Optional[HydroDatabase] = None) -> Case:
         """numpy arrays and scalars accepted; TypeError (wrong kind of value) or ValueError
-        (wrong value), each naming the field path, e.g. `body.mass_kg`."""
+        (wrong value), each naming the field path in the pseudo-file `<dict>`, e.g.
+        ``<dict>: field `body.mass_kg`: …``."""
     @property
     def name(self) -> str: ...
     @property
@@ -119,16 +135,16 @@ class Case:
     def models(self) -> list[str]: ...
     @property
     def hydrodynamics(self) -> HydroDatabase: ...
-    def run_frequency_domain(self) -> dict[str, Any]:
+    def run_frequency_domain(self) -> Columns:
         """{column: array}, the columns of frequency_domain.csv (owc_py.columns("frequency_domain"))."""
-    def run_sea_states(self) -> dict[str, Optional[dict[str, Any]]]:
+    def run_sea_states(self) -> dict[str, Optional[Columns]]:
         """{"sea_states", "power_matrix", "annual_energy"}: each {column: array} with the columns of
         sea_states.csv, power_matrix.csv, annual_energy.csv (owc_py.columns("sea_states"), …;
         Hm0 m, Te s, J W/m, P̄ W, σ m/rad/Pa/m³·s⁻¹, energy kWh/year), or None where the case has no
         [sea_state], [power_matrix] or [scatter]. ValueError if it has no sea state at all."""
     def run_time_domain(
         self, seas: Literal["regular", "irregular"] | None = None
-    ) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    ) -> tuple[Columns, list[dict[str, Any]]]:
         """Regular waves: (rows like time_domain.csv, [{"model", "omega_rad_s", "series": {column:
         array}}]); irregular (the default for a case with irregular runs): (rows like
         irregular_time_domain.csv, [{"model", "sea_state", "seed", "series": {column: array}}]).

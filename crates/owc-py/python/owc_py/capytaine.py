@@ -157,7 +157,7 @@ def _rotation_center(ds, pitch_dof, given, label):
     Capytaine stores it as `rotation_center` over `space_coordinate`, per `body` for a Multibody
     (the pitch dof ``hull__Pitch`` belongs to body ``hull``)."""
     if given is not None:
-        given = np.asarray(given, dtype=float)
+        given = _numbers(given, "rotation_center", label)
         if given.shape != (3,) or not np.all(np.isfinite(given)):
             raise ValueError(f"{label}: `rotation_center` must be three finite numbers (x, y, z) in m, got {given}")
     if "rotation_center" not in ds.variables:
@@ -185,6 +185,17 @@ def _rotation_center(ds, pitch_dof, given, label):
     if given is not None and not np.allclose(given, centre, rtol=0.0, atol=1e-12):
         raise ValueError(f"{label}: rotation_center={tuple(given.tolist())} m given, but the dataset says {tuple(centre.tolist())} m")
     return centre
+
+
+def _numbers(value, name, label):
+    """An array-like of numbers as float64: a bool (which numpy would read as 0 or 1, also inside a
+    list of floats), text or another object is a TypeError naming the argument."""
+    objects = np.asarray(value, dtype=object)
+    for index, item in np.ndenumerate(objects):
+        if isinstance(item, (bool, np.bool_)) or not isinstance(item, (int, float, np.integer, np.floating)):
+            where = f"[{', '.join(map(str, index))}]" if objects.ndim else ""
+            raise TypeError(f"{label}: `{name}`{where}: expected a number, got {type(item).__name__} {item!r:.40}")
+    return np.asarray(value, dtype=float)
 
 
 def _reference_transform(order, centre, label):
@@ -296,7 +307,6 @@ def hydro_from_capytaine(
             hydrostatic_stiffness = np.real(hs.transpose("influenced_dof", "radiating_dof").values)
         else:
             hydrostatic_stiffness = np.zeros((len(cpt), len(cpt)))
-    hydrostatic_stiffness = np.asarray(hydrostatic_stiffness, dtype=float)
 
     if "pitch" in mapping:
         t = _reference_transform(order, _rotation_center(ds, mapping["pitch"], rotation_center, label), label)
@@ -316,7 +326,7 @@ def hydro_from_capytaine(
         np.ascontiguousarray(added_mass),
         np.ascontiguousarray(radiation_damping),
         np.ascontiguousarray(towards_positive_x),
-        np.ascontiguousarray(hydrostatic_stiffness),
+        hydrostatic_stiffness,  # as given: from_arrays reads it strictly
         excitation_towards_negative_x=None if towards_negative_x is None else np.ascontiguousarray(towards_negative_x),
         # Capytaine writes deep water as water_depth = inf: owc's "unknown / not a finite depth".
         water_depth=None if depth is None or np.isposinf(depth) else depth,

@@ -2,6 +2,8 @@
 ``hm0``, ``te`` (and ``dof``) for a power matrix; units and long names in attributes."""
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from ._owc import columns as _columns
@@ -29,10 +31,17 @@ def to_dataset(result: dict, kind: str = "frequency_domain"):
     scatter names no bin), ``energy_kwh_per_year`` per model and bin, and the totals
     ``annual_energy_kwh`` (the AEP) and ``annual_mean_power_w`` per model. ValueError when the
     result holds no power matrix, or its rows are not one per model and bin."""
+    _check_kind(kind)
+    if not isinstance(result, Mapping):
+        raise TypeError(
+            "to_dataset: `result`: expected a dict of result columns (Case.run_frequency_domain(), …), "
+            f"got {type(result).__name__}"
+        )
     if kind == "power_matrix":
         return _power_matrix_dataset(result)
     import xarray as xr
 
+    _check_rows(result, kind)
     table = {name: (unit, description) for name, unit, description in _columns(kind)}
     models = list(dict.fromkeys(result["model"]))
     omegas = np.unique(result["omega_rad_s"])
@@ -72,15 +81,60 @@ def to_dataset(result: dict, kind: str = "frequency_domain"):
 
 
 _SPREAD = ("std", "significant")
+_KINDS = ("frequency_domain", "time_domain", "power_matrix")
+# Where rows of each kind come from, for messages.
+_ORIGINS = {
+    "frequency_domain": "Case.run_frequency_domain()",
+    "time_domain": "Case.run_time_domain('regular')[0]",
+    "irregular_time_domain": "Case.run_time_domain('irregular')[0]",
+    "time_series": "a 'series' of Case.run_time_domain()",
+    "sea_states": "Case.run_sea_states()['sea_states']",
+    "power_matrix": "Case.run_sea_states()['power_matrix']",
+    "annual_energy": "Case.run_sea_states()['annual_energy']",
+}
+
+
+def _check_kind(kind) -> None:
+    if not isinstance(kind, str):
+        raise TypeError(f"to_dataset: `kind`: expected a str, got {type(kind).__name__}")
+    if kind not in _KINDS:
+        raise ValueError(f"to_dataset: `kind` = {kind!r} is not one of {', '.join(repr(k) for k in _KINDS)}")
+
+
+def _check_rows(rows, kind: str) -> None:
+    """The rows are of `kind`: the kind they say they are (the ``kind`` of the column dicts the
+    engine returns; sea-state and power-matrix rows have the same columns), every column of the
+    kind present, and every column as long as ``model``."""
+    names = [name for name, _, _ in _columns(kind)]
+    missing = [name for name in names if name not in rows]
+    listed = f"missing {', '.join(missing[:5])}{' …' if len(missing) > 5 else ''}"
+    held = getattr(rows, "kind", None)
+    if isinstance(held, str) and held != kind:
+        hint = f"; pass kind={held!r}" if held in _KINDS else ""
+        raise ValueError(
+            f"to_dataset: `result` holds {held} rows ({_ORIGINS.get(held, held)}), not {kind} rows"
+            f"{': ' + listed if missing else ''}{hint}"
+        )
+    if missing:
+        raise ValueError(f"to_dataset: `result`: not {kind} columns ({_ORIGINS[kind]}): {listed}")
+    lengths = {}
+    for name in names:
+        try:
+            lengths[name] = len(rows[name])
+        except TypeError:
+            raise TypeError(
+                f"to_dataset: `result`: column `{name}` is a {type(rows[name]).__name__}, not a list or array of values"
+            ) from None
+    for name, length in lengths.items():
+        if length != lengths["model"]:
+            raise ValueError(f"to_dataset: `result`: column `{name}` holds {length} values, column `model` {lengths['model']}")
 
 
 def _power_matrix_dataset(result: dict):
     import xarray as xr
 
-    if not isinstance(result, dict):
-        raise TypeError(f"to_dataset(kind='power_matrix'): expected the dict of Case.run_sea_states(), got {type(result).__name__}")
     annual = None
-    if "power_matrix" in result:  # the whole run_sea_states() result
+    if "power_matrix" in result and "model" not in result:  # the whole run_sea_states() result
         matrix = result["power_matrix"]
         annual = result.get("annual_energy")
         if matrix is None:
@@ -89,13 +143,10 @@ def _power_matrix_dataset(result: dict):
             )
     else:
         matrix = result
+    if not isinstance(matrix, Mapping):
+        raise TypeError(f"to_dataset: `result['power_matrix']`: expected a dict of result columns, got {type(matrix).__name__}")
+    _check_rows(matrix, "power_matrix")
     table = {name: (unit, description) for name, unit, description in _columns("power_matrix")}
-    missing = [name for name in table if name not in matrix]
-    if missing:
-        raise ValueError(
-            "to_dataset(kind='power_matrix'): not power-matrix columns (Case.run_sea_states()['power_matrix']): "
-            f"missing {', '.join(missing[:5])}{' …' if len(missing) > 5 else ''}"
-        )
     model_column = list(matrix["model"])
     hm0_column = np.asarray(matrix["hm0_m"], dtype=float)
     te_column = np.asarray(matrix["te_s"], dtype=float)

@@ -21,6 +21,7 @@ must be readable at the same path on every worker (a shared file system), and a 
 """
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any, Optional, Sequence
 
 __all__ = ["power_matrices", "solve_case"]
@@ -55,7 +56,8 @@ def power_matrices(cases: Sequence, client: Optional[Any] = None) -> list[dict[s
     that fails raises its own exception type (``ValueError``, ``owc_py.SolverError``), its
     message prefixed with the case's position and name, after the other tasks are cancelled.
     """
-    cases = list(cases)
+    cases = _checked_cases(cases)
+    _check_client(client)
     if client is None:
         outcomes = []
         for index, case in enumerate(cases):
@@ -77,10 +79,41 @@ def power_matrices(cases: Sequence, client: Optional[Any] = None) -> list[dict[s
         client.cancel(futures)
 
 
+def _checked_cases(cases) -> list:
+    """``cases`` as a list of owc_py.Case (TypeError naming the first that is not)."""
+    from ._owc import Case
+
+    if isinstance(cases, (str, bytes)) or not isinstance(cases, Iterable):
+        raise TypeError(f"power_matrices: `cases`: expected a sequence of owc_py.Case, got {type(cases).__name__}")
+    cases = list(cases)
+    for index, case in enumerate(cases):
+        if not isinstance(case, Case):
+            raise TypeError(
+                f"power_matrices: `cases[{index}]`: expected an owc_py.Case, got {type(case).__name__} {case!r:.60}"
+            )
+    return cases
+
+
+def _check_client(client) -> None:
+    """None, or an object with the two methods used of a ``dask.distributed.Client``."""
+    if client is not None and not all(callable(getattr(client, name, None)) for name in ("map", "cancel")):
+        raise TypeError(
+            "power_matrices: `client`: expected a dask.distributed.Client (with map and cancel) or None, "
+            f"got {type(client).__name__}"
+        )
+
+
 def _named(error: Exception, index: int, case) -> Exception:
-    """The same kind of exception, saying which case failed."""
-    message = f"case {index} (`{case.name}`): {error}"
+    """The same kind of exception with the same attributes (a NewtonError's ``time_s``, …), its
+    message saying which case failed; a RuntimeError naming the original type when that type
+    cannot be built from one message. The caller chains it to ``error`` (``raise … from``)."""
+    prefix = f"case {index} (`{case.name}`)"
     try:
-        return type(error)(message)
-    except Exception:  # an exception type that does not take a message
-        return RuntimeError(message)
+        named = type(error)(f"{prefix}: {error}")
+    except Exception:  # an exception type that does not take one message
+        return RuntimeError(f"{prefix}: {type(error).__name__}: {error}")
+    try:
+        named.__dict__.update(vars(error))
+    except (AttributeError, TypeError):  # no __dict__: no attributes to keep
+        pass
+    return named
