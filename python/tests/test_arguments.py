@@ -55,7 +55,7 @@ READ_WAMIT_CASES = [
     (dict(modes="piston"), TypeError, READ_WAMIT + "`modes`: wrong type: expected a map, got string \"piston\""),
     (dict(modes={}), ValueError, READ_WAMIT + "`modes`: the DOF map names no DOF"),
     (dict(iperout=-1), ValueError, READ_WAMIT + "`iperout`: expected a whole number ≥ 0, got -1"),
-    (dict(iperout=2**70), ValueError, READ_WAMIT + "`iperout`: integer out of range: 1180591620717411303424 does not fit u64"),
+    (dict(iperout=2**70), ValueError, READ_WAMIT + "`iperout`: integer out of range: 1.181e21 does not fit u64"),
     (dict(iperout=True), TypeError, READ_WAMIT + "`iperout`: wrong type"),
     (dict(iperout=2.0), TypeError, READ_WAMIT + "`iperout`: wrong type: expected a whole number"),
     (dict(iperout=5), ValueError, READ_WAMIT + "`iperout`: must be 1 (period, s), 2 (ω, rad/s), 3 (ω²L/g) or 4 (kL), got 5"),
@@ -258,6 +258,7 @@ def test_sweep_refuses_what_is_not_a_case_or_a_client():
     raises_exactly(TypeError, "power_matrices: `cases[0]`: expected an owc_py.Case, got int 1", lambda: owc_py.sweep.power_matrices([1, 2]))
     raises_exactly(TypeError, "power_matrices: `cases`: expected a sequence of owc_py.Case, got int", lambda: owc_py.sweep.power_matrices(5))
     raises_exactly(TypeError, "power_matrices: `cases`: expected a sequence of owc_py.Case, got str", lambda: owc_py.sweep.power_matrices("case.toml"))
+    raises_exactly(TypeError, "solve_case: `case`: expected an owc_py.Case, got str 'lab_buoy.toml'", lambda: owc_py.sweep.solve_case("lab_buoy.toml"))
     raises_exactly(TypeError, "power_matrices: `client`: expected a dask.distributed.Client (with map and cancel) or None, got object", lambda: owc_py.sweep.power_matrices([LAB_CASE], client=object()))
 
 

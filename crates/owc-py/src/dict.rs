@@ -275,22 +275,23 @@ impl<'py> Value<'py> {
     }
 }
 
+/// An integer beyond its target type, printed compactly (`1.181e21`, not 22 digits).
+fn out_of_range(value: i128, target: &str) -> Fault {
+    Fault::new(
+        Kind::Value,
+        format!(
+            "integer out of range: {} does not fit {target}",
+            owc_core::error::Count(value as f64)
+        ),
+    )
+}
+
 macro_rules! integer_method {
     ($method:ident, $target:literal) => {
         fn $method<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Fault> {
             match self.integer($target)? {
-                Some(i) if i >= 0 => visitor.visit_u64(u64::try_from(i).map_err(|_| {
-                    Fault::new(
-                        Kind::Value,
-                        format!("integer out of range: {i} does not fit {}", $target),
-                    )
-                })?),
-                Some(i) => visitor.visit_i64(i64::try_from(i).map_err(|_| {
-                    Fault::new(
-                        Kind::Value,
-                        format!("integer out of range: {i} does not fit {}", $target),
-                    )
-                })?),
+                Some(i) if i >= 0 => visitor.visit_u64(u64::try_from(i).map_err(|_| out_of_range(i, $target))?),
+                Some(i) => visitor.visit_i64(i64::try_from(i).map_err(|_| out_of_range(i, $target))?),
                 None => Err(self.wrong_type_any(&visitor)),
             }
         }

@@ -18,7 +18,8 @@ class NewtonError(SolverError):
 
 class Columns(dict[str, Any]):
     """Result rows as {column: array} (numbers float64, counts int64, text a list of str), with
-    the result file whose columns they are."""
+    the result file whose columns they are. Made by the engine's solves (not built by hand);
+    copies and pickles keep the kind."""
     kind: str
     """"frequency_domain", "time_domain", "time_series", "sea_states", "power_matrix",
     "annual_energy" or "irregular_time_domain" (the names of ``columns(kind)``)."""

@@ -30,6 +30,10 @@ __all__ = ["power_matrices", "solve_case"]
 def solve_case(case) -> dict[str, Any]:
     """``case.run_sea_states()`` plus ``"aep_kwh"``: {model: annual energy production, kWh per
     year} from the ``[scatter]`` (None when the case has no scatter). What each worker runs."""
+    from ._owc import Case
+
+    if not isinstance(case, Case):
+        raise TypeError(f"solve_case: `case`: expected an owc_py.Case, got {type(case).__name__} {case!r:.60}")
     result = case.run_sea_states()
     annual = result["annual_energy"]
     if annual is None:
@@ -53,8 +57,11 @@ def power_matrices(cases: Sequence, client: Optional[Any] = None) -> list[dict[s
     ``client``: a ``dask.distributed.Client`` (one task per case, scheduled anywhere on its
     cluster); None solves them one after the other here. The numbers are the same either way,
     bit for bit (the engine is deterministic; tested on a ``LocalCluster`` of processes). A case
-    that fails raises its own exception type (``ValueError``, ``owc_py.SolverError``), its
-    message prefixed with the case's position and name, after the other tasks are cancelled.
+    that fails raises its own exception type (``ValueError``, ``owc_py.SolverError``) with its
+    attributes, its message prefixed with the case's position and name, chained to the original
+    (``__cause__``), after the other tasks are cancelled. ``cases`` other than a sequence of
+    ``owc_py.Case``, or a ``client`` without ``map`` and ``cancel``, are a TypeError naming the
+    argument, before any task is sent.
     """
     cases = _checked_cases(cases)
     _check_client(client)
