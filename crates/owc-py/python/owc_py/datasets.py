@@ -30,7 +30,12 @@ def to_dataset(result: dict, kind: str = "frequency_domain"):
     ``[scatter]``, it also holds ``occurrence`` and ``hours_per_year`` per bin (0 where the
     scatter names no bin), ``energy_kwh_per_year`` per model and bin, and the totals
     ``annual_energy_kwh`` (the AEP) and ``annual_mean_power_w`` per model. ValueError when the
-    result holds no power matrix, or its rows are not one per model and bin."""
+    result holds no power matrix, or its rows are not one per model and bin.
+
+    The rows must be of ``kind`` (one of the three above, else ValueError): a :class:`Columns`
+    of another kind is refused by name (sea-state rows have the power matrix's columns), a plain
+    dict must hold the kind's columns, and every column must be as long as ``model``; ValueError
+    naming the column otherwise, TypeError for a ``result`` that is not a dict."""
     _check_kind(kind)
     if not isinstance(result, Mapping):
         raise TypeError(
