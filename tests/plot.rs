@@ -754,3 +754,221 @@ fn a_bad_validation_table_is_refused_before_the_run() {
         result.stderr
     );
 }
+
+/// `owc` in a thread, failing the test if it does not return within `seconds` (a figure whose
+/// axis range overflows used to loop in the tick search for minutes).
+fn owc_within(args: &[&str], seconds: u64) -> common::Outcome {
+    let args: Vec<String> = args.iter().map(|a| a.to_string()).collect();
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let _ = sender.send(owc(&args));
+    });
+    receiver
+        .recv_timeout(std::time::Duration::from_secs(seconds))
+        .unwrap_or_else(|_| panic!("owc did not return within {seconds} s"))
+}
+
+/// A value beyond ±1e300 — one cell of 1.7e308, or ±1e308 in one column, or an RAO that
+/// overflows — is refused at once with its file, line and column; values of ±1e300 are drawn on
+/// finite axes.
+#[test]
+fn huge_values_are_refused_naming_their_column_and_never_hang() {
+    type Edit = Box<dyn Fn(&str) -> String>;
+    let edits: Vec<(&str, Edit, Vec<&str>)> = vec![
+        (
+            "frequency_domain.csv",
+            Box::new(|t: &str| replace_cell(t, 3, "piston_added_mass_coefficient", "1.7e308")),
+            vec![
+                "frequency_domain.csv, line 3, column piston_added_mass_coefficient",
+                "1.7e308 is beyond ±1e300",
+            ],
+        ),
+        (
+            "frequency_domain.csv",
+            Box::new(|t: &str| {
+                let t = replace_cell(t, 2, "piston_added_mass_coefficient", "-1e308");
+                replace_cell(&t, 3, "piston_added_mass_coefficient", "1e308")
+            }),
+            vec!["line 2, column piston_added_mass_coefficient", "-1e308 is beyond"],
+        ),
+        (
+            "time_domain.csv",
+            Box::new(|t: &str| replace_cell(t, 2, "wave_height_m", "1e-320")),
+            vec!["time_domain.csv, column piston_amplitude_m", "wave_height_m/2"],
+        ),
+    ];
+    for (file, edit, needles) in edits {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let run = broken_run(dir.path(), file, edit);
+        let result = owc_within(&["plot", path_str(&run)], 60);
+        assert_eq!(result.code, 2, "{file}: {}{}", result.stdout, result.stderr);
+        for needle in needles {
+            assert!(result.stderr.contains(needle), "{needle:?} not in {}", result.stderr);
+        }
+        assert!(!run.join("figures").exists(), "nothing written");
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = broken_run(dir.path(), "frequency_domain.csv", |t| {
+        let t = replace_cell(t, 2, "piston_added_mass_coefficient", "-1e300");
+        replace_cell(&t, 3, "piston_added_mass_coefficient", "1e300")
+    });
+    let result = owc_within(&["plot", path_str(&run)], 60);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    let figure = parse(&run.join("figures/fig03_sdof_coefficients_omega.svg"));
+    assert!(
+        figure.texts.iter().any(|t| t.contains("e300")),
+        "ticks in exponent form: {:?}",
+        figure.texts
+    );
+}
+
+/// A result file larger than `--maximum-file-bytes` (default 64 MB) is refused before it is read,
+/// naming the file and the option; the option raises the limit.
+#[test]
+fn a_result_file_over_the_size_limit_is_refused_and_the_option_raises_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = dir.path().join("run");
+    run_case(&default_case_path(), &run);
+    let size = |name: &str| fs::metadata(run.join(name)).expect("metadata").len();
+    let largest = listing(&run).iter().map(|name| size(name)).max().expect("files");
+    let small = (size("frequency_domain.csv") - 1).to_string();
+    let result = owc(&["plot", path_str(&run), "--maximum-file-bytes", &small]);
+    assert_eq!(result.code, 2, "{}", result.stderr);
+    for needle in ["frequency_domain.csv", "more than the", "--maximum-file-bytes raises"] {
+        assert!(result.stderr.contains(needle), "{needle:?} not in {}", result.stderr);
+    }
+    assert!(!run.join("figures").exists(), "nothing written");
+    let result = owc(&["plot", path_str(&run), "--maximum-file-bytes", &largest.to_string()]);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    fs::remove_dir_all(run.join("figures")).expect("remove");
+    for bad in ["0", "-5", "many"] {
+        let result = owc(&["plot", path_str(&run), "--maximum-file-bytes", bad]);
+        assert_eq!(result.code, 2, "{bad}: {}", result.stderr);
+    }
+    // The default: a (sparse) 65 MB file is refused without being read.
+    let file = fs::OpenOptions::new()
+        .append(true)
+        .open(run.join("comparison.csv"))
+        .expect("open");
+    file.set_len(65_000_000).expect("set_len");
+    let figures = dir.path().join("figures");
+    let result = owc(&["plot", path_str(&run), "--output", path_str(&figures)]);
+    assert_eq!(result.code, 2, "{}", result.stderr);
+    for needle in ["comparison.csv", "65.000 MB", "64.000 MB", "--maximum-file-bytes"] {
+        assert!(result.stderr.contains(needle), "{needle:?} not in {}", result.stderr);
+    }
+    assert!(!figures.exists());
+}
+
+/// A run folder whose frequency_domain.csv holds `rows` rows per model, interpolated between the
+/// default run's frequencies (every cell of a row copied from the nearest row below); every
+/// other `gappy` cell of the mdof rows left empty.
+fn dense_run(dir: &Path, rows: usize, gappy: &str) -> PathBuf {
+    let probe = dir.join("probe");
+    let text = fs::read_to_string(default_case_path()).expect("case");
+    let text = text.replace("time_domain = true", "time_domain = false");
+    let (before, _) = text.split_once("[time_domain]").expect("[time_domain]");
+    fs::copy(
+        default_case_path().with_file_name("lab_buoy_hydro.csv"),
+        dir.join("lab_buoy_hydro.csv"),
+    )
+    .expect("copy table");
+    let case = dir.join("fd.toml");
+    fs::write(&case, before).expect("write");
+    run_case(&case, &probe);
+    let text = fs::read_to_string(probe.join("frequency_domain.csv")).expect("read");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).expect("column");
+    let (model, omega, period, gap) = (
+        column("model"),
+        column("omega_rad_s"),
+        column("period_s"),
+        column(gappy),
+    );
+    let source: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let mut out = header.join(",") + "\n";
+    for name in ["sdof", "mdof"] {
+        let own: Vec<&Vec<&str>> = source.iter().filter(|r| r[model] == name).collect();
+        let first: f64 = own[0][omega].parse().expect("omega");
+        let last: f64 = own[own.len() - 1][omega].parse().expect("omega");
+        for k in 0..rows {
+            let mut row: Vec<String> = own[k * own.len() / rows].iter().map(|c| c.to_string()).collect();
+            let w = first + (last - first) * k as f64 / rows as f64;
+            row[omega] = format!("{w:?}");
+            row[period] = format!("{:?}", std::f64::consts::TAU / w);
+            if name == "mdof" && k % 2 == 1 {
+                row[gap] = String::new();
+            }
+            out += &(row.join(",") + "\n");
+        }
+    }
+    let run = dir.join("run");
+    fs::create_dir(&run).expect("mkdir");
+    fs::write(run.join("frequency_domain.csv"), out).expect("write");
+    run
+}
+
+/// Dense frequency-domain results are thinned like time series, gaps included: every curve of
+/// every figure holds at most `MAXIMUM_POINTS_PER_SERIES` points, and a figure stays small.
+#[test]
+fn dense_frequency_domain_results_are_thinned_in_every_figure() {
+    use owc_cli::commands::plot::chart::MAXIMUM_POINTS_PER_SERIES;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let rows = 12_000;
+    let run = dense_run(dir.path(), rows, "heave_added_mass_coefficient");
+    let result = owc_within(&["plot", path_str(&run)], 120);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    let figures = listing(&run.join("figures"));
+    assert!(figures.len() >= 15, "{figures:?}");
+    for name in &figures {
+        let path = run.join("figures").join(name);
+        let bytes = fs::metadata(&path).expect("metadata").len();
+        assert!(bytes < 1_500_000, "{name}: {bytes} bytes");
+        let svg = parse(&path);
+        let elements = svg.lines + svg.rectangles + svg.texts.len();
+        assert!(elements < 5_000, "{name}: {elements} elements");
+        for &points in &svg.polylines {
+            assert!(
+                points <= MAXIMUM_POINTS_PER_SERIES,
+                "{name}: a polyline of {points} points"
+            );
+        }
+    }
+    // The curve with a gap in every other row is drawn (in pieces), not dropped.
+    let fig05 = parse(&run.join("figures/fig05_mdof_added_mass_omega.svg"));
+    assert!(fig05.texts.iter().any(|t| t == "heave (x3)"), "{:?}", fig05.texts);
+}
+
+/// A power matrix of more than 4096 bins is refused, naming the file, before a grid is allocated.
+#[test]
+fn a_power_matrix_with_too_many_bins_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let case = power_matrix_case(dir.path());
+    let run = dir.path().join("run");
+    run_case(&case, &run);
+    let path = run.join("power_matrix.csv");
+    let text = fs::read_to_string(&path).expect("read");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let template: Vec<&str> = lines.next().expect("a row").split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).expect("column");
+    let (hm0, te) = (column("hm0_m"), column("te_s"));
+    let mut out = header.join(",") + "\n";
+    for i in 0..70 {
+        for j in 0..70 {
+            let mut row: Vec<String> = template.iter().map(|c| c.to_string()).collect();
+            row[hm0] = format!("{:?}", 0.01 * (i + 1) as f64);
+            row[te] = format!("{:?}", 1.0 + 0.01 * j as f64);
+            out += &(row.join(",") + "\n");
+        }
+    }
+    fs::write(&path, out).expect("write");
+    let result = owc_within(&["plot", path_str(&run)], 120);
+    assert_eq!(result.code, 2, "{}", result.stderr);
+    for needle in ["power_matrix.csv", "70 Hm0 × 70 Te bins", "4096"] {
+        assert!(result.stderr.contains(needle), "{needle:?} not in {}", result.stderr);
+    }
+    assert!(!run.join("figures").exists(), "nothing written");
+}

@@ -16,6 +16,18 @@ pub enum CliError {
         /// Why, with the operating-system error where there is one.
         reason: String,
     },
+    /// An output path cannot be used: it is (or resolves to) a file the command reads, names a
+    /// folder or no file, or its folder cannot be created or written. Found before any work is
+    /// done; nothing is written.
+    #[error("{option} {}: {reason}", path.display())]
+    Output {
+        /// The option that gave the path (`--output`, `--radiation`).
+        option: &'static str,
+        /// The path as given.
+        path: PathBuf,
+        /// Why, with the input or the operating-system error where there is one.
+        reason: String,
+    },
     /// A result file could not be written.
     #[error("{}: cannot write: {source}", path.display())]
     Write {
@@ -52,11 +64,12 @@ pub enum CliError {
 }
 
 impl CliError {
-    /// 2 for bad input (including an unusable `--output` folder), 1 for anything else.
+    /// 2 for bad input (including an unusable `--output` or `--radiation` path), 1 for anything
+    /// else.
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Engine(e) if e.is_input_error() => 2,
-            CliError::OutputFolder { .. } | CliError::RunFolder { .. } => 2,
+            CliError::OutputFolder { .. } | CliError::Output { .. } | CliError::RunFolder { .. } => 2,
             _ => 1,
         }
     }

@@ -6,8 +6,9 @@
 //! Froude-scaled copy of a case and its table, `owc columns` prints the table of CSV columns
 //! (name, unit, meaning).
 //!
-//! Exit codes: 0 success; 2 bad input (file, field, rule named), including an output folder that
-//! cannot be used (found before anything is solved, `--output` and the path named); 1 a solver
+//! Exit codes: 0 success; 2 bad input (file, field, rule named), including an output path that
+//! cannot be used or that is one of the command's inputs (found before any work, the option —
+//! `--output`, `--radiation` — and the path named; see [`files::OutputFiles`]); 1 a solver
 //! failure or a failure to write the results (the output folder is then left as it was, see
 //! [`commands::run::Staging`]).
 //!
@@ -23,7 +24,7 @@ use clap::{Parser, Subcommand};
 /// One subcommand per module.
 pub mod commands;
 mod error;
-/// Result file names and atomic writes.
+/// Result file names, output paths checked before any work, and atomic writes.
 pub mod files;
 
 pub use error::CliError;

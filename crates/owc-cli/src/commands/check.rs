@@ -5,6 +5,7 @@ use clap::Args;
 use owc_core::case::CoefficientSource;
 use owc_core::radiation::{RadiationModel, RadiationSettings};
 
+use crate::files::{csv_text, OutputFiles};
 use crate::CliError;
 
 /// Arguments of `owc check`.
@@ -17,15 +18,23 @@ pub struct CheckArgs {
     #[arg(long)]
     pub estimate_only: bool,
     /// Also write the radiation kernel K(t) of each model and its state-space fit to FILE
-    /// (`radiation.csv`, docs/CSV_COLUMNS.md).
+    /// (`radiation.csv`, docs/CSV_COLUMNS.md); never a file the case reads.
     #[arg(long, value_name = "FILE")]
     pub radiation: Option<PathBuf>,
 }
 
 /// Validates the case and its table and estimates its work; computes and checks a section's
 /// coefficients unless `--estimate-only`; solves no motion. Prints a summary when it is sound.
+///
+/// `--radiation` is checked (never a file the case reads, its folder usable) before any section
+/// is solved.
 pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     let case = owc_core::CheckedCase::from_file(&args.case)?;
+    let output = args
+        .radiation
+        .as_ref()
+        .map(|path| OutputFiles::prepare("--radiation", path, vec![path.clone()], &case.input_files))
+        .transpose()?;
     let models: Vec<&str> = case.models.iter().map(|m| m.name()).collect();
     let source = match &case.source {
         CoefficientSource::Section(model) => {
@@ -88,7 +97,7 @@ pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     }
     if !args.estimate_only {
         if let Some(database) = &database {
-            radiation(args, &case, database, stdout)?;
+            radiation(args, &case, database, output, stdout)?;
         }
     }
     writeln!(
@@ -150,6 +159,7 @@ fn radiation(
     args: &CheckArgs,
     case: &owc_core::CheckedCase,
     database: &owc_core::HydroDatabase,
+    output: Option<OutputFiles>,
     stdout: &mut dyn Write,
 ) -> Result<(), CliError> {
     let origin = match &case.source {
@@ -200,13 +210,18 @@ fn radiation(
             }
         }
     }
-    if let Some(path) = &args.radiation {
+    if let Some(output) = output {
         if rows.is_empty() {
             if let Some(error) = first_error {
                 return Err(error.into());
             }
         }
-        crate::files::write_csv_atomically(path, &owc_core::results::radiation_columns(), &rows)?;
+        let path = output.paths()[0].clone();
+        let text = csv_text(&owc_core::results::radiation_columns(), &rows).map_err(|source| CliError::Write {
+            path: path.clone(),
+            source,
+        })?;
+        output.write(&[text])?;
         writeln!(stdout, "  wrote {} ({} rows)", path.display(), rows.len())?;
     }
     Ok(())

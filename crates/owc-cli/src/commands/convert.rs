@@ -2,12 +2,14 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
+use owc_core::case::source::SYMMETRY_TOLERANCE_RANGE;
 use owc_core::case::{parse_case_file, CheckedCase, SectionCase};
 use owc_core::hydro::table::{format_table, read_table};
 use owc_core::hydro::wamit::format_wamit;
 use owc_core::hydro::{HydroDatabase, DEFAULT_SYMMETRY_TOLERANCE};
 use owc_core::{Environment, Error, Number};
 
+use crate::files::OutputFiles;
 use crate::CliError;
 
 /// Formats `owc convert` writes.
@@ -28,9 +30,15 @@ pub struct ConvertArgs {
     /// The format to write.
     #[arg(long, value_enum)]
     pub to: Target,
-    /// The table file (`--to owc`) or the WAMIT stem (`--to wamit`: STEM.1, .3, .hst, .out).
+    /// The table file (`--to owc`) or the WAMIT stem (`--to wamit`: STEM.1, .3, .hst, .out);
+    /// never a file the source reads.
     #[arg(short, long, value_name = "PATH")]
     pub output: PathBuf,
+    /// Relative tolerance of the symmetry check of A and B, in [1e-12, 1], as the case field
+    /// `hydrodynamics.symmetry_tolerance` [default: for a table 0.05; for a case its own field,
+    /// which this option replaces].
+    #[arg(long, value_name = "TOLERANCE", value_parser = parse_symmetry_tolerance)]
+    pub symmetry_tolerance: Option<f64>,
 }
 
 /// ρ (kg/m³), g (m/s²) and the water depth (m) of the coefficients.
@@ -51,12 +59,40 @@ impl From<&Environment> for Water {
     }
 }
 
-/// The coefficients of a source, the water they belong to and a line describing them.
-fn coefficients(source: &Path) -> Result<(HydroDatabase, Option<Water>, String), CliError> {
+fn parse_symmetry_tolerance(text: &str) -> Result<f64, String> {
+    let (low, high) = SYMMETRY_TOLERANCE_RANGE;
+    match text.trim().parse::<f64>() {
+        Ok(tolerance) if (low..=high).contains(&tolerance) => Ok(tolerance),
+        Ok(_) => Err(format!(
+            "must be in [{}, {}] (relative asymmetry of A and B, as `hydrodynamics.symmetry_tolerance`)",
+            Number(low),
+            Number(high)
+        )),
+        Err(_) => Err(format!("`{text}` is not a number")),
+    }
+}
+
+/// A source, read and checked, not yet solved.
+enum Source {
+    /// An owc table, read.
+    Table(HydroDatabase),
+    /// A case's 2D section (the chamber and PTO are not needed to compute its coefficients).
+    Section {
+        /// The section, checked.
+        case: SectionCase,
+        /// The case's water depth h, m.
+        water_depth_m: f64,
+    },
+    /// Any other case.
+    Case(Box<CheckedCase>),
+}
+
+/// Reads and checks the source (a section is not solved yet) and lists the files it reads.
+fn read_source(source: &Path, symmetry_tolerance: Option<f64>) -> Result<(Source, Vec<PathBuf>), CliError> {
     if source.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) {
-        let database = read_table(source, DEFAULT_SYMMETRY_TOLERANCE)?;
-        let description = format!("owc table {}", source.display());
-        return Ok((database, None, description));
+        let tolerance = symmetry_tolerance.unwrap_or(DEFAULT_SYMMETRY_TOLERANCE);
+        let database = read_table(source, tolerance).map_err(|error| symmetry_hint(error, symmetry_tolerance))?;
+        return Ok((Source::Table(database), vec![source.to_path_buf()]));
     }
     let text = std::fs::read_to_string(source).map_err(|e| {
         CliError::from(Error::Read {
@@ -64,39 +100,107 @@ fn coefficients(source: &Path) -> Result<(HydroDatabase, Option<Water>, String),
             source: e,
         })
     })?;
-    let file = parse_case_file(&text, source)?;
+    let mut file = parse_case_file(&text, source)?;
     let hydro = &file.hydrodynamics;
     if hydro.two_wall.is_some() || hydro.polygons.is_some() {
-        // A section: the chamber and PTO are not needed to compute its coefficients.
-        let case = SectionCase::from_file(source)?;
-        let database = case.solve()?;
-        let description = format!(
-            "2D section of {} computed by owc's section solver: coefficients per {} m of width along the crests{}",
-            source.display(),
-            Number(case.model.width_m),
-            if case.model.width_m == 1.0 {
-                " (per metre of width)"
-            } else {
-                ""
-            }
-        );
-        let water = Water {
-            density_kg_m3: case.model.water_density_kg_m3,
-            gravity_m_s2: case.model.gravity_m_s2,
-            depth_m: file.environment.water_depth_m,
-        };
-        return Ok((database, Some(water), description));
+        let mut case = SectionCase::from_file(source)?;
+        if let Some(tolerance) = symmetry_tolerance {
+            case.symmetry_tolerance = tolerance;
+        }
+        let water_depth_m = file.environment.water_depth_m;
+        let inputs = case.input_files.clone();
+        return Ok((Source::Section { case, water_depth_m }, inputs));
     }
-    let case = CheckedCase::from_file(source)?;
-    let description = format!("coefficients of {} ({})", source.display(), case.source.describe());
-    let water = Water::from(&case.environment);
-    let built = case.build()?;
-    Ok((built.hydrodynamics, Some(water), description))
+    if symmetry_tolerance.is_some() {
+        file.hydrodynamics.symmetry_tolerance = symmetry_tolerance;
+    }
+    let case = CheckedCase::from_case_file(file, source, None)?;
+    let inputs = case.input_files.clone();
+    Ok((Source::Case(Box::new(case)), inputs))
 }
 
+/// A table refused for its symmetry says how to relax the check from the command line.
+fn symmetry_hint(error: Error, given: Option<f64>) -> CliError {
+    match error {
+        Error::Invalid { file, field, rule } if given.is_none() && rule.contains("symmetric within") => Error::Invalid {
+            file,
+            field,
+            rule: format!(
+                "{rule} (the default tolerance {} of `owc convert`; --symmetry-tolerance sets another, as a case's `hydrodynamics.symmetry_tolerance` does)",
+                Number(DEFAULT_SYMMETRY_TOLERANCE)
+            ),
+        }
+        .into(),
+        other => other.into(),
+    }
+}
+
+/// The coefficients of a source, the water they belong to and a line describing them.
+fn coefficients(path: &Path, source: Source) -> Result<(HydroDatabase, Option<Water>, String), CliError> {
+    match source {
+        Source::Table(database) => Ok((database, None, format!("owc table {}", path.display()))),
+        Source::Section { case, water_depth_m } => {
+            let database = case.solve()?;
+            let description = format!(
+                "2D section of {} computed by owc's section solver: coefficients per {} m of width along the crests{}",
+                path.display(),
+                Number(case.model.width_m),
+                if case.model.width_m == 1.0 {
+                    " (per metre of width)"
+                } else {
+                    ""
+                }
+            );
+            let water = Water {
+                density_kg_m3: case.model.water_density_kg_m3,
+                gravity_m_s2: case.model.gravity_m_s2,
+                depth_m: water_depth_m,
+            };
+            Ok((database, Some(water), description))
+        }
+        Source::Case(case) => {
+            let description = format!("coefficients of {} ({})", path.display(), case.source.describe());
+            let water = Water::from(&case.environment);
+            let built = case.build()?;
+            Ok((built.hydrodynamics, Some(water), description))
+        }
+    }
+}
+
+/// The files `--output` names: the table, or the WAMIT files of the stem.
+fn output_paths(args: &ConvertArgs) -> Result<Vec<PathBuf>, CliError> {
+    if !crate::files::names_a_file(&args.output) {
+        return Err(CliError::Output {
+            option: "--output",
+            path: args.output.clone(),
+            reason: "it names no file (give the table's file name, or the WAMIT stem)".into(),
+        });
+    }
+    Ok(match args.to {
+        Target::Owc => vec![args.output.clone()],
+        Target::Wamit => WAMIT_EXTENSIONS
+            .iter()
+            .map(|ext| {
+                let mut path = args.output.clone().into_os_string();
+                path.push(".");
+                path.push(ext);
+                PathBuf::from(path)
+            })
+            .collect(),
+    })
+}
+
+/// The WAMIT files written, in the order of [`format_wamit`]'s output.
+const WAMIT_EXTENSIONS: [&str; 4] = ["1", "3", "hst", "out"];
+
 /// Writes a case's or a table's coefficients as an owc table or as WAMIT files.
+///
+/// The source is read and checked and `--output` checked (never a file the source reads, its
+/// folder usable) before any section is solved; the files are written together at the end.
 pub fn run(args: &ConvertArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
-    let (mut database, environment, description) = coefficients(&args.source)?;
+    let (source, inputs) = read_source(&args.source, args.symmetry_tolerance)?;
+    let outputs = OutputFiles::prepare("--output", &args.output, output_paths(args)?, &inputs)?;
+    let (mut database, environment, description) = coefficients(&args.source, source)?;
     let dofs = database.dofs.iter().map(|d| d.name()).collect::<Vec<_>>().join(", ");
     match args.to {
         Target::Owc => {
@@ -107,7 +211,7 @@ pub fn run(args: &ConvertArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
                 meta.water_density_kg_m3.get_or_insert(water.density_kg_m3);
                 meta.gravity_m_s2.get_or_insert(water.gravity_m_s2);
             }
-            crate::files::write_text_atomically(&args.output, &format_table(&database))?;
+            outputs.write(&[format_table(&database)])?;
             writeln!(
                 stdout,
                 "wrote {} ({} frequencies, DOFs {dofs})",
@@ -132,20 +236,8 @@ pub fn run(args: &ConvertArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
                 },
             };
             let output = format_wamit(&database, rho, g, depth, &description);
-            let mut written = Vec::new();
-            for (ext, text) in [
-                ("1", &output.radiation),
-                ("3", &output.excitation),
-                ("hst", &output.hydrostatics),
-                ("out", &output.report),
-            ] {
-                let mut path = args.output.clone().into_os_string();
-                path.push(".");
-                path.push(ext);
-                let path = PathBuf::from(path);
-                crate::files::write_text_atomically(&path, text)?;
-                written.push(path.display().to_string());
-            }
+            let written = outputs.write(&[output.radiation, output.excitation, output.hydrostatics, output.report])?;
+            let written: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
             writeln!(
                 stdout,
                 "wrote {} ({} frequencies, DOFs {dofs} as WAMIT modes {}; ULEN = 1 m, ρ = {} kg/m³, g = {} m/s²)",

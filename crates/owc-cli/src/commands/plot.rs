@@ -1,10 +1,12 @@
 //! `owc plot RUN_DIR [--output DIR]`: the figures of a run folder, as SVG files.
 //!
 //! Stages: read every result CSV the folder holds ([`table`], columns found by header name,
-//! every cell checked), plan the figures those files support ([`plan`]), render each to SVG text
-//! ([`chart`]), and only then write them, each through a temporary file and a rename. A bad run
-//! folder is refused (exit 2, file, line and column named) before anything is written.
-//! docs/PLOTS.md lists every figure and the columns it reads.
+//! every cell checked, each file at most `--maximum-file-bytes`), plan the figures those files
+//! support ([`plan`]; every dense series thinned, [`chart::thin`]), check the output folder
+//! ([`OutputFiles`]), render each figure to SVG text ([`chart`]), and only then write them, each
+//! through a temporary file and a rename. A bad run folder is refused (exit 2, file, line and
+//! column named) before anything is written. docs/PLOTS.md lists every figure and the columns it
+//! reads.
 
 use std::fs;
 use std::io::Write;
@@ -12,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
+use crate::files::OutputFiles;
 use crate::CliError;
 
 pub mod chart;
@@ -26,6 +29,13 @@ use crate::files::{
     ANNUAL_ENERGY_FILE, COMPARISON_FILE, FREQUENCY_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE, TIME_DOMAIN_FILE,
 };
 
+/// The default of `--maximum-file-bytes`: 64 MB, about 250 000 rows of a time series (a 3-hour
+/// sea state at 0.05 s steps), while reading one keeps a few hundred MB in memory.
+pub const DEFAULT_MAXIMUM_FILE_BYTES: u64 = 64_000_000;
+
+/// The most bins of a power-matrix heat map (64 × 64): each bin's value is written in it.
+pub const MAXIMUM_HEAT_MAP_BINS: usize = 4096;
+
 /// Arguments of `owc plot`.
 #[derive(Debug, Args)]
 pub struct PlotArgs {
@@ -34,34 +44,35 @@ pub struct PlotArgs {
     /// Folder for the SVG figures (created if needed) [default: RUN_DIR/figures].
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
+    /// The largest result file read, in bytes (a larger one is refused, exit 2, before anything
+    /// is drawn).
+    #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAXIMUM_FILE_BYTES,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub maximum_file_bytes: u64,
 }
 
 /// Draws every figure the run folder supports, writes them and prints their paths and the
 /// figures skipped (with the input they lack).
 pub fn run(args: &PlotArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     let output = args.output.clone().unwrap_or_else(|| args.run_dir.join("figures"));
-    plot(&args.run_dir, &output, stdout)
+    plot(&args.run_dir, &output, args.maximum_file_bytes, stdout)
 }
 
 /// [`run`] with the folders given: `owc run --plot` calls it on the run's output folder.
-pub fn plot(run_dir: &Path, output: &Path, stdout: &mut dyn Write) -> Result<(), CliError> {
-    let inputs = Inputs::read(run_dir)?;
+pub fn plot(run_dir: &Path, output: &Path, maximum_file_bytes: u64, stdout: &mut dyn Write) -> Result<(), CliError> {
+    let inputs = Inputs::read(run_dir, maximum_file_bytes)?;
     let plan = plan(&inputs)?;
+    let paths = plan.figures.iter().map(|(name, _)| output.join(name)).collect();
+    // An output folder that cannot be created or written is bad input, as for `owc run --output`.
+    let files = OutputFiles::prepare("--output", output, paths, &inputs.files_read())?;
     let mut rendered = Vec::with_capacity(plan.figures.len());
     for (name, figure) in &plan.figures {
-        let svg = match figure {
+        rendered.push(match figure {
             Figure::Lines(lines) => chart::render_lines(name, lines)?,
             Figure::HeatMap(map) => chart::render_heat_map(name, map)?,
-        };
-        rendered.push((output.join(name), svg));
+        });
     }
-    // An output folder that cannot be created is bad input, as for `owc run --output`.
-    fs::create_dir_all(output).map_err(|e| CliError::OutputFolder {
-        path: output.to_path_buf(),
-        reason: format!("cannot create it: {e}"),
-    })?;
-    for (path, svg) in &rendered {
-        crate::files::write_text_atomically(path, svg)?;
+    for path in files.write(&rendered)? {
         writeln!(stdout, "wrote {}", path.display())?;
     }
     for (name, reason) in &plan.skipped {
@@ -123,8 +134,8 @@ struct Response {
 const RESPONSE_KEYS: [&str; 4] = ["omega_rad_s", "period_s", "kh", "wave_height_m"];
 
 impl Response {
-    fn read(path: &Path, domain: Domain) -> Result<Response, CliError> {
-        let table = Table::read(path)?;
+    fn read(path: &Path, domain: Domain, maximum_bytes: u64) -> Result<Response, CliError> {
+        let table = Table::read(path, maximum_bytes)?;
         check_cells(&table, &["model"])?;
         for key in RESPONSE_KEYS {
             table.required_numbers(key)?;
@@ -189,21 +200,26 @@ fn check_cells(table: &Table, text: &[&str]) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Every recognised result file of a run folder, read and checked.
+/// Every recognised result file of a run folder, read and checked (the time series are read and
+/// checked one at a time as their figures are planned, so that one is in memory at a time).
 #[derive(Debug)]
 struct Inputs {
+    run_dir: PathBuf,
+    maximum_file_bytes: u64,
     frequency: Option<Response>,
     time: Option<Response>,
     comparison: Option<Table>,
-    /// (file name, table), sorted by name.
-    series: Vec<(String, Table)>,
+    /// The time-series file names, sorted.
+    series: Vec<String>,
     power_matrix: Option<Table>,
     /// validation.csv: measured points for Figure 13.
     validation: Option<Table>,
+    /// Every file read.
+    read: Vec<PathBuf>,
 }
 
 impl Inputs {
-    fn read(run_dir: &Path) -> Result<Inputs, CliError> {
+    fn read(run_dir: &Path, maximum_file_bytes: u64) -> Result<Inputs, CliError> {
         let folder_error = |reason: String| CliError::RunFolder {
             path: run_dir.to_path_buf(),
             line: None,
@@ -223,41 +239,44 @@ impl Inputs {
         let present = |name: &str| run_dir.join(name).is_file();
         let response = |name: &str, domain| -> Result<Option<Response>, CliError> {
             present(name)
-                .then(|| Response::read(&run_dir.join(name), domain))
+                .then(|| Response::read(&run_dir.join(name), domain, maximum_file_bytes))
                 .transpose()
         };
         let checked = |name: &str, text: &[&str]| -> Result<Option<Table>, CliError> {
-            if !present(name) {
-                return Ok(None);
-            }
-            let table = Table::read(&run_dir.join(name))?;
-            check_cells(&table, text)?;
-            if text.contains(&"model") {
-                table.models()?;
-            }
-            Ok(Some(table))
+            present(name)
+                .then(|| read_checked(&run_dir.join(name), text, maximum_file_bytes))
+                .transpose()
         };
-        let inputs = Inputs {
+        let mut inputs = Inputs {
+            run_dir: run_dir.to_path_buf(),
+            maximum_file_bytes,
             frequency: response(FREQUENCY_DOMAIN_FILE, Domain::Frequency)?,
             time: response(TIME_DOMAIN_FILE, Domain::Time)?,
             comparison: checked(COMPARISON_FILE, &["model"])?,
-            series: series_files
-                .into_iter()
-                .map(|name| {
-                    Ok((
-                        name.clone(),
-                        checked(&name, &[])?.ok_or_else(|| folder_error(format!("{name} vanished")))?,
-                    ))
-                })
-                .collect::<Result<_, CliError>>()?,
+            series: series_files,
             power_matrix: checked(POWER_MATRIX_FILE, &["model", "spectrum"])?,
             validation: present(VALIDATION_FILE)
-                .then(|| read_validation(&run_dir.join(VALIDATION_FILE)))
+                .then(|| read_validation(&run_dir.join(VALIDATION_FILE), maximum_file_bytes))
                 .transpose()?,
+            read: Vec::new(),
         };
         // Read to refuse a malformed file, though no figure draws them yet.
         let sea_states = checked(SEA_STATES_FILE, &["model", "spectrum"])?;
         let annual = checked(ANNUAL_ENERGY_FILE, &["model", "row"])?;
+        inputs.read = [
+            FREQUENCY_DOMAIN_FILE,
+            TIME_DOMAIN_FILE,
+            COMPARISON_FILE,
+            POWER_MATRIX_FILE,
+            VALIDATION_FILE,
+            SEA_STATES_FILE,
+            ANNUAL_ENERGY_FILE,
+        ]
+        .into_iter()
+        .filter(|name| present(name))
+        .chain(inputs.series.iter().map(String::as_str))
+        .map(|name| run_dir.join(name))
+        .collect();
         if inputs.frequency.is_none()
             && inputs.time.is_none()
             && inputs.comparison.is_none()
@@ -278,6 +297,27 @@ impl Inputs {
     fn responses(&self) -> impl Iterator<Item = &Response> {
         self.frequency.iter().chain(self.time.iter())
     }
+
+    /// One time-series file, read and checked.
+    fn series_table(&self, name: &str) -> Result<Table, CliError> {
+        read_checked(&self.run_dir.join(name), &[], self.maximum_file_bytes)
+    }
+
+    /// Every result file read: no figure may be written over one.
+    fn files_read(&self) -> Vec<PathBuf> {
+        self.read.clone()
+    }
+}
+
+/// A result file read, every cell of its columns but the `text` ones a number, and its `model`
+/// column (if one of the `text` ones) naming a model.
+fn read_checked(path: &Path, text: &[&str], maximum_bytes: u64) -> Result<Table, CliError> {
+    let table = Table::read(path, maximum_bytes)?;
+    check_cells(&table, text)?;
+    if text.contains(&"model") {
+        table.models()?;
+    }
+    Ok(table)
 }
 
 /// The degrees of freedom, with the seed's names (x1, x3, x5, xw) and the column prefix.
@@ -313,13 +353,7 @@ fn lines(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Fi
 }
 
 fn series(label: String, points: Vec<(f64, Option<f64>)>, colour: usize, stroke: Stroke) -> Series {
-    Series {
-        label,
-        points,
-        colour,
-        stroke,
-        markers: true,
-    }
+    Series::new(label, points, colour, stroke, true)
 }
 
 /// Adds a figure, or records it as skipped when none of its series has a value.
@@ -518,8 +552,8 @@ fn per_model(
 
 /// validation.csv: its four columns (named when missing), positive periods and ratios ≥ 0 in
 /// every row, no column but the text ones holding text.
-fn read_validation(path: &Path) -> Result<Table, CliError> {
-    let table = Table::read(path)?;
+fn read_validation(path: &Path, maximum_bytes: u64) -> Result<Table, CliError> {
+    let table = Table::read(path, maximum_bytes)?;
     table.text("label")?;
     table.text("source")?;
     let refuse = |line: usize, column: &str, reason: String| CliError::RunFolder {
@@ -573,13 +607,13 @@ fn measured_series(table: &Table, first_colour: usize) -> Result<Vec<Series>, Cl
                     cited.push(sources[i]);
                 }
             }
-            Series {
-                label: format!("{name} ({})", cited.join("; ")),
-                points: rows.iter().map(|&i| (periods[i], Some(ratios[i]))).collect(),
-                colour: first_colour + k,
-                stroke: Stroke::Points,
-                markers: true,
-            }
+            Series::new(
+                format!("{name} ({})", cited.join("; ")),
+                rows.iter().map(|&i| (periods[i], Some(ratios[i]))).collect(),
+                first_colour + k,
+                Stroke::Points,
+                true,
+            )
         })
         .collect())
 }
@@ -627,11 +661,28 @@ fn response_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
         let curves = per_model(inputs, column, |r, m| {
             let amplitude = r.points(m, "period_s", column)?;
             let height = r.points(m, "period_s", "wave_height_m")?;
-            Ok(amplitude
+            let rao: Vec<(f64, Option<f64>)> = amplitude
                 .into_iter()
                 .zip(height)
                 .map(|((t, a), (_, h))| (t, a.zip(h).filter(|(_, h)| *h > 0.0).map(|(a, h)| a / (0.5 * h))))
-                .collect())
+                .collect();
+            if let Some(&(t, Some(value))) = rao
+                .iter()
+                .find(|(_, v)| v.is_some_and(|v| v.abs() > table::LARGEST_PLOTTED_MAGNITUDE))
+            {
+                return Err(CliError::RunFolder {
+                    path: r.table.path().to_path_buf(),
+                    line: None,
+                    column: Some(column.to_string()),
+                    reason: format!(
+                        "the amplitude over wave_height_m/2 is {} at period_s = {}, beyond ±{}, the largest magnitude a figure draws",
+                        owc_core::Number(value),
+                        owc_core::Number(t),
+                        owc_core::Number(table::LARGEST_PLOTTED_MAGNITUDE)
+                    ),
+                });
+            }
+            Ok(rao)
         })?;
         let what = name.replace('_', " ");
         add(
@@ -734,17 +785,12 @@ fn time_series_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError>
             "no time_series_*.csv (time_domain.time_series_periods_s in the case)".into(),
         ));
     }
-    for (file, table) in &inputs.series {
+    for file in &inputs.series {
+        let table = inputs.series_table(file)?;
         let time = table.required_numbers("time_s")?;
         let curve = |column: &str, label: &str, colour: usize| -> Result<Series, CliError> {
             let points: Vec<(f64, Option<f64>)> = time.iter().copied().zip(table.numbers(column)?).collect();
-            Ok(Series {
-                label: label.to_string(),
-                points,
-                colour,
-                stroke: Stroke::Solid,
-                markers: false,
-            })
+            Ok(Series::new(label.to_string(), points, colour, Stroke::Solid, false))
         };
         // A DOF the model holds fixed is written as 0 at every step: leave it out.
         let moving = |s: &Series| s.points.iter().any(|(_, y)| y.is_some_and(|y| y != 0.0));
@@ -853,6 +899,20 @@ fn power_matrix_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError
         for axis in [&mut x, &mut y] {
             axis.sort_by(f64::total_cmp);
             axis.dedup();
+        }
+        // Refused before the grid is allocated: a heat map writes each bin's value in it.
+        if x.len().saturating_mul(y.len()) > MAXIMUM_HEAT_MAP_BINS {
+            return Err(CliError::RunFolder {
+                path: table.path().to_path_buf(),
+                line: None,
+                column: None,
+                reason: format!(
+                    "{} rows span {} Hm0 × {} Te bins, more than the {MAXIMUM_HEAT_MAP_BINS} a heat map draws",
+                    model.name(),
+                    y.len(),
+                    x.len()
+                ),
+            });
         }
         let mut values = vec![vec![None; x.len()]; y.len()];
         for &i in &rows {

@@ -5,12 +5,12 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use owc_core::{Column, Model, ResponseRow};
 
-use crate::files::write_csv;
 pub use crate::files::{
     irregular_time_series_file, time_series_file, write_csv_atomically, write_text_atomically, ANNUAL_ENERGY_FILE,
     COMPARISON_FILE, FREQUENCY_DOMAIN_FILE, IRREGULAR_TIME_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE,
     TIME_DOMAIN_FILE,
 };
+use crate::files::{refuse_overwriting_inputs, write_csv};
 use crate::CliError;
 
 /// Arguments of `owc run`.
@@ -18,7 +18,8 @@ use crate::CliError;
 pub struct RunArgs {
     /// The case file (TOML).
     pub case: PathBuf,
-    /// Folder for the results (created if needed) [default: output/<case file stem>].
+    /// Folder for the results (created if needed) [default: output/<case file stem>]; none of the
+    /// files the run writes there may be a file the case reads.
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
     /// No progress bar on stderr (it shows only on a terminal anyway).
@@ -31,17 +32,25 @@ pub struct RunArgs {
 
 /// Solves the case, then writes every result file.
 ///
-/// The output folder is created and proven writable (by creating the staging folder
-/// `DIR/.owc-run-<pid>/` in it) before anything is solved. Every file is written into the
+/// The output folder is checked — no file the run writes may be a file the case reads — created
+/// and proven writable (by creating the staging folder `DIR/.owc-run-<pid>/` in it) before
+/// anything is solved, a section included. Every file is written into the
 /// staging folder and moved into place only after all of them are written; on any failure the
 /// output folder is left as it was before the run (see [`Staging`]).
 pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
-    let case = owc_core::Case::from_file(&args.case)?;
+    let checked = owc_core::CheckedCase::from_file(&args.case)?;
     let directory = args
         .output
         .clone()
         .unwrap_or_else(|| crate::default_output_directory(&args.case));
-    let mut staging = Staging::prepare(&directory, &planned_files(&case))?;
+    let planned = planned_files(&checked);
+    let outputs: Vec<PathBuf> = planned.iter().map(|name| directory.join(name)).collect();
+    refuse_overwriting_inputs("--output", &directory, &outputs, &checked.input_files)?;
+    if args.plot {
+        refuse_a_file_in_the_way(&directory.join("figures"))?;
+    }
+    let mut staging = Staging::prepare(&directory, &planned)?;
+    let case = checked.build()?;
 
     let frequency_rows = if case.solve_frequency_domain {
         Some(owc_core::sweep::frequency_domain(&case)?)
@@ -192,13 +201,25 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         }
     }
     if args.plot {
-        super::plot::plot(&directory, &directory.join("figures"), stdout)?;
+        let figures = directory.join("figures");
+        super::plot::plot(&directory, &figures, super::plot::DEFAULT_MAXIMUM_FILE_BYTES, stdout)?;
     }
     Ok(())
 }
 
+/// `--plot` draws into DIR/figures: a file there is refused before solving, not after.
+fn refuse_a_file_in_the_way(figures: &Path) -> Result<(), CliError> {
+    match fs::metadata(figures) {
+        Ok(metadata) if !metadata.is_dir() => Err(CliError::OutputFolder {
+            path: figures.to_path_buf(),
+            reason: "a file is in the way of the figures folder of --plot: it is not a folder".into(),
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// The names of the files a run of `case` writes, known before solving.
-pub fn planned_files(case: &owc_core::Case) -> Vec<String> {
+pub fn planned_files(case: &owc_core::CaseSettings) -> Vec<String> {
     let mut names = Vec::new();
     if case.solve_frequency_domain {
         names.push(FREQUENCY_DOMAIN_FILE.to_string());

@@ -3,10 +3,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use owc_core::case::CoefficientSource;
 use owc_core::scaling::{self, AirVolumeRule, ScaledFile};
 use owc_core::{CheckedCase, Error, Number};
 
+use crate::files::{names_a_file, refuse_overwriting_inputs};
 use crate::CliError;
 
 /// Arguments of `owc scale`.
@@ -19,7 +19,8 @@ pub struct ScaleArgs {
     #[arg(long, value_name = "λ", allow_hyphen_values = true, value_parser = parse_factor)]
     pub factor: f64,
     /// The scaled case to write; its table is written beside it as <NEW stem>_hydro.csv (a
-    /// scatter or spectrum CSV as <NEW stem>_scatter.csv, <NEW stem>_spectrum.csv).
+    /// scatter or spectrum CSV as <NEW stem>_scatter.csv, <NEW stem>_spectrum.csv); none of them
+    /// may be a file the case reads.
     #[arg(short, long, value_name = "NEW")]
     pub output: PathBuf,
     /// How the chamber's mean air volume V0 scales: `square` (λ², compressibility-similar:
@@ -61,10 +62,11 @@ pub fn run(args: &ScaleArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     let checked = CheckedCase::from_file(&args.case)?;
     let lambda = args.factor;
     let rule = AirVolumeRule::from(args.air_volume);
-    let directory = output_folder(&args.output)?;
-    refuse_overwriting_the_input(&args.case, &args.output, &checked)?;
-
+    refuse_unusable(&args.output)?;
     let planned = scaling::scale_case_files(&checked, &args.case, &args.output, lambda, rule)?;
+    let outputs: Vec<PathBuf> = planned.iter().map(|file| file.path.clone()).collect();
+    refuse_overwriting_inputs("--output", &args.output, &outputs, &checked.input_files)?;
+    let directory = output_folder(&args.output)?;
     let (written, scaled) = commit(&planned, &directory, &args.output)?;
     for path in &written {
         writeln!(stdout, "{}: wrote {}", checked.name, path.display())?;
@@ -86,51 +88,44 @@ pub fn run(args: &ScaleArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The folder of `--output`, created if needed.
-fn output_folder(output: &Path) -> Result<PathBuf, CliError> {
-    let unusable = |reason: String| CliError::OutputFolder {
+fn unusable(output: &Path, reason: String) -> CliError {
+    CliError::Output {
+        option: "--output",
         path: output.to_path_buf(),
         reason,
-    };
-    let names_a_file = matches!(output.file_stem(), Some(stem) if !stem.is_empty());
+    }
+}
+
+/// `--output` must name a file that is not a folder.
+fn refuse_unusable(output: &Path) -> Result<(), CliError> {
+    let names_a_file = matches!(output.file_stem(), Some(stem) if !stem.is_empty()) && names_a_file(output);
     if !names_a_file {
-        return Err(unusable("it names no file".into()));
+        return Err(unusable(output, "it names no file".into()));
     }
     if output.is_dir() {
-        return Err(unusable("it is a folder; give the new case's file name".into()));
+        return Err(unusable(output, "it is a folder; give the new case's file name".into()));
     }
+    Ok(())
+}
+
+/// The folder of `--output`, created if needed.
+fn output_folder(output: &Path) -> Result<PathBuf, CliError> {
     let directory = match output.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    fs::create_dir_all(&directory).map_err(|e| unusable(format!("cannot create its folder: {e}")))?;
+    fs::create_dir_all(&directory).map_err(|e| unusable(output, format!("cannot create its folder: {e}")))?;
     Ok(directory)
-}
-
-/// The scaled files must not replace the case or the table they are made from.
-fn refuse_overwriting_the_input(case: &Path, output: &Path, checked: &CheckedCase) -> Result<(), CliError> {
-    let same = |a: &Path, b: &Path| match (fs::canonicalize(a), fs::canonicalize(b)) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    };
-    let table = scaling::sibling(output, "hydro");
-    let clash =
-        same(case, output) || matches!(&checked.source, CoefficientSource::Table { path, .. } if same(path, &table));
-    if clash {
-        return Err(CliError::OutputFolder {
-            path: output.to_path_buf(),
-            reason: "the scaled copy would overwrite the case or the table it is made from".into(),
-        });
-    }
-    Ok(())
 }
 
 /// Stages every file, checks the staged case, then moves the files into place (the case last).
 fn commit(planned: &[ScaledFile], directory: &Path, output: &Path) -> Result<(Vec<PathBuf>, CheckedCase), CliError> {
     let staging = directory.join(format!(".owc-scale-{}", std::process::id()));
-    fs::create_dir_all(&staging).map_err(|e| CliError::OutputFolder {
-        path: output.to_path_buf(),
-        reason: format!("cannot create the staging folder {}: {e}", staging.display()),
+    fs::create_dir_all(&staging).map_err(|e| {
+        unusable(
+            output,
+            format!("cannot create the staging folder {}: {e}", staging.display()),
+        )
     })?;
     let outcome = stage_and_move(planned, &staging, output);
     let _ = fs::remove_dir_all(&staging);

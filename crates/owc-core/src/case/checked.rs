@@ -7,6 +7,7 @@ use std::path::Path;
 
 use super::checks::Checker;
 use super::file::{parse_case_file, read_case_text, CaseFile};
+use super::inputs::case_input_files;
 use super::limits::{self, Limits, WorkEstimate};
 use super::settings::{case_name, CaseSettings};
 use super::source::CoefficientSource;
@@ -91,6 +92,7 @@ impl CheckedCase {
         let validation = validation(&file, path)?;
         let settings = CaseSettings {
             path: path.to_path_buf(),
+            input_files: case_input_files(&file, path),
             name: case_name(&file, path),
             environment,
             wave_height_m: waves.height_m,

@@ -16,12 +16,16 @@
 //!    With radiation memory, [`radiation`] builds the radiation model of each model from that
 //!    database and checks the runs' time steps against it (`owc check` runs it too).
 //!
+//! [`inputs`] lists the files a case reads (kept in [`CaseSettings::input_files`]) and tells
+//! whether two paths name the same file, so that no command writes over its inputs.
+//!
 //! [`section_case`] is `owc hydro`'s shorter path through the same stages: a section's
 //! environment, frequencies and geometry checked, its work estimated, and the solver run.
 
 pub mod checked;
 pub mod checks;
 pub mod file;
+pub mod inputs;
 pub mod limits;
 pub mod radiation;
 pub mod section_case;

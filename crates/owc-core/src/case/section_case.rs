@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::checks::Checker;
 use super::file::{parse_case_file, read_case_text};
+use super::inputs::case_input_files;
 use super::limits::{check_work, section_work, WorkEstimate};
 use super::settings::case_name;
 use super::source::exactly_one_source;
@@ -20,6 +21,8 @@ use crate::section::SectionModel;
 pub struct SectionCase {
     /// File the case came from.
     pub path: PathBuf,
+    /// Every file the case names, the case file first ([`case_input_files`]).
+    pub input_files: Vec<PathBuf>,
     /// Case name.
     pub name: String,
     /// The section and its mesh.
@@ -55,6 +58,7 @@ impl SectionCase {
         let work = section_work(&model, omega_rad_s.len());
         let case = SectionCase {
             path: path.to_path_buf(),
+            input_files: case_input_files(&file, path),
             name: case_name(&file, path),
             model,
             omega_rad_s,

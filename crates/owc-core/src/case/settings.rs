@@ -23,6 +23,9 @@ use crate::validation::Validation;
 pub struct CaseSettings {
     /// File the case came from.
     pub path: PathBuf,
+    /// Every file the case reads, the case file first ([`super::inputs::case_input_files`]):
+    /// what a command must not write over.
+    pub input_files: Vec<PathBuf>,
     /// Case name (file stem if not given).
     pub name: String,
     /// Water and air.

@@ -34,11 +34,25 @@ pub struct Series {
     pub colour: usize,
     /// Line style.
     pub stroke: Stroke,
-    /// Whether to mark every point (false for dense time series).
+    /// Whether to mark every point (false for dense time series, and for any series thinned).
     pub markers: bool,
 }
 
 impl Series {
+    /// A series of `points`, thinned when dense ([`thin`]): a thinned series is drawn without
+    /// markers, which would merge into a band.
+    pub fn new(label: String, points: Vec<(f64, Option<f64>)>, colour: usize, stroke: Stroke, markers: bool) -> Series {
+        let count = points.len();
+        let points = thin(points);
+        Series {
+            label,
+            markers: markers && points.len() == count,
+            points,
+            colour,
+            stroke,
+        }
+    }
+
     /// Whether the series has at least one point to draw.
     pub fn has_values(&self) -> bool {
         self.points.iter().any(|(_, y)| y.is_some())
@@ -165,33 +179,49 @@ impl TickFormat {
     }
 }
 
-/// The range of `values` with a 5 % margin; a single value gets a range around it.
+/// The range of `values` with a 5 % margin; a single value gets a range around it. Computed on
+/// halves so that it cannot overflow; `None` when there is no value, or when the range is not
+/// finite (values beyond ±[`LARGEST_PLOTTED_MAGNITUDE`](super::table::LARGEST_PLOTTED_MAGNITUDE)
+/// are refused when read, so this does not happen).
 fn padded_range(values: impl Iterator<Item = f64>) -> Option<std::ops::Range<f64>> {
     let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
     if !low.is_finite() || !high.is_finite() {
         return None;
     }
-    let span = high - low;
-    let margin = if span > 0.0 {
-        0.05 * span
+    let half_span = 0.5 * high - 0.5 * low;
+    let margin = if half_span > 0.0 {
+        0.1 * half_span
     } else if low != 0.0 {
         0.1 * low.abs()
     } else {
         1.0
     };
-    Some(low - margin..high + margin)
+    let range = low - margin..high + margin;
+    (range.start.is_finite() && range.end.is_finite() && (range.end - range.start).is_finite()).then_some(range)
+}
+
+/// The padded range of a panel's axis, or why it cannot be drawn (a finite range is what keeps
+/// the tick search of plotters from looping).
+fn axis_range(values: impl Iterator<Item = f64>, axis: &str) -> Result<std::ops::Range<f64>, String> {
+    let mut values = values.peekable();
+    if values.peek().is_none() {
+        return Ok(0.0..1.0);
+    }
+    padded_range(values).ok_or_else(|| format!("the {axis} axis has no finite range"))
 }
 
 fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Result<(), String> {
-    let x_range = padded_range(
+    let x_range = axis_range(
         panel
             .series
             .iter()
             .flat_map(|s| s.points.iter().filter(|p| p.1.is_some()).map(|p| p.0)),
-    )
-    .unwrap_or(0.0..1.0);
-    let y_range =
-        padded_range(panel.series.iter().flat_map(|s| s.points.iter().filter_map(|p| p.1))).unwrap_or(0.0..1.0);
+        "x",
+    )?;
+    let y_range = axis_range(
+        panel.series.iter().flat_map(|s| s.points.iter().filter_map(|p| p.1)),
+        "y",
+    )?;
     let mut chart = ChartBuilder::on(area)
         .margin(12)
         .x_label_area_size(44)
@@ -217,7 +247,6 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
         let style = ShapeStyle::from(colour).stroke_width(2);
         let mut labelled = false;
         for segment in segments(&series.points) {
-            let segment = if series.markers { segment } else { thin(segment) };
             let annotation = match series.stroke {
                 Stroke::Solid => {
                     let size = if series.markers { 3 } else { 0 };
@@ -315,24 +344,37 @@ fn segments(points: &[(f64, Option<f64>)]) -> Vec<Vec<(f64, f64)>> {
     runs
 }
 
-/// Points of a dense curve (a time series) per column of pixels beyond which a line gains
+/// Bins of x a dense curve is thinned over: one per column of pixels, beyond which a line gains
 /// nothing visible.
 const POINTS_PER_WIDTH: usize = SIZE.0 as usize;
 
-/// Thins a dense curve to at most about 4 points per bin of `POINTS_PER_WIDTH` equal bins of x
-/// (first, smallest, largest, last, in order), so that the drawn envelope is the same but the
-/// SVG does not hold every time step.
-fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+/// The most points a series keeps: at most 5 per bin of [`POINTS_PER_WIDTH`] (see [`thin`]).
+pub const MAXIMUM_POINTS_PER_SERIES: usize = 5 * POINTS_PER_WIDTH;
+
+/// Thins a dense series (more than 4 points per bin on average): over `POINTS_PER_WIDTH` equal
+/// bins of x, each run of consecutive points in one bin keeps its first point, its smallest and
+/// largest ordinate, its last point and its first gap, in order, so that the drawn envelope and
+/// the breaks of the line are the same but the SVG does not hold every row. Frequency-domain
+/// curves are thinned as time series are; x may decrease (a period axis). Should that leave more
+/// than [`MAXIMUM_POINTS_PER_SERIES`] (x going back and forth), the points are decimated evenly
+/// to that bound, first and last kept.
+pub fn thin(points: Vec<(f64, Option<f64>)>) -> Vec<(f64, Option<f64>)> {
     if points.len() <= 4 * POINTS_PER_WIDTH {
         return points;
     }
-    let (x0, x1) = (points[0].0, points[points.len() - 1].0);
-    let span = x1 - x0;
-    if span <= 0.0 {
-        return points;
-    }
-    let bin = |x: f64| (((x - x0) / span * POINTS_PER_WIDTH as f64) as usize).min(POINTS_PER_WIDTH - 1);
-    let mut thinned = Vec::with_capacity(4 * POINTS_PER_WIDTH);
+    let (x0, x1) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p.0), h.max(p.0)));
+    let half_span = 0.5 * x1 - 0.5 * x0;
+    let bin = |x: f64| {
+        if half_span > 0.0 {
+            ((0.5 * x - 0.5 * x0) / half_span * POINTS_PER_WIDTH as f64) as usize
+        } else {
+            0
+        }
+        .min(POINTS_PER_WIDTH - 1)
+    };
+    let mut thinned = Vec::with_capacity(MAXIMUM_POINTS_PER_SERIES);
     let mut start = 0;
     while start < points.len() {
         let current = bin(points[start].0);
@@ -341,20 +383,39 @@ fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
             end += 1;
         }
         let run = &points[start..end];
-        let (mut low, mut high) = (0, 0);
+        // (index, ordinate) of the smallest and largest ordinate, and the index of the first gap.
+        let mut low: Option<(usize, f64)> = None;
+        let mut high: Option<(usize, f64)> = None;
+        let mut gap = None;
         for (i, p) in run.iter().enumerate() {
-            if p.1 < run[low].1 {
-                low = i;
-            }
-            if p.1 > run[high].1 {
-                high = i;
+            match p.1 {
+                Some(y) => {
+                    if low.is_none_or(|(_, l)| y < l) {
+                        low = Some((i, y));
+                    }
+                    if high.is_none_or(|(_, h)| y > h) {
+                        high = Some((i, y));
+                    }
+                }
+                None => {
+                    gap.get_or_insert(i);
+                }
             }
         }
-        let mut keep = vec![0, low, high, run.len() - 1];
+        let mut keep: Vec<usize> = [Some(0), low.map(|l| l.0), high.map(|h| h.0), gap, Some(run.len() - 1)]
+            .into_iter()
+            .flatten()
+            .collect();
         keep.sort_unstable();
         keep.dedup();
         thinned.extend(keep.into_iter().map(|i| run[i]));
         start = end;
+    }
+    if thinned.len() > MAXIMUM_POINTS_PER_SERIES {
+        let last = points[points.len() - 1];
+        let stride = points.len().div_ceil(MAXIMUM_POINTS_PER_SERIES - 1);
+        thinned = points.into_iter().step_by(stride).collect();
+        thinned.push(last);
     }
     thinned
 }
@@ -499,16 +560,47 @@ mod tests {
     #[test]
     fn thinning_keeps_the_ends_and_the_extremes_of_every_bin() {
         let n = 100_000;
-        let points: Vec<(f64, f64)> = (0..n).map(|i| (i as f64, (i as f64 * 0.37).sin())).collect();
+        let points: Vec<(f64, Option<f64>)> = (0..n).map(|i| (i as f64, Some((i as f64 * 0.37).sin()))).collect();
         let thinned = thin(points.clone());
         assert!(thinned.len() <= 4 * POINTS_PER_WIDTH, "{}", thinned.len());
         assert_eq!(thinned.first(), points.first());
         assert_eq!(thinned.last(), points.last());
-        let max = |p: &[(f64, f64)]| p.iter().map(|q| q.1).fold(f64::NEG_INFINITY, f64::max);
+        let max = |p: &[(f64, Option<f64>)]| p.iter().filter_map(|q| q.1).fold(f64::NEG_INFINITY, f64::max);
         assert_eq!(max(&thinned), max(&points));
         assert!(thinned.windows(2).all(|w| w[0].0 < w[1].0), "in order of x");
-        let short: Vec<(f64, f64)> = points[..100].to_vec();
+        let short: Vec<(f64, Option<f64>)> = points[..100].to_vec();
         assert_eq!(thin(short.clone()), short);
+    }
+
+    #[test]
+    fn thinning_keeps_gaps_decreasing_abscissae_and_a_bound() {
+        // A period axis (x decreasing) with a gap in every other row.
+        let n = 50_000;
+        let points: Vec<(f64, Option<f64>)> = (0..n)
+            .map(|i| (1.0 / (1.0 + i as f64), (i % 2 == 0).then_some(i as f64)))
+            .collect();
+        let thinned = thin(points.clone());
+        assert!(thinned.len() <= MAXIMUM_POINTS_PER_SERIES, "{}", thinned.len());
+        assert!(thinned.len() < n / 10, "{}", thinned.len());
+        assert!(thinned.iter().any(|p| p.1.is_none()), "gaps survive");
+        assert_eq!(thinned.first(), points.first());
+        assert_eq!(thinned.last(), points.last());
+        // x going back and forth: decimated to the bound.
+        let zigzag: Vec<(f64, Option<f64>)> = (0..n).map(|i| ((i % 2) as f64, Some(i as f64))).collect();
+        let thinned = thin(zigzag.clone());
+        assert!(thinned.len() <= MAXIMUM_POINTS_PER_SERIES, "{}", thinned.len());
+        assert_eq!(thinned.last(), zigzag.last());
+    }
+
+    #[test]
+    fn axis_ranges_are_finite_for_the_largest_plotted_values() {
+        let big = crate::commands::plot::table::LARGEST_PLOTTED_MAGNITUDE;
+        for values in [vec![big], vec![-big, big], vec![-big], vec![0.0, big]] {
+            let range = padded_range(values.iter().copied()).expect("finite");
+            assert!((range.end - range.start).is_finite(), "{values:?}: {range:?}");
+            assert!(range.start <= values[0] && range.end >= values[values.len() - 1]);
+        }
+        assert!(padded_range([-f64::MAX, f64::MAX].into_iter()).is_none());
     }
 
     #[test]

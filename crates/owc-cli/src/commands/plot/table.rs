@@ -1,9 +1,18 @@
 //! A result CSV file read by column name, every cell checked before anything is drawn.
 
 use std::collections::HashMap;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
+use owc_core::case::limits::Bytes;
+use owc_core::Number;
+
 use crate::CliError;
+
+/// The largest magnitude of a value `owc plot` draws: far beyond any physical result, and small
+/// enough that every axis range, margin and quotient a figure computes stays finite (the
+/// largest f64 is 1.8e308).
+pub const LARGEST_PLOTTED_MAGNITUDE: f64 = 1e300;
 
 /// One CSV file of a run folder: its header and its rows, as text.
 #[derive(Debug)]
@@ -24,14 +33,38 @@ fn refuse(path: &Path, line: Option<u64>, column: Option<&str>, reason: impl Int
 }
 
 impl Table {
-    /// Reads a whole file. Refuses an unreadable file, an empty or duplicated header name, a
-    /// file with no header, and a row whose number of cells differs from the header's.
-    pub fn read(path: &Path) -> Result<Table, CliError> {
+    /// Reads a whole file. Refuses a file larger than `maximum_bytes`, an unreadable file, an
+    /// empty or duplicated header name, a file with no header, and a row whose number of cells
+    /// differs from the header's.
+    pub fn read(path: &Path, maximum_bytes: u64) -> Result<Table, CliError> {
+        let too_large = |size: String| {
+            refuse(
+                path,
+                None,
+                None,
+                format!(
+                    "the file is {size}, more than the {} a result file may have (--maximum-file-bytes raises the limit)",
+                    Bytes(maximum_bytes as f64)
+                ),
+            )
+        };
+        let file = std::fs::File::open(path).map_err(|e| refuse(path, None, None, format!("cannot read: {e}")))?;
+        let size = file.metadata().map(|m| m.len()).unwrap_or(0);
+        if size > maximum_bytes {
+            return Err(too_large(Bytes(size as f64).to_string()));
+        }
+        // The limit holds while reading too, should the file grow or not report its size.
+        let mut text = Vec::new();
+        file.take(maximum_bytes.saturating_add(1))
+            .read_to_end(&mut text)
+            .map_err(|e| refuse(path, None, None, format!("cannot read: {e}")))?;
+        if text.len() as u64 > maximum_bytes {
+            return Err(too_large(format!("more than {}", Bytes(maximum_bytes as f64))));
+        }
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)
             .flexible(true)
-            .from_path(path)
-            .map_err(|e| refuse(path, None, None, format!("cannot read: {e}")))?;
+            .from_reader(text.as_slice());
         let mut records = reader.records();
         let header = match records.next() {
             None => return Err(refuse(path, Some(1), None, "the file is empty: no header row")),
@@ -111,8 +144,8 @@ impl Table {
     }
 
     /// The numeric cells of column `name`: `None` for an empty cell (a DOF the model holds
-    /// fixed, a quotient with no value); a cell that is not a finite number is refused with its
-    /// line.
+    /// fixed, a quotient with no value); a cell that is not a finite number of magnitude at most
+    /// [`LARGEST_PLOTTED_MAGNITUDE`] is refused with its line.
     pub fn numbers(&self, name: &str) -> Result<Vec<Option<f64>>, CliError> {
         let index = self.index(name)?;
         self.rows
@@ -123,8 +156,14 @@ impl Table {
                 if cell.is_empty() {
                     return Ok(None);
                 }
+                let at = |reason: String| refuse(&self.path, Some(row as u64 + 2), Some(name), reason);
                 match cell.parse::<f64>() {
-                    Ok(value) if value.is_finite() => Ok(Some(value)),
+                    Ok(value) if value.abs() <= LARGEST_PLOTTED_MAGNITUDE => Ok(Some(value)),
+                    Ok(value) if value.is_finite() => Err(at(format!(
+                        "{} is beyond ±{}, the largest magnitude a figure draws",
+                        Number(value),
+                        Number(LARGEST_PLOTTED_MAGNITUDE)
+                    ))),
                     _ => Err(refuse(
                         &self.path,
                         Some(row as u64 + 2),
@@ -205,7 +244,7 @@ mod tests {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("t.csv");
         std::fs::write(&path, text).expect("write");
-        let table = Table::read(&path);
+        let table = Table::read(&path, 1 << 20);
         (dir, table)
     }
 
