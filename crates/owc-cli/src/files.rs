@@ -43,23 +43,27 @@ pub fn time_series_file(model: Model, omega_rad_s: f64) -> String {
 
 /// Writes a CSV file: the header row of `columns`, then one row per element of `rows`.
 pub(crate) fn write_csv<R>(path: &Path, columns: &[Column<R>], rows: &[R]) -> std::io::Result<()> {
-    let mut writer = csv::Writer::from_path(path)?;
-    writer.write_record(columns.iter().map(|c| c.name))?;
-    for row in rows {
-        writer.write_record(columns.iter().map(|c| (c.value)(row).render()))?;
-    }
-    writer.flush()
+    write_rows(csv::Writer::from_path(path)?, columns, rows)?;
+    Ok(())
 }
 
 /// The CSV text of `columns` over `rows`, as [`write_csv`] writes it.
 pub(crate) fn csv_text<R>(columns: &[Column<R>], rows: &[R]) -> std::io::Result<String> {
-    let mut writer = csv::Writer::from_writer(Vec::new());
+    let bytes = write_rows(csv::Writer::from_writer(Vec::new()), columns, rows)?;
+    String::from_utf8(bytes).map_err(std::io::Error::other)
+}
+
+/// The header row and the rows, through `writer`; returns what it wrote into.
+fn write_rows<W: std::io::Write, R>(
+    mut writer: csv::Writer<W>,
+    columns: &[Column<R>],
+    rows: &[R],
+) -> std::io::Result<W> {
     writer.write_record(columns.iter().map(|c| c.name))?;
     for row in rows {
         writer.write_record(columns.iter().map(|c| (c.value)(row).render()))?;
     }
-    let bytes = writer.into_inner().map_err(|e| e.into_error())?;
-    String::from_utf8(bytes).map_err(std::io::Error::other)
+    writer.into_inner().map_err(|e| e.into_error())
 }
 
 /// Refuses, naming `option` and the path given, any of `outputs` that is (or resolves to, through
@@ -264,34 +268,4 @@ fn partial(path: &Path) -> PathBuf {
     let mut name = path.file_name().unwrap_or_default().to_os_string();
     name.push(".partial");
     path.with_file_name(name)
-}
-
-/// Writes a CSV file atomically (see [`write_atomically`]).
-pub fn write_csv_atomically<R>(path: &Path, columns: &[Column<R>], rows: &[R]) -> Result<(), CliError> {
-    write_atomically(path, |temporary| write_csv(temporary, columns, rows))
-}
-
-/// Writes a text file atomically (see [`write_atomically`]).
-pub fn write_text_atomically(path: &Path, text: &str) -> Result<(), CliError> {
-    write_atomically(path, |temporary| fs::write(temporary, text))
-}
-
-/// Writes through a temporary sibling and a rename, so that a failure leaves no half-written
-/// result behind.
-fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> std::io::Result<()>) -> Result<(), CliError> {
-    let write_error = |source| CliError::Write {
-        path: path.to_path_buf(),
-        source,
-    };
-    if let Some(parent) = path.parent() {
-        fs::create_dir_all(parent).map_err(write_error)?;
-    }
-    let temporary = partial(path);
-    match write(&temporary).and_then(|()| fs::rename(&temporary, path)) {
-        Ok(()) => Ok(()),
-        Err(source) => {
-            let _ = fs::remove_file(&temporary);
-            Err(write_error(source))
-        }
-    }
 }

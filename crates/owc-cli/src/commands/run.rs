@@ -6,9 +6,8 @@ use clap::Args;
 use owc_core::{Column, Model, ResponseRow};
 
 pub use crate::files::{
-    irregular_time_series_file, time_series_file, write_csv_atomically, write_text_atomically, ANNUAL_ENERGY_FILE,
-    COMPARISON_FILE, FREQUENCY_DOMAIN_FILE, IRREGULAR_TIME_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE,
-    TIME_DOMAIN_FILE,
+    irregular_time_series_file, time_series_file, ANNUAL_ENERGY_FILE, COMPARISON_FILE, FREQUENCY_DOMAIN_FILE,
+    IRREGULAR_TIME_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE, TIME_DOMAIN_FILE,
 };
 use crate::files::{refuse_overwriting_inputs, write_csv};
 use crate::CliError;
