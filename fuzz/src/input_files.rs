@@ -41,10 +41,10 @@ impl InputFile {
     fn sections(self) -> &'static str {
         match self {
             InputFile::Spectrum => "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"fuzz_spectrum.csv\"\n",
-            // The shipped scatter diagram's matrix (cases/bbdb_prototype.toml).
+            // A 2 × 3 matrix: small, so that the fuzzer spends its time on the file, not the solve.
             InputFile::Scatter => concat!(
-                "[power_matrix]\nhm0_m = [0.5, 1.5, 2.5, 3.5, 4.5, 5.5]\n",
-                "te_s = [6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0]\nspectrum = \"jonswap\"\n",
+                "[power_matrix]\nhm0_m = [1.5, 2.5]\n",
+                "te_s = [7.0, 8.0, 9.0]\nspectrum = \"jonswap\"\n",
                 "[scatter]\nfile = \"fuzz_scatter.csv\"\n"
             ),
             InputFile::Validation => "[validation]\nfile = \"fuzz_validation.csv\"\nsource = \"owc-fuzz seed\"\n",
