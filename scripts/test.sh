@@ -10,8 +10,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PROFILE=ci
 
+# Each stage line gives the wall clock and the CPU time (user, system) the suite has used so far.
 stage() {
-    echo "== $1 ($(date -u +%H:%M:%S))"
+    echo "== $1 ($(date -u +%H:%M:%S); CPU so far: $(times | tail -n 1))"
 }
 
 stage "cargo fmt --check"
