@@ -244,7 +244,7 @@ fn benchmarks(c: &mut Criterion) {
     // 400 spectra are built once in the setup; this is what one costs.
     group.bench_function("one_jonswap_from_energy_period", |b| {
         b.iter(|| {
-            Spectrum::from_energy_period(Shape::Jonswap { peak_enhancement: 3.3 }, black_box(0.08), 1.5).peak_period_s
+            Spectrum::from_energy_period(Shape::Jonswap { peak_enhancement: 3.3 }, black_box(0.08), 1.5).peak_period_s()
         })
     });
     group.finish();

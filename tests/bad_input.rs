@@ -175,6 +175,77 @@ fn catalogue() -> Vec<Bad> {
             &[("limits.maximum_panels_per_mesh", Some("10"))],
             "limits.maximum_panels_per_mesh",
         ),
+        // A limit names the field that drives its estimate (issue 18).
+        bad(
+            "periods driving the time steps past the limit",
+            LabBuoy,
+            &[
+                ("time_domain.periods", Some("10000000")),
+                ("time_domain.time_series_periods_s", None),
+            ],
+            "field `time_domain.periods`",
+        ),
+        bad(
+            "steps per period driving the time steps past the limit",
+            LabBuoy,
+            &[("time_domain.steps_per_period", Some("1000000000000000"))],
+            "field `time_domain.steps_per_period`",
+        ),
+        bad(
+            "panels per wavelength driving the mesh past the panel limit",
+            TwoWall,
+            &[("hydrodynamics.mesh.panels_per_wavelength", Some("1000.0"))],
+            "field `hydrodynamics.mesh.panels_per_wavelength`",
+        ),
+        bad(
+            "the irregular time series past the memory limit",
+            Irregular,
+            &[("limits.maximum_memory_bytes", Some("2e6"))],
+            "field `time_domain.time_series_sea_states`",
+        ),
+        bad(
+            "the irregular duration driving the time steps past the limit",
+            Irregular,
+            &[
+                ("time_domain.duration_s", Some("1e7")),
+                ("time_domain.component_count", Some("200")),
+                ("time_domain.randomize_frequencies", Some("true")),
+            ],
+            "field `time_domain.duration_s`",
+        ),
+        bad(
+            "the realizations driving the irregular time steps past the limit",
+            Irregular,
+            &[
+                ("time_domain.seeds", None),
+                ("time_domain.realizations", Some("10000")),
+            ],
+            "field `time_domain.realizations`",
+        ),
+        bad(
+            "Hm0 = 1e-300 with irregular runs",
+            Irregular,
+            &[("sea_state.hm0_m", Some("1e-300"))],
+            "field `sea_state.hm0_m`",
+        ),
+        bad(
+            "a zero sea-state limit",
+            Irregular,
+            &[("limits.maximum_sea_states", Some("0"))],
+            "limits.maximum_sea_states",
+        ),
+        bad(
+            "a NaN spectral-point limit",
+            Irregular,
+            &[("limits.maximum_spectral_points", Some("nan"))],
+            "limits.maximum_spectral_points",
+        ),
+        bad(
+            "a negative spectral file limit",
+            Irregular,
+            &[("limits.maximum_spectral_file_bytes", Some("-1.0"))],
+            "limits.maximum_spectral_file_bytes",
+        ),
         // Silent truncation: longer (or shorter) arrays are refused.
         bad(
             "centre of gravity with 3 entries",

@@ -127,7 +127,7 @@ fn the_shipped_case_writes_every_seed_their_mean_and_the_spectral_values_beside(
         for &seed in &settings.seeds {
             let name = owc_cli::commands::run::irregular_time_series_file(*model, 0, seed);
             let series = read_csv(&out.path().join(&name));
-            let steps = settings.steps(spectral.sea_states[0].spectrum.peak_period_s) as usize;
+            let steps = settings.steps(spectral.sea_states[0].spectrum.peak_period_s()) as usize;
             assert_eq!(series.len(), steps + 1, "{name}");
             assert!(series[0].contains_key("wave_elevation_m"), "{name} has η(t)");
             // After the ramp the incident elevation is the sea state's: its largest crest is

@@ -340,6 +340,10 @@ fn bad_spectral_input_stops_with_exit_2_naming_the_file_and_field() {
             Some(text.to_string()),
         )
     };
+    let allowed =
+        |(case, data): (String, Option<String>)| (format!("{case}\n[solve]\nallow_energy_outside_band = true\n"), data);
+    let with_limits =
+        |(case, data): (String, Option<String>), limits: &str| (format!("{case}\n[limits]\n{limits}\n"), data);
     let cases: Vec<BadSpectral> = vec![
         ("Hm0 = 0", (state("hm0_m = 0.0\nte_s = 1.2"), None), "sea_state.hm0_m"),
         ("Hm0 < 0", (state("hm0_m = -0.1\nte_s = 1.2"), None), "sea_state.hm0_m"),
@@ -484,6 +488,138 @@ fn bad_spectral_input_stops_with_exit_2_naming_the_file_and_field() {
             ),
             "sea_state.hm0_m",
         ),
+        // Finite input whose arithmetic left f64 (NaN written with exit 0, or an error naming no
+        // field), out of the accepted ranges (docs/SEA_STATES.md, "Ranges").
+        (
+            "Hm0 = 1e-300",
+            (state("hm0_m = 1e-300\nte_s = 1.2"), None),
+            "sea_state.hm0_m",
+        ),
+        (
+            "Hm0 = 1e-200",
+            (state("hm0_m = 1e-200\ntp_s = 1.3"), None),
+            "sea_state.hm0_m",
+        ),
+        (
+            "Hm0 = 1e-160",
+            (state("hm0_m = 1e-160\nte_s = 1.2"), None),
+            "sea_state.hm0_m",
+        ),
+        (
+            "Hm0 = 5e-324",
+            (state("hm0_m = 5e-324\nte_s = 1.2"), None),
+            "sea_state.hm0_m",
+        ),
+        (
+            "Te = 1e300",
+            (state("hm0_m = 0.05\nte_s = 1e300"), None),
+            "sea_state.te_s",
+        ),
+        (
+            "Te = 1e300, energy outside the band allowed",
+            (
+                format!(
+                    "{}\n[solve]\nallow_energy_outside_band = true\n",
+                    state("hm0_m = 0.05\nte_s = 1e300")
+                ),
+                None,
+            ),
+            "sea_state.te_s",
+        ),
+        (
+            "Tp = 0.01 s",
+            (state("hm0_m = 0.05\ntp_s = 0.01"), None),
+            "sea_state.tp_s",
+        ),
+        (
+            "a matrix bin of Hm0 1e-300",
+            (matrix("[1e-300, 0.02]", "[1.2]"), None),
+            "power_matrix.hm0_m[0]",
+        ),
+        (
+            "a matrix bin of Te 1e300",
+            (matrix("[0.02]", "[1.2, 1e300]"), None),
+            "power_matrix.te_s[1]",
+        ),
+        (
+            "a rad/s density of 1e308 (× 2π overflows)",
+            spectrum_file("omega_rad_s,density_m2_s_rad\n3.0,0.0\n4.0,1e308\n5.0,0.0\n"),
+            "line 3, column `density_m2_s_rad`",
+        ),
+        (
+            "a frequency of 1e300 Hz",
+            spectrum_file("frequency_hz,density_m2_hz\n0.5,0.0\n0.6,0.01\n1e300,0.0\n"),
+            "line 4, column `frequency_hz`",
+        ),
+        (
+            "a spectrum peaking at 0 Hz (energy outside the band allowed)",
+            allowed(spectrum_file(
+                "frequency_hz,density_m2_hz\n0.0,0.01\n0.5,0.001\n1.0,0.0\n",
+            )),
+            "line 2, column `density_m2_hz`",
+        ),
+        (
+            "a spectrum peaking at 1e-5 Hz (energy outside the band allowed)",
+            allowed(spectrum_file(
+                "frequency_hz,density_m2_hz\n0.0,0.0\n1e-5,1.0\n0.5,0.001\n1.0,0.0\n",
+            )),
+            "rows",
+        ),
+        (
+            "a file spectrum of Hm0 4e-160",
+            spectrum_file("frequency_hz,density_m2_hz\n0.5,0.0\n0.6,2e-319\n0.7,0.0\n"),
+            "rows",
+        ),
+        (
+            "a file spectrum wholly below the band (energy outside the band allowed)",
+            allowed(spectrum_file(
+                "frequency_hz,density_m2_hz\n0.0,0.0\n0.02,1.0\n0.05,0.0\n",
+            )),
+            "sea_state",
+        ),
+        (
+            "a sea far below the band (energy outside the band allowed)",
+            allowed((state("hm0_m = 0.05\ntp_s = 1000.0"), None)),
+            "sea_state",
+        ),
+        // Work: counted, and limited, before it is done.
+        (
+            "more sea states than the limit",
+            (format!("{MATRIX}\n[limits]\nmaximum_sea_states = 5\n"), None),
+            "limits.maximum_sea_states",
+        ),
+        (
+            "more spectral points than the limit, driven by the bins",
+            (format!("{MATRIX}\n[limits]\nmaximum_spectral_points = 1000.0\n"), None),
+            "field `power_matrix`",
+        ),
+        (
+            "more spectral points than the limit, driven by the quadrature",
+            (
+                format!(
+                    "{}\n[solve]\nspectral_frequencies = 100000\n[limits]\nmaximum_spectral_points = 1e4\n",
+                    state("hm0_m = 0.05\nte_s = 1.2")
+                ),
+                None,
+            ),
+            "field `solve.spectral_frequencies`",
+        ),
+        (
+            "a spectrum file larger than the limit",
+            with_limits(
+                spectrum_file("frequency_hz,density_m2_hz\n0.5,0.0\n0.6,0.01\n0.7,0.0\n"),
+                "maximum_spectral_file_bytes = 20.0",
+            ),
+            "field `sea_state.spectrum_file`",
+        ),
+        (
+            "a scatter file larger than the limit",
+            with_limits(
+                scatter("hm0_m,te_s,occurrence\n0.02,0.9,1.0\n"),
+                "maximum_spectral_file_bytes = 20.0",
+            ),
+            "field `scatter.file`",
+        ),
         (
             "too few quadrature nodes",
             (
@@ -519,4 +655,208 @@ fn bad_spectral_input_stops_with_exit_2_naming_the_file_and_field() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+// ---- Issue 18: energy never lost, fractions ≤ 1, work bounded before it is done. ----
+
+/// `owc check CASE` (with `--estimate-only` when asked), in-process.
+fn check_case(case: &std::path::Path, estimate_only: bool) -> common::Outcome {
+    let path = case.to_str().expect("utf-8");
+    if estimate_only {
+        common::owc(&["check", path, "--estimate-only"])
+    } else {
+        common::owc(&["check", path])
+    }
+}
+
+#[test]
+fn a_file_spectrum_narrower_than_the_quadrature_keeps_its_energy() {
+    // S rises from 0 to 5 m²/Hz over 1e-7 Hz at 0.1 Hz (ω = 0.63 rad/s): m0 = 2.5e-7 m², Hm0 =
+    // 4√m0 = 2 mm, a thousandth of the 0.016 Hz between two quadrature nodes. It used to fall
+    // between them (Hm0 0, P̄ 0) while the 1 % band check passed.
+    let dir = tempfile::tempdir().expect("tempdir");
+    write_file(
+        dir.path(),
+        "spectrum.csv",
+        "frequency_hz,density_m2_hz\n0.1,0\n0.1000001,5\n",
+    );
+    let case_path = wide_band_case(
+        dir.path(),
+        "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"spectrum.csv\"\n",
+    );
+    let case = Case::from_file(&case_path).expect("valid");
+    let rows = owc_core::sweep::sea_states(&case).expect("solves").sea_states;
+    let expected_hm0 = 4.0 * (0.5f64 * 1e-7 * 5.0).sqrt();
+    for row in &rows {
+        assert!(
+            relative_difference(row.achieved_hm0_m, expected_hm0) < 1e-9,
+            "{:?}: Hm0 {} vs {expected_hm0}",
+            row.model,
+            row.achieved_hm0_m
+        );
+        assert!(relative_difference(row.target_hm0_m, expected_hm0) < 1e-9);
+        assert!(
+            (row.band_energy_fraction - 1.0).abs() < 1e-15,
+            "{}",
+            row.band_energy_fraction
+        );
+        assert!(row.response.mean_power_w > 0.0 && row.response.flux_std_m3_s > 0.0);
+        // The solve sees it as two lines at the neighbouring nodes (0.598 and 0.696 rad/s), so
+        // its Te is 1/f to the convexity of 1/ω over one node spacing: 0.5 % here.
+        assert!(
+            relative_difference(row.achieved_te_s, 10.0) < 0.01,
+            "{}",
+            row.achieved_te_s
+        );
+    }
+    // The same energy a thousand times wider gives the same answer, to the shift of its centroid
+    // (5e-5 Hz, 0.3 % of the node spacing).
+    write_file(
+        dir.path(),
+        "wider.csv",
+        "frequency_hz,density_m2_hz\n0.1,0\n0.10005,0.005\n0.1001,0\n",
+    );
+    let wider = Case::from_file(&wide_band_case(
+        dir.path(),
+        "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"wider.csv\"\n",
+    ))
+    .expect("valid");
+    let wider_rows = owc_core::sweep::sea_states(&wider).expect("solves").sea_states;
+    for (narrow, wide) in rows.iter().zip(&wider_rows) {
+        assert!(relative_difference(narrow.achieved_hm0_m, wide.achieved_hm0_m) < 1e-9);
+        assert!(
+            relative_difference(narrow.response.mean_power_w, wide.response.mean_power_w) < 0.01,
+            "{} vs {}",
+            narrow.response.mean_power_w,
+            wide.response.mean_power_w
+        );
+    }
+    let out = dir.path().join("out");
+    let result = run_case(&case_path, &out);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    let text = std::fs::read_to_string(out.join("sea_states.csv")).expect("sea_states.csv");
+    assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+}
+
+#[test]
+fn a_file_spectrum_inside_the_band_has_all_its_energy_inside() {
+    // JONSWAP sampled on 1–15 rad/s, inside the 0.5–20 rad/s band: the table is the spectrum,
+    // so every bit of it is inside (the band fraction was 1.0003).
+    let dir = tempfile::tempdir().expect("tempdir");
+    let built_in = Spectrum::jonswap(0.05, 1.3, 3.3);
+    let mut text = String::from("omega_rad_s,density_m2_s_rad\n");
+    for k in 0..=1400 {
+        let omega = 1.0 + k as f64 * 0.01;
+        text.push_str(&format!("{omega:?},{:?}\n", built_in.density_rad(omega)));
+    }
+    write_file(dir.path(), "spectrum.csv", &text);
+    let case = Case::from_file(&wide_band_case(
+        dir.path(),
+        "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"spectrum.csv\"\n",
+    ))
+    .expect("valid");
+    let spectrum = &case.spectral.as_ref().expect("spectral").sea_states[0].spectrum;
+    let table_hm0 = spectrum.significant_wave_height_m();
+    for row in owc_core::sweep::sea_states(&case).expect("solves").sea_states {
+        assert!(row.band_energy_fraction <= 1.0, "{}", row.band_energy_fraction);
+        assert!(row.band_energy_fraction > 1.0 - 1e-12, "{}", row.band_energy_fraction);
+        // The weights integrate the table exactly: achieved Hm0 is the table's.
+        assert!(relative_difference(row.achieved_hm0_m, table_hm0) < 1e-12);
+        assert!(relative_difference(row.achieved_te_s, spectrum.energy_period_s()) < 1e-4);
+    }
+}
+
+/// A power matrix of `hm0` × `te` bins inside the wide band (Te 1–2 s, Hm0 5 mm to 0.5 m).
+fn large_matrix(hm0: usize, te: usize) -> String {
+    let list = |n: usize, first: f64, step: f64| {
+        let values: Vec<String> = (0..n).map(|k| format!("{:?}", first + step * k as f64)).collect();
+        format!("[{}]", values.join(", "))
+    };
+    format!(
+        "[power_matrix]\nhm0_m = {}\nte_s = {}\n",
+        list(hm0, 0.005, 0.495 / hm0 as f64),
+        list(te, 1.0, 1.0 / te as f64)
+    )
+}
+
+#[test]
+fn a_power_matrix_past_the_sea_state_limit_is_refused_before_it_is_built() {
+    // 101 × 100 bins: refused from the list lengths (it took 26 s to build and check them).
+    let dir = tempfile::tempdir().expect("tempdir");
+    let case = wide_band_case(dir.path(), &large_matrix(101, 100));
+    for estimate_only in [true, false] {
+        let started = std::time::Instant::now();
+        let result = check_case(&case, estimate_only);
+        assert_eq!(result.code, 2, "{}", result.stdout);
+        assert!(
+            result.stderr.contains("field `power_matrix`")
+                && result.stderr.contains("10100 sea states")
+                && result.stderr.contains("limits.maximum_sea_states"),
+            "{}",
+            result.stderr
+        );
+        println!("refused in {:.3} s", started.elapsed().as_secs_f64());
+    }
+}
+
+#[test]
+fn a_100_by_100_power_matrix_is_checked_in_seconds_and_its_work_is_printed() {
+    // At the default limit of 10 000 sea states: built, checked against the band and estimated.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let case = wide_band_case(dir.path(), &large_matrix(100, 100));
+    let started = std::time::Instant::now();
+    let result = check_case(&case, true);
+    let elapsed = started.elapsed().as_secs_f64();
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    assert!(
+        result.stdout.contains(
+            "10000 sea states (10000 power-matrix bins) × 200 quadrature nodes × 2 models = 4.000e6 spectral points"
+        ),
+        "{}",
+        result.stdout
+    );
+    println!("owc check --estimate-only of 100 × 100 bins: {elapsed:.2} s");
+}
+
+#[test]
+fn check_prints_the_spectral_work_and_the_limits_can_be_raised() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    write_file(
+        dir.path(),
+        "spectrum.csv",
+        "frequency_hz,density_m2_hz\n0.5,0.0\n0.6,0.01\n0.7,0.0\n",
+    );
+    let case = wide_band_case(
+        dir.path(),
+        &format!("[sea_state]\nspectrum = \"file\"\nspectrum_file = \"spectrum.csv\"\n{MATRIX}"),
+    );
+    let result = check_case(&case, false);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    assert!(
+        result.stdout.contains(
+            "13 sea states (12 power-matrix bins) × 200 quadrature nodes × 2 models = 5200 spectral points, a spectrum file of 3 rows"
+        ),
+        "{}",
+        result.stdout
+    );
+    // Each limit refuses below the estimate and accepts when raised on purpose.
+    for (limit, refused, raised) in [
+        ("maximum_sea_states", "12", "13"),
+        ("maximum_spectral_points", "5000.0", "5200.0"),
+        ("maximum_spectral_file_bytes", "50.0", "60.0"),
+    ] {
+        for (value, code) in [(refused, 2), (raised, 0)] {
+            let case = wide_band_case(
+                dir.path(),
+                &format!(
+                    "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"spectrum.csv\"\n{MATRIX}\n[limits]\n{limit} = {value}\n"
+                ),
+            );
+            let result = check_case(&case, true);
+            assert_eq!(result.code, code, "{limit} = {value}: {}", result.stderr);
+            if code == 2 {
+                assert!(result.stderr.contains(&format!("limits.{limit}")), "{}", result.stderr);
+            }
+        }
+    }
 }

@@ -67,7 +67,7 @@ impl IrregularSettings {
         let mut steps = 0.0;
         let mut recorded = 0.0;
         for (k, state) in sea_states(spectral).iter().enumerate() {
-            let per_run = self.steps(state.spectrum.peak_period_s);
+            let per_run = self.steps(state.spectrum.peak_period_s());
             steps += per_run * seeds;
             if self.time_series_sea_states.contains(&k) {
                 recorded += (per_run + 1.0) * seeds;

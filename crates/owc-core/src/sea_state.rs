@@ -21,6 +21,7 @@ use num_complex::Complex64;
 use crate::assembly::CoupledSystem;
 use crate::device::PowerTakeOff;
 use crate::error::{Error, Result};
+use crate::spectrum::Spectrum;
 
 /// √(π/8): the Gaussian describing function of p = K_q |Q| Q is G_eq = √(π/8) / (K_q σ_Q).
 pub const GAUSSIAN_CONDUCTANCE_FACTOR: f64 = 0.626_657_068_657_750_1;
@@ -112,7 +113,7 @@ pub struct SpectralResponse {
 }
 
 /// Solves one model in one sea state. `bases` are the responses at the quadrature frequencies
-/// and `weights` the spectral weights S(ω_k) Δω_k (m²) of the same frequencies; the variance of
+/// and `weights` the spectral weights w_k (m², e.g. [`spectral_weights`]) of the same frequencies; the variance of
 /// a response r is Σ_k w_k |r̂_k/a|².
 pub fn solve(
     bases: &[ResponseBasis],
@@ -321,7 +322,7 @@ fn statistics(
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeaState {
     /// Its spectrum.
-    pub spectrum: crate::spectrum::Spectrum,
+    pub spectrum: Spectrum,
     /// The energy period the case asked for, s (`None` when it gave Tp or a file).
     pub target_energy_period_s: Option<f64>,
     /// The shape's name as the case wrote it (`jonswap`, `pierson_moskowitz`, `file`).
@@ -364,12 +365,13 @@ pub struct SpectralSettings {
     pub power_matrix: Option<PowerMatrix>,
     /// The `[scatter]` diagram: its bins, and the file it came from.
     pub scatter: Option<(std::path::PathBuf, Vec<ScatterBin>)>,
-    /// Quadrature nodes ω_k (rad/s) and trapezoidal widths Δω_k (rad/s) over the coefficients'
-    /// band.
+    /// Quadrature nodes ω_k (rad/s) over the coefficients' band and the widths Δω_k (rad/s) of
+    /// their hats; each sea state's weights are [`spectral_weights`].
     pub quadrature: Vec<(f64, f64)>,
 }
 
-/// A uniform trapezoidal quadrature of `n` ≥ 2 nodes on [lo, hi] (rad/s): (ω_k, Δω_k).
+/// A uniform quadrature of `n` ≥ 2 nodes on [lo, hi] (rad/s): (ω_k, Δω_k), Δω_k the width of
+/// node k's hat (the trapezoidal width).
 pub fn quadrature(lo: f64, hi: f64, n: usize) -> Vec<(f64, f64)> {
     let step = (hi - lo) / (n - 1) as f64;
     (0..n)
@@ -378,6 +380,48 @@ pub fn quadrature(lo: f64, hi: f64, n: usize) -> Vec<(f64, f64)> {
             (omega, if k == 0 || k == n - 1 { 0.5 * step } else { step })
         })
         .collect()
+}
+
+/// The spectral weights w_k (m²) of a sea state on the quadrature: S integrated against each
+/// node's hat ([`Spectrum::hat_weights`]), so a spectrum narrower than the node spacing keeps
+/// its energy (split between its two neighbouring nodes), and Σ w_k is the energy inside the
+/// band.
+pub fn spectral_weights(spectrum: &Spectrum, quadrature: &[(f64, f64)]) -> Vec<f64> {
+    let nodes: Vec<f64> = quadrature.iter().map(|q| q.0).collect();
+    spectrum.hat_weights(&nodes)
+}
+
+/// The energy of a sea state as the spectral solve sees it: inside the band, the sum of the
+/// weights it is solved with; outside, the spectrum's own energy below and above the band.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BandEnergy {
+    /// Σ w_k, m².
+    pub inside_m2: f64,
+    /// ∫ S below the band's first node and above its last, m².
+    pub outside_m2: f64,
+}
+
+impl BandEnergy {
+    /// The energy of `spectrum` with the `weights` of [`spectral_weights`] on `quadrature`.
+    pub fn new(spectrum: &Spectrum, quadrature: &[(f64, f64)], weights: &[f64]) -> BandEnergy {
+        let lo = quadrature.first().map_or(0.0, |q| q.0) / (2.0 * PI);
+        let hi = quadrature.last().map_or(0.0, |q| q.0) / (2.0 * PI);
+        BandEnergy {
+            inside_m2: weights.iter().sum(),
+            outside_m2: spectrum.energy_between_hz(0.0, lo) + spectrum.energy_between_hz(hi, f64::INFINITY),
+        }
+    }
+
+    /// The share of the energy inside the band, in [0, 1] by construction (both parts ≥ 0); NaN
+    /// when the spectrum holds no energy at all.
+    pub fn fraction_inside(&self) -> f64 {
+        self.inside_m2 / (self.inside_m2 + self.outside_m2)
+    }
+
+    /// The share outside, 1 − [`Self::fraction_inside`].
+    pub fn fraction_outside(&self) -> f64 {
+        self.outside_m2 / (self.inside_m2 + self.outside_m2)
+    }
 }
 
 /// Spectral results of one model in one sea state.
@@ -389,17 +433,17 @@ pub struct SeaStateRow {
     pub shape_name: &'static str,
     /// Target Hm0, m.
     pub target_hm0_m: f64,
-    /// Hm0 of the spectrum inside the coefficients' band, 4√(Σ S Δω), m.
+    /// Hm0 of the spectrum inside the coefficients' band, 4√(Σ w_k), m.
     pub achieved_hm0_m: f64,
     /// Target Te, s (`None` when the case gave Tp or a file).
     pub target_te_s: Option<f64>,
-    /// Te inside the band, 2π Σ (S Δω/ω) / Σ S Δω, s.
+    /// Te inside the band, 2π Σ (w_k/ω_k) / Σ w_k, s.
     pub achieved_te_s: f64,
     /// Peak period Tp of the spectrum, s.
     pub tp_s: f64,
     /// JONSWAP γ (`None` for a file spectrum).
     pub gamma: Option<f64>,
-    /// Share of m0 inside the band, dimensionless.
+    /// Share of the energy inside the band ([`BandEnergy::fraction_inside`]), dimensionless.
     pub band_energy_fraction: f64,
     /// Wave power flux J of the whole spectrum, W/m.
     pub power_flux_w_m: f64,
@@ -412,6 +456,26 @@ pub struct SeaStateRow {
 }
 
 impl SeaStateRow {
+    /// The first of the row's numbers (by its sea_states.csv column) that is not finite, if any.
+    /// The orifice's conductance is infinite, legitimately, when nothing flows (written empty).
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        let response = &self.response;
+        let mut values = vec![
+            ("achieved_hm0_m", self.achieved_hm0_m),
+            ("achieved_te_s", self.achieved_te_s),
+            ("tp_s", self.tp_s),
+            ("band_energy_fraction", self.band_energy_fraction),
+            ("power_flux_w_m", self.power_flux_w_m),
+            ("mean_power_w", response.mean_power_w),
+            ("capture_width_ratio", self.capture_width_ratio()),
+            ("stroke_std_m", response.stroke_std_m),
+            ("pressure_std_pa", response.pressure_std_pa),
+            ("flux_std_m3_s", response.flux_std_m3_s),
+        ];
+        values.extend(self.displacement_std.iter().flatten().map(|&s| ("displacement_std", s)));
+        values.into_iter().find(|(_, v)| !v.is_finite())
+    }
+
     /// Capture width CW = P̄ / J, m.
     pub fn capture_width_m(&self) -> f64 {
         self.response.mean_power_w / self.power_flux_w_m

@@ -86,7 +86,7 @@ impl CheckedCase {
         let (device, catenary) = check.device(&file, &environment, source.section(), source.piston_stiffness())?;
         let solve = check.solve_options(&file.solve, &file.time_domain, &waves.omega_rad_s)?;
         let band = spectral_band(&source, &waves.omega_rad_s);
-        let spectral = check.spectral(&file, &environment, band)?;
+        let spectral = check.spectral(&file, &environment, band, &limits)?;
         let (radiation, irregular) =
             check.memory_and_irregular(&file, solve.time_domain.is_some(), spectral.as_ref(), band)?;
         let validation = validation(&file, path)?;
@@ -111,12 +111,7 @@ impl CheckedCase {
             validation,
         };
         let work = limits::estimate(&settings, &source);
-        limits::check_work(
-            &check,
-            &work,
-            &limits,
-            settings.models.len() * settings.omega_rad_s.len(),
-        )?;
+        limits::check_work(&check, &work, &limits, &file)?;
         Ok(CheckedCase {
             settings,
             source,

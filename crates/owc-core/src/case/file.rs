@@ -441,4 +441,11 @@ pub struct LimitsSection {
     pub maximum_panels_per_mesh: Option<WholeNumber>,
     /// Most time steps over all time-domain runs of the case (default 1e9).
     pub maximum_time_steps: Option<f64>,
+    /// Most sea states: the `[sea_state]` and the `[power_matrix]` bins (default 10 000),
+    /// checked before any spectrum is built.
+    pub maximum_sea_states: Option<WholeNumber>,
+    /// Most spectral points: models × sea states × quadrature nodes (default 1e8).
+    pub maximum_spectral_points: Option<f64>,
+    /// Largest spectrum or scatter CSV file, bytes (default 1e7), checked before it is read.
+    pub maximum_spectral_file_bytes: Option<f64>,
 }

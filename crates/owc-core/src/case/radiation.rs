@@ -74,7 +74,7 @@ impl Checker<'_> {
             };
             let longest = irregular_time_domain::sea_states(spectral)
                 .iter()
-                .map(|s| s.spectrum.peak_period_s)
+                .map(|s| s.spectrum.peak_period_s())
                 .fold(0.0, f64::max);
             steps_of_runs.push((
                 settings.time_step_s(longest),

@@ -65,7 +65,7 @@ impl SectionCase {
             symmetry_tolerance,
             work,
         };
-        check_work(&check, &case.work, &limits, 0)?;
+        check_work(&check, &case.work, &limits, &file)?;
         Ok(case)
     }
 

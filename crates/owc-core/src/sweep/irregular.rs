@@ -122,14 +122,14 @@ pub fn irregular(case: &Case, progress: &(dyn Fn() + Sync)) -> Result<IrregularR
                 *model,
                 plant,
                 radiation,
-                state.spectrum.peak_period_s,
+                state.spectrum.peak_period_s(),
                 realization,
                 record,
             )?;
             let row = row(
                 *model,
                 settings,
-                state.spectrum.peak_period_s,
+                state.spectrum.peak_period_s(),
                 realization,
                 &run,
                 spectral_row(m, realization.sea_state_index),

@@ -10,10 +10,12 @@ use num_complex::Complex64;
 
 use crate::assembly::{CoupledSystem, FixedSystem, Model, ModelTemplate};
 use crate::case::Case;
-use crate::error::{Error, Result};
+use crate::error::{Error, Number, Result};
 use crate::frequency::{self, FixedResponse, SchurBasis};
 use crate::results::{ComparisonRow, ResponseRow, RowContext};
-use crate::sea_state::{self, AnnualEnergyRow, ResponseBasis, SeaState, SeaStateRow, SpectralResults, HOURS_PER_YEAR};
+use crate::sea_state::{
+    self, AnnualEnergyRow, BandEnergy, ResponseBasis, SeaState, SeaStateRow, SpectralResults, HOURS_PER_YEAR,
+};
 use crate::time_domain::{self, InitialState, Sample, TimeDomainInputs, TimeDomainOptions, TimeDomainRun};
 use crate::waves;
 
@@ -295,12 +297,27 @@ pub fn compare(frequency_domain: &[ResponseRow], time_domain: &[ResponseRow]) ->
 }
 
 /// Solves every sea state of the case for every model (in parallel over the sea states; the
-/// order of the rows and every number are those of a serial run).
+/// order of the rows and every number are those of a serial run). Each sea state's power flux
+/// and energy outside the band are computed once for all models; a row with a number that is
+/// not finite is refused, naming the sea state, rather than written.
 pub fn sea_states(case: &Case) -> Result<SpectralResults> {
     let Some(settings) = &case.spectral else {
         return Ok(SpectralResults::default());
     };
     let env = &case.environment;
+    let states: Vec<&SeaState> = settings
+        .sea_states
+        .iter()
+        .chain(settings.power_matrix.iter().flat_map(|m| m.bins.iter()))
+        .collect();
+    let power_flux_w_m: Vec<f64> = states
+        .par_iter()
+        .map(|state| {
+            state
+                .spectrum
+                .power_flux_w_m(env.water_depth_m, env.water_density_kg_m3, env.gravity_m_s2)
+        })
+        .collect();
     let mut results = SpectralResults::default();
     for &model in &case.models {
         let bases: Vec<ResponseBasis> = settings
@@ -308,12 +325,9 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
             .par_iter()
             .map(|&(omega, _)| ResponseBasis::new(&system(case, model, omega)?))
             .collect::<Result<_>>()?;
-        let solve_one = |state: &SeaState| -> Result<SeaStateRow> {
-            let weights: Vec<f64> = settings
-                .quadrature
-                .iter()
-                .map(|&(omega, width)| state.spectrum.density_rad(omega) * width)
-                .collect();
+        let solve_one = |index: usize| -> Result<SeaStateRow> {
+            let state = states[index];
+            let weights = sea_state::spectral_weights(&state.spectrum, &settings.quadrature);
             let response = sea_state::solve(
                 &bases,
                 &weights,
@@ -323,7 +337,7 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
                 case.frequency_domain.describing_function_tolerance,
                 case.frequency_domain.maximum_describing_function_iterations,
             )?;
-            let m0: f64 = weights.iter().sum();
+            let energy = BandEnergy::new(&state.spectrum, &settings.quadrature, &weights);
             let inverse: f64 = settings
                 .quadrature
                 .iter()
@@ -334,30 +348,44 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
             for (k, dof) in model.dofs().iter().enumerate() {
                 displacement_std[dof.index()] = Some(response.displacement_std[k]);
             }
-            Ok(SeaStateRow {
+            let row = SeaStateRow {
                 model,
                 shape_name: state.shape_name,
                 target_hm0_m: state.spectrum.target_hm0_m(),
-                achieved_hm0_m: 4.0 * m0.sqrt(),
+                achieved_hm0_m: 4.0 * energy.inside_m2.sqrt(),
                 target_te_s: state.target_energy_period_s,
-                achieved_te_s: 2.0 * std::f64::consts::PI * inverse / m0,
-                tp_s: state.spectrum.peak_period_s,
+                achieved_te_s: 2.0 * std::f64::consts::PI * inverse / energy.inside_m2,
+                tp_s: state.spectrum.peak_period_s(),
                 gamma: state.spectrum.peak_enhancement(),
-                band_energy_fraction: m0 / state.spectrum.moment(0),
-                power_flux_w_m: state.spectrum.power_flux_w_m(
-                    env.water_depth_m,
-                    env.water_density_kg_m3,
-                    env.gravity_m_s2,
-                ),
+                band_energy_fraction: energy.fraction_inside(),
+                power_flux_w_m: power_flux_w_m[index],
                 reference_width_m: case.reference_width_m,
                 response,
                 displacement_std,
-            })
+            };
+            if let Some((column, value)) = row.first_non_finite() {
+                return Err(Error::invalid(
+                    &case.path,
+                    if index < settings.sea_states.len() { "sea_state" } else { "power_matrix" },
+                    format!(
+                        "sea state {index} (Hm0 = {} m, Tp = {} s), model `{}`: its `{column}` came out {}, not a finite number",
+                        Number(row.target_hm0_m),
+                        Number::significant(row.tp_s, 4),
+                        model.name(),
+                        Number(value)
+                    ),
+                ));
+            }
+            Ok(row)
         };
-        let rows: Vec<SeaStateRow> = settings.sea_states.par_iter().map(solve_one).collect::<Result<_>>()?;
+        let count = settings.sea_states.len();
+        let rows: Vec<SeaStateRow> = (0..count).into_par_iter().map(solve_one).collect::<Result<_>>()?;
         results.sea_states.extend(rows);
         if let Some(matrix) = &settings.power_matrix {
-            let rows: Vec<SeaStateRow> = matrix.bins.par_iter().map(solve_one).collect::<Result<_>>()?;
+            let rows: Vec<SeaStateRow> = (count..count + matrix.bins.len())
+                .into_par_iter()
+                .map(solve_one)
+                .collect::<Result<_>>()?;
             if let Some((_, scatter)) = &settings.scatter {
                 let mut total_energy = 0.0;
                 let mut total_hours = 0.0;

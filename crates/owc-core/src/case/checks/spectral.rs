@@ -1,21 +1,51 @@
 //! Checks of the irregular-sea sections (`[sea_state]`, `[power_matrix]`, `[scatter]`) and the
 //! files they name (a spectrum CSV, a scatter CSV), PHYSICS.md §11.
+//!
+//! The order is that of the work: the number of sea states against `limits.maximum_sea_states`
+//! and each file's size against `limits.maximum_spectral_file_bytes` before anything is built or
+//! read; then every input in its range ([`HM0_RANGE_M`], [`PERIOD_RANGE_S`],
+//! [`MAXIMUM_DENSITY_M2_HZ`], [`MAXIMUM_FREQUENCY_HZ`]); then every derived quantity (moments,
+//! Hm0, Te, Tp) checked finite and in range where it is computed; last the band rule on the
+//! weights the solve will use. Comparisons are written so that NaN fails them.
+
+// `!(x <= limit)` on purpose: NaN fails the comparison, so it is refused, never let through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use std::path::{Path, PathBuf};
 
 use super::{Checker, DEPTH_LIMITED_HEIGHT_RATIO};
 use crate::case::file::{CaseFile, PowerMatrixSection, SeaStateSection};
+use crate::case::limits::{Bytes, Limits};
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
-use crate::sea_state::{self, PowerMatrix, ScatterBin, SeaState, SpectralSettings, HOURS_PER_YEAR};
+use crate::sea_state::{self, BandEnergy, PowerMatrix, ScatterBin, SeaState, SpectralSettings, HOURS_PER_YEAR};
 use crate::spectrum::{self, Shape, Spectrum, TabulatedSpectrum};
 
 /// Default quadrature nodes of the spectral solve.
 pub const DEFAULT_SPECTRAL_FREQUENCIES: usize = 200;
 /// Largest share of m0 a sea state may have outside the coefficients' band, unless allowed.
 pub const MAXIMUM_ENERGY_OUTSIDE_BAND: f64 = 0.01;
+/// Smallest share of m0 a sea state must have inside the band even when energy outside it is
+/// allowed: below it the device sees no sea (and σ² of the orifice's flow would underflow).
+pub const MINIMUM_ENERGY_INSIDE_BAND: f64 = 1e-6;
 /// Accepted range of the JONSWAP γ.
 pub const PEAK_ENHANCEMENT_RANGE: (f64, f64) = (1.0, 20.0);
+/// Accepted Hm0, m: from 1 µm (three orders below the smallest laboratory waves; it keeps Hm0²
+/// ≥ 1e-12 and the orifice's σ_Q³ far inside f64) to 100 m (five times the largest Hm0 measured,
+/// ≈ 20 m). A file spectrum's 4√m0 must lie in it too.
+pub const HM0_RANGE_M: (f64, f64) = (1e-6, 100.0);
+/// Accepted Tp and Te, s: from 0.1 s (a 1.6 cm deep-water wavelength, the capillary–gravity
+/// crossover: shorter waves are ripples that linear gravity-wave coefficients do not describe)
+/// to 1000 s (beyond the longest infragravity waves, ≈ 300 s). A file spectrum's Tp too.
+pub const PERIOD_RANGE_S: (f64, f64) = (0.1, 1000.0);
+/// Largest density of a spectrum file, m²/Hz (÷2π in m²·s/rad): 250 times the peak of the
+/// steepest parametric sea accepted (JONSWAP, Hm0 100 m, Tp 1000 s, γ 20: ≈ 4e6 m²/Hz), and far
+/// enough below f64's limit that ×2π, × f² and the sums stay finite.
+pub const MAXIMUM_DENSITY_M2_HZ: f64 = 1e9;
+/// Highest frequency of a spectrum file, Hz (ω ≤ 628 rad/s): gravity waves end near 13 Hz, where
+/// capillary waves begin; 100 Hz holds a measured spectrum's noise floor up to a laboratory
+/// gauge's Nyquist frequency.
+pub const MAXIMUM_FREQUENCY_HZ: f64 = 100.0;
 /// Occurrence fractions must sum to 1 within this.
 pub const OCCURRENCE_SUM_TOLERANCE: f64 = 1e-6;
 /// Hours per year of a scatter diagram must sum to the mean year within this fraction.
@@ -29,6 +59,7 @@ impl Checker<'_> {
         file: &CaseFile,
         env: &Environment,
         band: (f64, f64),
+        limits: &Limits,
     ) -> Result<Option<SpectralSettings>> {
         if file.sea_state.is_none() && file.power_matrix.is_none() {
             if file.scatter.is_some() {
@@ -50,66 +81,118 @@ impl Checker<'_> {
             }
             return Ok(None);
         }
+        self.sea_state_count(file, limits)?;
+        let nodes = match file.solve.spectral_frequencies {
+            None => DEFAULT_SPECTRAL_FREQUENCIES,
+            Some(n) => self.count("solve.spectral_frequencies", n, 10, 100_000, "(quadrature nodes)")?,
+        };
+        let quadrature = sea_state::quadrature(band.0, band.1, nodes);
+        let allow_outside = file.solve.allow_energy_outside_band.unwrap_or(false);
         let sea_states = match &file.sea_state {
             None => Vec::new(),
-            Some(section) => vec![self.sea_state(section, env)?],
+            Some(section) => {
+                let state = self.sea_state(section, env, limits)?;
+                self.band_energy(&state, &quadrature, allow_outside, "sea_state", String::new)?;
+                vec![state]
+            }
         };
         let power_matrix = match &file.power_matrix {
             None => None,
-            Some(section) => Some(self.power_matrix(section, env)?),
+            Some(section) => {
+                let matrix = self.power_matrix(section, env)?;
+                for (k, state) in matrix.bins.iter().enumerate() {
+                    self.band_energy(state, &quadrature, allow_outside, "power_matrix", || {
+                        let (i, j) = (k / matrix.te_s.len(), k % matrix.te_s.len());
+                        matrix_bin(&matrix, i, j)
+                    })?;
+                }
+                Some(matrix)
+            }
         };
         let scatter = match (&file.scatter, &power_matrix) {
             (None, _) => None,
             (Some(section), Some(matrix)) => {
                 let path = self.path.parent().unwrap_or(Path::new("")).join(&section.file);
-                let bins = read_scatter(&path, matrix, self)?;
+                let bins = read_scatter(&path, matrix, self, limits)?;
                 Some((path, bins))
             }
             (Some(_), None) => {
                 return Err(self.invalid("scatter", "a scatter diagram needs a `[power_matrix]`".into()));
             }
         };
-        let nodes = match file.solve.spectral_frequencies {
-            None => DEFAULT_SPECTRAL_FREQUENCIES,
-            Some(n) => self.count("solve.spectral_frequencies", n, 10, 100_000, "(quadrature nodes)")?,
-        };
-        let allow_outside = file.solve.allow_energy_outside_band.unwrap_or(false);
-        let (lo, hi) = band;
-        let outside = |state: &SeaState| 1.0 - state.spectrum.fraction_within(lo, hi);
-        if !allow_outside {
-            for state in &sea_states {
-                let fraction = outside(state);
-                if fraction > MAXIMUM_ENERGY_OUTSIDE_BAND {
-                    return Err(self.invalid("sea_state", band_message(fraction, band)));
-                }
-            }
-            if let Some(matrix) = &power_matrix {
-                for (k, state) in matrix.bins.iter().enumerate() {
-                    let fraction = outside(state);
-                    if fraction > MAXIMUM_ENERGY_OUTSIDE_BAND {
-                        let (i, j) = (k / matrix.te_s.len(), k % matrix.te_s.len());
-                        return Err(self.invalid(
-                            "power_matrix",
-                            format!(
-                                "bin Hm0 = {} m, Te = {} s: {}",
-                                Number(matrix.hm0_m[i]),
-                                Number(matrix.te_s[j]),
-                                band_message(fraction, band)
-                            ),
-                        ));
-                    }
-                }
-            }
-        }
         Ok(Some(SpectralSettings {
             sea_states,
             power_matrix,
             scatter,
-            quadrature: sea_state::quadrature(lo, hi, nodes),
+            quadrature,
         }))
     }
 
-    fn sea_state(&self, section: &SeaStateSection, env: &Environment) -> Result<SeaState> {
+    /// The number of sea states against `limits.maximum_sea_states`, from the sections' list
+    /// lengths alone: before any spectrum is built (each costs its moments and band check here,
+    /// and a spectral solve per model in `owc run`).
+    fn sea_state_count(&self, file: &CaseFile, limits: &Limits) -> Result<()> {
+        let bins = file
+            .power_matrix
+            .as_ref()
+            .map_or(0.0, |m| m.hm0_m.len() as f64 * m.te_s.len() as f64);
+        let count = bins + if file.sea_state.is_some() { 1.0 } else { 0.0 };
+        if !(count <= limits.maximum_sea_states as f64) {
+            let matrix = file
+                .power_matrix
+                .as_ref()
+                .map_or((0, 0), |m| (m.hm0_m.len(), m.te_s.len()));
+            return Err(self.invalid(
+                "power_matrix",
+                format!(
+                    "{} sea states ({} Hm0 × {} Te bins{}) are more than the limit of {}: each is built and checked by `owc check` and solved for every model by `owc run` (raise `limits.maximum_sea_states` on purpose, or use fewer bins)",
+                    Number(count),
+                    matrix.0,
+                    matrix.1,
+                    if file.sea_state.is_some() { ", and the `[sea_state]`" } else { "" },
+                    limits.maximum_sea_states
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The band rule on the weights the solve will use: at most 1 % of the energy outside the
+    /// band unless allowed, and never less than [`MINIMUM_ENERGY_INSIDE_BAND`] inside. `field`
+    /// names the section, `bin` the power-matrix bin (empty for the `[sea_state]`).
+    fn band_energy(
+        &self,
+        state: &SeaState,
+        quadrature: &[(f64, f64)],
+        allow_outside: bool,
+        field: &str,
+        bin: impl Fn() -> String,
+    ) -> Result<()> {
+        let weights = sea_state::spectral_weights(&state.spectrum, quadrature);
+        let energy = BandEnergy::new(&state.spectrum, quadrature, &weights);
+        let band = (quadrature[0].0, quadrature[quadrature.len() - 1].0);
+        let outside = energy.fraction_outside();
+        if !allow_outside && !(outside <= MAXIMUM_ENERGY_OUTSIDE_BAND) {
+            return Err(self.invalid(field, format!("{}{}", bin(), band_message(outside, band))));
+        }
+        let inside = energy.fraction_inside();
+        if !(inside >= MINIMUM_ENERGY_INSIDE_BAND) {
+            return Err(self.invalid(
+                field,
+                format!(
+                    "{}only {} of the spectrum's m0 lies inside the coefficients' band [{}, {}] rad/s, less than {}: the device would see no sea (move the sea state into the band, or extend the table)",
+                    bin(),
+                    Number::significant(inside, 3),
+                    Number(band.0),
+                    Number(band.1),
+                    Number(MINIMUM_ENERGY_INSIDE_BAND)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn sea_state(&self, section: &SeaStateSection, env: &Environment, limits: &Limits) -> Result<SeaState> {
         let shape_name = match section.spectrum.as_str() {
             "jonswap" => "jonswap",
             "pierson_moskowitz" => "pierson_moskowitz",
@@ -117,7 +200,10 @@ impl Checker<'_> {
             other => {
                 return Err(self.invalid(
                     "sea_state.spectrum",
-                    format!("unknown spectrum `{other}`; expected `jonswap`, `pierson_moskowitz` or `file`"),
+                    format!(
+                        "unknown spectrum `{}`; expected `jonswap`, `pierson_moskowitz` or `file`",
+                        shorten(other)
+                    ),
                 ))
             }
         };
@@ -139,8 +225,9 @@ impl Checker<'_> {
                 ));
             };
             let path = self.path.parent().unwrap_or(Path::new("")).join(name);
-            let table = read_spectrum(&path, self)?;
+            let table = read_spectrum(&path, self, limits)?;
             let spectrum = Spectrum::tabulated(table);
+            check_file_spectrum(&path, &spectrum)?;
             self.depth_limited("sea_state.spectrum_file", spectrum.significant_wave_height_m(), env)?;
             return Ok(SeaState {
                 spectrum,
@@ -152,34 +239,63 @@ impl Checker<'_> {
             return Err(self.invalid("sea_state.spectrum_file", "belongs to `spectrum = \"file\"`".into()));
         }
         let hm0 = match section.hm0_m {
-            Some(h) => self.positive("sea_state.hm0_m", h, "m")?,
+            Some(h) => self.within("sea_state.hm0_m", h, HM0_RANGE_M, "m (significant wave height)")?,
             None => return Err(self.invalid("sea_state.hm0_m", "missing: the significant wave height".into())),
         };
         self.depth_limited("sea_state.hm0_m", hm0, env)?;
         let gamma = self.peak_enhancement(shape_name, section.gamma, "sea_state.gamma")?;
-        match (section.tp_s, section.te_s) {
-            (Some(_), Some(_)) => Err(self.invalid("sea_state", "give `tp_s` or `te_s`, not both".into())),
-            (None, None) => Err(self.invalid(
-                "sea_state",
-                "give the peak period `tp_s` or the energy period `te_s`".into(),
-            )),
+        let (field, spectrum, target_energy_period_s) = match (section.tp_s, section.te_s) {
+            (Some(_), Some(_)) => return Err(self.invalid("sea_state", "give `tp_s` or `te_s`, not both".into())),
+            (None, None) => {
+                return Err(self.invalid(
+                    "sea_state",
+                    "give the peak period `tp_s` or the energy period `te_s`".into(),
+                ))
+            }
             (Some(tp), None) => {
-                let tp = self.positive("sea_state.tp_s", tp, "s")?;
-                Ok(SeaState {
-                    spectrum: build(shape_name, hm0, Period::Peak(tp), gamma),
-                    target_energy_period_s: None,
-                    shape_name,
-                })
+                let tp = self.within("sea_state.tp_s", tp, PERIOD_RANGE_S, "s (peak period)")?;
+                ("sea_state.tp_s", build(shape_name, hm0, Period::Peak(tp), gamma), None)
             }
             (None, Some(te)) => {
-                let te = self.positive("sea_state.te_s", te, "s")?;
-                Ok(SeaState {
-                    spectrum: build(shape_name, hm0, Period::Energy(te), gamma),
-                    target_energy_period_s: Some(te),
-                    shape_name,
-                })
+                let te = self.within("sea_state.te_s", te, PERIOD_RANGE_S, "s (energy period)")?;
+                (
+                    "sea_state.te_s",
+                    build(shape_name, hm0, Period::Energy(te), gamma),
+                    Some(te),
+                )
+            }
+        };
+        self.derived(field, &spectrum)?;
+        Ok(SeaState {
+            spectrum,
+            target_energy_period_s,
+            shape_name,
+        })
+    }
+
+    /// The quantities a parametric spectrum derives from its inputs — its moments, Te and Tp —
+    /// finite and positive, checked where they are computed (`field` names the input). The input
+    /// ranges make this hold; it is the guard that a NaN never reaches a result.
+    fn derived(&self, field: &str, spectrum: &Spectrum) -> Result<()> {
+        for (name, value) in [
+            ("m₋₁", spectrum.moment(-1)),
+            ("m0", spectrum.moment(0)),
+            ("m1", spectrum.moment(1)),
+            ("m2", spectrum.moment(2)),
+            ("Te", spectrum.energy_period_s()),
+            ("Tp", spectrum.peak_period_s()),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(self.invalid(
+                    field,
+                    format!(
+                        "the spectrum's {name} is {}, not a finite positive number",
+                        Number::significant(value, 4)
+                    ),
+                ));
             }
         }
+        Ok(())
     }
 
     fn power_matrix(&self, section: &PowerMatrixSection, env: &Environment) -> Result<PowerMatrix> {
@@ -189,7 +305,10 @@ impl Checker<'_> {
             Some(other) => {
                 return Err(self.invalid(
                     "power_matrix.spectrum",
-                    format!("unknown spectrum `{other}`; expected `jonswap` or `pierson_moskowitz`"),
+                    format!(
+                        "unknown spectrum `{}`; expected `jonswap` or `pierson_moskowitz`",
+                        shorten(other)
+                    ),
                 ))
             }
         };
@@ -200,6 +319,22 @@ impl Checker<'_> {
         ] {
             self.increasing(field, values, unit, "bins")?;
         }
+        for (k, &hm0) in section.hm0_m.iter().enumerate() {
+            self.within(
+                &format!("power_matrix.hm0_m[{k}]"),
+                hm0,
+                HM0_RANGE_M,
+                "m (significant wave height)",
+            )?;
+        }
+        for (k, &te) in section.te_s.iter().enumerate() {
+            self.within(
+                &format!("power_matrix.te_s[{k}]"),
+                te,
+                PERIOD_RANGE_S,
+                "s (energy period)",
+            )?;
+        }
         let largest = section.hm0_m[section.hm0_m.len() - 1];
         self.depth_limited(
             &format!("power_matrix.hm0_m[{}]", section.hm0_m.len() - 1),
@@ -207,10 +342,13 @@ impl Checker<'_> {
             env,
         )?;
         let mut bins = Vec::with_capacity(section.hm0_m.len() * section.te_s.len());
-        for &hm0 in &section.hm0_m {
-            for &te in &section.te_s {
+        for (i, &hm0) in section.hm0_m.iter().enumerate() {
+            for (j, &te) in section.te_s.iter().enumerate() {
+                let spectrum = build(shape_name, hm0, Period::Energy(te), gamma);
+                self.derived(&format!("power_matrix.te_s[{j}]"), &spectrum)
+                    .map_err(|error| with_bin(error, &format!("bin hm0_m[{i}] = {} m: ", Number(hm0))))?;
                 bins.push(SeaState {
-                    spectrum: build(shape_name, hm0, Period::Energy(te), gamma),
+                    spectrum,
                     target_energy_period_s: Some(te),
                     shape_name,
                 });
@@ -242,7 +380,7 @@ impl Checker<'_> {
     /// An irregular sea of Hm0 ≥ 0.78 h is past depth-limited breaking.
     fn depth_limited(&self, field: &str, hm0: f64, env: &Environment) -> Result<()> {
         let limit = DEPTH_LIMITED_HEIGHT_RATIO * env.water_depth_m;
-        if hm0 >= limit {
+        if !(hm0 < limit) {
             return Err(self.invalid(
                 field,
                 format!(
@@ -254,6 +392,27 @@ impl Checker<'_> {
             ));
         }
         Ok(())
+    }
+}
+
+/// `bin hm0_m[i] = … m, te_s[j] = … s: `, the prefix of a rule broken by one power-matrix bin.
+fn matrix_bin(matrix: &PowerMatrix, i: usize, j: usize) -> String {
+    format!(
+        "bin hm0_m[{i}] = {} m, te_s[{j}] = {} s: ",
+        Number(matrix.hm0_m[i]),
+        Number(matrix.te_s[j])
+    )
+}
+
+/// An input error with `prefix` before its rule.
+fn with_bin(error: Error, prefix: &str) -> Error {
+    match error {
+        Error::Invalid { file, field, rule } => Error::Invalid {
+            file,
+            field,
+            rule: format!("{prefix}{rule}"),
+        },
+        other => other,
     }
 }
 
@@ -287,16 +446,28 @@ fn build(shape_name: &str, hm0: f64, period: Period, gamma: Option<f64>) -> Spec
             Shape::Tabulated(_) => unreachable!("parametric"),
         },
         Period::Energy(te) => {
-            // γ(Tp) and Tp(γ, Te): a fixed point; γ is piecewise smooth and Te/Tp varies slowly
-            // with γ, so a few passes settle it (to the last digit of Tp).
-            let mut spectrum = Spectrum::from_energy_period(shape_for(te / 0.857), hm0, te);
-            for _ in 0..20 {
-                let next = Spectrum::from_energy_period(shape_for(spectrum.peak_period_s), hm0, te);
-                let settled = (next.peak_period_s - spectrum.peak_period_s).abs() <= 1e-13 * te;
-                spectrum = next;
-                if settled {
+            // Tp = F(Tp) = Te / (Te/Tp)(γ(Tp)), a fixed point: γ is piecewise smooth in Tp and
+            // Te/Tp varies slowly with γ. Secant steps on F(Tp) − Tp (a plain step where the
+            // secant fails) settle it to 1e-13 Te in a few evaluations; plain steps took up to 20.
+            let spectrum_for = |tp: f64| Spectrum::from_energy_period(shape_for(tp), hm0, te);
+            let mut tp = te / 0.857;
+            let mut spectrum = spectrum_for(tp);
+            let mut previous: Option<(f64, f64)> = None;
+            for _ in 0..50 {
+                let residual = spectrum.peak_period_s() - tp;
+                if !(residual.abs() > 1e-13 * te) {
                     break;
                 }
+                let secant = previous
+                    .filter(|&(_, r)| r != residual)
+                    .map(|(t, r)| tp - residual * (tp - t) / (residual - r));
+                let next = match secant {
+                    Some(t) if t.is_finite() && t > 0.0 => t,
+                    _ => spectrum.peak_period_s(),
+                };
+                previous = Some((tp, residual));
+                tp = next;
+                spectrum = spectrum_for(tp);
             }
             spectrum
         }
@@ -304,27 +475,30 @@ fn build(shape_name: &str, hm0: f64, period: Period, gamma: Option<f64>) -> Spec
 }
 
 /// Reads a CSV spectrum: `#` comment lines, a header `frequency_hz,density_m2_hz` or
-/// `omega_rad_s,density_m2_s_rad`, then rows; frequencies strictly increasing and ≥ 0,
-/// densities finite and ≥ 0, not all zero.
-pub(crate) fn read_spectrum(path: &Path, check: &Checker<'_>) -> Result<TabulatedSpectrum> {
-    let rows = read_csv_rows(path, check, "sea_state.spectrum_file")?;
+/// `omega_rad_s,density_m2_s_rad`, then rows; frequencies strictly increasing, ≥ 0 and at most
+/// [`MAXIMUM_FREQUENCY_HZ`], densities ≥ 0 and at most [`MAXIMUM_DENSITY_M2_HZ`] (each in the
+/// file's units), zero at f = 0, not all zero. The file's size is checked against
+/// `limits.maximum_spectral_file_bytes` before it is read.
+pub(crate) fn read_spectrum(path: &Path, check: &Checker<'_>, limits: &Limits) -> Result<TabulatedSpectrum> {
+    let rows = read_csv_rows(path, check, "sea_state.spectrum_file", limits)?;
     let in_omega = header_layout(
         path,
         &rows,
         [&["frequency_hz", "density_m2_hz"], &["omega_rad_s", "density_m2_s_rad"]],
         "the header must name the units: `frequency_hz,density_m2_hz` or `omega_rad_s,density_m2_s_rad`",
     )?;
+    // The file's units: ω = 2π f and S(ω) = S(f)/2π.
+    let (frequency_column, density_column, per_hz) = if in_omega {
+        ("omega_rad_s", "density_m2_s_rad", 2.0 * std::f64::consts::PI)
+    } else {
+        ("frequency_hz", "density_m2_hz", 1.0)
+    };
     let mut table = TabulatedSpectrum {
-        frequency_hz: Vec::new(),
-        density_m2_hz: Vec::new(),
+        frequency_hz: Vec::with_capacity(rows.len()),
+        density_m2_hz: Vec::with_capacity(rows.len()),
     };
     for (line, fields) in &rows[1..] {
         let at = |column: &str| format!("line {line}, column `{column}`");
-        let (frequency_column, density_column) = if in_omega {
-            ("omega_rad_s", "density_m2_s_rad")
-        } else {
-            ("frequency_hz", "density_m2_hz")
-        };
         if fields.len() != 2 {
             return Err(Error::invalid(
                 path,
@@ -332,40 +506,56 @@ pub(crate) fn read_spectrum(path: &Path, check: &Checker<'_>) -> Result<Tabulate
                 format!("needs 2 fields, got {}", fields.len()),
             ));
         }
-        let parse = |text: &str, column: &str| -> Result<f64> {
+        let parse = |text: &str, column: &str, largest: f64, unit: &str| -> Result<f64> {
             let value: f64 = text
                 .trim()
                 .parse()
                 .map_err(|_| Error::invalid(path, at(column), format!("`{}` is not a number", shorten(text))))?;
-            if !(value.is_finite() && value >= 0.0) {
+            if !(value >= 0.0 && value <= largest) {
                 return Err(Error::invalid(
                     path,
                     at(column),
-                    format!("must be finite and ≥ 0, got {}", Number(value)),
+                    format!(
+                        "must lie in [0, {}] {unit}, got {}",
+                        Number::significant(largest, 4),
+                        Number(value)
+                    ),
                 ));
             }
             Ok(value)
         };
-        let x = parse(&fields[0], frequency_column)?;
-        let density = parse(&fields[1], density_column)?;
-        let (f, s) = if in_omega {
-            (x / (2.0 * std::f64::consts::PI), density * 2.0 * std::f64::consts::PI)
+        let (frequency_unit, density_unit) = if in_omega {
+            ("rad/s", "m²·s/rad")
         } else {
-            (x, density)
+            ("Hz", "m²/Hz")
         };
+        let x = parse(
+            &fields[0],
+            frequency_column,
+            MAXIMUM_FREQUENCY_HZ * per_hz,
+            frequency_unit,
+        )?;
+        let density = parse(&fields[1], density_column, MAXIMUM_DENSITY_M2_HZ / per_hz, density_unit)?;
+        let (f, s) = (x / per_hz, density * per_hz);
+        if f == 0.0 && s > 0.0 {
+            return Err(Error::invalid(
+                path,
+                at(density_column),
+                format!(
+                    "must be 0 at zero frequency, got {}: m₋₁ = ∫ S/f df (the energy period) diverges otherwise",
+                    Number(density)
+                ),
+            ));
+        }
         if let Some(&previous) = table.frequency_hz.last() {
-            if f <= previous {
+            if !(f > previous) {
                 return Err(Error::invalid(
                     path,
                     at(frequency_column),
                     format!(
                         "frequencies must be strictly increasing: {} follows {}",
                         Number(x),
-                        Number(if in_omega {
-                            previous * 2.0 * std::f64::consts::PI
-                        } else {
-                            previous
-                        })
+                        Number(previous * per_hz)
                     ),
                 ));
             }
@@ -386,10 +576,61 @@ pub(crate) fn read_spectrum(path: &Path, check: &Checker<'_>) -> Result<Tabulate
     Ok(table)
 }
 
+/// What a file spectrum derives from its rows, checked where it is computed: its 4√m0 in
+/// [`HM0_RANGE_M`], its peak period in [`PERIOD_RANGE_S`], and every moment finite.
+fn check_file_spectrum(path: &Path, spectrum: &Spectrum) -> Result<()> {
+    let hm0 = spectrum.significant_wave_height_m();
+    if !(hm0 >= HM0_RANGE_M.0 && hm0 <= HM0_RANGE_M.1) {
+        return Err(Error::invalid(
+            path,
+            "rows",
+            format!(
+                "the spectrum's Hm0 = 4√m0 = {} m lies outside [{}, {}] m",
+                Number::significant(hm0, 4),
+                Number(HM0_RANGE_M.0),
+                Number(HM0_RANGE_M.1)
+            ),
+        ));
+    }
+    let tp = spectrum.peak_period_s();
+    if !(tp >= PERIOD_RANGE_S.0 && tp <= PERIOD_RANGE_S.1) {
+        return Err(Error::invalid(
+            path,
+            "rows",
+            format!(
+                "the spectrum peaks at f = {} Hz: its peak period {} s lies outside [{}, {}] s",
+                Number::significant(spectrum.peak_frequency_hz(), 4),
+                Number::significant(tp, 4),
+                Number(PERIOD_RANGE_S.0),
+                Number(PERIOD_RANGE_S.1)
+            ),
+        ));
+    }
+    for n in -1..=2 {
+        let m = spectrum.moment(n);
+        if !(m.is_finite() && m > 0.0) {
+            return Err(Error::invalid(
+                path,
+                "rows",
+                format!(
+                    "the spectral moment m{n} is {}, not a finite positive number",
+                    Number::significant(m, 4)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Reads a scatter diagram: `#` comment lines, a header `hm0_m,te_s,occurrence` or
 /// `hm0_m,te_s,hours_per_year`, then one row per bin of the power matrix that occurs.
-pub(crate) fn read_scatter(path: &Path, matrix: &PowerMatrix, check: &Checker<'_>) -> Result<Vec<ScatterBin>> {
-    let rows = read_csv_rows(path, check, "scatter.file")?;
+pub(crate) fn read_scatter(
+    path: &Path,
+    matrix: &PowerMatrix,
+    check: &Checker<'_>,
+    limits: &Limits,
+) -> Result<Vec<ScatterBin>> {
+    let rows = read_csv_rows(path, check, "scatter.file", limits)?;
     let hours = header_layout(
         path,
         &rows,
@@ -470,7 +711,7 @@ pub(crate) fn read_scatter(path: &Path, matrix: &PowerMatrix, check: &Checker<'_
 /// The weights of a scatter diagram must sum to a year (`hours`) or to 1 (occurrences).
 fn check_scatter_total(path: &Path, hours: bool, total: f64) -> Result<()> {
     if hours {
-        if ((total - HOURS_PER_YEAR) / HOURS_PER_YEAR).abs() > HOURS_SUM_TOLERANCE {
+        if !(((total - HOURS_PER_YEAR) / HOURS_PER_YEAR).abs() <= HOURS_SUM_TOLERANCE) {
             return Err(Error::invalid(
                 path,
                 "hours_per_year",
@@ -480,7 +721,7 @@ fn check_scatter_total(path: &Path, hours: bool, total: f64) -> Result<()> {
                 ),
             ));
         }
-    } else if (total - 1.0).abs() > OCCURRENCE_SUM_TOLERANCE {
+    } else if !((total - 1.0).abs() <= OCCURRENCE_SUM_TOLERANCE) {
         return Err(Error::invalid(
             path,
             "occurrence",
@@ -520,15 +761,29 @@ fn shorten(text: &str) -> String {
 }
 
 /// The rows of a small CSV file with their physical line numbers, without `#` comment lines
-/// and blank lines; a UTF-8 BOM is dropped. A file that cannot be read is an error of the case
-/// field that names it.
-fn read_csv_rows(path: &Path, check: &Checker<'_>, field: &str) -> Result<Vec<(usize, Vec<String>)>> {
-    let text = std::fs::read_to_string(path).map_err(|source| {
+/// and blank lines; a UTF-8 BOM is dropped. The file's size is checked against
+/// `limits.maximum_spectral_file_bytes` before it is read. A file that cannot be read, or is too
+/// large, is an error of the case field that names it.
+fn read_csv_rows(path: &Path, check: &Checker<'_>, field: &str, limits: &Limits) -> Result<Vec<(usize, Vec<String>)>> {
+    let cannot_read = |source: std::io::Error| {
         check.invalid(
             field,
             format!("cannot read {}: {source}", PathBuf::from(path).display()),
         )
-    })?;
+    };
+    let bytes = std::fs::metadata(path).map_err(cannot_read)?.len() as f64;
+    if !(bytes <= limits.maximum_spectral_file_bytes) {
+        return Err(check.invalid(
+            field,
+            format!(
+                "{} is {}, more than the limit of {} for a spectrum or scatter file (raise `limits.maximum_spectral_file_bytes` on purpose)",
+                PathBuf::from(path).display(),
+                Bytes(bytes),
+                Bytes(limits.maximum_spectral_file_bytes)
+            ),
+        ));
+    }
+    let text = std::fs::read_to_string(path).map_err(cannot_read)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     Ok(text
         .lines()

@@ -12,10 +12,10 @@ use crate::irregular_time_domain::{
     self, IrregularSettings, IrregularTimeStep, DEFAULT_STEPS_PER_PEAK_PERIOD, MINIMUM_DEFAULT_COMPONENTS,
 };
 use crate::sea_state::SpectralSettings;
+use crate::time_domain::irregular::components::discretized_band;
 use crate::time_domain::irregular::components::{
     energy_band_rad_s, DEFAULT_ENERGY_FRACTION, MAXIMUM_COMPONENT_COUNT as MAXIMUM_COMPONENTS,
 };
-use crate::time_domain::irregular::discretize;
 use crate::time_domain::RadiationKind;
 
 /// Most realizations (seeds) a case may ask for per sea state.
@@ -197,7 +197,7 @@ impl Checker<'_> {
                     None => DEFAULT_STEPS_PER_PEAK_PERIOD,
                 };
                 for state in irregular_time_domain::sea_states(spectral) {
-                    let tp = state.spectrum.peak_period_s;
+                    let tp = state.spectrum.peak_period_s();
                     if tp / n as f64 > shortest_period / MINIMUM_STEPS_PER_PERIOD as f64 {
                         return Err(self.invalid(
                             "time_domain.steps_per_peak_period",
@@ -275,16 +275,19 @@ impl Checker<'_> {
         // would count the same waves twice. (The repeat period does not depend on the seed.)
         if !settings.randomize_frequencies {
             for state in irregular_time_domain::sea_states(spectral) {
-                let components = discretize(&state.spectrum, (lo, hi), &settings.discretization(settings.seeds[0]))
-                    .map_err(|error| irregular_time_domain::in_case_file(self.path, error))?;
-                if settings.record_s() > components.repeat_period_s {
+                // The band and its step alone: no component is computed here.
+                let (_, step) =
+                    discretized_band(&state.spectrum, (lo, hi), &settings.discretization(settings.seeds[0]))
+                        .map_err(|error| irregular_time_domain::in_case_file(self.path, error))?;
+                let repeat_period_s = 2.0 * std::f64::consts::PI / step;
+                if settings.record_s() > repeat_period_s {
                     return Err(self.invalid(
                         if section.component_count.is_some() { "time_domain.component_count" } else { "time_domain.duration_s" },
                         format!(
                             "the record of {} s (duration − transient) is longer than the repeat period {} s of {} components over the band: give more components, or `randomize_frequencies = true`",
                             Number(settings.record_s()),
-                            Number::significant(components.repeat_period_s, 6),
-                            components.omega_rad_s.len()
+                            Number::significant(repeat_period_s, 6),
+                            settings.component_count
                         ),
                     ));
                 }

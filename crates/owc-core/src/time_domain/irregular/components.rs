@@ -1,13 +1,15 @@
 //! The discretization of a wave spectrum into harmonic components (PHYSICS §11): equally wide
 //! bins over the band that holds the chosen share of m0 (intersected with the coefficients'
-//! band), a_k = √(2 S(ω_k) Δω), phases uniform in [0, 2π) from a seeded ChaCha20 stream.
+//! band), a_k = √(2 E_k) with E_k = ∫ S dω over bin k (≈ S(ω_k) Δω for a smooth spectrum, and
+//! exact however narrow the spectrum is against the bins: no energy falls between components),
+//! phases uniform in [0, 2π) from a seeded ChaCha20 stream.
 
 use std::f64::consts::PI;
 
 use rand_chacha::ChaCha20Rng;
 use rand_core::{RngCore, SeedableRng};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Number, Result};
 use crate::spectrum::Spectrum;
 
 /// The share of m0 the discretized band holds by default (PHYSICS §11: at least 99.5 %).
@@ -16,8 +18,6 @@ pub const DEFAULT_ENERGY_FRACTION: f64 = 0.995;
 pub const DEFAULT_COMPONENT_COUNT: usize = 1000;
 /// Most components a sea state may have (each costs a complex rotation per time step).
 pub const MAXIMUM_COMPONENT_COUNT: usize = 1_000_000;
-/// Bisection steps of each end of the energy band: the ends to 2⁻⁴⁰ (1e-12) of the search interval.
-const QUANTILE_BISECTIONS: usize = 40;
 /// ChaCha stream of the phases.
 const PHASE_STREAM: u64 = 0;
 /// ChaCha stream of the frequency offsets within the bins (randomized frequencies only), so the
@@ -55,7 +55,7 @@ impl Default for DiscretizationSettings {
 pub struct WaveComponents {
     /// Frequencies ω_k, rad/s, increasing.
     pub omega_rad_s: Vec<f64>,
-    /// Amplitudes a_k = √(2 S(ω_k) Δω), m.
+    /// Amplitudes a_k = √(2 E_k), E_k the energy of bin k (m²), m.
     pub amplitude_m: Vec<f64>,
     /// Phases φ_k in [0, 2π), rad.
     pub phase_rad: Vec<f64>,
@@ -82,32 +82,11 @@ fn invalid(field: &str, rule: String) -> Error {
     Error::invalid("<memory>", field, rule)
 }
 
-/// The ω (rad/s) at which the share of m0 below it is `share`, by bisection on [lo, hi].
-fn quantile(spectrum: &Spectrum, share: f64, mut lo: f64, mut hi: f64) -> f64 {
-    for _ in 0..QUANTILE_BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if spectrum.fraction_within(0.0, mid) < share {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 /// The band [ω_lo, ω_hi] (rad/s) with a share (1 − fraction)/2 of m0 below and above it.
 pub fn energy_band_rad_s(spectrum: &Spectrum, energy_fraction: f64) -> (f64, f64) {
     let tail = 0.5 * (1.0 - energy_fraction);
-    // Every parametric shape is zero to f64 below 0.15 f_p and holds < 1e-7 of m0 above 40 f_p
-    // (f⁻⁵ tail: (1/40)⁴ × 5/4); a table ends at its last point.
-    let top = match &spectrum.shape {
-        crate::spectrum::Shape::Tabulated(table) => 2.0 * PI * table.frequency_hz.last().copied().unwrap_or(0.0),
-        _ => 2.0 * PI * 40.0 * spectrum.peak_frequency_hz(),
-    };
-    (
-        quantile(spectrum, tail, 0.0, top),
-        quantile(spectrum, 1.0 - tail, 0.0, top),
-    )
+    let ends = spectrum.quantiles_hz(&[tail, 1.0 - tail]);
+    (2.0 * PI * ends[0], 2.0 * PI * ends[1])
 }
 
 /// A uniform number in [0, 1) from the top 53 bits of the next 64-bit output.
@@ -126,14 +105,15 @@ fn generator(seed: u64, stream: u64) -> ChaCha20Rng {
     rng
 }
 
-/// Cuts `spectrum` into components over the band that holds `settings.energy_fraction` of m0,
-/// intersected with the coefficients' band `band_rad_s` (rad/s). `fraction_of_m0` says how much
-/// of m0 is kept.
-pub fn discretize(
+/// The band the components of `spectrum` span (rad/s) and their bin width Δω (rad/s): the band
+/// that holds `settings.energy_fraction` of m0, intersected with the coefficients' band
+/// `band_rad_s`, cut into `settings.component_count` bins. The repeat period is 2π/Δω; this is
+/// all [`discretize`] needs of the settings but the seed, without computing a component.
+pub fn discretized_band(
     spectrum: &Spectrum,
     band_rad_s: (f64, f64),
     settings: &DiscretizationSettings,
-) -> Result<WaveComponents> {
+) -> Result<((f64, f64), f64)> {
     let n = settings.component_count;
     if n == 0 || n > MAXIMUM_COMPONENT_COUNT {
         return Err(invalid(
@@ -143,33 +123,60 @@ pub fn discretize(
     }
     let share = settings.energy_fraction;
     if !(share > 0.0 && share < 1.0) {
-        return Err(invalid("energy_fraction", format!("must be in (0, 1), got {share}")));
+        return Err(invalid(
+            "energy_fraction",
+            format!("must be in (0, 1), got {}", Number(share)),
+        ));
     }
     let (band_lo, band_hi) = band_rad_s;
     if !(band_lo.is_finite() && band_hi.is_finite() && band_lo >= 0.0 && band_hi > band_lo) {
         return Err(invalid(
             "band_rad_s",
-            format!("must be a band 0 ≤ ω_lo < ω_hi, got [{band_lo}, {band_hi}] rad/s"),
+            format!(
+                "must be a band 0 ≤ ω_lo < ω_hi, got [{}, {}] rad/s",
+                Number(band_lo),
+                Number(band_hi)
+            ),
         ));
     }
     let m0 = spectrum.moment(0);
     if !(m0.is_finite() && m0 > 0.0) {
         return Err(invalid(
             "spectrum",
-            format!("must hold energy (m0 > 0), got m0 = {m0} m²"),
+            format!(
+                "must hold energy (finite m0 > 0), got m0 = {} m²",
+                Number::significant(m0, 4)
+            ),
         ));
     }
     let (energy_lo, energy_hi) = energy_band_rad_s(spectrum, share);
     let (lo, hi) = (energy_lo.max(band_lo), energy_hi.min(band_hi));
-    if lo >= hi {
+    if lo.is_nan() || hi.is_nan() || lo >= hi {
         return Err(invalid(
             "band_rad_s",
             format!(
-                "the coefficients' band [{band_lo}, {band_hi}] rad/s misses the band [{energy_lo:.6}, {energy_hi:.6}] rad/s that holds {share} of the spectrum's m0"
+                "the coefficients' band [{}, {}] rad/s misses the band [{}, {}] rad/s that holds {} of the spectrum's m0",
+                Number(band_lo),
+                Number(band_hi),
+                Number::significant(energy_lo, 6),
+                Number::significant(energy_hi, 6),
+                Number(share)
             ),
         ));
     }
-    let step = (hi - lo) / n as f64;
+    Ok(((lo, hi), (hi - lo) / n as f64))
+}
+
+/// Cuts `spectrum` into components over the band that holds `settings.energy_fraction` of m0,
+/// intersected with the coefficients' band `band_rad_s` (rad/s) ([`discretized_band`]). Each
+/// component carries its bin's energy; `fraction_of_m0` says how much of m0 they hold.
+pub fn discretize(
+    spectrum: &Spectrum,
+    band_rad_s: (f64, f64),
+    settings: &DiscretizationSettings,
+) -> Result<WaveComponents> {
+    let ((lo, hi), step) = discretized_band(spectrum, band_rad_s, settings)?;
+    let n = settings.component_count;
     let offsets: Vec<f64> = if settings.randomize_frequencies {
         let mut rng = generator(settings.seed, FREQUENCY_STREAM);
         (0..n).map(|_| uniform(&mut rng)).collect()
@@ -181,17 +188,18 @@ pub fn discretize(
         .enumerate()
         .map(|(k, u)| lo + (k as f64 + u) * step)
         .collect();
-    let amplitude_m = omega_rad_s
-        .iter()
-        .map(|&w| (2.0 * spectrum.density_rad(w) * step).sqrt())
+    let edges_hz: Vec<f64> = (0..=n)
+        .map(|k| if k == n { hi } else { lo + k as f64 * step } / (2.0 * PI))
         .collect();
+    let energies = spectrum.interval_energies_hz(&edges_hz);
+    let amplitude_m = energies.iter().map(|&e| (2.0 * e).sqrt()).collect();
     let mut rng = generator(settings.seed, PHASE_STREAM);
     let phase_rad = (0..n).map(|_| 2.0 * PI * uniform(&mut rng)).collect();
     Ok(WaveComponents {
         omega_rad_s,
         amplitude_m,
         phase_rad,
-        fraction_of_m0: spectrum.fraction_within(lo, hi),
+        fraction_of_m0: (energies.iter().sum::<f64>() / spectrum.moment(0)).clamp(0.0, 1.0),
         repeat_period_s: if settings.randomize_frequencies {
             f64::INFINITY
         } else {
@@ -216,33 +224,22 @@ mod tests {
         }
     }
 
-    /// ∫|S''| dω over [lo, hi] by second differences on a fine grid, m²·s³/rad³.
-    fn curvature_integral(spectrum: &Spectrum, lo: f64, hi: f64) -> f64 {
-        let n = 20_000;
-        let h = (hi - lo) / n as f64;
-        (1..n)
-            .map(|i| {
-                let w = lo + i as f64 * h;
-                (spectrum.density_rad(w + h) - 2.0 * spectrum.density_rad(w) + spectrum.density_rad(w - h)).abs() / h
-            })
-            .sum()
-    }
-
     #[test]
     fn the_components_carry_the_kept_bands_m0() {
         for spectrum in [
             Spectrum::jonswap(3.0, 10.0, 3.3),
             Spectrum::pierson_moskowitz(0.05, 1.2),
         ] {
-            let peak = 2.0 * PI / spectrum.peak_period_s;
+            let peak = 2.0 * PI / spectrum.peak_period_s();
             let band = (0.1 * peak, 10.0 * peak);
             for count in [100, 1000] {
                 let c = discretize(&spectrum, band, &settings(3, count, false)).expect("discretizes");
                 let (lo, hi) = c.band_rad_s;
                 let kept = spectrum.fraction_within(lo, hi) * spectrum.moment(0);
-                // The midpoint rule: |Σ S(ω_k)Δω − ∫S| ≤ (Δω²/24) ∫|S''| dω (+ the reference's
-                // own Simpson error, ≈ 1e-10 of m0).
-                let bound = c.frequency_step_rad_s.powi(2) / 24.0 * curvature_integral(&spectrum, lo, hi) + 1e-9 * kept;
+                // Each component holds its bin's energy: Σ a²/2 is ∫S over the band to the
+                // integrators' accuracy (Simpson, ≈ 1e-9 of m0), inside the midpoint rule's
+                // bound (Δω²/24) ∫|S''| dω that a_k = √(2 S(ω_k) Δω) would have.
+                let bound = 1e-8 * kept;
                 assert!(
                     (c.variance_m2() - kept).abs() <= bound,
                     "N = {count}: Σ a²/2 = {} vs {kept} (bound {bound:e})",
@@ -250,7 +247,7 @@ mod tests {
                 );
                 // The spectrum's own band holds 99.5 % and lies inside the coefficients' band.
                 assert!(c.fraction_of_m0 >= 0.995 - 1e-9, "{}", c.fraction_of_m0);
-                assert!((c.fraction_of_m0 - kept / spectrum.moment(0)).abs() < 1e-12);
+                assert!((c.fraction_of_m0 - kept / spectrum.moment(0)).abs() < 1e-8);
                 assert!(lo > band.0 && hi < band.1);
                 // Equal tails of 0.25 % each side.
                 assert!((spectrum.fraction_within(0.0, lo) - 0.0025).abs() < 1e-6);
@@ -263,6 +260,41 @@ mod tests {
     }
 
     #[test]
+    fn components_keep_the_energy_of_features_narrower_than_a_bin() {
+        // Two peaks 1e-4 Hz wide, 0.4 Hz apart, each between the centres of 100 bins of ≈ 0.005
+        // Hz: a component at the bin's centre sampling S there would see neither. Each component
+        // carries its bin's energy, so the components hold the spectrum's m0.
+        let peak = |f0: f64| [f0 - 5e-5, f0, f0 + 5e-5];
+        let frequency_hz: Vec<f64> = peak(0.1013).into_iter().chain(peak(0.5021)).collect();
+        let spectrum = Spectrum::tabulated(crate::spectrum::TabulatedSpectrum {
+            frequency_hz,
+            density_m2_hz: vec![0.0, 2.0, 0.0, 0.0, 1.0, 0.0],
+        });
+        let m0 = spectrum.moment(0);
+        assert!((m0 - 1.5e-4).abs() < 1e-16);
+        let c = discretize(
+            &spectrum,
+            (0.1, 20.0),
+            &DiscretizationSettings {
+                component_count: 100,
+                energy_fraction: 0.999_999,
+                ..DiscretizationSettings::default()
+            },
+        )
+        .expect("discretizes");
+        // The band leaves out 5e-7 of m0 on either side (inside the peaks): the rest is kept.
+        assert!(c.fraction_of_m0 > 0.999_99, "{}", c.fraction_of_m0);
+        assert!(
+            (c.variance_m2() / (c.fraction_of_m0 * m0) - 1.0).abs() < 1e-12,
+            "{} vs {m0}",
+            c.variance_m2()
+        );
+        // The energy sits in the bins that hold the peaks.
+        let carrying = c.amplitude_m.iter().filter(|&&a| a > 0.0).count();
+        assert!((2..=4).contains(&carrying), "{carrying} components carry energy");
+    }
+
+    #[test]
     fn a_narrow_coefficients_band_keeps_less_and_says_so() {
         let spectrum = Spectrum::jonswap(3.0, 10.0, 3.3);
         let peak = 2.0 * PI / 10.0;
@@ -270,7 +302,7 @@ mod tests {
         assert_eq!(c.band_rad_s, (0.9 * peak, 1.5 * peak));
         let expected = spectrum.fraction_within(0.9 * peak, 1.5 * peak);
         assert!(expected < 0.9);
-        assert!((c.fraction_of_m0 - expected).abs() < 1e-15);
+        assert!((c.fraction_of_m0 - expected).abs() < 1e-8);
     }
 
     #[test]
