@@ -79,16 +79,14 @@ fn power_matrix_setup() -> PowerMatrixSetup {
     }
 }
 
-/// The 400 sea states × both models: weights S(ω_k)Δω_k, then `sea_state::solve`; returns the
-/// sum of the mean powers (so that nothing is optimized away).
+/// The 400 sea states × both models: the weights (the integrals of S against the nodes' hats,
+/// `sea_state::spectral_weights`, once per sea state as the sweep does), then `sea_state::solve`;
+/// returns the sum of the mean powers (so that nothing is optimized away).
 fn power_matrix(setup: &PowerMatrixSetup) -> f64 {
     let case = &setup.case;
-    let mut weights = vec![0.0; setup.quadrature.len()];
     let mut total = 0.0;
     for spectrum in &setup.spectra {
-        for (w, &(omega, width)) in weights.iter_mut().zip(&setup.quadrature) {
-            *w = spectrum.density_rad(omega) * width;
-        }
+        let weights = sea_state::spectral_weights(spectrum, &setup.quadrature);
         for bases in &setup.bases {
             let response = sea_state::solve(
                 bases,
@@ -239,6 +237,10 @@ fn benchmarks(c: &mut Criterion) {
                 })
                 .sum::<f64>()
         })
+    });
+    // The weights of one sea state, which `power_matrix` computes 400 times.
+    group.bench_function("one_sea_states_weights", |b| {
+        b.iter(|| sea_state::spectral_weights(black_box(&setup.spectra[210]), &setup.quadrature))
     });
     // Building a spectrum (its normalization and Te/Tp integrals) is not part of the solve: the
     // 400 spectra are built once in the setup; this is what one costs.

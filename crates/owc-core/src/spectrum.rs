@@ -50,6 +50,13 @@ const GRID_STEP_ABOVE_PEAK: f64 = (GRID_END_OVER_PEAK - 1.0) / GRID_INTERVALS_AB
 const LOGARITHMIC_FROM_OVER_PEAK: f64 = 2.0;
 /// The Simpson step in ln f there: Simpson's relative error is ≈ 3e-10.
 const LOGARITHMIC_STEP: f64 = 1.0 / 256.0;
+/// The Simpson step of a cell (a quadrature weight, a bin) below 2 f_p, in units of f_p, at most
+/// (a cell takes at least two intervals): cells to ≈ 2e-7 of m0 at worst, JONSWAP γ = 20
+/// (`cells_are_integrated_to_a_millionth`), at about half the grid's evaluations. The weights'
+/// own error, the response interpolated linearly between nodes, is far larger.
+const CELL_STEP_OVER_PEAK: f64 = 0.005;
+/// The Simpson step of a cell in ln f above 2 f_p, at most.
+const CELL_LOGARITHMIC_STEP: f64 = 1.0 / 128.0;
 /// Beyond (x − 1)²/2σ² = 40 the JONSWAP exponent r = e^(−40) makes γ^r = 1 exactly in f64 for
 /// every γ ≤ 20 (r ln γ < 1.3e-17 < 2⁻⁵³).
 const PEAK_EXPONENT_NEGLIGIBLE: f64 = 40.0;
@@ -284,6 +291,14 @@ fn unit_moments(ln_gamma: f64) -> [f64; 4] {
         *moment += unit_tail(k as i32 - 1, GRID_END_OVER_PEAK);
     }
     m
+}
+
+/// How finely a parametric integral is taken: at the moments' grid (the energy between two
+/// frequencies, quantiles, J), or per cell (quadrature weights, bins), coarser.
+#[derive(Debug, Clone, Copy)]
+enum Resolution {
+    Grid,
+    Cell,
 }
 
 /// One piece of a parametric integral on which S is smooth: Simpson on [lo, hi] (Hz) with a
@@ -536,7 +551,11 @@ impl Spectrum {
         let ln_gamma = ln_peak_enhancement(&self.shape);
         let end = GRID_END_OVER_PEAK * self.peak_frequency_hz();
         let mut total = 0.0;
-        for piece in self.smooth_pieces(a, b.min(end)).into_iter().flatten() {
+        for piece in self
+            .smooth_pieces(a, b.min(end), Resolution::Grid)
+            .into_iter()
+            .flatten()
+        {
             total += piece.integrate(|f| (self.parametric_density(f, ln_gamma), 0.0)).0;
         }
         let lo = a.max(end);
@@ -552,13 +571,13 @@ impl Spectrum {
     }
 
     /// (∫ S df, ∫ S (f − a)/(b − a) df) of a parametric shape over one cell [a, b] (Hz; a
-    /// quadrature interval, a bin), from one evaluation of S per point ([`Self::smooth_pieces`]).
-    fn parametric_cell(&self, a: f64, b: f64) -> (f64, f64) {
-        let ln_gamma = ln_peak_enhancement(&self.shape);
+    /// quadrature interval, a bin), from one evaluation of `density` per point
+    /// ([`Self::smooth_pieces`] at the cells' resolution).
+    fn parametric_cell(&self, a: f64, b: f64, density: &mut impl FnMut(f64) -> f64) -> (f64, f64) {
         let mut sums = (0.0, 0.0);
-        for piece in self.smooth_pieces(a, b).into_iter().flatten() {
+        for piece in self.smooth_pieces(a, b, Resolution::Cell).into_iter().flatten() {
             let (energy, upper) = piece.integrate(|f| {
-                let s = self.parametric_density(f, ln_gamma);
+                let s = density(f);
                 (s, s * ((f - a) / (b - a)))
             });
             sums.0 += energy;
@@ -567,12 +586,29 @@ impl Spectrum {
         sums
     }
 
+    /// The density of a parametric shape for a run of adjacent cells: the value at the end a
+    /// cell shares with the next is evaluated once.
+    fn cell_density(&self) -> impl FnMut(f64) -> f64 + '_ {
+        let ln_gamma = ln_peak_enhancement(&self.shape);
+        let mut last = (f64::NAN, 0.0);
+        move |f| {
+            if f != last.0 {
+                last = (f, self.parametric_density(f, ln_gamma));
+            }
+            last.1
+        }
+    }
+
     /// The pieces of [a, b] (Hz, b finite) on which a parametric density is smooth, each with
-    /// its Simpson step: [0.15 f_p, f_p] and [f_p, 2 f_p] at the grid's steps (S'' jumps at f_p,
-    /// where JONSWAP's σ changes), and above 2 f_p in ln f. Below 0.15 f_p S is 0.
-    fn smooth_pieces(&self, a: f64, b: f64) -> [Option<Piece>; 3] {
+    /// its Simpson step: [0.15 f_p, f_p] and [f_p, 2 f_p] in f (S'' jumps at f_p, where
+    /// JONSWAP's σ changes), and above 2 f_p in ln f. Below 0.15 f_p S is 0.
+    fn smooth_pieces(&self, a: f64, b: f64, resolution: Resolution) -> [Option<Piece>; 3] {
         let peak = self.peak_frequency_hz();
         let (start, tail) = (GRID_START_OVER_PEAK * peak, LOGARITHMIC_FROM_OVER_PEAK * peak);
+        let (below, above, logarithmic) = match resolution {
+            Resolution::Grid => (GRID_STEP_BELOW_PEAK, GRID_STEP_ABOVE_PEAK, LOGARITHMIC_STEP),
+            Resolution::Cell => (CELL_STEP_OVER_PEAK, CELL_STEP_OVER_PEAK, CELL_LOGARITHMIC_STEP),
+        };
         let piece = |lo: f64, hi: f64, step: f64, logarithmic: bool| {
             (hi > lo).then_some(Piece {
                 lo,
@@ -582,9 +618,9 @@ impl Spectrum {
             })
         };
         [
-            piece(a.max(start), b.min(peak), GRID_STEP_BELOW_PEAK * peak, false),
-            piece(a.max(peak), b.min(tail), GRID_STEP_ABOVE_PEAK * peak, false),
-            piece(a.max(tail), b, LOGARITHMIC_STEP, true),
+            piece(a.max(start), b.min(peak), below * peak, false),
+            piece(a.max(peak), b.min(tail), above * peak, false),
+            piece(a.max(tail), b, logarithmic, true),
         ]
     }
 
@@ -597,8 +633,9 @@ impl Spectrum {
                 table.pieces(edges_hz, |k, p, q, sp, sq| energies[k] += 0.5 * (q - p) * (sp + sq));
             }
             _ => {
+                let mut density = self.cell_density();
                 for (k, energy) in energies.iter_mut().enumerate() {
-                    *energy = self.parametric_cell(edges_hz[k], edges_hz[k + 1]).0;
+                    *energy = self.parametric_cell(edges_hz[k], edges_hz[k + 1], &mut density).0;
                 }
             }
         }
@@ -630,8 +667,9 @@ impl Spectrum {
                 });
             }
             _ => {
+                let mut density = self.cell_density();
                 for k in 0..nodes.len() - 1 {
-                    let (energy, upper) = self.parametric_cell(nodes[k], nodes[k + 1]);
+                    let (energy, upper) = self.parametric_cell(nodes[k], nodes[k + 1], &mut density);
                     weights[k] += energy - upper;
                     weights[k + 1] += upper;
                 }
@@ -754,7 +792,7 @@ impl Spectrum {
         let end = GRID_END_OVER_PEAK * peak;
         let ln_gamma = ln_peak_enhancement(&self.shape);
         let body: f64 = self
-            .smooth_pieces(0.0, end)
+            .smooth_pieces(0.0, end, Resolution::Grid)
             .into_iter()
             .flatten()
             .map(|piece| {
@@ -966,8 +1004,29 @@ mod tests {
         let nodes: Vec<f64> = (0..200).map(|k| 0.3 + 0.015 * k as f64).collect();
         let weights = s.hat_weights(&nodes);
         let inside = s.energy_between_hz(nodes[0] / (2.0 * PI), nodes[199] / (2.0 * PI));
-        // (Simpson's error on the steep low-frequency flank of PM is ≈ 1e-9 of m0.)
-        assert!((weights.iter().sum::<f64>() / inside - 1.0).abs() < 1e-8);
+        // (The cells' Simpson error is ≈ 1e-7 of m0.)
+        assert!((weights.iter().sum::<f64>() / inside - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn cells_are_integrated_to_a_millionth() {
+        // Cells of three widths across PM and the narrowest JONSWAP, against the grid (≈ 1e-9).
+        let mut worst: f64 = 0.0;
+        for s in [Spectrum::pierson_moskowitz(1.0, 8.0), Spectrum::jonswap(1.0, 8.0, 20.0)] {
+            let m0 = s.moment(0);
+            for width in [0.0005, 0.004, 0.03] {
+                let edges: Vec<f64> = (0..=(1.5 / width) as usize).map(|k| 0.02 + width * k as f64).collect();
+                let cells = s.interval_energies_hz(&edges);
+                for (k, cell) in cells.iter().enumerate() {
+                    worst = worst.max((cell - s.energy_between_hz(edges[k], edges[k + 1])).abs() / m0);
+                }
+                let total: f64 = cells.iter().sum();
+                let fine = s.energy_between_hz(edges[0], edges[edges.len() - 1]);
+                assert!((total - fine).abs() < 1e-6 * m0, "width {width}: {total} vs {fine}");
+            }
+        }
+        // Measured: 1.7e-7 of m0, a 0.03 Hz cell on the γ = 20 peak.
+        assert!(worst < 5e-7, "worst cell error {worst:e} of m0");
     }
 
     #[test]

@@ -137,12 +137,13 @@ impl WorkEstimate {
         self.time_series_samples * size_of::<Sample>() as f64
     }
 
-    /// The spectral solve's memory, bytes: the sea states (a table's rows, 16 B each), one
+    /// The spectral solve's memory, bytes: the sea states (a table's rows, 16 B each), every
     /// model's response bases at the nodes (four DOFs: u, v and f_p on the heap), the result rows
     /// per model and sea state, and the irregular rows (each holds its spectral row).
     pub fn spectral_bytes(&self) -> f64 {
         let sea_states = self.sea_states as f64 * size_of::<SeaState>() as f64 + 16.0 * self.spectrum_rows as f64;
-        let bases = self.spectral_nodes as f64 * (size_of::<ResponseBasis>() as f64 + 4.0 * (16.0 + 16.0 + 8.0));
+        let bases = (self.models * self.spectral_nodes) as f64
+            * (size_of::<ResponseBasis>() as f64 + 4.0 * (16.0 + 16.0 + 8.0));
         let rows = (self.models * self.sea_states) as f64 * size_of::<SeaStateRow>() as f64;
         let irregular = 2.0 * self.irregular_runs * size_of::<IrregularRow>() as f64;
         sea_states + bases + rows + irregular

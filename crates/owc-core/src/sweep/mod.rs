@@ -297,39 +297,79 @@ pub fn compare(frequency_domain: &[ResponseRow], time_domain: &[ResponseRow]) ->
 }
 
 /// Solves every sea state of the case for every model (in parallel over the sea states; the
-/// order of the rows and every number are those of a serial run). Each sea state's power flux
-/// and energy outside the band are computed once for all models; a row with a number that is
-/// not finite is refused, naming the sea state, rather than written.
+/// order of the rows and every number are those of a serial run). Each sea state's weights, band
+/// energy and power flux are computed once for all models; a row with a number that is not
+/// finite is refused, naming the sea state, rather than written.
 pub fn sea_states(case: &Case) -> Result<SpectralResults> {
     let Some(settings) = &case.spectral else {
         return Ok(SpectralResults::default());
     };
-    let env = &case.environment;
     let states: Vec<&SeaState> = settings
         .sea_states
         .iter()
         .chain(settings.power_matrix.iter().flat_map(|m| m.bins.iter()))
         .collect();
-    let power_flux_w_m: Vec<f64> = states
-        .par_iter()
-        .map(|state| {
-            state
-                .spectrum
-                .power_flux_w_m(env.water_depth_m, env.water_density_kg_m3, env.gravity_m_s2)
+    let bases: Vec<Vec<ResponseBasis>> = case
+        .models
+        .iter()
+        .map(|&model| {
+            settings
+                .quadrature
+                .par_iter()
+                .map(|&(omega, _)| ResponseBasis::new(&system(case, model, omega)?))
+                .collect::<Result<_>>()
         })
-        .collect();
+        .collect::<Result<_>>()?;
+    // Per sea state, the row of each model.
+    let rows: Vec<Vec<SeaStateRow>> = (0..states.len())
+        .into_par_iter()
+        .map(|index| sea_state_rows(case, settings, states[index], index, &bases))
+        .collect::<Result<_>>()?;
+    let count = settings.sea_states.len();
     let mut results = SpectralResults::default();
-    for &model in &case.models {
-        let bases: Vec<ResponseBasis> = settings
-            .quadrature
-            .par_iter()
-            .map(|&(omega, _)| ResponseBasis::new(&system(case, model, omega)?))
-            .collect::<Result<_>>()?;
-        let solve_one = |index: usize| -> Result<SeaStateRow> {
-            let state = states[index];
-            let weights = sea_state::spectral_weights(&state.spectrum, &settings.quadrature);
+    for (m, &model) in case.models.iter().enumerate() {
+        results
+            .sea_states
+            .extend(rows[..count].iter().map(|per_model| per_model[m].clone()));
+        if settings.power_matrix.is_none() {
+            continue;
+        }
+        let matrix: Vec<SeaStateRow> = rows[count..].iter().map(|per_model| per_model[m].clone()).collect();
+        if let Some((_, scatter)) = &settings.scatter {
+            annual_energy(model, &matrix, scatter, &mut results.annual_energy);
+        }
+        results.power_matrix.extend(matrix);
+    }
+    Ok(results)
+}
+
+/// The rows of one sea state (the `index`-th of the case: the `[sea_state]`, then the bins),
+/// one per model with its response `bases` at the quadrature nodes.
+fn sea_state_rows(
+    case: &Case,
+    settings: &sea_state::SpectralSettings,
+    state: &SeaState,
+    index: usize,
+    bases: &[Vec<ResponseBasis>],
+) -> Result<Vec<SeaStateRow>> {
+    let env = &case.environment;
+    let weights = sea_state::spectral_weights(&state.spectrum, &settings.quadrature);
+    let energy = BandEnergy::new(&state.spectrum, &settings.quadrature, &weights);
+    let inverse: f64 = settings
+        .quadrature
+        .iter()
+        .zip(&weights)
+        .map(|(&(omega, _), w)| w / omega)
+        .sum();
+    let power_flux_w_m = state
+        .spectrum
+        .power_flux_w_m(env.water_depth_m, env.water_density_kg_m3, env.gravity_m_s2);
+    case.models
+        .iter()
+        .zip(bases)
+        .map(|(&model, bases)| {
             let response = sea_state::solve(
-                &bases,
+                bases,
                 &weights,
                 &case.device.power_take_off,
                 env.air_density_kg_m3,
@@ -337,13 +377,6 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
                 case.frequency_domain.describing_function_tolerance,
                 case.frequency_domain.maximum_describing_function_iterations,
             )?;
-            let energy = BandEnergy::new(&state.spectrum, &settings.quadrature, &weights);
-            let inverse: f64 = settings
-                .quadrature
-                .iter()
-                .zip(&weights)
-                .map(|(&(omega, _), w)| w / omega)
-                .sum();
             let mut displacement_std = [None; 4];
             for (k, dof) in model.dofs().iter().enumerate() {
                 displacement_std[dof.index()] = Some(response.displacement_std[k]);
@@ -358,7 +391,7 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
                 tp_s: state.spectrum.peak_period_s(),
                 gamma: state.spectrum.peak_enhancement(),
                 band_energy_fraction: energy.fraction_inside(),
-                power_flux_w_m: power_flux_w_m[index],
+                power_flux_w_m,
                 reference_width_m: case.reference_width_m,
                 response,
                 displacement_std,
@@ -377,47 +410,44 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
                 ));
             }
             Ok(row)
-        };
-        let count = settings.sea_states.len();
-        let rows: Vec<SeaStateRow> = (0..count).into_par_iter().map(solve_one).collect::<Result<_>>()?;
-        results.sea_states.extend(rows);
-        if let Some(matrix) = &settings.power_matrix {
-            let rows: Vec<SeaStateRow> = (count..count + matrix.bins.len())
-                .into_par_iter()
-                .map(solve_one)
-                .collect::<Result<_>>()?;
-            if let Some((_, scatter)) = &settings.scatter {
-                let mut total_energy = 0.0;
-                let mut total_hours = 0.0;
-                for bin in scatter {
-                    let power = rows[bin.matrix_bin].response.mean_power_w;
-                    let energy = power * bin.hours_per_year / 1000.0;
-                    total_energy += energy;
-                    total_hours += bin.hours_per_year;
-                    results.annual_energy.push(AnnualEnergyRow {
-                        model,
-                        row: "bin",
-                        hm0_m: Some(bin.hm0_m),
-                        te_s: Some(bin.te_s),
-                        hours_per_year: bin.hours_per_year,
-                        occurrence: bin.hours_per_year / HOURS_PER_YEAR,
-                        mean_power_w: power,
-                        energy_kwh_per_year: energy,
-                    });
-                }
-                results.annual_energy.push(AnnualEnergyRow {
-                    model,
-                    row: "total",
-                    hm0_m: None,
-                    te_s: None,
-                    hours_per_year: total_hours,
-                    occurrence: total_hours / HOURS_PER_YEAR,
-                    mean_power_w: total_energy * 1000.0 / HOURS_PER_YEAR,
-                    energy_kwh_per_year: total_energy,
-                });
-            }
-            results.power_matrix.extend(rows);
-        }
+        })
+        .collect()
+}
+
+/// The annual energy of one model: a row per scatter bin from its power-matrix rows, then the
+/// total.
+fn annual_energy(
+    model: Model,
+    matrix: &[SeaStateRow],
+    scatter: &[sea_state::ScatterBin],
+    out: &mut Vec<AnnualEnergyRow>,
+) {
+    let mut total_energy = 0.0;
+    let mut total_hours = 0.0;
+    for bin in scatter {
+        let power = matrix[bin.matrix_bin].response.mean_power_w;
+        let energy = power * bin.hours_per_year / 1000.0;
+        total_energy += energy;
+        total_hours += bin.hours_per_year;
+        out.push(AnnualEnergyRow {
+            model,
+            row: "bin",
+            hm0_m: Some(bin.hm0_m),
+            te_s: Some(bin.te_s),
+            hours_per_year: bin.hours_per_year,
+            occurrence: bin.hours_per_year / HOURS_PER_YEAR,
+            mean_power_w: power,
+            energy_kwh_per_year: energy,
+        });
     }
-    Ok(results)
+    out.push(AnnualEnergyRow {
+        model,
+        row: "total",
+        hm0_m: None,
+        te_s: None,
+        hours_per_year: total_hours,
+        occurrence: total_hours / HOURS_PER_YEAR,
+        mean_power_w: total_energy * 1000.0 / HOURS_PER_YEAR,
+        energy_kwh_per_year: total_energy,
+    });
 }

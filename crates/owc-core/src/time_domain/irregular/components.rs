@@ -237,9 +237,9 @@ mod tests {
                 let (lo, hi) = c.band_rad_s;
                 let kept = spectrum.fraction_within(lo, hi) * spectrum.moment(0);
                 // Each component holds its bin's energy: Σ a²/2 is ∫S over the band to the
-                // integrators' accuracy (Simpson, ≈ 1e-9 of m0), inside the midpoint rule's
-                // bound (Δω²/24) ∫|S''| dω that a_k = √(2 S(ω_k) Δω) would have.
-                let bound = 1e-8 * kept;
+                // integrators' accuracy (Simpson per bin, ≈ 1e-7 of m0), inside the midpoint
+                // rule's bound (Δω²/24) ∫|S''| dω that a_k = √(2 S(ω_k) Δω) would have.
+                let bound = 1e-6 * kept;
                 assert!(
                     (c.variance_m2() - kept).abs() <= bound,
                     "N = {count}: Σ a²/2 = {} vs {kept} (bound {bound:e})",
@@ -247,7 +247,7 @@ mod tests {
                 );
                 // The spectrum's own band holds 99.5 % and lies inside the coefficients' band.
                 assert!(c.fraction_of_m0 >= 0.995 - 1e-9, "{}", c.fraction_of_m0);
-                assert!((c.fraction_of_m0 - kept / spectrum.moment(0)).abs() < 1e-8);
+                assert!((c.fraction_of_m0 - kept / spectrum.moment(0)).abs() < 1e-6);
                 assert!(lo > band.0 && hi < band.1);
                 // Equal tails of 0.25 % each side.
                 assert!((spectrum.fraction_within(0.0, lo) - 0.0025).abs() < 1e-6);
@@ -302,7 +302,7 @@ mod tests {
         assert_eq!(c.band_rad_s, (0.9 * peak, 1.5 * peak));
         let expected = spectrum.fraction_within(0.9 * peak, 1.5 * peak);
         assert!(expected < 0.9);
-        assert!((c.fraction_of_m0 - expected).abs() < 1e-8);
+        assert!((c.fraction_of_m0 - expected).abs() < 1e-6);
     }
 
     #[test]
