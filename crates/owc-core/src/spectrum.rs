@@ -625,7 +625,7 @@ impl Spectrum {
     }
 
     /// The energy ∫ S df of each interval [edges[k], edges[k+1]] (Hz, increasing), m²: exact for
-    /// a table, Simpson at the grid's resolution for a parametric shape.
+    /// a table, Simpson per cell for a parametric shape (≈ 2e-7 of m0 at worst).
     pub fn interval_energies_hz(&self, edges_hz: &[f64]) -> Vec<f64> {
         let mut energies = vec![0.0; edges_hz.len().saturating_sub(1)];
         match &self.shape {
@@ -645,8 +645,8 @@ impl Spectrum {
     /// The weights of the quadrature on the nodes ω_k (rad/s, increasing): w_k = ∫ S(ω) φ_k(ω) dω
     /// over [ω_0, ω_last], m², with φ_k the piecewise-linear hat of node k (1 at ω_k, 0 at its
     /// neighbours). Σ_k w_k g(ω_k) is ∫ S g with g interpolated linearly between the nodes, and
-    /// Σ_k w_k is the energy between the first and last node — exactly for a table, to Simpson's
-    /// accuracy for a parametric shape — however narrow the spectrum is against the nodes.
+    /// Σ_k w_k is the energy between the first and last node — exactly for a table, to ≈ 2e-7 of m0
+    /// for a parametric shape — however narrow the spectrum is against the nodes.
     pub fn hat_weights(&self, nodes_rad_s: &[f64]) -> Vec<f64> {
         let nodes: Vec<f64> = nodes_rad_s.iter().map(|w| w / (2.0 * PI)).collect();
         let mut weights = vec![0.0; nodes.len()];

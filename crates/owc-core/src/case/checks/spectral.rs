@@ -346,7 +346,7 @@ impl Checker<'_> {
             for (j, &te) in section.te_s.iter().enumerate() {
                 let spectrum = build(shape_name, hm0, Period::Energy(te), gamma);
                 self.derived(&format!("power_matrix.te_s[{j}]"), &spectrum)
-                    .map_err(|error| with_bin(error, &format!("bin hm0_m[{i}] = {} m: ", Number(hm0))))?;
+                    .map_err(|error| with_bin(error, &format!("bin Hm0 = {} m (hm0_m[{i}]): ", Number(hm0))))?;
                 bins.push(SeaState {
                     spectrum,
                     target_energy_period_s: Some(te),
@@ -395,10 +395,10 @@ impl Checker<'_> {
     }
 }
 
-/// `bin hm0_m[i] = … m, te_s[j] = … s: `, the prefix of a rule broken by one power-matrix bin.
+/// `bin Hm0 = … m, Te = … s: `, the prefix of a rule broken by one power-matrix bin.
 fn matrix_bin(matrix: &PowerMatrix, i: usize, j: usize) -> String {
     format!(
-        "bin hm0_m[{i}] = {} m, te_s[{j}] = {} s: ",
+        "bin Hm0 = {} m, Te = {} s: ",
         Number(matrix.hm0_m[i]),
         Number(matrix.te_s[j])
     )

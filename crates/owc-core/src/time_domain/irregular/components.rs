@@ -169,7 +169,7 @@ pub fn discretized_band(
 
 /// Cuts `spectrum` into components over the band that holds `settings.energy_fraction` of m0,
 /// intersected with the coefficients' band `band_rad_s` (rad/s) ([`discretized_band`]). Each
-/// component carries its bin's energy; `fraction_of_m0` says how much of m0 they hold.
+/// component carries its bin's energy; `fraction_of_m0` says how much of m0 the band holds.
 pub fn discretize(
     spectrum: &Spectrum,
     band_rad_s: (f64, f64),
@@ -199,7 +199,7 @@ pub fn discretize(
         omega_rad_s,
         amplitude_m,
         phase_rad,
-        fraction_of_m0: (energies.iter().sum::<f64>() / spectrum.moment(0)).clamp(0.0, 1.0),
+        fraction_of_m0: spectrum.fraction_within(lo, hi),
         repeat_period_s: if settings.randomize_frequencies {
             f64::INFINITY
         } else {
@@ -246,7 +246,7 @@ mod tests {
                     c.variance_m2()
                 );
                 // The spectrum's own band holds 99.5 % and lies inside the coefficients' band.
-                assert!(c.fraction_of_m0 >= 0.995 - 1e-9, "{}", c.fraction_of_m0);
+                assert!(c.fraction_of_m0 >= 0.995 - 1e-6, "{}", c.fraction_of_m0);
                 assert!((c.fraction_of_m0 - kept / spectrum.moment(0)).abs() < 1e-6);
                 assert!(lo > band.0 && hi < band.1);
                 // Equal tails of 0.25 % each side.
