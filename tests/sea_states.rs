@@ -279,9 +279,11 @@ fn a_csv_spectrum_equal_to_the_built_in_one_gives_the_same_answer() {
         "[sea_state]\nspectrum = \"file\"\nspectrum_file = \"spectrum.csv\"\n",
     ))
     .expect("valid");
+    // The table's rows are quadrature nodes (3 900 of them in the band): compare with the
+    // built-in one on as many nodes, so that both sample the response alike.
     let parametric = Case::from_file(&wide_band_case(
         dir.path(),
-        "[sea_state]\nspectrum = \"jonswap\"\nhm0_m = 0.05\ntp_s = 1.3\ngamma = 3.3\n",
+        "[sea_state]\nspectrum = \"jonswap\"\nhm0_m = 0.05\ntp_s = 1.3\ngamma = 3.3\n[solve]\nspectral_frequencies = 4000\n",
     ))
     .expect("valid");
     let a = owc_core::sweep::sea_states(&from_file).expect("solves").sea_states;
@@ -621,6 +623,17 @@ fn bad_spectral_input_stops_with_exit_2_naming_the_file_and_field() {
             "field `scatter.file`",
         ),
         (
+            "a JONSWAP γ = 20 that 10 nodes do not resolve",
+            (
+                format!(
+                    "{}\n[solve]\nspectral_frequencies = 10\n",
+                    state("hm0_m = 0.05\ntp_s = 1.1\ngamma = 20.0")
+                ),
+                None,
+            ),
+            "field `solve.spectral_frequencies`",
+        ),
+        (
             "too few quadrature nodes",
             (
                 format!(
@@ -672,8 +685,8 @@ fn check_case(case: &std::path::Path, estimate_only: bool) -> common::Outcome {
 #[test]
 fn a_file_spectrum_narrower_than_the_quadrature_keeps_its_energy() {
     // S rises from 0 to 5 m²/Hz over 1e-7 Hz at 0.1 Hz (ω = 0.63 rad/s): m0 = 2.5e-7 m², Hm0 =
-    // 4√m0 = 2 mm, a thousandth of the 0.016 Hz between two quadrature nodes. It used to fall
-    // between them (Hm0 0, P̄ 0) while the 1 % band check passed.
+    // 4√m0 = 2 mm, a thousandth of the 0.016 Hz between two uniform quadrature nodes. It used to
+    // fall between them (Hm0 0, P̄ 0) while the 1 % band check passed; its rows are nodes now.
     let dir = tempfile::tempdir().expect("tempdir");
     write_file(
         dir.path(),
@@ -701,16 +714,15 @@ fn a_file_spectrum_narrower_than_the_quadrature_keeps_its_energy() {
             row.band_energy_fraction
         );
         assert!(row.response.mean_power_w > 0.0 && row.response.flux_std_m3_s > 0.0);
-        // The solve sees it as two lines at the neighbouring nodes (0.598 and 0.696 rad/s), so
-        // its Te is 1/f to the convexity of 1/ω over one node spacing: 0.5 % here.
+        // Its energy sits at its last row (the jump to 0 there taken one-sided): Te = 1/f.
         assert!(
-            relative_difference(row.achieved_te_s, 10.0) < 0.01,
+            relative_difference(row.achieved_te_s, 1.0 / 0.1000001) < 1e-12,
             "{}",
             row.achieved_te_s
         );
     }
-    // The same energy a thousand times wider gives the same answer, to the shift of its centroid
-    // (5e-5 Hz, 0.3 % of the node spacing).
+    // The same energy a thousand times wider gives the same answer, to the variation of the
+    // response over 1e-4 Hz.
     write_file(
         dir.path(),
         "wider.csv",
@@ -834,7 +846,7 @@ fn check_prints_the_spectral_work_and_the_limits_can_be_raised() {
     assert_eq!(result.code, 0, "{}", result.stderr);
     assert!(
         result.stdout.contains(
-            "13 sea states (12 power-matrix bins) × 200 quadrature nodes × 2 models = 5200 spectral points, a spectrum file of 3 rows"
+            "13 sea states (12 power-matrix bins) × 203 quadrature nodes × 2 models = 5278 spectral points, a spectrum file of 3 rows"
         ),
         "{}",
         result.stdout
@@ -842,7 +854,7 @@ fn check_prints_the_spectral_work_and_the_limits_can_be_raised() {
     // Each limit refuses below the estimate and accepts when raised on purpose.
     for (limit, refused, raised) in [
         ("maximum_sea_states", "12", "13"),
-        ("maximum_spectral_points", "5000.0", "5200.0"),
+        ("maximum_spectral_points", "5277.0", "5278.0"),
         ("maximum_spectral_file_bytes", "50.0", "60.0"),
     ] {
         for (value, code) in [(refused, 2), (raised, 0)] {

@@ -365,30 +365,49 @@ pub struct SpectralSettings {
     pub power_matrix: Option<PowerMatrix>,
     /// The `[scatter]` diagram: its bins, and the file it came from.
     pub scatter: Option<(std::path::PathBuf, Vec<ScatterBin>)>,
-    /// Quadrature nodes ω_k (rad/s) over the coefficients' band and the widths Δω_k (rad/s) of
-    /// their hats; each sea state's weights are [`spectral_weights`].
+    /// Quadrature nodes ω_k (rad/s) over the coefficients' band, with a file spectrum's rows
+    /// among them, and their trapezoidal widths Δω_k (rad/s); each sea state's weights are
+    /// [`spectral_weights`].
     pub quadrature: Vec<(f64, f64)>,
 }
 
-/// A uniform quadrature of `n` ≥ 2 nodes on [lo, hi] (rad/s): (ω_k, Δω_k), Δω_k the width of
-/// node k's hat (the trapezoidal width).
+/// A uniform trapezoidal quadrature of `n` ≥ 2 nodes on [lo, hi] (rad/s): (ω_k, Δω_k).
 pub fn quadrature(lo: f64, hi: f64, n: usize) -> Vec<(f64, f64)> {
+    quadrature_with_rows(lo, hi, n, &[])
+}
+
+/// The trapezoidal quadrature of `n` ≥ 2 uniform nodes on [lo, hi] (rad/s) and the `rows`
+/// (rad/s; a table spectrum's frequencies) strictly inside it: (ω_k, Δω_k), Δω_k half the
+/// distance between node k's neighbours. With its rows among the nodes a table is linear between
+/// consecutive nodes, so its trapezoidal weights hold its energy in the band exactly however
+/// narrow it is; a row within 1e-12 of a node adds none.
+pub fn quadrature_with_rows(lo: f64, hi: f64, n: usize, rows: &[f64]) -> Vec<(f64, f64)> {
     let step = (hi - lo) / (n - 1) as f64;
-    (0..n)
+    let mut nodes: Vec<f64> = (0..n)
+        .map(|k| if k == n - 1 { hi } else { lo + step * k as f64 })
+        .chain(rows.iter().copied().filter(|&w| w > lo && w < hi))
+        .collect();
+    nodes.sort_by(f64::total_cmp);
+    nodes.dedup_by(|later, kept| (*later - *kept).abs() <= 1e-12 * kept.abs());
+    (0..nodes.len())
         .map(|k| {
-            let omega = if k == n - 1 { hi } else { lo + step * k as f64 };
-            (omega, if k == 0 || k == n - 1 { 0.5 * step } else { step })
+            let below = if k > 0 { nodes[k] - nodes[k - 1] } else { 0.0 };
+            let above = if k + 1 < nodes.len() {
+                nodes[k + 1] - nodes[k]
+            } else {
+                0.0
+            };
+            (nodes[k], 0.5 * (below + above))
         })
         .collect()
 }
 
-/// The spectral weights w_k (m²) of a sea state on the quadrature: S integrated against each
-/// node's hat ([`Spectrum::hat_weights`]), so a spectrum narrower than the node spacing keeps
-/// its energy (split between its two neighbouring nodes), and Σ w_k is the energy inside the
-/// band.
+/// The spectral weights w_k (m²) of a sea state on the quadrature: the trapezoidal rule on S,
+/// one-sided at a table's ends ([`Spectrum::trapezoid_weights`]); Σ w_k is the energy the solve
+/// sees inside the band.
 pub fn spectral_weights(spectrum: &Spectrum, quadrature: &[(f64, f64)]) -> Vec<f64> {
     let nodes: Vec<f64> = quadrature.iter().map(|q| q.0).collect();
-    spectrum.hat_weights(&nodes)
+    spectrum.trapezoid_weights(&nodes)
 }
 
 /// The energy of a sea state as the spectral solve sees it: inside the band, the sum of the

@@ -12,9 +12,9 @@
 //! ([`Spectrum::normalization_error_of_closed_form`](crate::spectrum::Spectrum::normalization_error_of_closed_form)
 //! reports how far it is off).
 //!
-//! A table is integrated exactly: S is linear between its points, so its moments, the energy of
-//! any interval and the weights of any quadrature are closed-form sums over its segments, in
-//! O(rows + nodes), however narrow the spectrum is against the nodes.
+//! A table is integrated exactly: S is linear between its points, so its moments and the energy of
+//! any interval are closed-form sums over its segments, in O(rows), and the trapezoidal weights
+//! on nodes that include its rows hold its energy exactly, however narrow it is.
 //!
 //! The constructors take their inputs as given. The case checks (`case::checks::spectral`) keep
 //! Hm0, the periods and the densities in the ranges where this arithmetic holds to rounding, and
@@ -44,16 +44,14 @@ const GRID_INTERVALS_ABOVE_PEAK: usize = 3_660;
 const GRID_STEP_BELOW_PEAK: f64 = (1.0 - GRID_START_OVER_PEAK) / GRID_INTERVALS_BELOW_PEAK as f64;
 /// The grid's Simpson step above f_p, in units of f_p.
 const GRID_STEP_ABOVE_PEAK: f64 = (GRID_END_OVER_PEAK - 1.0) / GRID_INTERVALS_ABOVE_PEAK as f64;
-/// Above this multiple of f_p (where the JONSWAP factor is 1 to 1e-17) a partial integral (a
-/// quadrature weight, a bin, the energy above a band) is taken in ln f: the f⁻⁵ tail varies on
-/// the scale of f.
+/// Above this multiple of f_p (where the JONSWAP factor is 1 to 1e-17) a partial integral (a bin,
+/// the energy above a band) is taken in ln f: the f⁻⁵ tail varies on the scale of f.
 const LOGARITHMIC_FROM_OVER_PEAK: f64 = 2.0;
 /// The Simpson step in ln f there: Simpson's relative error is ≈ 3e-10.
 const LOGARITHMIC_STEP: f64 = 1.0 / 256.0;
-/// The Simpson step of a cell (a quadrature weight, a bin) below 2 f_p, in units of f_p, at most
-/// (a cell takes at least two intervals): cells to ≈ 2e-7 of m0 at worst, JONSWAP γ = 20
-/// (`cells_are_integrated_to_a_millionth`), at about half the grid's evaluations. The weights'
-/// own error, the response interpolated linearly between nodes, is far larger.
+/// The Simpson step of a cell (a bin of an irregular run's components) below 2 f_p, in units of
+/// f_p, at most (a cell takes at least two intervals): cells to ≈ 2e-7 of m0 at worst, JONSWAP
+/// γ = 20 (`cells_are_integrated_to_a_millionth`), at about half the grid's evaluations.
 const CELL_STEP_OVER_PEAK: f64 = 0.005;
 /// The Simpson step of a cell in ln f above 2 f_p, at most.
 const CELL_LOGARITHMIC_STEP: f64 = 1.0 / 128.0;
@@ -101,6 +99,25 @@ impl TabulatedSpectrum {
             return s1;
         }
         s0 + (s1 - s0) * (f - f0) / (f1 - f0)
+    }
+
+    /// The one-sided values (S(f⁻), S(f⁺)) at f, m²/Hz: S jumps at the table's ends (to 0
+    /// outside). A frequency within a few ulps of a row is that row (nodes reach the table
+    /// through ω = 2π f and back).
+    fn one_sided(&self, f: f64) -> (f64, f64) {
+        let fs = &self.frequency_hz;
+        let Some((&first, &last)) = fs.first().zip(fs.last()) else {
+            return (0.0, 0.0);
+        };
+        let near = |row: f64| (f - row).abs() <= 8.0 * f64::EPSILON * row.abs();
+        if near(first) {
+            return (0.0, self.density_m2_hz[0]);
+        }
+        if near(last) {
+            return (self.density_m2_hz[fs.len() - 1], 0.0);
+        }
+        let inside = self.density(f);
+        (inside, inside)
     }
 
     /// The segments (f_a, f_b, S_a, S_b) on which S is linear.
@@ -294,7 +311,7 @@ fn unit_moments(ln_gamma: f64) -> [f64; 4] {
 }
 
 /// How finely a parametric integral is taken: at the moments' grid (the energy between two
-/// frequencies, quantiles, J), or per cell (quadrature weights, bins), coarser.
+/// frequencies, quantiles, J), or per cell (the bins of an irregular run), coarser.
 #[derive(Debug, Clone, Copy)]
 enum Resolution {
     Grid,
@@ -570,20 +587,14 @@ impl Spectrum {
         total
     }
 
-    /// (∫ S df, ∫ S (f − a)/(b − a) df) of a parametric shape over one cell [a, b] (Hz; a
-    /// quadrature interval, a bin), from one evaluation of `density` per point
-    /// ([`Self::smooth_pieces`] at the cells' resolution).
-    fn parametric_cell(&self, a: f64, b: f64, density: &mut impl FnMut(f64) -> f64) -> (f64, f64) {
-        let mut sums = (0.0, 0.0);
-        for piece in self.smooth_pieces(a, b, Resolution::Cell).into_iter().flatten() {
-            let (energy, upper) = piece.integrate(|f| {
-                let s = density(f);
-                (s, s * ((f - a) / (b - a)))
-            });
-            sums.0 += energy;
-            sums.1 += upper;
-        }
-        sums
+    /// ∫ S df of a parametric shape over one cell [a, b] (Hz; a bin), from one evaluation of
+    /// `density` per point ([`Self::smooth_pieces`] at the cells' resolution).
+    fn parametric_cell(&self, a: f64, b: f64, density: &mut impl FnMut(f64) -> f64) -> f64 {
+        self.smooth_pieces(a, b, Resolution::Cell)
+            .into_iter()
+            .flatten()
+            .map(|piece| piece.integrate(|f| (density(f), 0.0)).0)
+            .sum()
     }
 
     /// The density of a parametric shape for a run of adjacent cells: the value at the end a
@@ -635,47 +646,46 @@ impl Spectrum {
             _ => {
                 let mut density = self.cell_density();
                 for (k, energy) in energies.iter_mut().enumerate() {
-                    *energy = self.parametric_cell(edges_hz[k], edges_hz[k + 1], &mut density).0;
+                    *energy = self.parametric_cell(edges_hz[k], edges_hz[k + 1], &mut density);
                 }
             }
         }
         energies
     }
 
-    /// The weights of the quadrature on the nodes ω_k (rad/s, increasing): w_k = ∫ S(ω) φ_k(ω) dω
-    /// over [ω_0, ω_last], m², with φ_k the piecewise-linear hat of node k (1 at ω_k, 0 at its
-    /// neighbours). Σ_k w_k g(ω_k) is ∫ S g with g interpolated linearly between the nodes, and
-    /// Σ_k w_k is the energy between the first and last node — exactly for a table, to ≈ 2e-7 of m0
-    /// for a parametric shape — however narrow the spectrum is against the nodes.
-    pub fn hat_weights(&self, nodes_rad_s: &[f64]) -> Vec<f64> {
+    /// The trapezoidal weights on the nodes ω_k (rad/s, increasing), m²:
+    /// w_k = ½ (S(ω_k⁻)(ω_k − ω_{k−1}) + S(ω_k⁺)(ω_{k+1} − ω_k)), with the one-sided values at a
+    /// table's ends (S dω = S df). Σ_k w_k is the energy between the first and last node exactly
+    /// when S is linear between consecutive nodes (a table whose rows inside are all nodes:
+    /// `sea_state::quadrature_with_rows`), and to the trapezoidal rule's accuracy for a smooth
+    /// shape (`case::checks::spectral` refuses one that the nodes do not resolve).
+    pub fn trapezoid_weights(&self, nodes_rad_s: &[f64]) -> Vec<f64> {
         let nodes: Vec<f64> = nodes_rad_s.iter().map(|w| w / (2.0 * PI)).collect();
-        let mut weights = vec![0.0; nodes.len()];
-        if nodes.len() < 2 {
-            return weights;
-        }
+        let ln_gamma = ln_peak_enhancement(&self.shape);
+        (0..nodes.len())
+            .map(|k| {
+                let f = nodes[k];
+                let (left, right) = match &self.shape {
+                    Shape::Tabulated(table) => table.one_sided(f),
+                    _ => {
+                        let s = self.parametric_density(f, ln_gamma);
+                        (s, s)
+                    }
+                };
+                let below = if k > 0 { f - nodes[k - 1] } else { 0.0 };
+                let above = if k + 1 < nodes.len() { nodes[k + 1] - f } else { 0.0 };
+                0.5 * (left * below + right * above)
+            })
+            .collect()
+    }
+
+    /// The frequencies of a table's rows, rad/s (none for a parametric shape): where a
+    /// quadrature needs nodes to hold the table exactly.
+    pub fn table_rows_rad_s(&self) -> Vec<f64> {
         match &self.shape {
-            Shape::Tabulated(table) => {
-                table.pieces(&nodes, |k, p, q, sp, sq| {
-                    // φ_{k+1} rises linearly across the interval; ∫ S φ of two linear functions
-                    // is exact by their end values.
-                    let (lo, hi) = (nodes[k], nodes[k + 1]);
-                    let (up_p, up_q) = ((p - lo) / (hi - lo), (q - lo) / (hi - lo));
-                    let energy = 0.5 * (q - p) * (sp + sq);
-                    let upper = (q - p) / 6.0 * (2.0 * sp * up_p + sp * up_q + sq * up_p + 2.0 * sq * up_q);
-                    weights[k] += energy - upper;
-                    weights[k + 1] += upper;
-                });
-            }
-            _ => {
-                let mut density = self.cell_density();
-                for k in 0..nodes.len() - 1 {
-                    let (energy, upper) = self.parametric_cell(nodes[k], nodes[k + 1], &mut density);
-                    weights[k] += energy - upper;
-                    weights[k + 1] += upper;
-                }
-            }
+            Shape::Tabulated(table) => table.frequency_hz.iter().map(|f| 2.0 * PI * f).collect(),
+            _ => Vec::new(),
         }
-        weights
     }
 
     /// The frequency (Hz) below which the spectrum holds the share `share` ∈ [0, 1] of m0.
@@ -974,38 +984,49 @@ mod tests {
     }
 
     #[test]
-    fn hat_weights_hold_a_spectrum_narrower_than_the_nodes() {
-        // The energy of a table a thousandth of the node spacing wide, between two nodes, goes
-        // to those two nodes in proportion to the distance: none is lost.
-        let nodes: Vec<f64> = (0..=10).map(|k| 2.0 * PI * (0.05 + 0.01 * k as f64)).collect();
+    fn trapezoid_weights_hold_a_table_whose_rows_are_nodes() {
+        // A table a thousandth of the node spacing wide: with its rows among the nodes, the
+        // trapezoid holds its energy exactly (its jump to 0 at its last row taken one-sided);
+        // without them it falls between the nodes.
         let narrow = Spectrum::tabulated(TabulatedSpectrum {
             frequency_hz: vec![0.1, 0.1000001],
             density_m2_hz: vec![0.0, 5.0],
         });
-        let weights = narrow.hat_weights(&nodes);
-        let total: f64 = weights.iter().sum();
+        let uniform: Vec<f64> = (0..=10).map(|k| 2.0 * PI * (0.05 + 0.01 * k as f64)).collect();
+        assert_eq!(narrow.trapezoid_weights(&uniform).iter().sum::<f64>(), 0.0);
+        let mut nodes = uniform.clone();
+        nodes.extend(narrow.table_rows_rad_s());
+        nodes.sort_by(f64::total_cmp);
+        nodes.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * *b);
+        let total: f64 = narrow.trapezoid_weights(&nodes).iter().sum();
         assert!(
             (total / narrow.moment(0) - 1.0).abs() < 1e-9,
             "{total} vs {}",
             narrow.moment(0)
         );
-        // Its centroid 0.1000000667 Hz lies 6.667e-6 of the 0.01 Hz spacing above node 5 (0.1 Hz)
-        // (S rises linearly, so its centroid is 2/3 of the way up), so node 6 gets 6.667e-6 of it.
-        let upper = weights[6] / total;
-        assert!((upper - 2.0 / 3.0 * 1e-7 / 0.01).abs() < 1e-8, "{upper}");
-        assert!(weights
-            .iter()
-            .enumerate()
-            .all(|(k, &w)| (4..=6).contains(&k) || w == 0.0));
-        // For a smooth shape the weights sum to the energy between the nodes and weigh ω like the
-        // spectrum does: Σ w ω = ∫ ω S dω to the O(h²) of the linear interpolation (here exact:
-        // ω is linear).
+        // A table with jumps at both ends (S = 1 and 2 there), its rows among the nodes.
+        let jumps = Spectrum::tabulated(TabulatedSpectrum {
+            frequency_hz: vec![0.1, 0.2, 0.35, 0.4],
+            density_m2_hz: vec![1.0, 3.0, 0.5, 2.0],
+        });
+        let mut nodes: Vec<f64> = (0..=40).map(|k| 2.0 * PI * (0.05 + 0.01 * k as f64)).collect();
+        nodes.extend(jumps.table_rows_rad_s());
+        nodes.sort_by(f64::total_cmp);
+        nodes.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * *b);
+        let total: f64 = jumps.trapezoid_weights(&nodes).iter().sum();
+        assert!(
+            (total / jumps.moment(0) - 1.0).abs() < 1e-12,
+            "{total} vs {}",
+            jumps.moment(0)
+        );
+        // A shape inside the nodes (to 15 ω_p: S' ≈ 0 at both ends), its peak resolved (σ ω_p =
+        // 1.8 node spacings): the trapezoid's error is set by the jump of S'' at f_p, where σ
+        // changes, 1.4e-4 of m0 here, inside the check's 1e-3.
         let s = Spectrum::jonswap(1.0, 8.0, 3.3);
-        let nodes: Vec<f64> = (0..200).map(|k| 0.3 + 0.015 * k as f64).collect();
-        let weights = s.hat_weights(&nodes);
-        let inside = s.energy_between_hz(nodes[0] / (2.0 * PI), nodes[199] / (2.0 * PI));
-        // (The cells' Simpson error is ≈ 1e-7 of m0.)
-        assert!((weights.iter().sum::<f64>() / inside - 1.0).abs() < 1e-6);
+        let nodes: Vec<f64> = (0..400).map(|k| 0.3 + 0.03 * k as f64).collect();
+        let inside = s.energy_between_hz(nodes[0] / (2.0 * PI), nodes[399] / (2.0 * PI));
+        let total: f64 = s.trapezoid_weights(&nodes).iter().sum();
+        assert!((total / inside - 1.0).abs() < 2e-4, "{total} vs {inside}");
     }
 
     #[test]

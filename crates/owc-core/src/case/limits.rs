@@ -397,13 +397,17 @@ fn largest_above_one(candidates: &[(&'static str, Option<f64>)]) -> Option<&'sta
         .map(|(field, _)| field)
 }
 
-/// The field that drives the spectral points: the quadrature nodes when raised above their
-/// default further than there are sea states, else the sea states (the power matrix, or the
-/// `[sea_state]` alone).
+/// The field that drives the spectral points: the quadrature nodes when above their default
+/// further than there are sea states (the spectrum file when its rows are most of them), else
+/// the sea states (the power matrix, or the `[sea_state]` alone).
 fn spectral_driver(work: &WorkEstimate) -> &'static str {
     let nodes = work.spectral_nodes as f64 / DEFAULT_SPECTRAL_FREQUENCIES as f64;
     if nodes > 1.0 && nodes >= work.sea_states as f64 {
-        "solve.spectral_frequencies"
+        if 2 * work.spectrum_rows > work.spectral_nodes {
+            "sea_state.spectrum_file"
+        } else {
+            "solve.spectral_frequencies"
+        }
     } else if work.power_matrix_bins > 0 {
         "power_matrix"
     } else {

@@ -28,6 +28,10 @@ pub const MAXIMUM_ENERGY_OUTSIDE_BAND: f64 = 0.01;
 /// Smallest share of m0 a sea state must have inside the band even when energy outside it is
 /// allowed: below it the device sees no sea (and σ² of the orifice's flow would underflow).
 pub const MINIMUM_ENERGY_INSIDE_BAND: f64 = 1e-6;
+/// Largest relative difference between the energy the trapezoidal weights hold in the band and
+/// the spectrum's own: beyond it the nodes do not resolve the spectrum (a table, whose rows are
+/// nodes, is held exactly).
+pub const MAXIMUM_QUADRATURE_ERROR: f64 = 1e-3;
 /// Accepted range of the JONSWAP γ.
 pub const PEAK_ENHANCEMENT_RANGE: (f64, f64) = (1.0, 20.0);
 /// Accepted Hm0, m: from 1 µm (three orders below the smallest laboratory waves; it keeps Hm0²
@@ -38,8 +42,8 @@ pub const HM0_RANGE_M: (f64, f64) = (1e-6, 100.0);
 /// crossover: shorter waves are ripples that linear gravity-wave coefficients do not describe)
 /// to 1000 s (beyond the longest infragravity waves, ≈ 300 s). A file spectrum's Tp too.
 pub const PERIOD_RANGE_S: (f64, f64) = (0.1, 1000.0);
-/// Largest density of a spectrum file, m²/Hz (÷2π in m²·s/rad): 250 times the peak of the
-/// steepest parametric sea accepted (JONSWAP, Hm0 100 m, Tp 1000 s, γ 20: ≈ 4e6 m²/Hz), and far
+/// Largest density of a spectrum file, m²/Hz (÷2π in m²·s/rad): 250 times the highest peak of
+/// any parametric sea accepted (JONSWAP, Hm0 100 m, Tp 1000 s, γ 20: ≈ 4e6 m²/Hz), and far
 /// enough below f64's limit that ×2π, × f² and the sums stay finite.
 pub const MAXIMUM_DENSITY_M2_HZ: f64 = 1e9;
 /// Highest frequency of a spectrum file, Hz (ω ≤ 628 rad/s): gravity waves end near 13 Hz, where
@@ -86,16 +90,17 @@ impl Checker<'_> {
             None => DEFAULT_SPECTRAL_FREQUENCIES,
             Some(n) => self.count("solve.spectral_frequencies", n, 10, 100_000, "(quadrature nodes)")?,
         };
-        let quadrature = sea_state::quadrature(band.0, band.1, nodes);
         let allow_outside = file.solve.allow_energy_outside_band.unwrap_or(false);
         let sea_states = match &file.sea_state {
             None => Vec::new(),
-            Some(section) => {
-                let state = self.sea_state(section, env, limits)?;
-                self.band_energy(&state, &quadrature, allow_outside, "sea_state", String::new)?;
-                vec![state]
-            }
+            Some(section) => vec![self.sea_state(section, env, limits)?],
         };
+        // A file spectrum's rows are nodes, so the trapezoid holds it exactly.
+        let rows: Vec<f64> = sea_states.iter().flat_map(|s| s.spectrum.table_rows_rad_s()).collect();
+        let quadrature = sea_state::quadrature_with_rows(band.0, band.1, nodes, &rows);
+        for state in &sea_states {
+            self.band_energy(state, &quadrature, allow_outside, "sea_state", String::new)?;
+        }
         let power_matrix = match &file.power_matrix {
             None => None,
             Some(section) => {
@@ -157,9 +162,12 @@ impl Checker<'_> {
         Ok(())
     }
 
-    /// The band rule on the weights the solve will use: at most 1 % of the energy outside the
-    /// band unless allowed, and never less than [`MINIMUM_ENERGY_INSIDE_BAND`] inside. `field`
-    /// names the section, `bin` the power-matrix bin (empty for the `[sea_state]`).
+    /// The rules on the weights the solve will use: never less than
+    /// [`MINIMUM_ENERGY_INSIDE_BAND`] of the energy inside the band, at most 1 % outside unless
+    /// allowed, and for a parametric shape the trapezoid within [`MAXIMUM_QUADRATURE_ERROR`] of
+    /// its energy in the band, once its leading error where the band cuts the spectrum is taken
+    /// out (else the nodes do not resolve it; a table is held exactly, its rows being nodes).
+    /// `field` names the section, `bin` the power-matrix bin (empty for the `[sea_state]`).
     fn band_energy(
         &self,
         state: &SeaState,
@@ -171,10 +179,6 @@ impl Checker<'_> {
         let weights = sea_state::spectral_weights(&state.spectrum, quadrature);
         let energy = BandEnergy::new(&state.spectrum, quadrature, &weights);
         let band = (quadrature[0].0, quadrature[quadrature.len() - 1].0);
-        let outside = energy.fraction_outside();
-        if !allow_outside && !(outside <= MAXIMUM_ENERGY_OUTSIDE_BAND) {
-            return Err(self.invalid(field, format!("{}{}", bin(), band_message(outside, band))));
-        }
         let inside = energy.fraction_inside();
         if !(inside >= MINIMUM_ENERGY_INSIDE_BAND) {
             return Err(self.invalid(
@@ -186,6 +190,33 @@ impl Checker<'_> {
                     Number(band.0),
                     Number(band.1),
                     Number(MINIMUM_ENERGY_INSIDE_BAND)
+                ),
+            ));
+        }
+        let outside = energy.fraction_outside();
+        if !allow_outside && !(outside <= MAXIMUM_ENERGY_OUTSIDE_BAND) {
+            return Err(self.invalid(field, format!("{}{}", bin(), band_message(outside, band))));
+        }
+        if matches!(state.spectrum.shape(), Shape::Tabulated(_)) {
+            return Ok(());
+        }
+        let in_band = (state.spectrum.moment(0) - energy.outside_m2).max(0.0);
+        let resolved = end_corrected(&state.spectrum, quadrature, energy.inside_m2);
+        if !((resolved - in_band).abs() <= MAXIMUM_QUADRATURE_ERROR * in_band) {
+            let spacing = (band.1 - band.0) / (quadrature.len() - 1) as f64;
+            return Err(self.invalid(
+                "solve.spectral_frequencies",
+                format!(
+                    "{}the {} quadrature nodes hold {} m² of the {} m² the spectrum has inside the band [{}, {}] rad/s ({} % off, at most {} %): the spectrum is narrower than their spacing of ≈ {} rad/s resolves; raise `solve.spectral_frequencies`",
+                    bin(),
+                    quadrature.len(),
+                    Number::significant(resolved, 4),
+                    Number::significant(in_band, 4),
+                    Number(band.0),
+                    Number(band.1),
+                    Number::significant(100.0 * (resolved / in_band - 1.0).abs(), 3),
+                    Number(100.0 * MAXIMUM_QUADRATURE_ERROR),
+                    Number::significant(spacing, 3)
                 ),
             ));
         }
@@ -393,6 +424,21 @@ impl Checker<'_> {
         }
         Ok(())
     }
+}
+
+/// Σ w_k (`inside`, m²) less the trapezoid's leading error where the band cuts a smooth
+/// spectrum, (h_N² S'(ω_N) − h_0² S'(ω_0))/12 with h the end intervals (Euler–Maclaurin): what is
+/// left of its difference from ∫ S measures how well the nodes resolve the spectrum, not where
+/// the band cuts it (that is the band rule's).
+fn end_corrected(spectrum: &Spectrum, quadrature: &[(f64, f64)], inside: f64) -> f64 {
+    let n = quadrature.len();
+    let slope = |omega: f64| {
+        let delta = 1e-6 * omega;
+        (spectrum.density_rad(omega + delta) - spectrum.density_rad(omega - delta)) / (2.0 * delta)
+    };
+    let (first, last) = (quadrature[0].0, quadrature[n - 1].0);
+    let (h_first, h_last) = (quadrature[1].0 - first, last - quadrature[n - 2].0);
+    inside - (h_last * h_last * slope(last) - h_first * h_first * slope(first)) / 12.0
 }
 
 /// `bin Hm0 = … m, Te = … s: `, the prefix of a rule broken by one power-matrix bin.
