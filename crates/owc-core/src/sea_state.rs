@@ -113,8 +113,8 @@ pub struct SpectralResponse {
 }
 
 /// Solves one model in one sea state. `bases` are the responses at the quadrature frequencies
-/// and `weights` the spectral weights w_k (m², e.g. [`spectral_weights`]) of the same frequencies; the variance of
-/// a response r is Σ_k w_k |r̂_k/a|².
+/// and `weights` the spectral weights w_k (m², [`spectral_weights`]) of the same frequencies;
+/// the variance of a response r is Σ_k w_k |r̂_k/a|².
 pub fn solve(
     bases: &[ResponseBasis],
     weights: &[f64],

@@ -6,9 +6,9 @@
 //!
 //! A parametric shape is S(f) = Hm0² Tp Ŝ_γ(f Tp), so its moments are m_n = Hm0² f_pⁿ μ_n(γ),
 //! with μ_n the moments of the unit shape Ŝ_γ: computed once per spectrum by Simpson's rule on a
-//! fixed grid in x = f/f_p (built once), the f⁻⁵ tail beyond it in closed form. The shapes are normalized numerically so that
-//! 4√m0 equals the target Hm0 exactly: the usual closed-form JONSWAP factor 1 − 0.287 ln γ is only
-//! an approximation of that normalization
+//! fixed grid in x = f/f_p (built once), the f⁻⁵ tail beyond it in closed form. The shapes are
+//! normalized numerically so that 4√m0 equals the target Hm0 exactly: the usual closed-form
+//! JONSWAP factor 1 − 0.287 ln γ is only an approximation of that normalization
 //! ([`Spectrum::normalization_error_of_closed_form`](crate::spectrum::Spectrum::normalization_error_of_closed_form)
 //! reports how far it is off).
 //!
