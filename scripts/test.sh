@@ -10,9 +10,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PROFILE=ci
 
-# Each stage line gives the wall clock and the CPU time (user, system) the suite has used so far.
+# Each stage line gives the wall clock and the CPU time (user, system) that the suite's commands
+# have used so far: the second line of bash's `times`, the children's. (`times` runs in this shell,
+# redirected to a file: in a pipe or a `$(…)` it would report the subshell's own, empty, times.)
+STAGE_TIMES=$(mktemp)
+trap 'rm -f "$STAGE_TIMES"' EXIT
 stage() {
-    echo "== $1 ($(date -u +%H:%M:%S); CPU so far: $(times | tail -n 1))"
+    times >"$STAGE_TIMES"
+    echo "== $1 ($(date -u +%H:%M:%S); CPU so far: $(tail -n 1 "$STAGE_TIMES"))"
 }
 
 stage "cargo fmt --check"
