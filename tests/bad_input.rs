@@ -862,6 +862,121 @@ fn catalogue() -> Vec<Bad> {
             ],
             "time_domain",
         ),
+        // Physical ranges and check/run parity (issue 18): each passed `owc check` before and
+        // failed in `owc run` (or wrote NaN cells, or blamed the wrong field).
+        bad(
+            "an irregular record of 5 steps (run: at least 20)",
+            Irregular,
+            &[
+                ("time_domain.duration_s", Some("1.0")),
+                ("time_domain.transient_s", Some("0.5")),
+            ],
+            "time_domain.duration_s",
+        ),
+        bad(
+            "irregular runs of 1.2e9 steps each, beyond a run's 1e9, with the case's limit raised",
+            Irregular,
+            &[
+                ("time_domain.duration_s", Some("1e8")),
+                ("time_domain.component_count", Some("200")),
+                ("time_domain.randomize_frequencies", Some("true")),
+                ("time_domain.time_series_sea_states", Some("[]")),
+                ("limits.maximum_time_steps", Some("1e15")),
+            ],
+            "time_domain.duration_s",
+        ),
+        bad(
+            "catenary lines of 1e-300 N/m (run: the system is singular)",
+            LabBuoy,
+            &[("body.catenary", Some("[{line_length_m = 1.23, submerged_weight_n_per_m = 1e-300, fairlead_m = [-0.27, -0.3], anchor_m = [-1.2, -0.75]}, {line_length_m = 1.23, submerged_weight_n_per_m = 1e-300, fairlead_m = [0.27, -0.3], anchor_m = [1.15, -0.75]}]"))],
+            "body.catenary[0].submerged_weight_n_per_m",
+        ),
+        bad(
+            "a catenary line of 1e300 m (blamed on the anchor's distance before)",
+            LabBuoy,
+            &[("body.catenary", Some("[{line_length_m = 1.23, submerged_weight_n_per_m = 1.5, fairlead_m = [-0.27, -0.3], anchor_m = [-1.2, -0.75]}, {line_length_m = 1e300, submerged_weight_n_per_m = 1.5, fairlead_m = [0.27, -0.3], anchor_m = [1.15, -0.75]}]"))],
+            "body.catenary[1].line_length_m",
+        ),
+        bad(
+            "a turbine conductance of 1e30 m³/(s·Pa) in the time domain",
+            TwoWall,
+            &[td, ("pto.conductance_m3_s_pa", Some("1e30"))],
+            "pto.conductance_m3_s_pa",
+        ),
+        bad(
+            "an isentropic chamber the linear response fills (run: Newton did not converge)",
+            TwoWall,
+            &[
+                td,
+                ("pto.conductance_m3_s_pa", Some("0.3")),
+                ("time_domain.chamber_law", Some("\"isentropic\"")),
+                ("time_domain.steps_per_period", Some("50")),
+                ("time_domain.periods", Some("30")),
+                ("time_domain.ramp_periods", Some("5")),
+                ("time_domain.averaging_periods", Some("10")),
+            ],
+            "chamber.air_volume_m3",
+        ),
+        bad(
+            "an asymmetric mooring matrix (run: Newton did not converge)",
+            LabBuoy,
+            &[(
+                "body.mooring_stiffness",
+                Some("[[20.0, 0.0, 0.0], [1e6, 0.0, 0.0], [0.0, 0.0, 0.0]]"),
+            )],
+            "body.mooring_stiffness[0][1]",
+        ),
+        bad(
+            "a symmetric but indefinite mooring matrix (statically unstable heave–pitch)",
+            LabBuoy,
+            &[(
+                "body.mooring_stiffness",
+                Some("[[20.0, 0.0, 0.0], [0.0, 0.0, 1e5], [0.0, 1e5, 0.0]]"),
+            )],
+            "body.mooring_stiffness",
+        ),
+        bad(
+            "g = 1e300 for a section (24 non-finite cells before)",
+            TwoWall,
+            &[("environment.gravity_m_s2", Some("1e300"))],
+            "environment.gravity_m_s2",
+        ),
+        bad(
+            "ρ = 1e300 kg/m³ for a section",
+            TwoWall,
+            &[("environment.water_density_kg_m3", Some("1e300"))],
+            "environment.water_density_kg_m3",
+        ),
+        bad(
+            "h = 1e300 m for a section (blamed on the mesh before)",
+            TwoWall,
+            &[("environment.water_depth_m", Some("1e300"))],
+            "environment.water_depth_m",
+        ),
+        bad(
+            "an air density of 1e300 kg/m³",
+            LabBuoy,
+            &[("environment.air_density_kg_m3", Some("1e300"))],
+            "environment.air_density_kg_m3",
+        ),
+        bad(
+            "an atmospheric pressure of 1e-300 Pa",
+            LabBuoy,
+            &[("environment.atmospheric_pressure_pa", Some("1e-300"))],
+            "environment.atmospheric_pressure_pa",
+        ),
+        bad(
+            "H = 1e-200 m (NaN capture widths before)",
+            LabBuoy,
+            &[("waves.height_m", Some("1e-200"))],
+            "waves.height_m",
+        ),
+        bad(
+            "a reference width of 1e300 m",
+            LabBuoy,
+            &[("waves.reference_width_m", Some("1e300"))],
+            "waves.reference_width_m",
+        ),
     ]
 }
 
@@ -982,4 +1097,174 @@ fn owc_hydro_solves_a_plain_hull_without_chamber_or_pto() {
     // A 1 m wide box, 0.2 m draft: heave stiffness ρ g B per metre.
     let heave = database.hydrostatic_stiffness[(1, 1)];
     assert!((heave - 1000.0 * 9.81 * 1.0).abs() < 1e-6 * heave, "{heave}");
+}
+
+// Physical ranges and check/run parity (issue 18): the cases the catalogue's one-file edits
+// cannot make (an edited table, a measured-points file) and a solver failure's context.
+
+/// `owc check` and `owc run` of `case` both exit 2 naming `names` (each of them: the file that
+/// holds the problem, the field or line), with nothing written; returns `check`'s stderr.
+fn refused_by_check_and_run(case: &Path, names: &[&str]) -> String {
+    let dir = case.parent().expect("the case lies in a folder");
+    let output = dir.join("out");
+    let case_text = case.to_str().expect("utf-8");
+    let output_text = output.to_str().expect("utf-8");
+    let mut check_stderr = String::new();
+    for args in [
+        vec!["check", case_text],
+        vec!["run", case_text, "--output", output_text, "--quiet"],
+    ] {
+        let result = owc(&args);
+        assert_eq!(result.code, 2, "`owc {}`: {}", args[0], result.stderr);
+        for name in names {
+            assert!(
+                result.stderr.contains(name),
+                "`owc {}` does not name `{name}`: {}",
+                args[0],
+                result.stderr
+            );
+        }
+        assert!(!output.exists(), "`owc {}` wrote output", args[0]);
+        if args[0] == "check" {
+            check_stderr = result.stderr;
+        }
+    }
+    check_stderr
+}
+
+/// Runs of more than `digits` digits in `text` (a long number printed in full).
+fn long_digit_runs(text: &str, digits: usize) -> Vec<String> {
+    text.split(|c: char| !c.is_ascii_digit())
+        .filter(|run| run.len() > digits)
+        .map(str::to_string)
+        .collect()
+}
+
+/// The lab buoy's case on a copy of its table, `edited_hydro.csv`, with the row `row` replaced
+/// by `new_row`; returns the case path.
+fn case_with_edited_table(dir: &Path, row: &str, new_row: &str) -> PathBuf {
+    let table = std::fs::read_to_string(workspace().join("cases/lab_buoy_hydro.csv")).expect("shipped table");
+    assert!(table.contains(row), "the shipped table has the row `{row}`");
+    std::fs::write(dir.join("edited_hydro.csv"), table.replace(row, new_row)).expect("write table");
+    write_case(
+        dir,
+        Base::LabBuoy,
+        &[("hydrodynamics.table", Some("\"edited_hydro.csv\""))],
+    )
+}
+
+#[test]
+fn a_negative_heave_stiffness_in_the_table_is_refused_naming_the_table() {
+    // Before: `owc check` passed and `owc run` ended in "Newton did not converge … (scaled
+    // correction inf)", naming no field.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = case_with_edited_table(
+        dir.path(),
+        "hydrostatic_stiffness,,heave,heave,1013.945887353452,0.0",
+        "hydrostatic_stiffness,,heave,heave,-1013.945887353452,0.0",
+    );
+    let case = path.to_str().expect("utf-8");
+    let stderr = refused_by_check_and_run(
+        &path,
+        &[case, "hydrodynamics.table", "edited_hydro.csv", "statically unstable"],
+    );
+    assert!(stderr.contains("mostly heave"), "{stderr}");
+}
+
+#[test]
+fn a_table_coefficient_beyond_a_sane_magnitude_is_refused_naming_the_line() {
+    // Before: A33 = 8.25e300 kg was read as a coefficient.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = case_with_edited_table(
+        dir.path(),
+        "added_mass,2.5,heave,heave,8.254571585353247,0.0",
+        "added_mass,2.5,heave,heave,8.254571585353247e300,0.0",
+    );
+    refused_by_check_and_run(&path, &["edited_hydro.csv", "line 13", "exceeds 1e30"]);
+}
+
+#[test]
+fn a_validation_csv_with_an_unterminated_quote_is_refused_naming_file_and_line() {
+    // Before: the quote ran to the end of the file, silently swallowing the lines after it.
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(
+        dir.path().join("points.csv"),
+        "period_s,capture_width_ratio,source\n1.25,1.468,Wu run 7\n1.4,0.9,\"Wu, run 8\n1.5,0.8,Wu run 9\n",
+    )
+    .expect("write points");
+    let path = write_case(
+        dir.path(),
+        Base::LabBuoy,
+        &[
+            ("validation.file", Some("\"points.csv\"")),
+            ("validation.source", Some("\"a test\"")),
+        ],
+    );
+    refused_by_check_and_run(&path, &["points.csv", "line 3", "never closed"]);
+}
+
+#[test]
+fn new_refusals_print_compact_numbers() {
+    // Before: "the record (1 − 0.5 s) must hold at least 20 steps of 0.10499024011804742 s",
+    // and only from `owc run`.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = write_case(
+        dir.path(),
+        Base::Irregular,
+        &[
+            ("time_domain.duration_s", Some("1.0")),
+            ("time_domain.transient_s", Some("0.5")),
+        ],
+    );
+    let case = path.to_str().expect("utf-8");
+    let stderr = refused_by_check_and_run(&path, &[case, "time_domain.duration_s", "at least 20 steps"]);
+    let path_digits = long_digit_runs(path.to_str().expect("utf-8"), 7);
+    let long: Vec<String> = long_digit_runs(&stderr, 7)
+        .into_iter()
+        .filter(|run| !path_digits.contains(run))
+        .collect();
+    assert!(long.is_empty(), "long numbers {long:?} in: {stderr}");
+}
+
+#[test]
+fn a_solver_failure_names_the_case_model_frequency_and_fields() {
+    // One Newton iteration per step cannot converge: a solver failure (exit 1), which `owc run`
+    // now reports with the case, the model, the frequency and the fields to look at, and the
+    // solver's message as its cause, with compact numbers.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = write_case(
+        dir.path(),
+        Base::LabBuoy,
+        &[
+            ("time_domain.maximum_newton_iterations", Some("1")),
+            ("time_domain.time_series_periods_s", None),
+        ],
+    );
+    let output = dir.path().join("out");
+    let result = owc(&[
+        "run",
+        path.to_str().expect("utf-8"),
+        "--output",
+        output.to_str().expect("utf-8"),
+        "--quiet",
+    ]);
+    assert_eq!(result.code, 1, "{}", result.stderr);
+    let stderr = &result.stderr;
+    for expected in [
+        path.to_str().expect("utf-8"),
+        " model at ω = ",
+        "in the time domain failed; look at",
+        "`time_domain.maximum_newton_iterations`",
+        "caused by: Newton did not converge at t = ",
+    ] {
+        assert!(stderr.contains(expected), "`{expected}` missing: {stderr}");
+    }
+    assert!(stderr.contains("sdof") || stderr.contains("mdof"), "{stderr}");
+    let path_digits = long_digit_runs(path.to_str().expect("utf-8"), 7);
+    let long: Vec<String> = long_digit_runs(stderr, 7)
+        .into_iter()
+        .filter(|run| !path_digits.contains(run))
+        .collect();
+    assert!(long.is_empty(), "long numbers {long:?} in: {stderr}");
+    assert!(!output.exists());
 }

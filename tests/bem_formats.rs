@@ -758,3 +758,147 @@ fn the_tables_of_an_out_report_alone_are_read() {
         "{e}"
     );
 }
+
+// Physical ranges and the files messages name (issue 18).
+
+#[test]
+fn coefficients_beyond_a_sane_magnitude_are_refused_naming_file_line_and_field() {
+    // Before: A33 = 1.5e300 (×ρ ULEN³ = 1.5e303, finite) was read as a coefficient.
+    let e = quirk_error(|t| {
+        replace_line(
+            &mut t[0].0,
+            13,
+            "  2.094395E+00     3     3   1.500000D+300   2.000000D-01",
+        )
+    });
+    assert!(
+        e.contains("run.1: line 13: column 4: the added mass A(3, 3) = 1.5e303") && e.contains("exceeds 1e30"),
+        "{e}"
+    );
+    let e = quirk_error(|t| {
+        replace_line(
+            &mut t[1].0,
+            2,
+            "  3.141593E+00   0.000000E+00     1   5.000000E-01   0.0   3.000000E+300   4.000000E-01",
+        )
+    });
+    assert!(
+        e.contains("run.3: line 2: column 6: the excitation X1") && e.contains("exceeds 1e30"),
+        "{e}"
+    );
+    let e = quirk_error(|t| replace_line(&mut t[2].0, 4, "    3     3   2.500000D+300"));
+    assert!(
+        e.contains("run.hst: line 4: column 3: the hydrostatic stiffness C(3, 3)"),
+        "{e}"
+    );
+
+    let dir = fixtures().join("origin/nemoh");
+    let radiation = std::fs::read_to_string(dir.join("RadiationCoefficients.tec")).unwrap();
+    let excitation = std::fs::read_to_string(dir.join("ExcitationForce.tec")).unwrap();
+    let r = Path::new("RadiationCoefficients.tec");
+    let x = Path::new("ExcitationForce.tec");
+    let bad = radiation.replacen("7.343862e+01", "7.343862e+300", 1);
+    let e = parse_nemoh((&bad, r), (&excitation, x), None)
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("RadiationCoefficients.tec: line 7: column 2: A(1, 1) = 7.34386e300") && e.contains("exceeds 1e30"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_missing_heading_is_blamed_on_the_excitation_file() {
+    // Before: "RadiationCoefficients.tec: field `heading_deg`: the file has no excitation for
+    // heading 0°", the file that holds no excitation at all.
+    let dir = fixtures().join("origin/nemoh");
+    let radiation = std::fs::read_to_string(dir.join("RadiationCoefficients.tec")).unwrap();
+    let excitation = std::fs::read_to_string(dir.join("ExcitationForce.tec")).unwrap();
+    let lines: Vec<&str> = excitation.lines().collect();
+    let zero = lines.iter().position(|l| l.trim() == "angle=0.0").unwrap();
+    let without_zero: Vec<&str> = lines[..zero].iter().chain(&lines[zero + 4..]).copied().collect();
+    let r = Path::new("RadiationCoefficients.tec");
+    let x = Path::new("ExcitationForce.tec");
+    let table = parse_nemoh((&radiation, r), (&without_zero.join("\n"), x), None).unwrap();
+    let mut import = options(&NEMOH_MODES, [0.0, 0.0]);
+    import.hydrostatic_stiffness = Some(DMatrix::identity(4, 4));
+    let e = table.to_database(r, &import).unwrap_err().to_string();
+    assert!(
+        e.starts_with("ExcitationForce.tec: field `heading_deg`: the file has no excitation for heading 0°"),
+        "{e}"
+    );
+}
+
+#[test]
+fn moving_the_coefficients_to_a_far_reference_point_is_refused_naming_the_point() {
+    // Before: A_0 = Pᵀ A P with z_r = 1e300 gave inf and NaN entries, reported later as
+    // "added_mass holds NaN or infinite values" of the .1 file.
+    let table = read_quirks(FirstColumn::Period, Some(1.0)).unwrap();
+    let e = table
+        .to_database(Path::new("run.1"), &options(&WAMIT_MODES, [0.0, 1e300]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("run.1: field `reference_point_m`") && e.contains("(0, 1e300) m") && e.contains("too far"),
+        "{e}"
+    );
+}
+
+/// `quirks_case` with its text edited by `edit` (and the report by `report`), checked.
+fn quirks_case_error(modes_line: &str, edit: impl Fn(String) -> String, report: impl Fn(String) -> String) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let case = quirks_case(dir.path(), modes_line);
+    let text = std::fs::read_to_string(&case).unwrap();
+    std::fs::write(&case, edit(text)).unwrap();
+    let out = dir.path().join("run.out");
+    let text = std::fs::read_to_string(&out).unwrap();
+    std::fs::write(&out, report(text)).unwrap();
+    let e = Case::from_file(&case).unwrap_err().to_string();
+    // The message names the temporary folder's files: keep the names only.
+    e.replace(&format!("{}/", dir.path().display()), "")
+}
+
+#[test]
+fn what_the_wamit_report_says_is_blamed_on_the_report() {
+    // Before: gravity and depth mismatches named "the wamit file run.1", and ULEN = 1e300 from
+    // the report "run.1: line 3: the value times its dimensional scale … overflows".
+    let same = |text: String| text;
+    let e = quirks_case_error(
+        "modes = { piston = 7 }",
+        |text| text.replace("gravity_m_s2 = 9.81", "gravity_m_s2 = 9.80"),
+        same,
+    );
+    assert!(
+        e.contains("case.toml: field `environment.gravity_m_s2`: 9.8 m/s² differs from the 9.81 m/s² the wamit report run.out was computed for"),
+        "{e}"
+    );
+    let e = quirks_case_error("modes = { piston = 7 }", same, |text| {
+        text.replace("Length scale:        2.00000", "Length scale:        1.0E+300")
+    });
+    assert!(
+        e.starts_with("run.out: field `length_scale_m`: ULEN must lie in [0.001, 10000] m") && e.contains("got 1e300"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_far_length_scale_or_reference_point_is_refused_in_the_case() {
+    // Before: "run.1: line 3: … overflows a 64-bit float" and "run.1: field `added_mass at ω =
+    // …`: holds NaN or infinite values".
+    let same = |text: String| text;
+    let e = quirks_case_error("modes = { piston = 7 }\nlength_scale_m = 1e300", same, same);
+    assert!(
+        e.contains("case.toml: field `hydrodynamics.length_scale_m`: must lie in [0.001, 10000] m"),
+        "{e}"
+    );
+    let e = quirks_case_error(
+        "modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }\nreference_point_m = [0.0, 1e300]",
+        same,
+        same,
+    );
+    assert!(
+        e.contains("case.toml: field `hydrodynamics.reference_point_m[1]`: 1e300 m lies more than 1000 water depths"),
+        "{e}"
+    );
+}

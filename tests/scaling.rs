@@ -53,6 +53,15 @@ fn lab_variant(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathB
     path
 }
 
+/// The default case with the linearized chamber law: under `square` its strokes grow like λ
+/// against a constant air column V0/S_w = 0.2 m, and from λ ≈ 7 its linear response fills the
+/// chamber, which the isentropic law refuses (tests of the document, not of that law, use this).
+fn linearized_lab(dir: &Path) -> PathBuf {
+    lab_variant(dir, "lab_buoy.toml", |t| {
+        set(t, "chamber_law", "chamber_law = \"linearized\"")
+    })
+}
+
 /// Replaces the line starting with `start` by `line`.
 fn set(text: String, start: &str, line: &str) -> String {
     let mut found = false;
@@ -316,10 +325,16 @@ fn document(path: &Path) -> toml::Value {
 #[test]
 fn scaling_by_lambda_then_one_over_lambda_returns_the_case_and_its_table() {
     let dir = tempfile::tempdir().expect("tempdir");
+    let cases = tempfile::tempdir().expect("tempdir");
+    let lab = linearized_lab(cases.path());
     for name in ["lab_buoy.toml", "two_wall_owc.toml", "bbdb_section.toml"] {
         for rule in ["square", "cube"] {
             let lambda = 7.3;
-            let original = case_path(name);
+            let original = if name == "lab_buoy.toml" {
+                lab.clone()
+            } else {
+                case_path(name)
+            };
             let there = dir.path().join(format!("there_{rule}_{name}"));
             let back = dir.path().join(format!("back_{rule}_{name}"));
             scale(&original, lambda, &there, rule);
@@ -346,8 +361,9 @@ fn the_scaled_case_holds_the_documented_exponents() {
     let dir = tempfile::tempdir().expect("tempdir");
     let lambda = 9.0;
     let there = dir.path().join("prototype.toml");
-    scale(&case_path("lab_buoy.toml"), lambda, &there, "square");
-    let a = document(&case_path("lab_buoy.toml"));
+    let lab = linearized_lab(dir.path());
+    scale(&lab, lambda, &there, "square");
+    let a = document(&lab);
     let b = document(&there);
     let get = |d: &toml::Value, section: &str, key: &str| d[section][key].clone();
     let ratio = |section: &str, key: &str| {
@@ -692,11 +708,12 @@ fn the_time_domain_is_similar_with_the_linearized_chamber_only() {
 #[test]
 fn the_command_notes_what_will_not_scale() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let notes = |factor: &str, rule: &str| {
+    let linearized = linearized_lab(dir.path());
+    let notes_of = |case: &Path, factor: &str, rule: &str| {
         let output = dir.path().join(format!("buoy_{factor}_{rule}.toml"));
         let outcome = owc(&[
             "scale",
-            text(&case_path("lab_buoy.toml")),
+            text(case),
             "--factor",
             factor,
             "--output",
@@ -708,15 +725,34 @@ fn the_command_notes_what_will_not_scale() {
         outcome.stdout
     };
     // The buoy: S_w H = 0.0126 m³ against V0 = 0.0251 m³; under `square` the ratio grows like λ.
-    let small = notes("1.5", "square");
+    let small = notes_of(&case_path("lab_buoy.toml"), "1.5", "square");
     assert!(small.contains("note: the time domain's isentropic chamber"), "{small}");
     assert!(!small.contains("below S_w·H"), "{small}");
-    let large = notes("20", "square");
+    let large = notes_of(&linearized, "20", "square");
     assert!(
         large.contains("is below S_w·H") && large.contains("--air-volume cube"),
         "{large}"
     );
-    assert!(!notes("20", "cube").contains("below S_w·H"));
+    assert!(!notes_of(&linearized, "20", "cube").contains("below S_w·H"));
+    // With the isentropic law the scaled buoy's linear response fills the chamber (a stroke of
+    // 0.21 m against an air column of 0.2 m), which its time domain cannot run: refused.
+    let output = dir.path().join("isentropic_20.toml");
+    let outcome = owc(&[
+        "scale",
+        text(&case_path("lab_buoy.toml")),
+        "--factor",
+        "20",
+        "--output",
+        text(&output),
+    ]);
+    assert_eq!(outcome.code, 2, "{}", outcome.stderr);
+    assert!(
+        outcome.stderr.contains("chamber.air_volume_m3")
+            && outcome.stderr.contains("the water column would fill the chamber"),
+        "{}",
+        outcome.stderr
+    );
+    assert!(!output.exists());
 }
 
 /// Two catenary lines (one elastic) appended to the `[body]` of a case.
@@ -769,4 +805,25 @@ fn catenary_lines_scale_with_the_case_and_so_does_their_stiffness() {
         let ratio = lb.fairlead_tension_n / la.fairlead_tension_n;
         assert!((ratio - lambda.powi(3)).abs() < 1e-9 * ratio, "tension ratio {ratio}");
     }
+}
+
+#[test]
+fn a_factor_that_overflows_a_scaled_value_names_the_key() {
+    // Before: λ = 1e300 was refused by the checks of the scaled table, naming a line of a
+    // staging file (`.owc-scale-<pid>/scaled_hydro.csv`) instead of the case's key.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let output = dir.path().join("out").join("scaled.toml");
+    let case = case_path("lab_buoy.toml");
+    let outcome = owc(&["scale", text(&case), "--factor", "1e300", "--output", text(&output)]);
+    assert_eq!(outcome.code, 2, "{}", outcome.stderr);
+    assert!(
+        outcome
+            .stderr
+            .contains(&format!("{}: field `body.mass_kg`", case.display()))
+            && outcome.stderr.contains("is not a finite 64-bit float"),
+        "{}",
+        outcome.stderr
+    );
+    assert!(!outcome.stderr.contains(".owc-scale-"), "{}", outcome.stderr);
+    assert!(!output.exists());
 }

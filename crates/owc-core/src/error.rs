@@ -46,7 +46,7 @@ pub enum Error {
         maximum_rad_s: f64,
     },
     /// The orifice describing-function iteration did not reach its fixed point.
-    #[error("orifice describing function did not converge at ω = {} rad/s after {iterations} iterations (relative residual {relative_residual:e})", Number(*omega_rad_s))]
+    #[error("orifice describing function did not converge at ω = {} rad/s after {iterations} iterations (relative residual {})", Number::significant(*omega_rad_s, 6), Number::significant(*relative_residual, 3))]
     DescribingFunctionNotConverged {
         /// Wave frequency, rad/s.
         omega_rad_s: f64,
@@ -56,7 +56,7 @@ pub enum Error {
         relative_residual: f64,
     },
     /// Newton's method did not converge on a time step.
-    #[error("Newton did not converge at t = {} s after {iterations} iterations (scaled correction {scaled_correction:e})", Number(*time_s))]
+    #[error("Newton did not converge at t = {} s after {iterations} iterations (scaled correction {})", Number::significant(*time_s, 6), Number::significant(*scaled_correction, 3))]
     NewtonNotConverged {
         /// Time of the step, s.
         time_s: f64,
@@ -74,10 +74,24 @@ pub enum Error {
         bytes: f64,
     },
     /// The coupled (n+1)×(n+1) frequency-domain system could not be solved.
-    #[error("the coupled frequency-domain system is singular at ω = {} rad/s", Number(*omega_rad_s))]
+    #[error("the coupled frequency-domain system is singular at ω = {} rad/s", Number::significant(*omega_rad_s, 6))]
     SingularSystem {
         /// Wave frequency, rad/s.
         omega_rad_s: f64,
+    },
+    /// A solver failed on one run of a case: the case, the run (model, frequency or sea state)
+    /// and the fields most likely at fault; the solver's own error is the source.
+    #[error("{}: {run} failed; look at {fields}", file.display())]
+    SolveFailed {
+        /// The case file.
+        file: PathBuf,
+        /// The run: the model and the frequency (or the sea state and seed).
+        run: String,
+        /// The fields to look at, most likely first.
+        fields: String,
+        /// The solver's error.
+        #[source]
+        source: Box<Error>,
     },
 }
 
@@ -88,6 +102,27 @@ impl Error {
             self,
             Error::Read { .. } | Error::Parse { .. } | Error::Invalid { .. } | Error::OutsideTable { .. }
         )
+    }
+
+    /// The solver's own error under any [`Error::SolveFailed`] context (the error itself
+    /// otherwise), for front ends that map solver failures to their own types.
+    pub fn into_innermost(self) -> Error {
+        match self {
+            Error::SolveFailed { source, .. } => source.into_innermost(),
+            other => other,
+        }
+    }
+
+    /// The message with its causes, `message: cause: cause`, for front ends that show one line.
+    pub fn message_with_causes(&self) -> String {
+        let mut message = self.to_string();
+        let mut cause = std::error::Error::source(self);
+        while let Some(error) = cause {
+            message.push_str(": ");
+            message.push_str(&error.to_string());
+            cause = error.source();
+        }
+        message
     }
 
     /// Shorthand for [`Error::Invalid`].

@@ -130,7 +130,7 @@ impl LineState {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MooringError {
     /// An inextensible line shorter than the distance it must span.
-    #[error("line {line} cannot reach: its anchor lies {distance_m} m from the fairlead, no less than its length {length_m} m (an inextensible line would be taut with infinite tension; lengthen it, move the anchor closer, or give `axial_stiffness_n`)", distance_m = crate::error::Number(*distance_m), length_m = crate::error::Number(*length_m))]
+    #[error("line {line} cannot reach: its anchor lies {distance_m} m from the fairlead, no less than its length {length_m} m (an inextensible line would be taut with infinite tension; lengthen it, move the anchor closer, or give `axial_stiffness_n`)", distance_m = crate::error::Number::significant(*distance_m, 6), length_m = crate::error::Number(*length_m))]
     Unreachable {
         /// Index of the line in `body.catenary`.
         line: usize,

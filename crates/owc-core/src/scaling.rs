@@ -547,9 +547,25 @@ fn wrong_kind(origin: &Path, path: &str, expected: &str) -> Error {
 
 /// A number (integer or float) or a nested list of numbers, times `factor`.
 fn multiply(value: &toml::Value, factor: f64, path: &str, origin: &Path) -> Result<toml::Value> {
+    let scaled = |x: f64| {
+        let product = x * factor;
+        if product.is_finite() {
+            Ok(toml::Value::Float(product))
+        } else {
+            Err(Error::invalid(
+                origin,
+                path,
+                format!(
+                    "{} scaled by λ (a factor {}) is not a finite 64-bit float: choose a smaller `--factor`",
+                    Number(x),
+                    Number::significant(factor, 4)
+                ),
+            ))
+        }
+    };
     match value {
-        toml::Value::Float(x) => Ok(toml::Value::Float(x * factor)),
-        toml::Value::Integer(n) => Ok(toml::Value::Float(*n as f64 * factor)),
+        toml::Value::Float(x) => scaled(*x),
+        toml::Value::Integer(n) => scaled(*n as f64),
         toml::Value::Array(items) => items
             .iter()
             .map(|item| multiply(item, factor, path, origin))
@@ -632,7 +648,19 @@ pub fn scale_csv(text: &str, origin: &Path, columns: &[(&str, Unit)], lambda: f6
                             format!("`{}` is not a number", field.chars().take(40).collect::<String>()),
                         )
                     })?;
-                    row.push(format!("{:?}", x * factor));
+                    let scaled = x * factor;
+                    if !scaled.is_finite() {
+                        return Err(Error::invalid(
+                            origin,
+                            format!("line {number}"),
+                            format!(
+                                "{} scaled by λ (a factor {}) is not a finite 64-bit float: choose a smaller `--factor`",
+                                Number(x),
+                                Number::significant(*factor, 4)
+                            ),
+                        ));
+                    }
+                    row.push(format!("{scaled:?}"));
                 }
                 out.push_str(&row.join(","));
             }
@@ -823,9 +851,9 @@ pub fn notes(scaled: &CheckedCase, air_volume: AirVolumeRule) -> Vec<String> {
     if chamber.compressible && chamber.air_volume_m3 < swept {
         notes.push(format!(
             "the air volume V0 = {} m³ (rule `{}`) is below S_w·H = {} m³: a nonlinear chamber could be filled by the water column{}",
-            Number(chamber.air_volume_m3),
+            Number::significant(chamber.air_volume_m3, 6),
             air_volume.name(),
-            Number(swept),
+            Number::significant(swept, 6),
             if air_volume == AirVolumeRule::Square {
                 "; `--air-volume cube` gives the geometric chamber"
             } else {

@@ -117,6 +117,15 @@ pub(crate) fn read(section: &ValidationSpec<'_>, case_path: &Path) -> Result<Val
         )
     })?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    // The csv reader ends an unterminated quoted field at the end of the file without an error,
+    // swallowing every line after the quote: refuse that first.
+    if let Some(line) = unterminated_quote_line(text) {
+        return Err(Error::invalid(
+            &file,
+            format!("line {line}"),
+            "a quoted field opened here is never closed (the quote runs to the end of the file): close it with `\"` (a quote inside a quoted field is written `\"\"`)",
+        ));
+    }
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
@@ -217,6 +226,43 @@ pub(crate) fn read(section: &ValidationSpec<'_>, case_path: &Path) -> Result<Val
     })
 }
 
+/// The line (1-based) of a quote that opens a field and is never closed, read as the csv reader
+/// reads (RFC 4180: a quote opens a field only at its start, `""` inside it is a quote, and
+/// `#` starts a comment line); `None` when every quoted field is closed.
+fn unterminated_quote_line(text: &str) -> Option<usize> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum State {
+        FieldStart { record_start: bool },
+        Unquoted,
+        Quoted { opened_on: usize },
+        QuoteInQuoted { opened_on: usize },
+        Comment,
+    }
+    let mut state = State::FieldStart { record_start: true };
+    let mut line = 1;
+    for c in text.chars() {
+        state = match (state, c) {
+            (State::Comment, '\n') => State::FieldStart { record_start: true },
+            (State::Comment, _) => State::Comment,
+            (State::FieldStart { record_start: true }, '#') => State::Comment,
+            (State::FieldStart { .. }, '"') => State::Quoted { opened_on: line },
+            (State::Quoted { opened_on }, '"') => State::QuoteInQuoted { opened_on },
+            (State::Quoted { opened_on }, _) => State::Quoted { opened_on },
+            (State::QuoteInQuoted { opened_on }, '"') => State::Quoted { opened_on },
+            (_, ',') => State::FieldStart { record_start: false },
+            (_, '\n') => State::FieldStart { record_start: true },
+            _ => State::Unquoted,
+        };
+        if c == '\n' {
+            line += 1;
+        }
+    }
+    match state {
+        State::Quoted { opened_on } => Some(opened_on),
+        _ => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -276,6 +322,10 @@ mod tests {
             ("period_s,capture_width_ratio\n1.2\n", "line 2"),
             ("period,cwr\n1.2,0.3\n", "the header must be"),
             ("period_s,capture_width_ratio\n", "no measured point"),
+            (
+                "period_s,capture_width_ratio,source\n1.2,0.5,\"Wu, run 7\n1.4,0.9,x\n",
+                "field `line 2`: a quoted field opened here is never closed",
+            ),
         ] {
             let error = read_text(text).expect_err(text).to_string();
             assert!(

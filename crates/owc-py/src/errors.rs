@@ -17,8 +17,10 @@ pyo3::create_exception!(
 
 /// Converts an engine error.
 pub fn to_py(error: owc_core::Error) -> PyErr {
-    let message = error.to_string();
-    match error {
+    // A solver failure in its run's context: the whole chain in the message, the solver's own
+    // error for the type.
+    let message = error.message_with_causes();
+    match error.into_innermost() {
         owc_core::Error::NewtonNotConverged {
             time_s,
             iterations,

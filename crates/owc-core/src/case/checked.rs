@@ -70,7 +70,7 @@ impl CheckedCase {
     ///
     /// The order of the checks is the order of the stages: the environment and limits, the
     /// coefficient source (read now unless a section), the waves against its band, the device
-    /// and models against its DOFs, the solve options, the sea states, `[validation]`, and last
+    /// and models against its DOFs (with the device's static stability), the solve options, the sea states, `[validation]`, and last
     /// the work estimate against the limits.
     pub fn from_case_file(file: CaseFile, path: &Path, database: Option<HydroDatabase>) -> Result<CheckedCase> {
         let check = Checker { path };
@@ -83,7 +83,14 @@ impl CheckedCase {
         let waves = check.waves(&file.waves, &environment, source.table_frequencies())?;
         let source = source.for_frequencies(&check, &file, &environment, &waves.omega_rad_s)?;
         let models = check.models(&file.solve, &source.dofs(), &source.describe())?;
-        let (device, catenary) = check.device(&file, &environment, source.section(), source.piston_stiffness())?;
+        let (device, catenary) = check.device(
+            &file,
+            &environment,
+            source.section(),
+            source.piston_stiffness(),
+            &waves.omega_rad_s,
+        )?;
+        check.static_stability(&device, catenary.as_ref(), &source, &models)?;
         let solve = check.solve_options(&file.solve, &file.time_domain, &waves.omega_rad_s)?;
         let band = spectral_band(&source, &waves.omega_rad_s);
         let spectral = check.spectral(&file, &environment, band, &limits)?;
@@ -110,6 +117,9 @@ impl CheckedCase {
             catenary,
             validation,
         };
+        if let Some(database) = source.database() {
+            check.isentropic_stroke(&settings, database)?;
+        }
         let work = limits::estimate(&settings, &source);
         limits::check_work(&check, &work, &limits, &file)?;
         Ok(CheckedCase {
@@ -133,7 +143,11 @@ impl CheckedCase {
             self.source
                 .into_database(&self.settings.omega_rad_s, &self.settings.path, self.symmetry_tolerance)?;
         let settings = &self.settings;
-        let radiation_models = Checker { path: &settings.path }.radiation_models(
+        let check = Checker { path: &settings.path };
+        if hydrodynamics_computed {
+            check.isentropic_stroke(settings, &hydrodynamics)?;
+        }
+        let radiation_models = check.radiation_models(
             settings.radiation,
             &hydrodynamics,
             &settings.models,

@@ -15,7 +15,7 @@
 //! about different points differ at second order, because those second-order terms multiply the
 //! net force and moment, which vanish at equilibrium. No further hydrostatic correction remains.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -57,6 +57,9 @@ pub struct ModeTable {
     /// True when an absent off-diagonal entry of A, B means zero (WAMIT leaves out the pairs
     /// that vanish by symmetry); false when every entry must be present.
     pub absent_off_diagonal_is_zero: bool,
+    /// The file the excitation was read from, named in messages about it (`None`: the origin
+    /// given to [`ModeTable::to_database`]).
+    pub excitation_file: Option<PathBuf>,
 }
 
 /// Which of a file's modes are owc's DOFs.
@@ -113,6 +116,8 @@ impl ModeTable {
     /// names the source in messages; the result is not yet [`HydroDatabase::check`]ed.
     pub fn to_database(&self, origin: &Path, options: &ImportOptions) -> Result<HydroDatabase> {
         let invalid = |field: &str, rule: String| Error::invalid(origin, field, rule);
+        let excitation_origin = self.excitation_file.as_deref().unwrap_or(origin);
+        let excitation_invalid = |field: &str, rule: String| Error::invalid(excitation_origin, field, rule);
         let modes_list = || self.modes.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", ");
         let mut map = options.modes.entries.clone();
         map.sort();
@@ -166,6 +171,7 @@ impl ModeTable {
                 "must be two finite numbers [x, z] in m".into(),
             ));
         }
+        let moved = x_r != 0.0 || z_r != 0.0;
         if x_r != 0.0 || z_r != 0.0 {
             if let Some(pitch) = position(Dof::Pitch) {
                 for (dof, shift, coordinate) in [(Dof::Surge, z_r, "z"), (Dof::Heave, -x_r, "x")] {
@@ -249,7 +255,7 @@ impl ModeTable {
                     let mut x = DVector::zeros(n);
                     for (a, &ia) in index.iter().enumerate() {
                         x[a] = h.values[k][ia].ok_or_else(|| {
-                            invalid(
+                            excitation_invalid(
                                 "excitation",
                                 format!(
                                     "no entry for mode {} at heading {}° and ω = {} rad/s (period {} s)",
@@ -266,7 +272,7 @@ impl ModeTable {
                 .collect()
         };
         let towards_positive_x = self.heading(heading).ok_or_else(|| {
-            invalid(
+            excitation_invalid(
                 "heading_deg",
                 format!(
                     "the file has no excitation for heading {}°; its headings are {}",
@@ -303,6 +309,39 @@ impl ModeTable {
             .as_ref()
             .map(|a| pick(a, "added_mass_infinite_frequency", None).map(|m| congruence(&m)))
             .transpose()?;
+        // Moving the reference point multiplies entries by x_r, z_r and their squares: each
+        // result is checked where it is computed, so that a far point is named, not a NaN.
+        let sane = |m: &DMatrix<f64>| {
+            m.iter()
+                .all(|v| v.is_finite() && v.abs() <= MAXIMUM_COEFFICIENT_MAGNITUDE)
+        };
+        let sane_vector = |x: &DVector<Complex64>| {
+            x.iter()
+                .all(|v| v.norm().is_finite() && v.norm() <= MAXIMUM_COEFFICIENT_MAGNITUDE)
+        };
+        let all_sane = added_mass.iter().chain(&radiation_damping).all(sane)
+            && sane(&hydrostatic_stiffness)
+            && added_mass_infinite_frequency.iter().all(sane)
+            && excitation
+                .iter()
+                .chain(excitation_towards_negative_x.iter().flatten())
+                .all(sane_vector);
+        if !all_sane {
+            let rule = format!(
+                "the coefficients moved from the files' reference point ({}, {}) m to owc's (0, 0) exceed {} in magnitude (SI): the point lies too far from the body",
+                Number(x_r),
+                Number(z_r),
+                Number(MAXIMUM_COEFFICIENT_MAGNITUDE)
+            );
+            return Err(if moved {
+                invalid("reference_point_m", rule)
+            } else {
+                invalid(
+                    "coefficients",
+                    "exceed the largest magnitude accepted once mirrored".into(),
+                )
+            });
+        }
         Ok(HydroDatabase {
             dofs,
             omega_rad_s: self.omega_rad_s.clone(),
@@ -396,6 +435,30 @@ pub(crate) fn number_field(origin: &Path, line: usize, fields: &[&str], column: 
     })
 }
 
+/// Largest |value| of a coefficient accepted once in SI units (kg, kg·m², N·s/m, N/m, N, N·m,
+/// …): 1e7 times what a floating body 10 km long would give (ρ L⁵ ≈ 1e23 kg·m²). A larger value
+/// is a corrupt or misread number, not hydrodynamics, and its squares and products would leave
+/// the solvers' arithmetic.
+pub const MAXIMUM_COEFFICIENT_MAGNITUDE: f64 = 1e30;
+
+/// A coefficient read on `line` of `origin` (`what` names it: the column and the modes), in SI:
+/// refused when not finite or beyond [`MAXIMUM_COEFFICIENT_MAGNITUDE`]; `scaled_by` says what
+/// the file's number was multiplied by, if anything.
+pub(crate) fn sane_coefficient(origin: &Path, line: usize, what: &str, value: f64, scaled_by: &str) -> Result<f64> {
+    if value.is_finite() && value.abs() <= MAXIMUM_COEFFICIENT_MAGNITUDE {
+        return Ok(value);
+    }
+    Err(line_error(
+        origin,
+        line,
+        format!(
+            "{what} = {} in SI units{scaled_by} exceeds {} in magnitude: not a coefficient of a floating body (a corrupt or misread value)",
+            Number::significant(value, 6),
+            Number(MAXIMUM_COEFFICIENT_MAGNITUDE)
+        ),
+    ))
+}
+
 /// Most modes a file may declare (six rigid modes and generalized modes for 100 bodies).
 pub const MAXIMUM_MODES: usize = 600;
 /// Most matrix entries (modes² × frequencies) a file may ask for before anything is allocated.
@@ -483,6 +546,7 @@ mod tests {
             added_mass_infinite_frequency: None,
             metadata: TableMetadata::default(),
             absent_off_diagonal_is_zero: false,
+            excitation_file: None,
         }
     }
 

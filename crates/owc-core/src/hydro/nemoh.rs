@@ -17,7 +17,7 @@ use num_complex::Complex64;
 
 use super::modes::{
     check_size, excerpt, line_error, normalized_heading_deg, number_field, numbered_lines, parse_fortran_number,
-    starts_with_number, HeadingExcitation, ModeTable,
+    sane_coefficient, starts_with_number, HeadingExcitation, ModeTable,
 };
 use super::TableMetadata;
 use crate::error::{Error, Number, Result};
@@ -210,8 +210,18 @@ pub fn parse_nemoh(
                 ));
             }
             for i in 0..n {
-                added_mass[f][(i, j)] = Some(number_field(radiation_path, line, fields, 1 + 2 * i, "A")?);
-                radiation_damping[f][(i, j)] = Some(number_field(radiation_path, line, fields, 2 + 2 * i, "B")?);
+                let coefficient = |column: usize, name: &str| -> Result<f64> {
+                    let value = number_field(radiation_path, line, fields, column, name)?;
+                    sane_coefficient(
+                        radiation_path,
+                        line,
+                        &format!("column {}: {name}({}, {})", column + 1, i + 1, j + 1),
+                        value,
+                        "",
+                    )
+                };
+                added_mass[f][(i, j)] = Some(coefficient(1 + 2 * i, "A")?);
+                radiation_damping[f][(i, j)] = Some(coefficient(2 + 2 * i, "B")?);
             }
         }
     }
@@ -278,7 +288,13 @@ pub fn parse_nemoh(
                 ));
             }
             for (i, value) in values[f].iter_mut().enumerate() {
-                let modulus = number_field(excitation_path, line, fields, 1 + 2 * i, "|X|")?;
+                let modulus = sane_coefficient(
+                    excitation_path,
+                    line,
+                    &format!("column {}: |X|({})", 2 + 2 * i, i + 1),
+                    number_field(excitation_path, line, fields, 1 + 2 * i, "|X|")?,
+                    "",
+                )?;
                 let phase = number_field(excitation_path, line, fields, 2 + 2 * i, "arg X")?;
                 // e^{−iωt} → e^{+iωt}: conjugate.
                 *value = Some(Complex64::from_polar(modulus, -phase));
@@ -325,6 +341,7 @@ pub fn parse_nemoh(
             ..TableMetadata::default()
         },
         absent_off_diagonal_is_zero: false,
+        excitation_file: Some(excitation_path.to_path_buf()),
     })
 }
 
@@ -349,9 +366,19 @@ pub fn parse_stiffness_matrix(text: &str, origin: &Path, n: usize) -> Result<DMa
         if rows.len() == n {
             return Err(line_error(origin, line, format!("more than {n} rows (one per mode)")));
         }
+        let row = rows.len();
         rows.push(
             (0..n)
-                .map(|c| number_field(origin, line, &fields, c, "C"))
+                .map(|c| {
+                    let value = number_field(origin, line, &fields, c, "C")?;
+                    sane_coefficient(
+                        origin,
+                        line,
+                        &format!("column {}: C({}, {})", c + 1, row + 1, c + 1),
+                        value,
+                        "",
+                    )
+                })
                 .collect::<Result<_>>()?,
         );
     }

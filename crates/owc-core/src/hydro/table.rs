@@ -20,6 +20,7 @@ use std::path::Path;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
+use super::modes::MAXIMUM_COEFFICIENT_MAGNITUDE;
 use super::{HydroDatabase, TableMetadata};
 use crate::dof::Dof;
 use crate::error::{Error, Number, Result};
@@ -325,13 +326,23 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
         };
         let finite = |i: usize| -> Result<f64> {
             let value = number(i)?;
-            if value.is_finite() {
-                Ok(value)
-            } else {
+            if !value.is_finite() {
                 Err(invalid(
                     HEADER[i],
                     format!("{} must be finite, got {}", entry(), Number(value)),
                 ))
+            } else if value.abs() > MAXIMUM_COEFFICIENT_MAGNITUDE {
+                Err(invalid(
+                    HEADER[i],
+                    format!(
+                        "{} = {} exceeds {} in magnitude (SI): not a coefficient of a floating body (a corrupt or misread value)",
+                        entry(),
+                        Number(value),
+                        Number(MAXIMUM_COEFFICIENT_MAGNITUDE)
+                    ),
+                ))
+            } else {
+                Ok(value)
             }
         };
         let real = finite(4)?;

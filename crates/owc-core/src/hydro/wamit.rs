@@ -25,11 +25,15 @@ use num_complex::Complex64;
 
 use super::modes::{
     check_size, excerpt, line_error, mode_field, normalized_heading_deg, number_field, numbered_lines,
-    starts_with_number, HeadingExcitation, ModeTable,
+    sane_coefficient, starts_with_number, HeadingExcitation, ModeTable,
 };
 use super::{HydroDatabase, TableMetadata};
 use crate::dof::Dof;
 use crate::error::{Error, Number, Result};
+
+/// Accepted length scales ULEN, m: a millimetre-scale laboratory model to a structure 10 km
+/// long; values are re-dimensionalized by up to ULEN⁵, which stays meaningful within it.
+pub const LENGTH_SCALE_RANGE_M: (f64, f64) = (1e-3, 1e4);
 
 /// What the first column of `.1`, `.2` and `.3` holds (WAMIT's IPEROUT).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -231,14 +235,6 @@ fn data_rows<'a>(text: &'a str, origin: &Path) -> Result<Vec<(usize, Vec<&'a str
         rows.push((line, content.split_whitespace().collect()));
     }
     Ok(rows)
-}
-
-fn overflow(origin: &Path, line: usize) -> Error {
-    line_error(
-        origin,
-        line,
-        "the value times its dimensional scale (ρ, g, ULEN, ω) overflows a 64-bit float".into(),
-    )
 }
 
 fn column_count_error(origin: &Path, line: usize, found: usize, expected: &str) -> Error {
@@ -454,8 +450,10 @@ pub struct WamitText<'a> {
 /// Parses the texts of a WAMIT run (see [`read_wamit`]).
 pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeTable> {
     let (radiation_text, radiation_path) = text.radiation;
-    let length_m = match (options.length_scale_m, text.header.length_scale_m) {
-        (Some(l), _) | (None, Some(l)) => l,
+    // ULEN from the case, else from the .out report: named as the file that gives it.
+    let (length_m, length_origin) = match (options.length_scale_m, text.header.length_scale_m) {
+        (Some(l), _) => (l, radiation_path),
+        (None, Some(l)) => (l, text.report.unwrap_or(radiation_path)),
         (None, None) => {
             return Err(Error::invalid(
                 radiation_path,
@@ -464,13 +462,20 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
             ))
         }
     };
-    if !(length_m.is_finite() && length_m > 0.0) {
+    let (shortest, longest) = LENGTH_SCALE_RANGE_M;
+    if !(length_m.is_finite() && (shortest..=longest).contains(&length_m)) {
         return Err(Error::invalid(
-            radiation_path,
+            length_origin,
             "length_scale_m",
-            format!("ULEN must be finite and > 0 m, got {}", Number(length_m)),
+            format!(
+                "ULEN must lie in [{}, {}] m (a millimetre model to a 10 km structure), got {}",
+                Number(shortest),
+                Number(longest),
+                Number(length_m)
+            ),
         ));
     }
+    let scaled_by = |what: &str| format!(" (the file's value times {what}, ULEN = {} m)", Number(length_m));
     let rho = options.water_density_kg_m3;
     let g = options.gravity_m_s2;
 
@@ -584,19 +589,31 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
             RowFrequency::Finite(w) => w,
             _ => 1.0,
         };
-        if !(row.a * scale).is_finite() || !(row.b * scale * omega).is_finite() {
-            return Err(overflow(radiation_path, row.line));
-        }
+        let modes = format!("({}, {})", row.i, row.j);
+        let a = sane_coefficient(
+            radiation_path,
+            row.line,
+            &format!("column 4: the added mass A{modes}"),
+            row.a * scale,
+            &scaled_by(&format!("ρ ULEN^{k}")),
+        )?;
+        let b = sane_coefficient(
+            radiation_path,
+            row.line,
+            &format!("column 5: the radiation damping B{modes}"),
+            row.b * scale * omega,
+            &scaled_by(&format!("ρ ULEN^{k} ω")),
+        )?;
         let (ii, jj) = (index_of(row.i), index_of(row.j));
         match row.frequency {
             RowFrequency::Zero => {}
             RowFrequency::Infinite => {
-                infinite.get_or_insert_with(|| DMatrix::from_element(n, n, None))[(ii, jj)] = Some(row.a * scale);
+                infinite.get_or_insert_with(|| DMatrix::from_element(n, n, None))[(ii, jj)] = Some(a);
             }
             RowFrequency::Finite(w) => {
                 let f = frequency_index(w);
-                added_mass[f][(ii, jj)] = Some(row.a * scale);
-                radiation_damping[f][(ii, jj)] = Some(row.b * scale * w);
+                added_mass[f][(ii, jj)] = Some(a);
+                radiation_damping[f][(ii, jj)] = Some(b);
             }
         }
     }
@@ -677,10 +694,16 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
                 format!("mode {mode} at this frequency and heading was already given on line {first}"),
             ));
         }
-        let scale = rho * g * length_m.powi(2 + i32::from(options.rotational_modes.contains(&mode)));
-        let value = Complex64::new(re, im) * scale;
-        if !(value.re.is_finite() && value.im.is_finite()) {
-            return Err(overflow(excitation_path, line));
+        let power = 2 + i32::from(options.rotational_modes.contains(&mode));
+        let value = Complex64::new(re, im) * (rho * g * length_m.powi(power));
+        for (column, part) in [(6, value.re), (7, value.im)] {
+            sane_coefficient(
+                excitation_path,
+                line,
+                &format!("column {column}: the excitation X{mode}"),
+                part,
+                &scaled_by(&format!("ρ g ULEN^{power}")),
+            )?;
         }
         headings[h].values[f][m] = Some(value);
         covered[f] = true;
@@ -739,10 +762,14 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
                         ),
                     ));
                 };
-                c[(ii, jj)] = value * rho * g * length_m.powi(length_power(options, i, j) - 1);
-                if !c[(ii, jj)].is_finite() {
-                    return Err(overflow(hst_path, line));
-                }
+                let power = length_power(options, i, j) - 1;
+                c[(ii, jj)] = sane_coefficient(
+                    hst_path,
+                    line,
+                    &format!("column 3: the hydrostatic stiffness C({i}, {j})"),
+                    value * rho * g * length_m.powi(power),
+                    &scaled_by(&format!("ρ g ULEN^{power}")),
+                )?;
             }
             Some(c)
         }
@@ -781,6 +808,7 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
         added_mass_infinite_frequency: infinite,
         metadata,
         absent_off_diagonal_is_zero: true,
+        excitation_file: Some(excitation_path.to_path_buf()),
     })
 }
 

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 
 use crate::assembly::Model;
 use crate::case::Case;
-use crate::error::{Error, Result};
+use crate::error::{Error, Number, Result};
 use crate::irregular_time_domain::{self, IrregularRow, IrregularSettings};
 use crate::radiation::RadiationModel;
 use crate::sea_state::SeaStateRow;
@@ -125,7 +125,23 @@ pub fn irregular(case: &Case, progress: &(dyn Fn() + Sync)) -> Result<IrregularR
                 state.spectrum.peak_period_s(),
                 realization,
                 record,
-            )?;
+            )
+            .map_err(|e| {
+                super::in_run(
+                    case,
+                    || {
+                        format!(
+                            "the {} model in sea state {} (Hm0 = {} m, Tp = {} s), seed {}, in the irregular time domain",
+                            model.name(),
+                            realization.sea_state_index,
+                            Number::significant(state.spectrum.target_hm0_m(), 5),
+                            Number::significant(state.spectrum.peak_period_s(), 5),
+                            realization.seed
+                        )
+                    },
+                    e,
+                )
+            })?;
             let row = row(
                 *model,
                 settings,

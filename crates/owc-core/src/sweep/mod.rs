@@ -65,6 +65,40 @@ pub fn system(case: &Case, model: Model, omega_rad_s: f64) -> Result<CoupledSyst
     })
 }
 
+/// A solver failure of one run of `case`, in context: the case file, the run (`run()`: the
+/// model and frequency, or the sea state) and the fields most likely at fault. Input errors pass
+/// unchanged: they name their file and field already.
+pub(crate) fn in_run(case: &Case, run: impl FnOnce() -> String, error: Error) -> Error {
+    let fields = match &error {
+        Error::NewtonNotConverged { .. } => {
+            "the device's stability and drive first: `body.mooring_stiffness`, `body.catenary` and the coefficients' hydrostatic stiffness (a negative or asymmetric stiffness makes the motion grow), `waves.height_m` and `chamber.air_volume_m3` (the water column must not fill the chamber), `pto`; then the integration: `time_domain.steps_per_period` (or `time_step_s`), `time_domain.newton_tolerance`, `time_domain.maximum_newton_iterations`"
+        }
+        Error::SingularSystem { .. } => {
+            "`body.mooring_stiffness`, `body.catenary`, `body.mass_kg` and the coefficients' hydrostatic stiffness and added mass (the hull's impedance has no inverse at this frequency), then `chamber` and `pto`"
+        }
+        Error::DescribingFunctionNotConverged { .. } => {
+            "`solve.describing_function_tolerance`, `solve.maximum_describing_function_iterations`, then the orifice (`pto.discharge_coefficient`, `pto.area_m2`)"
+        }
+        _ => return error,
+    };
+    Error::SolveFailed {
+        file: case.path.clone(),
+        run: run(),
+        fields: fields.into(),
+        source: Box::new(error),
+    }
+}
+
+/// "the `model` model at ω = … rad/s (T = … s) in the `domain`", for [`in_run`].
+fn run_at(model: Model, omega_rad_s: f64, domain: &str) -> String {
+    format!(
+        "the {} model at ω = {} rad/s (T = {} s) in the {domain}",
+        model.name(),
+        Number::significant(omega_rad_s, 6),
+        Number::significant(waves::period_from_omega(omega_rad_s), 5)
+    )
+}
+
 /// What the rows of a case at one frequency share: the wave and the scales.
 fn row_context(case: &Case, omega_rad_s: f64) -> RowContext {
     let env = &case.environment;
@@ -133,7 +167,9 @@ pub fn frequency_domain_reference(case: &Case) -> Result<Vec<ResponseRow>> {
 fn solve_model_reference(case: &Case, model: Model, rows: &mut Vec<ResponseRow>) -> Result<()> {
     for &omega in &case.omega_rad_s {
         let system = system(case, model, omega)?;
-        rows.push(solve_reference(case, &system, &row_context(case, omega))?);
+        let row = solve_reference(case, &system, &row_context(case, omega))
+            .map_err(|e| in_run(case, || run_at(model, omega, "frequency domain"), e))?;
+        rows.push(row);
     }
     Ok(())
 }
@@ -157,6 +193,7 @@ fn solve_model<const N: usize>(
 ) -> Result<()> {
     for (&omega, context) in case.omega_rad_s.iter().zip(contexts) {
         let system = template.at(omega)?;
+        let in_context = |e| in_run(case, || run_at(system.model, omega, "frequency domain"), e);
         let row = match SchurBasis::new(&system) {
             Ok(basis) => {
                 let response = frequency::solve_fixed(
@@ -166,10 +203,11 @@ fn solve_model<const N: usize>(
                     &case.device.power_take_off,
                     case.environment.air_density_kg_m3,
                     &case.frequency_domain,
-                )?;
+                )
+                .map_err(in_context)?;
                 fixed_row(&system, &response, context)
             }
-            Err(_) => solve_reference(case, &system.to_coupled(), context)?,
+            Err(_) => solve_reference(case, &system.to_coupled(), context).map_err(in_context)?,
         };
         rows.push(row);
     }
@@ -244,7 +282,7 @@ pub fn time_domain(
             let record = case.time_series_omega_rad_s.contains(&omega);
             let initial = InitialState::default();
             let run: TimeDomainRun = match radiation_model(case, model) {
-                None => time_domain::simulate(&system, &inputs, options, &initial, record)?,
+                None => time_domain::simulate(&system, &inputs, options, &initial, record),
                 Some(radiation) => time_domain::simulate_with_memory(
                     &system,
                     radiation,
@@ -253,8 +291,9 @@ pub fn time_domain(
                     options,
                     &initial,
                     record,
-                )?,
-            };
+                ),
+            }
+            .map_err(|e| in_run(case, || run_at(model, omega, "time domain"), e))?;
             let row = ResponseRow::from_time_domain(&system, &run, &row_context(case, omega));
             progress();
             Ok((
@@ -316,7 +355,10 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
             settings
                 .quadrature
                 .par_iter()
-                .map(|&(omega, _)| ResponseBasis::new(&system(case, model, omega)?))
+                .map(|&(omega, _)| {
+                    ResponseBasis::new(&system(case, model, omega)?)
+                        .map_err(|e| in_run(case, || run_at(model, omega, "sea states' quadrature"), e))
+                })
                 .collect::<Result<_>>()
         })
         .collect::<Result<_>>()?;
@@ -376,7 +418,21 @@ fn sea_state_rows(
                 case.device.chamber.free_surface_area_m2,
                 case.frequency_domain.describing_function_tolerance,
                 case.frequency_domain.maximum_describing_function_iterations,
-            )?;
+            )
+            .map_err(|e| {
+                in_run(
+                    case,
+                    || {
+                        format!(
+                            "the {} model in the sea state Hm0 = {} m, Tp = {} s",
+                            model.name(),
+                            Number::significant(state.spectrum.target_hm0_m(), 5),
+                            Number::significant(state.spectrum.peak_period_s(), 5)
+                        )
+                    },
+                    e,
+                )
+            })?;
             let mut displacement_std = [None; 4];
             for (k, dof) in model.dofs().iter().enumerate() {
                 displacement_std[dof.index()] = Some(response.displacement_std[k]);

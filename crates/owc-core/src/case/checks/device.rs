@@ -1,11 +1,14 @@
 //! Checks of the device: `[body]` (with its `[[body.catenary]]` lines, linearized into the
 //! mooring stiffness), `[chamber]` (against the coefficients' piston stiffness) and `[pto]`.
 
-use nalgebra::{Matrix3, Vector4};
+use nalgebra::{DMatrix, Matrix3, SymmetricEigen, Vector4};
 
 use super::Checker;
+use crate::assembly::Model;
 use crate::case::file::{BodySection, CaseFile, ChamberSection, PtoSection};
+use crate::case::source::CoefficientSource;
 use crate::device::{Body, Chamber, Device, PowerTakeOff};
+use crate::dof::Dof;
 use crate::environment::{self, Environment};
 use crate::error::{Number, Result};
 use crate::mooring::{self, CatenaryLine, CatenaryMooring, MooringError};
@@ -14,18 +17,41 @@ use crate::section::Section;
 /// Largest relative asymmetry max |K_ij − K_ji| / max |K| of the catenary stiffness accepted:
 /// K is symmetric by construction (mooring module), so anything beyond rounding is a failure.
 pub const CATENARY_SYMMETRY_TOLERANCE: f64 = 1e-9;
+/// Largest relative asymmetry max |K_ij − K_ji| / max |K| of `body.mooring_stiffness`: a
+/// linear mooring is conservative, so its stiffness is symmetric; this allows values typed to
+/// seven digits. An asymmetric stiffness feeds energy into the motion (flutter), and the time
+/// domain grows without bound.
+pub const MOORING_SYMMETRY_TOLERANCE: f64 = 1e-6;
+/// Accepted submerged weights of a catenary line, N/m: a fishing line in water (≈ 1e-4 N/m) to
+/// far beyond the heaviest chain (≈ 7e3 N/m for 200 mm studless); outside, the line's tensions
+/// w·L and stiffnesses ~ w underflow or overflow the solve's arithmetic.
+pub const CATENARY_WEIGHT_RANGE_N_PER_M: (f64, f64) = (1e-6, 1e6);
+/// Longest catenary line accepted, as a multiple of its anchor–fairlead distance at rest: the
+/// line and mean-position solves resolve positions to 1e-10 of the line length, which stays
+/// below 1e-7 of the line's geometry; beyond, the extra length only lies on the seabed.
+pub const MAXIMUM_CATENARY_LENGTH_RATIO: f64 = 1e3;
+/// Largest turbine conductance accepted, as a multiple of ω_max S_w / (ρ g) (the conductance
+/// whose pneumatic damping S_w²/G equals the hydrostatic scale ρ g S_w / ω): above it the chamber
+/// pressure ≈ ω a S_w / G is below 1e-6 of ρ g a, the pressure scale of the time domain's Newton
+/// test, so the pressure (and the power) are no longer resolved: the chamber is open.
+pub const MAXIMUM_CONDUCTANCE_RATIO: f64 = 1e6;
+/// Most negative eigenvalue of C + C_moor accepted, relative to the largest in magnitude
+/// (rounding of a neutral DOF such as a free surge).
+pub const STATIC_STABILITY_TOLERANCE: f64 = 1e-9;
 
 impl Checker<'_> {
     /// The device of `[body]`, `[chamber]` and `[pto]`, and the `[[body.catenary]]` lines, whose
     /// linearized stiffness is added to the body's mooring stiffness. `section` is the hull's
     /// geometry when the coefficients come from the section solver; `piston_stiffness` the
     /// coefficients' piston hydrostatic stiffness (N/m).
+    /// `omega_rad_s` are the case's wave frequencies.
     pub(crate) fn device(
         &self,
         file: &CaseFile,
         env: &Environment,
         section: Option<&Section>,
         piston_stiffness: Option<f64>,
+        omega_rad_s: &[f64],
     ) -> Result<(Device, Option<CatenaryMooring>)> {
         let mut body = self.body(&file.body, env, section)?;
         let catenary = self.catenary(&file.body, env)?;
@@ -34,6 +60,7 @@ impl Checker<'_> {
         }
         let chamber = self.chamber(file.chamber.as_ref(), env, piston_stiffness)?;
         let power_take_off = self.power_take_off(file.pto.as_ref())?;
+        self.conductance_range(&power_take_off, &chamber, env, omega_rad_s)?;
         let device = Device {
             body,
             chamber,
@@ -104,6 +131,21 @@ impl Checker<'_> {
                         format!("diagonal entries must be ≥ 0, got {}", Number(m[(i, i)])),
                     ));
                 }
+                let scale = m.abs().max();
+                for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+                    if (m[(i, j)] - m[(j, i)]).abs() > MOORING_SYMMETRY_TOLERANCE * scale {
+                        return Err(self.invalid(
+                            &format!("{field}[{i}][{j}]"),
+                            format!(
+                                "{} differs from the entry [{j}][{i}] = {}: a linear mooring is conservative, so its stiffness must be symmetric (within {} of max |K| = {}); an asymmetric one feeds energy into the motion",
+                                Number(m[(i, j)]),
+                                Number(m[(j, i)]),
+                                Number(MOORING_SYMMETRY_TOLERANCE),
+                                Number(scale)
+                            ),
+                        ));
+                    }
+                }
                 m
             }
         };
@@ -137,6 +179,12 @@ impl Checker<'_> {
                 section.submerged_weight_n_per_m,
                 "N/m (weight in water; a buoyant line is not a catenary)",
             )?;
+            self.within(
+                &field("submerged_weight_n_per_m"),
+                submerged_weight_n_per_m,
+                CATENARY_WEIGHT_RANGE_N_PER_M,
+                "N/m (a fishing line in water to beyond the heaviest chain)",
+            )?;
             let axial_stiffness_n = section
                 .axial_stiffness_n
                 .map(|ea| self.positive(&field("axial_stiffness_n"), ea, "N"))
@@ -163,6 +211,18 @@ impl Checker<'_> {
                     ),
                 ));
             }
+            let distance_m = (fairlead_m[0] - anchor_m[0]).hypot(fairlead_m[1] - anchor_m[1]);
+            if line_length_m > MAXIMUM_CATENARY_LENGTH_RATIO * distance_m {
+                return Err(self.invalid(
+                    &field("line_length_m"),
+                    format!(
+                        "{} m is more than {} times the line's anchor–fairlead distance {} m: the extra length would only lie on the seabed, and the solve's positions (to 1e-10 of the length) would lose the line's geometry",
+                        Number(line_length_m),
+                        Number(MAXIMUM_CATENARY_LENGTH_RATIO),
+                        Number::significant(distance_m, 6)
+                    ),
+                ));
+            }
             lines.push(CatenaryLine {
                 line_length_m,
                 submerged_weight_n_per_m,
@@ -183,6 +243,15 @@ impl Checker<'_> {
             self.invalid(&field, error.to_string())
         })?;
         let stiffness = &linearization.stiffness;
+        if !(stiffness.iter().all(|k| k.is_finite())
+            && linearization.mean_force.iter().all(|f| f.is_finite())
+            && linearization.mean_surge_offset_m.is_finite())
+        {
+            return Err(self.invalid(
+                "body.catenary",
+                "the lines' linearization holds a non-finite stiffness or force: their weights, lengths and positions do not make a solvable catenary".into(),
+            ));
+        }
         let asymmetry = (stiffness - stiffness.transpose()).abs().max();
         if asymmetry > CATENARY_SYMMETRY_TOLERANCE * stiffness.abs().max() {
             return Err(self.invalid(
@@ -270,6 +339,114 @@ impl Checker<'_> {
         })
     }
 
+    /// A linear turbine's conductance at most [`MAXIMUM_CONDUCTANCE_RATIO`] × ω_max S_w/(ρ g).
+    fn conductance_range(
+        &self,
+        power_take_off: &PowerTakeOff,
+        chamber: &Chamber,
+        env: &Environment,
+        omega_rad_s: &[f64],
+    ) -> Result<()> {
+        let PowerTakeOff::LinearTurbine { conductance_m3_s_pa } = *power_take_off else {
+            return Ok(());
+        };
+        let omega_max = omega_rad_s.iter().copied().fold(0.0, f64::max);
+        let matched = omega_max * chamber.free_surface_area_m2 / (env.water_density_kg_m3 * env.gravity_m_s2);
+        let maximum = MAXIMUM_CONDUCTANCE_RATIO * matched;
+        if conductance_m3_s_pa > maximum {
+            return Err(self.invalid(
+                "pto.conductance_m3_s_pa",
+                format!(
+                    "{} m³/(s·Pa) is more than {} × ω_max S_w/(ρ g) = {} m³/(s·Pa): the chamber pressure (≈ ω a S_w/G) would be below 1e-6 of the wave's ρ g a, the pressure scale the time domain's Newton test resolves, and the power below anything measurable; the chamber is open",
+                    Number(conductance_m3_s_pa),
+                    Number(MAXIMUM_CONDUCTANCE_RATIO),
+                    Number::significant(maximum, 4)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Static stability of every model: C + C_moor over the model's free DOFs (the coefficients'
+    /// hydrostatic stiffness plus the body's mooring stiffness, catenary lines included) must
+    /// have no negative eigenvalue. A negative one is a hull that capsizes, sinks or drifts away
+    /// under its own restoring force: the time domain grows without bound (Newton then fails)
+    /// and the frequency domain's answer is not a steady state. The field named is the likeliest
+    /// cause: the coefficients' stiffness, else the mooring matrix, else the catenary lines.
+    pub(crate) fn static_stability(
+        &self,
+        device: &Device,
+        catenary: Option<&CatenaryMooring>,
+        source: &CoefficientSource,
+        models: &[Model],
+    ) -> Result<()> {
+        let dofs = source.dofs();
+        let hydrostatic = source.hydrostatic_stiffness();
+        let catenary_stiffness = catenary.map_or(Matrix3::zeros(), |c| c.linearization.stiffness);
+        let given_mooring = device.body.mooring_stiffness - catenary_stiffness;
+        for &model in models {
+            let free: Vec<(usize, Dof)> = model
+                .dofs()
+                .iter()
+                .filter_map(|&d| dofs.iter().position(|&e| e == d).map(|k| (k, d)))
+                .collect();
+            let over_free = |mooring: &Matrix3<f64>| {
+                DMatrix::from_fn(free.len(), free.len(), |a, b| {
+                    let ((i, di), (j, dj)) = (free[a], free[b]);
+                    let moored = if di == Dof::Piston || dj == Dof::Piston {
+                        0.0
+                    } else {
+                        mooring[(di.index(), dj.index())]
+                    };
+                    hydrostatic[(i, j)] + moored
+                })
+            };
+            let total = over_free(&device.body.mooring_stiffness);
+            let Some((eigenvalue, mode)) = unstable_mode(&total) else {
+                continue;
+            };
+            let field = if unstable_mode(&over_free(&Matrix3::zeros())).is_some() {
+                match source {
+                    CoefficientSource::Table { .. } => "hydrodynamics.table",
+                    CoefficientSource::Bem { .. } => "hydrodynamics.files",
+                    CoefficientSource::Database(_) => "hydrodynamics",
+                    CoefficientSource::Section(_) => "body.centre_of_gravity_m",
+                }
+            } else if unstable_mode(&over_free(&given_mooring)).is_some() {
+                "body.mooring_stiffness"
+            } else {
+                "body.catenary"
+            };
+            let dominant = (0..free.len())
+                .max_by(|&a, &b| mode[a].abs().total_cmp(&mode[b].abs()))
+                .unwrap_or(0);
+            let (k, dof) = free[dominant];
+            let diagonal_mooring = if dof == Dof::Piston {
+                0.0
+            } else {
+                device.body.mooring_stiffness[(dof.index(), dof.index())]
+            };
+            let shape: Vec<String> = free
+                .iter()
+                .zip(mode.iter())
+                .map(|((_, d), v)| format!("{d} {}", Number::significant(*v, 3)))
+                .collect();
+            return Err(self.invalid(
+                field,
+                format!(
+                    "the {} model is statically unstable: C + C_moor over its free DOFs has the eigenvalue {} (SI) along the mode ({}), so the restoring force pushes the hull away; mostly {dof}, where {}'s hydrostatic stiffness is {} and the mooring's {} (a hull needs C + C_moor ≥ 0: check the coefficients' hydrostatics, the centre of gravity they assume, and the mooring)",
+                    model.name(),
+                    Number::significant(eigenvalue, 4),
+                    shape.join(", "),
+                    source.describe(),
+                    Number::significant(hydrostatic[(k, k)], 6),
+                    Number::significant(diagonal_mooring, 6)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     pub(crate) fn power_take_off(&self, pto: Option<&PtoSection>) -> Result<PowerTakeOff> {
         match pto {
             None => Err(self.invalid(
@@ -296,4 +473,18 @@ impl Checker<'_> {
             }
         }
     }
+}
+
+/// The most negative eigenvalue of the symmetric part of `stiffness` and its eigenvector, when
+/// it lies below −[`STATIC_STABILITY_TOLERANCE`] of the largest eigenvalue in magnitude.
+fn unstable_mode(stiffness: &DMatrix<f64>) -> Option<(f64, Vec<f64>)> {
+    if stiffness.is_empty() || !stiffness.iter().all(|k| k.is_finite()) {
+        return None;
+    }
+    let symmetric = (stiffness + stiffness.transpose()) * 0.5;
+    let eigen = SymmetricEigen::new(symmetric);
+    let largest = eigen.eigenvalues.amax();
+    let (k, &lowest) = eigen.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
+    (lowest < -STATIC_STABILITY_TOLERANCE * largest)
+        .then(|| (lowest, eigen.eigenvectors.column(k).iter().copied().collect()))
 }

@@ -12,6 +12,28 @@ pub const MICHE_STEEPNESS: f64 = 0.142;
 /// Depth-limited breaking: a regular wave breaks when H ≥ 0.78 h (McCowan).
 pub const DEPTH_LIMITED_HEIGHT_RATIO: f64 = 0.78;
 
+/// Accepted water depths h, m: from a 1 mm film to 100 km, ten times the deepest trench (beyond
+/// it every wave of a period under an hour is a deep-water wave, so nothing changes).
+pub const WATER_DEPTH_RANGE_M: (f64, f64) = (1e-3, 1e5);
+/// Accepted liquid densities ρ, kg/m³: liquid methane on Titan (≈ 450) to mercury (13 534),
+/// with margin; below it the liquid would be lighter than a dense gas.
+pub const WATER_DENSITY_RANGE_KG_M3: (f64, f64) = (100.0, 2e4);
+/// Accepted gravities g, m/s²: Titan's 1.35 and every body with surface liquid, up to a
+/// geotechnical centrifuge's 1000 g (wave tests are run there).
+pub const GRAVITY_RANGE_M_S2: (f64, f64) = (0.1, 1e4);
+/// Accepted air (chamber gas) densities, kg/m³: a thin gas to air compressed to about 40 bar;
+/// always below the liquid's range, so the chamber gas floats on the water.
+pub const AIR_DENSITY_RANGE_KG_M3: (f64, f64) = (1e-3, 50.0);
+/// Accepted atmospheric pressures p_atm, Pa: 1 kPa (water boils near 0.6 kPa) to 100 bar.
+pub const ATMOSPHERIC_PRESSURE_RANGE_PA: (f64, f64) = (1e3, 1e7);
+
+/// Smallest wave height accepted, m: a nanometre, below any measured wave and far above the
+/// 1e-150 m at which the powers ∝ H² leave the floating-point range (0/0 capture widths).
+pub const MINIMUM_WAVE_HEIGHT_M: f64 = 1e-9;
+/// Accepted reference widths B, m: 0.1 mm to 100 km; the incident power ∝ B and the capture
+/// width ratio ∝ 1/B stay meaningful numbers within it.
+pub const REFERENCE_WIDTH_RANGE_M: (f64, f64) = (1e-4, 1e5);
+
 /// The checked `[waves]` of a case.
 pub(crate) struct Waves {
     /// Wave frequencies ω, rad/s.
@@ -33,7 +55,13 @@ impl Checker<'_> {
     ) -> Result<Waves> {
         let omega_rad_s = self.frequencies(section, table_frequencies)?;
         let height_m = self.wave_height(section, &omega_rad_s, env)?;
-        let reference_width_m = self.positive("waves.reference_width_m", section.reference_width_m, "m")?;
+        let reference_width_m = self.positive_within(
+            "waves.reference_width_m",
+            "m",
+            section.reference_width_m,
+            REFERENCE_WIDTH_RANGE_M,
+            "m (0.1 mm to 100 km)",
+        )?;
         Ok(Waves {
             omega_rad_s,
             height_m,
@@ -41,29 +69,45 @@ impl Checker<'_> {
         })
     }
 
+    /// `[environment]`: each quantity finite and within its range (the constants above say
+    /// why), so that ρ g h, the wave and the chamber's air law are meaningful numbers.
     pub(crate) fn environment(&self, env: &EnvironmentSection) -> Result<Environment> {
         Ok(Environment {
-            water_depth_m: self.positive("environment.water_depth_m", env.water_depth_m, "m")?,
-            water_density_kg_m3: self.positive(
+            water_depth_m: self.positive_within(
+                "environment.water_depth_m",
+                "m",
+                env.water_depth_m,
+                WATER_DEPTH_RANGE_M,
+                "m (a film of water to ten times the deepest ocean)",
+            )?,
+            water_density_kg_m3: self.positive_within(
                 "environment.water_density_kg_m3",
+                "kg/m³",
                 env.water_density_kg_m3.unwrap_or(environment::WATER_DENSITY_KG_M3),
-                "kg/m³",
+                WATER_DENSITY_RANGE_KG_M3,
+                "kg/m³ (liquid methane to mercury)",
             )?,
-            gravity_m_s2: self.positive(
+            gravity_m_s2: self.positive_within(
                 "environment.gravity_m_s2",
-                env.gravity_m_s2.unwrap_or(environment::GRAVITY_M_S2),
                 "m/s²",
+                env.gravity_m_s2.unwrap_or(environment::GRAVITY_M_S2),
+                GRAVITY_RANGE_M_S2,
+                "m/s² (Titan's 1.35 to a centrifuge's 1000 g)",
             )?,
-            air_density_kg_m3: self.positive(
+            air_density_kg_m3: self.positive_within(
                 "environment.air_density_kg_m3",
-                env.air_density_kg_m3.unwrap_or(environment::AIR_DENSITY_KG_M3),
                 "kg/m³",
+                env.air_density_kg_m3.unwrap_or(environment::AIR_DENSITY_KG_M3),
+                AIR_DENSITY_RANGE_KG_M3,
+                "kg/m³ (a gas lighter than any liquid of the water density's range)",
             )?,
-            atmospheric_pressure_pa: self.positive(
+            atmospheric_pressure_pa: self.positive_within(
                 "environment.atmospheric_pressure_pa",
+                "Pa",
                 env.atmospheric_pressure_pa
                     .unwrap_or(environment::ATMOSPHERIC_PRESSURE_PA),
-                "Pa",
+                ATMOSPHERIC_PRESSURE_RANGE_PA,
+                "Pa (1 kPa to 100 bar)",
             )?,
         })
     }
@@ -133,6 +177,16 @@ impl Checker<'_> {
     pub(crate) fn wave_height(&self, waves_section: &WavesSection, omega: &[f64], env: &Environment) -> Result<f64> {
         let field = "waves.height_m";
         let height = self.positive(field, waves_section.height_m, "m")?;
+        if height < MINIMUM_WAVE_HEIGHT_M {
+            return Err(self.invalid(
+                field,
+                format!(
+                    "H = {} m is below {} m: the powers (∝ H²) and capture widths would be rounding, not results",
+                    Number(height),
+                    Number(MINIMUM_WAVE_HEIGHT_M)
+                ),
+            ));
+        }
         let depth = env.water_depth_m;
         if height >= DEPTH_LIMITED_HEIGHT_RATIO * depth {
             return Err(self.invalid(

@@ -3,10 +3,13 @@
 //! broken. One file per part of the case, in the order [`super::checked`] calls them:
 //!
 //! - [`environment`]: `[environment]` and `[waves]` (frequencies, wave height against breaking);
-//! - [`device`]: `[body]` (with its `[[body.catenary]]` lines), `[chamber]` and `[pto]`;
+//! - [`device`]: `[body]` (with its `[[body.catenary]]` lines), `[chamber]` and `[pto]`, and
+//!   the device's static stability against the coefficients' hydrostatic stiffness;
 //! - [`solve`]: `[solve]` (models, frequency-domain options) and `[time_domain]`;
 //! - [`spectral`]: `[sea_state]`, `[power_matrix]`, `[scatter]` and the files they name;
-//! - [`time_domain`]: `[time_domain]`'s `radiation` and the fields of irregular runs.
+//! - [`time_domain`]: `[time_domain]`'s `radiation` and the fields of irregular runs;
+//! - [`stroke`]: an isentropic time domain against the linear response (the water column must
+//!   not fill the chamber), once the coefficients are known.
 //!
 //! Nothing here computes coefficients: the `[hydrodynamics]` fields are checked by the
 //! coefficient source ([`super::source`]), and the checks that need the source take what they
@@ -22,10 +25,17 @@ pub mod device;
 pub mod environment;
 pub mod solve;
 pub mod spectral;
+pub mod stroke;
 pub mod time_domain;
 
-pub use device::CATENARY_SYMMETRY_TOLERANCE;
-pub use environment::{DEPTH_LIMITED_HEIGHT_RATIO, MICHE_STEEPNESS};
+pub use device::{
+    CATENARY_SYMMETRY_TOLERANCE, CATENARY_WEIGHT_RANGE_N_PER_M, MAXIMUM_CATENARY_LENGTH_RATIO,
+    MAXIMUM_CONDUCTANCE_RATIO, MOORING_SYMMETRY_TOLERANCE, STATIC_STABILITY_TOLERANCE,
+};
+pub use environment::{
+    AIR_DENSITY_RANGE_KG_M3, ATMOSPHERIC_PRESSURE_RANGE_PA, DEPTH_LIMITED_HEIGHT_RATIO, GRAVITY_RANGE_M_S2,
+    MICHE_STEEPNESS, MINIMUM_WAVE_HEIGHT_M, REFERENCE_WIDTH_RANGE_M, WATER_DENSITY_RANGE_KG_M3, WATER_DEPTH_RANGE_M,
+};
 pub use solve::{
     DESCRIBING_FUNCTION_TOLERANCE_RANGE, MAXIMUM_DESCRIBING_FUNCTION_ITERATIONS, MAXIMUM_NEWTON_ITERATIONS,
     MINIMUM_STEPS_PER_PERIOD, NEWTON_TOLERANCE_RANGE,
@@ -83,6 +93,19 @@ impl Checker<'_> {
                 ),
             ))
         }
+    }
+
+    /// A value > 0 (refused as [`positive`](Self::positive) says otherwise) within [lo, hi].
+    pub(crate) fn positive_within(
+        &self,
+        field: &str,
+        unit: &str,
+        value: f64,
+        range: (f64, f64),
+        why: &str,
+    ) -> Result<f64> {
+        self.positive(field, value, unit)?;
+        self.within(field, value, range, why)
     }
 
     /// An integer count in [lo, hi].

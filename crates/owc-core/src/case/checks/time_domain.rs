@@ -16,6 +16,7 @@ use crate::time_domain::irregular::components::discretized_band;
 use crate::time_domain::irregular::components::{
     energy_band_rad_s, DEFAULT_ENERGY_FRACTION, MAXIMUM_COMPONENT_COUNT as MAXIMUM_COMPONENTS,
 };
+use crate::time_domain::irregular::run_steps;
 use crate::time_domain::RadiationKind;
 
 /// Most realizations (seeds) a case may ask for per sea state.
@@ -271,6 +272,17 @@ impl Checker<'_> {
             randomize_frequencies: section.randomize_frequencies.unwrap_or(false),
             time_series_sea_states,
         };
+        // Every run's step count by the integrator's own rule (a record of at least 20 steps,
+        // at most 1e9 steps a run), so that `owc check` refuses what a run would.
+        for state in irregular_time_domain::sea_states(spectral) {
+            run_steps(
+                settings.time_step_s(state.spectrum.peak_period_s()),
+                settings.duration_s,
+                settings.transient_s,
+                f64::INFINITY,
+            )
+            .map_err(|error| irregular_time_domain::in_case_file(self.path, error))?;
+        }
         // Without randomized frequencies the excitation repeats after 2π/Δω: a longer record
         // would count the same waves twice. (The repeat period does not depend on the seed.)
         if !settings.randomize_frequencies {

@@ -13,7 +13,7 @@ use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
 use crate::hydro::modes::{ImportOptions, ModeMap, ModeTable, MAXIMUM_MODES};
 use crate::hydro::nemoh::{read_nemoh, NemohFiles};
-use crate::hydro::wamit::{read_wamit, FirstColumn, WamitFiles, WamitOptions};
+use crate::hydro::wamit::{read_wamit, FirstColumn, WamitFiles, WamitOptions, LENGTH_SCALE_RANGE_M};
 use crate::hydro::HydroDatabase;
 
 /// A BEM program's file format.
@@ -51,6 +51,11 @@ pub(crate) fn bem_fields_given(hydro: &HydrodynamicsSection) -> Vec<&'static str
     .collect()
 }
 
+/// How far from owc's origin the files' reference point may lie, in water depths: farther, it
+/// is not the reference of a body floating at the origin, and moving the coefficients to the
+/// origin (entries times x_r, z_r and their squares) would lose their meaning.
+pub const MAXIMUM_REFERENCE_DISTANCE_DEPTHS: f64 = 1e3;
+
 /// The checked options of a BEM source.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BemSource {
@@ -79,6 +84,15 @@ impl BemSource {
         }
     }
 
+    /// The file the coefficients' water depth and gravity come from: WAMIT's `.out` report,
+    /// when there is one (`None` otherwise: the main file).
+    pub fn metadata_file(&self) -> Option<PathBuf> {
+        match self.format {
+            BemFormat::Wamit => WamitFiles::from_stem(&self.path).report,
+            BemFormat::Nemoh => None,
+        }
+    }
+
     /// Reads the files and picks owc's DOFs (not yet [`HydroDatabase::check`]ed).
     pub fn read(&self) -> Result<(PathBuf, HydroDatabase)> {
         let (origin, table) = self.read_modes()?;
@@ -98,7 +112,7 @@ pub(crate) fn bem_source(
     let path = check.path.parent().unwrap_or(Path::new("")).join(files);
     let entries = dof_map(check, hydro, format)?;
     let reference_point_m = match &hydro.reference_point_m {
-        Some(point) => check.array::<2>("hydrodynamics.reference_point_m", point, "[x, z] in m")?,
+        Some(point) => reference_point(check, point, environment.water_depth_m)?,
         None => [0.0, 0.0],
     };
     let heading_deg = heading_deg(check, hydro)?;
@@ -204,6 +218,34 @@ fn dof_map(check: &Checker<'_>, hydro: &HydrodynamicsSection, format: BemFormat)
     Ok(entries)
 }
 
+/// `hydrodynamics.reference_point_m`: [x, z] (m), above the seabed and within
+/// [`MAXIMUM_REFERENCE_DISTANCE_DEPTHS`] water depths of owc's origin.
+fn reference_point(check: &Checker<'_>, point: &[f64], depth_m: f64) -> Result<[f64; 2]> {
+    let field = "hydrodynamics.reference_point_m";
+    let [x, z] = check.array::<2>(field, point, "[x, z] in m")?;
+    let limit = MAXIMUM_REFERENCE_DISTANCE_DEPTHS * depth_m;
+    for (k, value) in [x, z].into_iter().enumerate() {
+        if value.abs() > limit {
+            return Err(check.invalid(
+                &format!("{field}[{k}]"),
+                format!(
+                    "{} m lies more than {} water depths ({} m) from owc's reference point (0, 0): not the reference of a body floating there",
+                    Number(value),
+                    Number(MAXIMUM_REFERENCE_DISTANCE_DEPTHS),
+                    Number::significant(limit, 6)
+                ),
+            ));
+        }
+    }
+    if z < -depth_m {
+        return Err(check.invalid(
+            &format!("{field}[1]"),
+            format!("z = {} m lies below the seabed z = −{} m", Number(z), Number(depth_m)),
+        ));
+    }
+    Ok([x, z])
+}
+
 /// `hydrodynamics.heading_deg`: 0 or 180°.
 fn heading_deg(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<f64> {
     let heading_deg = match hydro.heading_deg {
@@ -276,7 +318,14 @@ fn wamit_options(check: &Checker<'_>, hydro: &HydrodynamicsSection, environment:
         environment.water_depth_m,
     );
     if let Some(l) = hydro.length_scale_m {
-        wamit.length_scale_m = Some(check.positive("hydrodynamics.length_scale_m", l, "m")?);
+        let field = "hydrodynamics.length_scale_m";
+        check.positive(field, l, "m")?;
+        wamit.length_scale_m = Some(check.within(
+            field,
+            l,
+            LENGTH_SCALE_RANGE_M,
+            "m (WAMIT's ULEN: a millimetre model to a 10 km structure)",
+        )?);
     }
     if let Some(code) = hydro.iperout {
         wamit.first_column = FirstColumn::from_iperout(code.0).ok_or_else(|| {

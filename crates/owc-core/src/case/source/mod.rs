@@ -47,6 +47,8 @@ pub enum CoefficientSource {
         format: bem::BemFormat,
         /// The main file (`.1`, `RadiationCoefficients.tec`).
         path: PathBuf,
+        /// The file the water depth and gravity come from (WAMIT's `.out`), if not `path`.
+        metadata_file: Option<PathBuf>,
         /// Its contents in owc's DOFs.
         database: HydroDatabase,
     },
@@ -140,6 +142,7 @@ impl CoefficientSource {
             return Ok(CoefficientSource::Bem {
                 format: source.format,
                 path,
+                metadata_file: source.metadata_file(),
                 database,
             });
         }
@@ -182,6 +185,14 @@ impl CoefficientSource {
             return Ok(());
         };
         let metadata = &database.metadata;
+        let origin = match self {
+            CoefficientSource::Bem {
+                format,
+                metadata_file: Some(file),
+                ..
+            } => format!("the {} report {}", format.name(), file.display()),
+            _ => self.describe(),
+        };
         for (field, case_value, table_value, unit) in [
             (
                 "environment.water_depth_m",
@@ -210,7 +221,7 @@ impl CoefficientSource {
                             "{} {unit} differs from the {} {unit} {} was computed for",
                             Number(case_value),
                             Number(t),
-                            self.describe()
+                            origin
                         ),
                     ));
                 }

@@ -145,7 +145,7 @@ pub fn discretized_band(
             "spectrum",
             format!(
                 "must hold energy (finite m0 > 0), got m0 = {} m²",
-                Number::significant(m0, 4)
+                Number::significant(m0, 6)
             ),
         ));
     }
@@ -156,8 +156,8 @@ pub fn discretized_band(
             "band_rad_s",
             format!(
                 "the coefficients' band [{}, {}] rad/s misses the band [{}, {}] rad/s that holds {} of the spectrum's m0",
-                Number(band_lo),
-                Number(band_hi),
+                Number::significant(band_lo, 6),
+                Number::significant(band_hi, 6),
                 Number::significant(energy_lo, 6),
                 Number::significant(energy_hi, 6),
                 Number(share)

@@ -17,7 +17,7 @@ pub use wave::IrregularWave;
 use super::excitation::Excitation;
 use super::plant::{Memory, Plant};
 use super::{start_run, ChamberLaw, InitialState, NewtonStatistics, RunSettings, Sample, TimeDomainInputs};
-use crate::error::{Error, Result};
+use crate::error::{Count, Error, Number, Result};
 use statistics::{IrregularRecorder, StepForces};
 
 /// Options of an irregular run.
@@ -96,37 +96,63 @@ fn invalid(field: &str, rule: String) -> Error {
     Error::invalid("<memory>", field, rule)
 }
 
-/// The steps of a run: (total, transient), checked.
-fn steps_of(options: &IrregularOptions, repeat_period_s: f64) -> Result<(usize, usize)> {
-    let dt = options.time_step_s;
+/// Most time steps of one irregular run.
+pub const MAXIMUM_RUN_STEPS: f64 = 1e9;
+
+/// The steps of a run of Δt = `time_step_s` over `duration_s` with the first `transient_s`
+/// discarded: (total, transient), checked (the case checks call this too, so that `owc check`
+/// refuses what a run would). The record must hold [`statistics::BATCH_COUNT`] steps and may
+/// not exceed the excitation's repeat period `repeat_period_s` (∞ for none).
+pub(crate) fn run_steps(
+    time_step_s: f64,
+    duration_s: f64,
+    transient_s: f64,
+    repeat_period_s: f64,
+) -> Result<(usize, usize)> {
+    let (dt, transient, duration) = (time_step_s, transient_s, duration_s);
     if !(dt.is_finite() && dt > 0.0) {
-        return Err(invalid("time_step_s", format!("must be > 0 s, got {dt} s")));
+        return Err(invalid("time_step_s", format!("must be > 0 s, got {} s", Number(dt))));
     }
-    let transient = options.transient_s;
     if !(transient.is_finite() && transient >= 0.0) {
-        return Err(invalid("transient_s", format!("must be ≥ 0 s, got {transient} s")));
+        return Err(invalid(
+            "transient_s",
+            format!("must be ≥ 0 s, got {} s", Number(transient)),
+        ));
     }
-    let duration = options.duration_s;
     if !(duration.is_finite() && duration > transient) {
         return Err(invalid(
             "duration_s",
-            format!("must exceed the transient ({transient} s), got {duration} s"),
+            format!(
+                "must exceed the transient ({} s), got {} s",
+                Number(transient),
+                Number(duration)
+            ),
         ));
     }
     let total = (duration / dt).round();
     let start = (transient / dt).round();
-    if total > 1e9 {
+    if total > MAXIMUM_RUN_STEPS {
         return Err(invalid(
             "duration_s",
-            format!("{duration} s at Δt = {dt} s is {total} steps; at most 1e9"),
+            format!(
+                "{} s at Δt = {} s is {} steps; a run may take at most {} (shorten the run or lengthen Δt)",
+                Number(duration),
+                Number::significant(dt, 6),
+                Count(total),
+                Number(MAXIMUM_RUN_STEPS)
+            ),
         ));
     }
     if total - start < statistics::BATCH_COUNT as f64 {
         return Err(invalid(
             "duration_s",
             format!(
-                "the record ({duration} − {transient} s) must hold at least {} steps of {dt} s",
-                statistics::BATCH_COUNT
+                "the record ({} − {} s) must hold at least {} steps of Δt = {} s, but holds {}: lengthen the run (or shorten Δt)",
+                Number(duration),
+                Number(transient),
+                statistics::BATCH_COUNT,
+                Number::significant(dt, 6),
+                Count(total - start)
             ),
         ));
     }
@@ -136,7 +162,9 @@ fn steps_of(options: &IrregularOptions, repeat_period_s: f64) -> Result<(usize, 
         return Err(invalid(
             "duration_s",
             format!(
-                "the record ({record} s) is longer than the repeat period 2π/Δω = {repeat_period_s} s of the components: beyond it the sea repeats itself (use more components or randomized frequencies)"
+                "the record ({} s) is longer than the repeat period 2π/Δω = {} s of the components: beyond it the sea repeats itself (use more components or randomized frequencies)",
+                Number::significant(record, 6),
+                Number::significant(repeat_period_s, 6)
             ),
         ));
     }
@@ -156,7 +184,12 @@ pub fn integrate_irregular<E: Excitation, M: Memory>(
     initial: &InitialState,
     record: bool,
 ) -> Result<IrregularRun> {
-    let (total_steps, record_start) = steps_of(options, excitation.repeat_period_s())?;
+    let (total_steps, record_start) = run_steps(
+        options.time_step_s,
+        options.duration_s,
+        options.transient_s,
+        excitation.repeat_period_s(),
+    )?;
     let dt = options.time_step_s;
     let settings = RunSettings {
         chamber_law: options.chamber_law,
