@@ -54,7 +54,7 @@ fn lab_variant(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathB
 }
 
 /// The default case with the linearized chamber law: under `square` its strokes grow like λ
-/// against a constant air column V0/S_w = 0.2 m, and from λ ≈ 7 its linear response fills the
+/// against a constant air column V0/S_w = 0.2 m, and from λ ≈ 5 its linear response fills the
 /// chamber, which the isentropic law refuses (tests of the document, not of that law, use this).
 fn linearized_lab(dir: &Path) -> PathBuf {
     lab_variant(dir, "lab_buoy.toml", |t| {

@@ -58,7 +58,7 @@ impl Checker<'_> {
                         format!(
                             "the time domain's isentropic law (`time_domain.chamber_law`) holds while the air volume V0 + f_p·ξ > 0, but {at} sweeps |f_p·ξ̂| = {} m³, no less than V0 = {} m³ (a stroke of {} m against an air column of {} m): the water column would fill the chamber; lower `waves.height_m`, raise V0, or damp the column more (`pto`)",
                             Number::significant(volume, 4),
-                            Number(chamber.air_volume_m3),
+                            Number::significant(chamber.air_volume_m3, 6),
                             Number::significant(volume / chamber.free_surface_area_m2, 4),
                             Number::significant(chamber.air_volume_m3 / chamber.free_surface_area_m2, 4)
                         ),
