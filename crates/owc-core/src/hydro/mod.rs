@@ -148,7 +148,7 @@ impl HydroDatabase {
             ] {
                 if !finite_matrix(m) {
                     return invalid(
-                        format!("{name} at ω = {} rad/s", Number(w)),
+                        format!("{name} at ω = {} rad/s", Number::significant(w, 6)),
                         "holds NaN or infinite values".into(),
                     );
                 }
@@ -156,7 +156,7 @@ impl HydroDatabase {
             }
             if !self.excitation[k].iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
                 return invalid(
-                    format!("excitation at ω = {} rad/s", Number(w)),
+                    format!("excitation at ω = {} rad/s", Number::significant(w, 6)),
                     "holds NaN or infinite values".into(),
                 );
             }
@@ -211,7 +211,7 @@ impl HydroDatabase {
                 let gap = (m[(i, j)] - m[(j, i)]).abs();
                 if gap > tolerance * scale {
                     let at = omega
-                        .map(|w| format!(" at ω = {} rad/s", Number(w)))
+                        .map(|w| format!(" at ω = {} rad/s", Number::significant(w, 6)))
                         .unwrap_or_default();
                     return Err(Error::invalid(
                         origin,
@@ -311,7 +311,7 @@ fn check_positive_semidefinite(origin: &Path, damping: &DMatrix<f64>, omega: f64
     if let Some(i) = diagonal.iter().position(|&d| d < 0.0) {
         return Err(Error::invalid(
             origin,
-            format!("radiation_damping at ω = {} rad/s", Number(omega)),
+            format!("radiation_damping at ω = {} rad/s", Number::significant(omega, 6)),
             format!(
                 "must be positive semi-definite: diagonal entry {i} is {:.6e} < 0",
                 diagonal[i]
@@ -333,7 +333,7 @@ fn check_positive_semidefinite(origin: &Path, damping: &DMatrix<f64>, omega: f64
     if smallest < -tolerance {
         return Err(Error::invalid(
             origin,
-            format!("radiation_damping at ω = {} rad/s", Number(omega)),
+            format!("radiation_damping at ω = {} rad/s", Number::significant(omega, 6)),
             format!(
                 "must be positive semi-definite: the diagonally scaled matrix has eigenvalue {} < −{}",
                 Number(smallest),

@@ -217,8 +217,8 @@ impl ModeTable {
                                     omega
                                         .map(|w| format!(
                                             " at ω = {} rad/s (period {} s)",
-                                            Number(w),
-                                            Number(2.0 * std::f64::consts::PI / w)
+                                            Number::significant(w, 6),
+                                            Number::significant(2.0 * std::f64::consts::PI / w, 6)
                                         ))
                                         .unwrap_or_default()
                                 ),
@@ -261,8 +261,8 @@ impl ModeTable {
                                     "no entry for mode {} at heading {}° and ω = {} rad/s (period {} s)",
                                     map[a].1,
                                     Number(h.heading_deg),
-                                    Number(w),
-                                    Number(2.0 * std::f64::consts::PI / w)
+                                    Number::significant(w, 6),
+                                    Number::significant(2.0 * std::f64::consts::PI / w, 6)
                                 ),
                             )
                         })?;

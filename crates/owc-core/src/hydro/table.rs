@@ -326,23 +326,13 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
         };
         let finite = |i: usize| -> Result<f64> {
             let value = number(i)?;
-            if !value.is_finite() {
+            if value.is_finite() {
+                Ok(value)
+            } else {
                 Err(invalid(
                     HEADER[i],
                     format!("{} must be finite, got {}", entry(), Number(value)),
                 ))
-            } else if value.abs() > MAXIMUM_COEFFICIENT_MAGNITUDE {
-                Err(invalid(
-                    HEADER[i],
-                    format!(
-                        "{} = {} exceeds {} in magnitude (SI): not a coefficient of a floating body (a corrupt or misread value)",
-                        entry(),
-                        Number(value),
-                        Number(MAXIMUM_COEFFICIENT_MAGNITUDE)
-                    ),
-                ))
-            } else {
-                Ok(value)
             }
         };
         let real = finite(4)?;
@@ -352,6 +342,19 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<HydroDatabase> {
                 "imag",
                 format!("{} is real: imag must be 0 or empty, got {}", entry(), Number(imag)),
             ));
+        }
+        for (i, value) in [(4, real), (5, imag)] {
+            if value.abs() > MAXIMUM_COEFFICIENT_MAGNITUDE {
+                return Err(invalid(
+                    HEADER[i],
+                    format!(
+                        "{} = {} exceeds {} in magnitude (SI): not a coefficient of a floating body (a corrupt or misread value)",
+                        entry(),
+                        Number(value),
+                        Number(MAXIMUM_COEFFICIENT_MAGNITUDE)
+                    ),
+                ));
+            }
         }
         dofs_seen.insert(dof_i);
         dofs_seen.extend(dof_j);

@@ -659,7 +659,7 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
                     line,
                     format!(
                         "ω = {} rad/s (column 1 = {}) is not among the frequencies of {}: the two files must hold the same frequencies",
-                        Number(w),
+                        Number::significant(w, 6),
                         Number(value),
                         radiation_path.display()
                     ),
@@ -720,8 +720,8 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
             "excitation",
             format!(
                 "no row at ω = {} rad/s (period {} s), a frequency of {}: the two files must hold the same frequencies",
-                Number(frequencies[f]),
-                Number(2.0 * PI / frequencies[f]),
+                Number::significant(frequencies[f], 6),
+                Number::significant(2.0 * PI / frequencies[f], 6),
                 radiation_path.display()
             ),
         ));

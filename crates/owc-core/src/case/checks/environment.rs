@@ -163,8 +163,8 @@ impl Checker<'_> {
                         "{} {unit} (ω = {} rad/s) lies outside the hydrodynamic table's [{}, {}] rad/s; owc does not extrapolate",
                         Number(v),
                         Number::significant(w, 7),
-                        Number(lo),
-                        Number(hi)
+                        Number::significant(lo, 7),
+                        Number::significant(hi, 7)
                     ),
                 ));
             }
@@ -195,7 +195,7 @@ impl Checker<'_> {
                     "H = {} m breaks in h = {} m of water: depth-limited breaking at H ≥ 0.78 h = {} m",
                     Number(height),
                     Number(depth),
-                    Number(DEPTH_LIMITED_HEIGHT_RATIO * depth)
+                    Number::significant(DEPTH_LIMITED_HEIGHT_RATIO * depth, 6)
                 ),
             ));
         }

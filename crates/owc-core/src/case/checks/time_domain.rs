@@ -180,7 +180,7 @@ impl Checker<'_> {
                             "{} s leaves fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the period {} s of the highest wave component (ω = {} rad/s, the top of the coefficients' band)",
                             Number(dt),
                             Number::significant(shortest_period, 5),
-                            Number(hi)
+                            Number::significant(hi, 6)
                         ),
                     ));
                 }
@@ -206,7 +206,7 @@ impl Checker<'_> {
                                 "{n} steps per peak period Tp = {} s leave fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the period {} s of the highest wave component (ω = {} rad/s, the top of the coefficients' band)",
                                 Number::significant(tp, 5),
                                 Number::significant(shortest_period, 5),
-                                Number(hi)
+                                Number::significant(hi, 6)
                             ),
                         ));
                     }
