@@ -11,8 +11,9 @@
 //! case.toml ──► case::file            read and parsed: CaseFile, the TOML as written (serde mirror)
 //!          ──► case::checks          every field checked into domain types, full field paths in
 //!                 │                  errors: environment and waves, device (body, [[body.catenary]]
-//!                 │                  via mooring::linearize, chamber, PTO), solve and time domain,
-//!                 │                  spectral (sea states)
+//!                 │                  via mooring::linearize, chamber, PTO; its static stability),
+//!                 │                  solve and time domain, spectral (sea states), and with the
+//!                 │                  coefficients an isentropic chamber's stroke (checks::stroke)
 //!          ──► case::source          the coefficient source, CoefficientSource: owc's table
 //!                 │                  (hydro::table), WAMIT or Nemoh files (source::bem), a database
 //!                 │                  handed in, or a 2D section (source::section, not solved yet)
