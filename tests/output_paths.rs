@@ -20,6 +20,14 @@ fn copy_cases(dir: &Path, names: &[&str]) -> PathBuf {
     dir.join(names[0])
 }
 
+/// Renames the input file `from` beside `case` to `to`, and the case's reference to it.
+fn rename_input(case: &Path, from: &str, to: &str) {
+    let dir = case.parent().expect("the case's folder");
+    fs::rename(dir.join(from), dir.join(to)).expect("rename");
+    let text = fs::read_to_string(case).expect("read");
+    fs::write(case, text.replace(&format!("\"{from}\""), &format!("\"{to}\""))).expect("write");
+}
+
 /// Every file of `dir` (recursively, by relative path) with its bytes.
 fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     let mut files = Vec::new();
@@ -210,17 +218,7 @@ fn run_never_writes_a_result_file_over_an_input() {
         dir.path(),
         &["bbdb_basin.toml", "bbdb_basin_hydro.csv", "bbdb_basin_seed_points.csv"],
     );
-    fs::rename(
-        dir.path().join("bbdb_basin_seed_points.csv"),
-        dir.path().join("validation.csv"),
-    )
-    .expect("rename");
-    let text = fs::read_to_string(&case).expect("read");
-    fs::write(
-        &case,
-        text.replace("\"bbdb_basin_seed_points.csv\"", "\"validation.csv\""),
-    )
-    .expect("write");
+    rename_input(&case, "bbdb_basin_seed_points.csv", "validation.csv");
     assert_refused(
         dir.path(),
         &["run", path_str(&case), "--output", path_str(dir.path()), "--quiet"],
@@ -245,17 +243,7 @@ fn scale_never_writes_a_scaled_file_over_an_input() {
             "bbdb_prototype_scatter.csv",
         ],
     );
-    fs::rename(
-        dir.path().join("bbdb_prototype_scatter.csv"),
-        dir.path().join("model_scatter.csv"),
-    )
-    .expect("rename");
-    let text = fs::read_to_string(&case).expect("read");
-    fs::write(
-        &case,
-        text.replace("\"bbdb_prototype_scatter.csv\"", "\"model_scatter.csv\""),
-    )
-    .expect("write");
+    rename_input(&case, "bbdb_prototype_scatter.csv", "model_scatter.csv");
     let output = dir.path().join("model.toml");
     assert_refused(
         dir.path(),
