@@ -449,6 +449,7 @@ fn row_at_conductance(case: &owc_core::Case, row: &ResponseRow, conductance_m3_s
         water_depth_m: row.water_depth_m,
         wave_height_m: row.wave_height_m,
         incident_power_w: row.incident_power_w,
+        reference_width_m: row.reference_width_m,
         free_surface_area_m2: case.device.chamber.free_surface_area_m2,
         chamber_water_depth_m: row.chamber_water_depth_m,
         water_density_kg_m3: row.water_density_kg_m3,

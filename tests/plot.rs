@@ -114,6 +114,17 @@ fn expected(name: &str, models: &[Model], frequency: bool, time: bool) -> Expect
         n if n.contains("_mdof_impedance_") => (&["|Z*| = |m* + i c*| (-)"], dof_legend(), "Seed Fig. "),
         n if n.contains("_mdof_power_coefficient_") => (&["P* = P̄/(ρgl³ω³) (m·s²)"], vec!["MDOF".into()], "Seed Fig. "),
         "fig13_capture_width_ratio.svg" => (&["capture width ratio CWR (-)"], by_model(false), "Seed Fig. 13"),
+        "bounds_capture_width_ratio.svg" => {
+            let mut legend = by_model(false);
+            for bound in ["passive PTO bound", "reactive PTO bound", "all-modes bound"] {
+                legend.extend(models.iter().map(|m| format!("{} {bound}", m.name().to_uppercase())));
+            }
+            (
+                &["capture width ratio (-)"],
+                legend,
+                "Capture width ratio against its bounds",
+            )
+        }
         "rao_surge.svg" => (&["surge RAO |ξ̂₁|/(H/2) (m/m)"], by_model(true), "Response"),
         "rao_heave.svg" => (&["heave RAO |ξ̂₃|/(H/2) (m/m)"], by_model(true), "Response"),
         "rao_pitch.svg" => (&["pitch RAO |ξ̂₅|/(H/2) (rad/m)"], by_model(true), "Response"),
@@ -202,6 +213,9 @@ fn expected_figures(run: &Path, models: &[Model]) -> BTreeSet<String> {
             ]
             .map(String::from),
         );
+    }
+    if files.contains("frequency_domain.csv") {
+        figures.insert("bounds_capture_width_ratio.svg".into());
     }
     if files.contains("comparison.csv") {
         figures.insert("mean_power_td_vs_fd.svg".into());

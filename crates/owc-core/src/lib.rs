@@ -31,7 +31,7 @@
 //!     HydroDatabase::coefficients_at(ω)          A(ω), B(ω), X(ω), C      (hydro)
 //!     assembly::CoupledSystem::assemble          M, C_moor, f_p, C_a      (device, assembly)
 //!     frequency::solve                           (ξ̂, p̂), orifice G_eq   (frequency)
-//!     results::ResponseRow::new           power, CWR, m*, c*, Z*, P*
+//!     results::ResponseRow::new           power, CWR, m*, c*, Z*, P*, bounds::UnitPowerBounds
 //!   ──► Vec<ResponseRow>, written by the front ends through results::frequency_domain_columns
 //!
 //! sweep::sea_states(case)                 (sea states, power matrix, scatter; rayon over sea states)
@@ -59,6 +59,8 @@
 
 /// The coupled system of a model at one frequency.
 pub mod assembly;
+/// Upper bounds on the absorbed power: all modes, and the chamber PTO reactive or passive.
+pub mod bounds;
 /// Case files, in stages: the file, its checks, the coefficient source, the limits, the `Case`.
 pub mod case;
 /// Body, chamber and power take-off.

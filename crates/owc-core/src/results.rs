@@ -3,6 +3,7 @@
 use num_complex::Complex64;
 
 use crate::assembly::{CoupledSystem, Model};
+use crate::bounds::{PowerBounds, UnitPowerBounds};
 use crate::dof::Dof;
 use crate::frequency::FrequencyResponse;
 use crate::radiation::{kernel_unit, KernelRow};
@@ -37,6 +38,10 @@ pub struct ResponseRow {
     pub mean_power_w: f64,
     /// Incident wave power over the reference width, W.
     pub incident_power_w: f64,
+    /// Reference width B of the capture width ratio, m.
+    pub reference_width_m: f64,
+    /// What the model could absorb at this frequency and wave height (crate::bounds).
+    pub power_bounds: PowerBounds,
     /// Added-mass diagonal A_jj (kg, or kg·m² for pitch); `None` where fixed.
     pub added_mass: [Option<f64>; 4],
     /// Radiation-damping diagonal B_jj (N·s/m, or N·m·s/rad for pitch); `None` where fixed.
@@ -81,6 +86,8 @@ pub struct RowContext {
     pub wave_height_m: f64,
     /// Incident wave power over the reference width, W.
     pub incident_power_w: f64,
+    /// Reference width B of the capture width ratio, m.
+    pub reference_width_m: f64,
     /// Inner free-surface area S_w, m².
     pub free_surface_area_m2: f64,
     /// Chamber water depth l, m.
@@ -99,6 +106,7 @@ impl ResponseRow {
             water_depth_m,
             wave_height_m,
             incident_power_w,
+            reference_width_m,
             free_surface_area_m2,
             chamber_water_depth_m,
             water_density_kg_m3,
@@ -126,6 +134,8 @@ impl ResponseRow {
             conductance_m3_s_pa: response.conductance_m3_s_pa,
             mean_power_w: response.mean_power_w,
             incident_power_w,
+            reference_width_m,
+            power_bounds: UnitPowerBounds::of(system).at_amplitude(wave_height_m / 2.0),
             added_mass,
             radiation_damping,
             chamber_water_depth_m,
@@ -171,6 +181,17 @@ impl ResponseRow {
     /// Capture width ratio P̄ / P_reg, dimensionless.
     pub fn capture_width_ratio(&self) -> f64 {
         self.mean_power_w / self.incident_power_w
+    }
+
+    /// Capture width of a power P (W): P / J with J = P_reg / B the incident power per metre of
+    /// crest, m.
+    pub fn capture_width_of_m(&self, power_w: f64) -> f64 {
+        power_w / self.incident_power_w * self.reference_width_m
+    }
+
+    /// Capture width ratio of a power P (W): P / P_reg, dimensionless.
+    pub fn capture_width_ratio_of(&self, power_w: f64) -> f64 {
+        power_w / self.incident_power_w
     }
 
     /// Seed's length scale ρ l^s of DOF `dof` (s = 3 translations, 5 pitch), kg or kg·m².
@@ -312,6 +333,85 @@ macro_rules! dof_columns {
     };
 }
 
+/// The three columns of one power bound (power, capture width, capture width ratio) for a row
+/// type with a `power_bounds` field and `capture_width_of_m` / `capture_width_ratio_of`.
+macro_rules! bound_columns {
+    ($row:ty, $name:literal, $what:literal, $power:expr) => {
+        [
+            Column {
+                name: concat!("bound_", $name, "_power_w"),
+                unit: "W",
+                description: concat!(
+                    "upper bound on P̄: ",
+                    $what,
+                    " (docs/BOUNDS.md; empty where unbounded or undefined)"
+                ),
+                value: |r: &$row| number(($power)(&r.power_bounds).filter(|p: &f64| p.is_finite())),
+            },
+            Column {
+                name: concat!("bound_", $name, "_capture_width_m"),
+                unit: "m",
+                description: concat!(
+                    "that bound's capture width (power over the incident power per metre of crest): ",
+                    $what
+                ),
+                value: |r: &$row| {
+                    number(
+                        ($power)(&r.power_bounds)
+                            .map(|p| r.capture_width_of_m(p))
+                            .filter(|w: &f64| w.is_finite()),
+                    )
+                },
+            },
+            Column {
+                name: concat!("bound_", $name, "_capture_width_ratio"),
+                unit: "-",
+                description: concat!("that bound's capture width over the reference width B: ", $what),
+                value: |r: &$row| {
+                    number(
+                        ($power)(&r.power_bounds)
+                            .map(|p| r.capture_width_ratio_of(p))
+                            .filter(|c: &f64| c.is_finite()),
+                    )
+                },
+            },
+        ]
+    };
+}
+
+/// The bound columns of a row type (all modes, reactive and passive chamber PTO, the passive
+/// conductance); `$where` says what the bounds are of (a regular wave, a sea state).
+macro_rules! all_bound_columns {
+    ($row:ty, $conductance:literal) => {{
+        let mut columns: Vec<Column<$row>> = Vec::new();
+        columns.extend(bound_columns!(
+            $row,
+            "all_modes",
+            "every DOF of the model with optimal (reactive) control, (a²/8) Xᴴ B⁺ X",
+            |b: &PowerBounds| Some(b.all_modes_w)
+        ));
+        columns.extend(bound_columns!(
+            $row,
+            "reactive_pto",
+            "the chamber PTO alone with the optimal complex conductance Y*, a² q² / (8 Re Y)",
+            |b: &PowerBounds| b.reactive_pto_w
+        ));
+        columns.extend(bound_columns!(
+            $row,
+            "passive_pto",
+            "the chamber PTO alone with the best real conductance, a² q² / (4 (|Y| + Re Y)) at G = |Y|",
+            |b: &PowerBounds| b.passive_pto_w
+        ));
+        columns.push(Column {
+            name: "bound_passive_pto_conductance_m3_s_pa",
+            unit: "m³/(s·Pa)",
+            description: $conductance,
+            value: |r: &$row| number(r.power_bounds.passive_conductance_m3_s_pa.filter(|g| g.is_finite())),
+        });
+        columns
+    }};
+}
+
 /// Columns of `frequency_domain.csv`, in order.
 pub fn frequency_domain_columns() -> Vec<Column<ResponseRow>> {
     let mut columns: Vec<Column<ResponseRow>> = vec![
@@ -411,11 +511,17 @@ pub fn frequency_domain_columns() -> Vec<Column<ResponseRow>> {
             description: "seed's P* = P̄ / (ρ g l³ ω³) (eq. 28); not dimensionless as defined",
             value: |r| Cell::Number(r.power_coefficient()),
         },
+    ]);
+    columns.extend(all_bound_columns!(
+        ResponseRow,
+        "the real conductance |Y| that reaches the passive bound (Y = iω (f_pᵀ Z⁻¹ f_p + C_a), the chamber's admittance)"
+    ));
+    columns.extend([
         Column {
             name: "describing_function_iterations",
             unit: "-",
             description: "evaluations of the orifice describing-function residual until G is within the case's tolerance of G_eq (Newton's method from a closed-form start: 1–4 evaluations; bracket and Brent, 5–8, at a frequency where the motion block Z alone is singular), plus 1 for the final response (1 for a linear turbine, 0 in the time domain)",
-            value: |r| Cell::Count(r.describing_function_iterations),
+            value: |r: &ResponseRow| Cell::Count(r.describing_function_iterations),
         },
     ]);
     columns
@@ -780,6 +886,10 @@ pub fn sea_state_columns() -> Vec<Column<SeaStateRow>> {
             value: |r: &SeaStateRow| Cell::Count(r.response.iterations),
         },
     ]);
+    columns.extend(all_bound_columns!(
+        SeaStateRow,
+        "the one real conductance whose power summed over the band's components is largest"
+    ));
     columns
 }
 

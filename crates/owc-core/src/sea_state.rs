@@ -472,6 +472,8 @@ pub struct SeaStateRow {
     pub response: SpectralResponse,
     /// Standard deviation of each canonical DOF (`None` where the model holds it fixed), m or rad.
     pub displacement_std: [Option<f64>; 4],
+    /// What the model could absorb in this sea state over the band (crate::bounds).
+    pub power_bounds: crate::bounds::PowerBounds,
 }
 
 impl SeaStateRow {
@@ -503,6 +505,16 @@ impl SeaStateRow {
     /// CW / B, dimensionless.
     pub fn capture_width_ratio(&self) -> f64 {
         self.capture_width_m() / self.reference_width_m
+    }
+
+    /// Capture width of a power P (W): P / J, m.
+    pub fn capture_width_of_m(&self, power_w: f64) -> f64 {
+        power_w / self.power_flux_w_m
+    }
+
+    /// Capture width ratio of a power P (W): P / (J B), dimensionless.
+    pub fn capture_width_ratio_of(&self, power_w: f64) -> f64 {
+        self.capture_width_of_m(power_w) / self.reference_width_m
     }
 }
 

@@ -624,6 +624,11 @@ fn capture_width_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError
     let mut curves = per_model(inputs, "capture_width_ratio", |r, m| {
         r.points(m, "period_s", "capture_width_ratio")
     })?;
+    // What a real conductance could reach (docs/BOUNDS.md), dashed, without markers.
+    curves.extend(bound_series(
+        inputs,
+        &[("bound_passive_pto_capture_width_ratio", "passive PTO bound")],
+    )?);
     if let (Some(table), false) = (&inputs.validation, curves.is_empty()) {
         // Colours after the models' (0, 1): black (6) first, the palette's most distinct.
         curves.extend(measured_series(table, 6)?);
@@ -639,7 +644,68 @@ fn capture_width_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError
         ),
         &format!("no {FREQUENCY_DOMAIN_FILE} or {TIME_DOMAIN_FILE}"),
     );
+    if inputs.frequency.is_some() {
+        bounds_figure(inputs, plan)?;
+    }
     Ok(())
+}
+
+/// The case's capture width ratio beside its three bounds (docs/BOUNDS.md), from the frequency
+/// domain.
+fn bounds_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
+    add(
+        plan,
+        "bounds_capture_width_ratio.svg".into(),
+        lines(
+            "Capture width ratio against its bounds: the case's PTO, the best real and complex conductance, all modes"
+                .into(),
+            "wave period T (s)",
+            "capture width ratio (-)",
+            {
+                let mut all = per_model(inputs, "capture_width_ratio", |r, m| {
+                    r.points(m, "period_s", "capture_width_ratio")
+                })?;
+                all.extend(bound_series(
+                    inputs,
+                    &[
+                        ("bound_passive_pto_capture_width_ratio", "passive PTO bound"),
+                        ("bound_reactive_pto_capture_width_ratio", "reactive PTO bound"),
+                        ("bound_all_modes_capture_width_ratio", "all-modes bound"),
+                    ],
+                )?);
+                all
+            },
+        ),
+        &format!("no {FREQUENCY_DOMAIN_FILE} with bound columns"),
+    );
+    Ok(())
+}
+
+/// Dashed curves without markers of bound columns (docs/BOUNDS.md) of the frequency-domain file,
+/// per model, in colours after the models' (2 and 3 for the first column, then 4 and 5, …); none
+/// for a file from before the bounds existed.
+fn bound_series(inputs: &Inputs, columns: &[(&str, &str)]) -> Result<Vec<Series>, CliError> {
+    let mut curves = Vec::new();
+    let Some(response) = &inputs.frequency else {
+        return Ok(curves);
+    };
+    for (k, &(column, what)) in columns.iter().enumerate() {
+        if !response.table.has(column) {
+            continue;
+        }
+        for (m, model) in Model::ALL.into_iter().enumerate() {
+            if response.has(model) {
+                curves.push(Series::new(
+                    format!("{} {what}", model.label()),
+                    response.points(model, "period_s", column)?,
+                    2 + 2 * k + m,
+                    Stroke::Dashed,
+                    false,
+                ));
+            }
+        }
+    }
+    Ok(curves)
 }
 
 /// Response amplitude operators (amplitude / (H/2)) per DOF and of the relative stroke, and the

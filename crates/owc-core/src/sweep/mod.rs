@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use num_complex::Complex64;
 
 use crate::assembly::{CoupledSystem, FixedSystem, Model, ModelTemplate};
+use crate::bounds::UnitPowerBounds;
 use crate::case::Case;
 use crate::error::{Error, Number, Result};
 use crate::frequency::{self, FixedResponse, SchurBasis};
@@ -115,6 +116,7 @@ fn row_context(case: &Case, omega_rad_s: f64) -> RowContext {
             env.gravity_m_s2,
             cg,
         ),
+        reference_width_m: case.reference_width_m,
         free_surface_area_m2: case.device.chamber.free_surface_area_m2,
         chamber_water_depth_m: case.device.chamber.water_depth_m,
         water_density_kg_m3: env.water_density_kg_m3,
@@ -241,6 +243,8 @@ fn fixed_row<const N: usize>(
         conductance_m3_s_pa: response.conductance_m3_s_pa,
         mean_power_w: response.mean_power_w,
         incident_power_w: context.incident_power_w,
+        reference_width_m: context.reference_width_m,
+        power_bounds: UnitPowerBounds::of(&system.to_coupled()).at_amplitude(context.wave_height_m / 2.0),
         added_mass,
         radiation_damping,
         chamber_water_depth_m: context.chamber_water_depth_m,
@@ -348,7 +352,8 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
         .iter()
         .chain(settings.power_matrix.iter().flat_map(|m| m.bins.iter()))
         .collect();
-    let bases: Vec<Vec<ResponseBasis>> = case
+    // Per model and quadrature node: the response basis and the power bounds.
+    let nodes: Vec<Vec<(ResponseBasis, UnitPowerBounds)>> = case
         .models
         .iter()
         .map(|&model| {
@@ -356,16 +361,20 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
                 .quadrature
                 .par_iter()
                 .map(|&(omega, _)| {
-                    ResponseBasis::new(&system(case, model, omega)?)
-                        .map_err(|e| in_run(case, || run_at(model, omega, "sea states' quadrature"), e))
+                    let system = system(case, model, omega)?;
+                    let basis = ResponseBasis::new(&system)
+                        .map_err(|e| in_run(case, || run_at(model, omega, "sea states' quadrature"), e))?;
+                    Ok((basis, UnitPowerBounds::of(&system)))
                 })
                 .collect::<Result<_>>()
         })
         .collect::<Result<_>>()?;
+    let (bases, bounds): (Vec<Vec<ResponseBasis>>, Vec<Vec<UnitPowerBounds>>) =
+        nodes.into_iter().map(|model| model.into_iter().unzip()).unzip();
     // Per sea state, the row of each model.
     let rows: Vec<Vec<SeaStateRow>> = (0..states.len())
         .into_par_iter()
-        .map(|index| sea_state_rows(case, settings, states[index], index, &bases))
+        .map(|index| sea_state_rows(case, settings, states[index], index, &bases, &bounds))
         .collect::<Result<_>>()?;
     let count = settings.sea_states.len();
     let mut results = SpectralResults::default();
@@ -393,6 +402,7 @@ fn sea_state_rows(
     state: &SeaState,
     index: usize,
     bases: &[Vec<ResponseBasis>],
+    bounds: &[Vec<UnitPowerBounds>],
 ) -> Result<Vec<SeaStateRow>> {
     let env = &case.environment;
     let weights = sea_state::spectral_weights(&state.spectrum, &settings.quadrature);
@@ -406,10 +416,13 @@ fn sea_state_rows(
     let power_flux_w_m = state
         .spectrum
         .power_flux_w_m(env.water_depth_m, env.water_density_kg_m3, env.gravity_m_s2);
+    // Component k's squared amplitude a_k² = 2 w_k: the bounds' weights.
+    let amplitudes_m2: Vec<f64> = weights.iter().map(|w| 2.0 * w).collect();
     case.models
         .iter()
         .zip(bases)
-        .map(|(&model, bases)| {
+        .zip(bounds)
+        .map(|((&model, bases), bounds)| {
             let response = sea_state::solve(
                 bases,
                 &weights,
@@ -451,6 +464,7 @@ fn sea_state_rows(
                 reference_width_m: case.reference_width_m,
                 response,
                 displacement_std,
+                power_bounds: crate::bounds::spectral_bounds(bounds, &amplitudes_m2),
             };
             if let Some((column, value)) = row.first_non_finite() {
                 return Err(Error::invalid(
