@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use owc_core::hydro::modes::{ImportOptions, ModeMap, ModeTable};
+use owc_core::hydro::modes::{ImportOptions, ModeMap, ModeTable, PistonMode};
 use owc_core::hydro::nemoh::{parse_nemoh, read_nemoh, NemohFiles};
 use owc_core::hydro::table::read_table;
 use owc_core::hydro::wamit::{format_wamit, parse_wamit, read_wamit, FirstColumn, WamitFiles, WamitOptions, WamitText};
@@ -38,6 +38,7 @@ fn options(entries: &[(Dof, usize)], reference_point_m: [f64; 2]) -> ImportOptio
         reference_point_m,
         heading_deg: 0.0,
         hydrostatic_stiffness: None,
+        piston_mode: PistonMode::Absolute,
     }
 }
 

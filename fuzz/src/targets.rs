@@ -277,6 +277,7 @@ pub fn bem(input: &str) -> Outcome {
             reference_point_m: [0.0, 0.0],
             heading_deg: 0.0,
             hydrostatic_stiffness: None,
+            piston_mode: owc_core::hydro::modes::PistonMode::Absolute,
         };
         let database = table.to_database(&origin, &import)?;
         database.check(&origin, SYMMETRY_TOLERANCE)?;

@@ -59,6 +59,8 @@ fn bem_section(
         iperout: None,
         rotational_modes: None,
         hydrostatic_stiffness: argument("hydrostatic_stiffness").optional(hydrostatic_stiffness)?,
+        piston_mode: None,
+        lid_centre_x_m: None,
         symmetry_tolerance: None,
         width_m: None,
         two_wall: None,

@@ -21,6 +21,11 @@ pub struct CheckArgs {
     /// (`radiation.csv`, docs/CSV_COLUMNS.md); never a file the case reads.
     #[arg(long, value_name = "FILE")]
     pub radiation: Option<PathBuf>,
+    /// Check the coefficients alone: the environment and the table, BEM files or section (solved
+    /// unless `--estimate-only`), not the device, `[chamber]`, `[pto]` or models (a plain hull
+    /// without a piston passes).
+    #[arg(long, conflicts_with = "radiation")]
+    pub hydrodynamics_only: bool,
 }
 
 /// Validates the case and its table and estimates its work; computes and checks a section's
@@ -29,6 +34,9 @@ pub struct CheckArgs {
 /// `--radiation` is checked (never a file the case reads, its folder usable) before any section
 /// is solved.
 pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
+    if args.hydrodynamics_only {
+        return hydrodynamics_only(args, stdout);
+    }
     let case = owc_core::CheckedCase::from_file(&args.case)?;
     let output = args
         .radiation
@@ -78,6 +86,9 @@ pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
             validation.source
         )?;
     }
+    if let Some(database) = case.source.database() {
+        conventions(stdout, database)?;
+    }
     let mut database = case.source.database().cloned();
     if !args.estimate_only && matches!(case.source, CoefficientSource::Section(_)) {
         let built = case.clone().build()?;
@@ -107,6 +118,66 @@ pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         owc_core::Number(case.limits.maximum_time_steps),
         owc_core::case::limits::Bytes(case.limits.maximum_memory_bytes)
     )?;
+    Ok(())
+}
+
+/// `--hydrodynamics-only`: the environment and the coefficients of the case, read (or a section
+/// solved, unless `--estimate-only`) and checked; the rest of the case is not looked at.
+fn hydrodynamics_only(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
+    let file = owc_core::case::parse_case_file(&owc_core::case::file::read_case_text(&args.case)?, &args.case)?;
+    let hydro = &file.hydrodynamics;
+    let (name, source, database) = if hydro.two_wall.is_some() || hydro.polygons.is_some() {
+        let case = owc_core::case::SectionCase::from_file(&args.case)?;
+        let database = if args.estimate_only { None } else { Some(case.solve()?) };
+        let source = format!(
+            "section, {} DOFs, {} frequencies{}",
+            case.model.dofs().len(),
+            case.omega_rad_s.len(),
+            if database.is_some() {
+                ", computed and checked"
+            } else {
+                " (not solved: --estimate-only)"
+            }
+        );
+        (case.name, source, database)
+    } else {
+        let case = owc_core::case::HydrodynamicsCase::from_file(&args.case, None)?;
+        (case.name, case.source, Some(case.database))
+    };
+    let summary = match &database {
+        Some(database) => {
+            let (lo, hi) = database.frequency_range();
+            format!(
+                ": {} frequencies {lo:.4}–{hi:.4} rad/s, DOFs {}",
+                database.omega_rad_s.len(),
+                database.dofs.iter().map(|d| d.name()).collect::<Vec<_>>().join(", ")
+            )
+        }
+        None => String::new(),
+    };
+    writeln!(
+        stdout,
+        "{}: valid coefficients of `{name}` ({source}){summary}; hydrodynamics only: the device, chamber, PTO and models are not checked",
+        args.case.display()
+    )?;
+    if let Some(database) = &database {
+        conventions(stdout, database)?;
+    }
+    Ok(())
+}
+
+/// The notes of a database that say how its files were read: the piston convention, and what
+/// became of the ω = 0 and ω = ∞ added mass.
+fn conventions(stdout: &mut dyn Write, database: &owc_core::HydroDatabase) -> Result<(), CliError> {
+    for key in [
+        "piston_mode",
+        "added_mass_infinite_frequency",
+        "added_mass_zero_frequency",
+    ] {
+        for (_, text) in database.metadata.notes.iter().filter(|(k, _)| k == key) {
+            writeln!(stdout, "  {key}: {text}")?;
+        }
+    }
     Ok(())
 }
 

@@ -3,7 +3,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use owc_core::case::source::SYMMETRY_TOLERANCE_RANGE;
-use owc_core::case::{parse_case_file, CheckedCase, SectionCase};
+use owc_core::case::{parse_case_file, HydrodynamicsCase, SectionCase};
 use owc_core::hydro::table::{format_table, read_table};
 use owc_core::hydro::wamit::format_wamit;
 use owc_core::hydro::{HydroDatabase, DEFAULT_SYMMETRY_TOLERANCE};
@@ -83,8 +83,9 @@ enum Source {
         /// The case's water depth h, m.
         water_depth_m: f64,
     },
-    /// Any other case.
-    Case(Box<CheckedCase>),
+    /// A case reading a table or BEM files (the device, `[chamber]`, `[pto]` and models are not
+    /// needed: a plain hull converts).
+    Case(Box<HydrodynamicsCase>),
 }
 
 /// Reads and checks the source (a section is not solved yet) and lists the files it reads.
@@ -100,7 +101,7 @@ fn read_source(source: &Path, symmetry_tolerance: Option<f64>) -> Result<(Source
             source: e,
         })
     })?;
-    let mut file = parse_case_file(&text, source)?;
+    let file = parse_case_file(&text, source)?;
     let hydro = &file.hydrodynamics;
     if hydro.two_wall.is_some() || hydro.polygons.is_some() {
         let mut case = SectionCase::from_file(source)?;
@@ -111,10 +112,7 @@ fn read_source(source: &Path, symmetry_tolerance: Option<f64>) -> Result<(Source
         let inputs = case.input_files.clone();
         return Ok((Source::Section { case, water_depth_m }, inputs));
     }
-    if symmetry_tolerance.is_some() {
-        file.hydrodynamics.symmetry_tolerance = symmetry_tolerance;
-    }
-    let case = CheckedCase::from_case_file(file, source, None)?;
+    let case = HydrodynamicsCase::from_file(source, symmetry_tolerance)?;
     let inputs = case.input_files.clone();
     Ok((Source::Case(Box::new(case)), inputs))
 }
@@ -159,10 +157,9 @@ fn coefficients(path: &Path, source: Source) -> Result<(HydroDatabase, Option<Wa
             Ok((database, Some(water), description))
         }
         Source::Case(case) => {
-            let description = format!("coefficients of {} ({})", path.display(), case.source.describe());
+            let description = format!("coefficients of {} ({})", path.display(), case.source);
             let water = Water::from(&case.environment);
-            let built = case.build()?;
-            Ok((built.hydrodynamics, Some(water), description))
+            Ok((case.database, Some(water), description))
         }
     }
 }

@@ -45,7 +45,7 @@ impl<'de> Deserialize<'de> for WholeNumber {
 }
 
 /// Reads a case file as text (a UTF-8 byte-order mark is dropped).
-pub(crate) fn read_case_text(path: &Path) -> crate::error::Result<String> {
+pub fn read_case_text(path: &Path) -> crate::error::Result<String> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
         file: path.to_path_buf(),
         source,
@@ -226,6 +226,13 @@ pub struct HydrodynamicsSection {
     /// Hydrostatic stiffness over the mapped DOFs (owc order, about owc's origin, SI), instead of
     /// the files' `.hst` or `KH.dat`.
     pub hydrostatic_stiffness: Option<Vec<Vec<f64>>>,
+    /// What the files' piston mode measures: `absolute` (the free surface's own heave, owc's
+    /// piston) or `relative_to_hull` (a WAMIT/Capytaine lid mode: the lid's heave relative to the
+    /// hull). Default: detected from the files' hydrostatics (docs/HYDRO_FORMATS.md).
+    pub piston_mode: Option<String>,
+    /// x of the lid centre in owc's axes, m, for `piston_mode = "relative_to_hull"` with pitch
+    /// (default: `chamber.centroid_x_m`).
+    pub lid_centre_x_m: Option<f64>,
     /// Tolerance of the A and B symmetry check, relative (default 0.05).
     pub symmetry_tolerance: Option<f64>,
     /// Width of a 2D section along the crests, m (default 1: per unit width).

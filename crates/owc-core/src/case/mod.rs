@@ -21,10 +21,13 @@
 //!
 //! [`section_case`] is `owc hydro`'s shorter path through the same stages: a section's
 //! environment, frequencies and geometry checked, its work estimated, and the solver run.
+//! [`hydrodynamics_case`] is the same for a table or BEM files (`owc convert`, `owc check
+//! --hydrodynamics-only`): the environment and the source, without device, models or waves.
 
 pub mod checked;
 pub mod checks;
 pub mod file;
+pub mod hydrodynamics_case;
 pub mod inputs;
 pub mod limits;
 pub mod radiation;
@@ -37,6 +40,7 @@ use std::path::Path;
 pub use checked::CheckedCase;
 pub use checks::MINIMUM_STEPS_PER_PERIOD;
 pub use file::*;
+pub use hydrodynamics_case::HydrodynamicsCase;
 pub use limits::{Limits, WorkEstimate};
 pub use section_case::SectionCase;
 pub use settings::CaseSettings;

@@ -79,9 +79,108 @@ pub struct ImportOptions {
     /// The file's heading (degrees) whose waves travel towards owc's +x: 0 (file and owc axes
     /// agree) or 180 (owc's x is the file's −x: surge and pitch change sign).
     pub heading_deg: f64,
-    /// Hydrostatic stiffness over the mapped DOFs (owc order, about owc's origin, SI), replacing
-    /// the file's.
+    /// Hydrostatic stiffness over the mapped DOFs (owc order, about owc's origin, SI, owc's
+    /// absolute piston), replacing the file's.
     pub hydrostatic_stiffness: Option<DMatrix<f64>>,
+    /// What the file's piston mode measures.
+    pub piston_mode: PistonMode,
+}
+
+/// What a file's piston mode measures (docs/HYDRO_FORMATS.md, "Piston conventions").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PistonMode {
+    /// The free surface's own vertical displacement, owc's piston ξw (owc's table and section
+    /// solver, Capytaine's separate lid body of PHYSICS.md §10).
+    Absolute,
+    /// The lid's heave relative to the hull, as a WAMIT generalized mode or a Capytaine lid dof
+    /// write it: the rigid modes move hull and lid together and ξ_lid,rel = ξw − (ξ3 − x_c ξ5),
+    /// the hull's vertical motion at the lid centre x_c (PHYSICS.md §4's roof motion, §1's
+    /// pitch sign) subtracted.
+    RelativeToHull {
+        /// x_c, the lid centre in owc's axes (after any mirroring), m.
+        lid_centre_x_m: f64,
+    },
+}
+
+impl PistonMode {
+    /// The name in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            PistonMode::Absolute => "absolute",
+            PistonMode::RelativeToHull { .. } => "relative_to_hull",
+        }
+    }
+}
+
+/// What a file's hydrostatics say about its piston mode: with heave mode h and piston mode p,
+/// an absolute piston has C_hp = 0, a lid relative to the hull C_hp = C_pp = ρ g S_lid (the rigid
+/// heave lifts the lid, whose restoring force is then the lid's own).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PistonEvidence {
+    /// C_hp = 0 within [`PISTON_EVIDENCE_TOLERANCE`] of C_pp.
+    Absolute {
+        /// C_hp, N/m.
+        heave_piston: f64,
+        /// C_pp, N/m.
+        piston_piston: f64,
+    },
+    /// C_hp = C_pp within [`PISTON_EVIDENCE_TOLERANCE`] of C_pp.
+    RelativeToHull {
+        /// C_hp, N/m.
+        heave_piston: f64,
+        /// C_pp, N/m.
+        piston_piston: f64,
+    },
+    /// Neither: C_pp ≤ 0 or absent (a `.out` report holds the rigid modes only), no hydrostatics,
+    /// or C_hp between the two (values in N/m where the file has them).
+    Undetermined {
+        /// C_hp and C_pp, N/m, when the file has hydrostatics.
+        stiffness: Option<(f64, f64)>,
+    },
+}
+
+/// Relative tolerance (of C_pp) of [`PistonEvidence`]: the files print C to 5–7 digits, and a
+/// mesh's lid area differs from the hull opening's by far less than this.
+pub const PISTON_EVIDENCE_TOLERANCE: f64 = 0.01;
+
+/// The change of coordinates q = L ξ from owc's DOFs ξ (`dofs`, owc order, absolute piston) to
+/// those of a file whose piston is `mode`: the identity, except for a lid relative to the hull
+/// L[piston, heave] = −1 and L[piston, pitch] = +x_c (ξ_lid,rel = ξw − ξ3 + x_c ξ5). A DOF left
+/// out of `dofs` is held fixed by the file's model too, so its column is dropped with it.
+pub fn piston_coordinates(dofs: &[Dof], mode: PistonMode) -> DMatrix<f64> {
+    let n = dofs.len();
+    let mut l = DMatrix::identity(n, n);
+    if let PistonMode::RelativeToHull { lid_centre_x_m } = mode {
+        let position = |d: Dof| dofs.iter().position(|&e| e == d);
+        if let Some(piston) = position(Dof::Piston) {
+            if let Some(heave) = position(Dof::Heave) {
+                l[(piston, heave)] = -1.0;
+            }
+            if let Some(pitch) = position(Dof::Pitch) {
+                l[(piston, pitch)] = lid_centre_x_m;
+            }
+        }
+    }
+    l
+}
+
+/// The database in coordinates ξ with ξ_database = P ξ: A, B, C and A∞ by the congruence Pᵀ M P,
+/// both excitations by Pᵀ X (virtual work: the generalized forces of the new coordinates).
+pub fn change_of_coordinates(database: &HydroDatabase, p: &DMatrix<f64>) -> HydroDatabase {
+    let congruence = |m: &DMatrix<f64>| p.transpose() * m * p;
+    let pt = p.transpose().map(|v| Complex64::new(v, 0.0));
+    let forces = |x: &Vec<DVector<Complex64>>| x.iter().map(|v| &pt * v).collect::<Vec<_>>();
+    HydroDatabase {
+        dofs: database.dofs.clone(),
+        omega_rad_s: database.omega_rad_s.clone(),
+        added_mass: database.added_mass.iter().map(congruence).collect(),
+        radiation_damping: database.radiation_damping.iter().map(congruence).collect(),
+        excitation: forces(&database.excitation),
+        excitation_towards_negative_x: database.excitation_towards_negative_x.as_ref().map(forces),
+        hydrostatic_stiffness: congruence(&database.hydrostatic_stiffness),
+        added_mass_infinite_frequency: database.added_mass_infinite_frequency.as_ref().map(congruence),
+        metadata: database.metadata.clone(),
+    }
 }
 
 /// Angles within this many degrees are the same heading.
@@ -112,8 +211,41 @@ impl ModeTable {
         })
     }
 
-    /// owc's database: the mapped modes, mirrored and moved to owc's reference point. `origin`
-    /// names the source in messages; the result is not yet [`HydroDatabase::check`]ed.
+    /// What the file's hydrostatics say about its piston `piston_mode` given its heave
+    /// `heave_mode` (see [`PistonEvidence`]).
+    pub fn piston_evidence(&self, heave_mode: usize, piston_mode: usize) -> PistonEvidence {
+        let (Some(c), Some(h), Some(p)) = (
+            &self.hydrostatic_stiffness,
+            self.mode_index(heave_mode),
+            self.mode_index(piston_mode),
+        ) else {
+            return PistonEvidence::Undetermined { stiffness: None };
+        };
+        // The mean of C_hp and C_ph: the files may print them to different digits.
+        let (heave_piston, piston_piston) = (0.5 * (c[(h, p)] + c[(p, h)]), c[(p, p)]);
+        let stiffness = Some((heave_piston, piston_piston));
+        if !(piston_piston > 0.0) {
+            return PistonEvidence::Undetermined { stiffness };
+        }
+        let tolerance = PISTON_EVIDENCE_TOLERANCE * piston_piston;
+        if heave_piston.abs() <= tolerance {
+            PistonEvidence::Absolute {
+                heave_piston,
+                piston_piston,
+            }
+        } else if (heave_piston - piston_piston).abs() <= tolerance {
+            PistonEvidence::RelativeToHull {
+                heave_piston,
+                piston_piston,
+            }
+        } else {
+            PistonEvidence::Undetermined { stiffness }
+        }
+    }
+
+    /// owc's database: the mapped modes, mirrored, moved to owc's reference point and, for a lid
+    /// relative to the hull, to owc's absolute piston. `origin` names the source in messages;
+    /// the result is not yet [`HydroDatabase::check`]ed.
     pub fn to_database(&self, origin: &Path, options: &ImportOptions) -> Result<HydroDatabase> {
         let invalid = |field: &str, rule: String| Error::invalid(origin, field, rule);
         let excitation_origin = self.excitation_file.as_deref().unwrap_or(origin);
@@ -197,6 +329,33 @@ impl ModeTable {
                     p.row_mut(i).neg_mut();
                 }
             }
+        }
+        // The lid's coordinate is relative to the hull's motion at the lid, which the rigid
+        // change above leaves as it is: ξ_file = P L ξ_owc (L acts in owc's axes).
+        if let PistonMode::RelativeToHull { lid_centre_x_m } = options.piston_mode {
+            if !lid_centre_x_m.is_finite() {
+                return Err(invalid(
+                    "lid_centre_x_m",
+                    format!("must be a finite x in m, got {}", Number(lid_centre_x_m)),
+                ));
+            }
+            if let (Some(piston), None) = (position(Dof::Piston), &options.hydrostatic_stiffness) {
+                let c = self
+                    .hydrostatic_stiffness
+                    .as_ref()
+                    .map_or(0.0, |c| c[(index[piston], index[piston])]);
+                if !(c > 0.0) {
+                    return Err(invalid(
+                        "piston_mode",
+                        format!(
+                            "a lid relative to the hull needs the lid's own hydrostatic stiffness C({m}, {m}) = ρ g S_lid, and the file gives {}: give the run's hydrostatics file or `hydrodynamics.hydrostatic_stiffness` (owc's absolute piston)",
+                            Number::significant(c, 4),
+                            m = map[piston].1
+                        ),
+                    ));
+                }
+            }
+            p *= piston_coordinates(&dofs, options.piston_mode);
         }
         let congruence = |m: &DMatrix<f64>| p.transpose() * m * &p;
 
@@ -558,7 +717,146 @@ mod tests {
             reference_point_m,
             heading_deg,
             hydrostatic_stiffness: None,
+            piston_mode: PistonMode::Absolute,
         }
+    }
+
+    /// A table over modes 1, 3, 5, 7 holding `database` (owc order surge, heave, pitch, piston).
+    fn table_of(database: &HydroDatabase) -> ModeTable {
+        ModeTable {
+            modes: vec![1, 3, 5, 7],
+            omega_rad_s: database.omega_rad_s.clone(),
+            added_mass: database.added_mass.iter().map(|m| m.map(Some)).collect(),
+            radiation_damping: database.radiation_damping.iter().map(|m| m.map(Some)).collect(),
+            excitation: vec![HeadingExcitation {
+                heading_deg: 0.0,
+                values: database
+                    .excitation
+                    .iter()
+                    .map(|x| x.iter().map(|v| Some(*v)).collect())
+                    .collect(),
+            }],
+            hydrostatic_stiffness: Some(database.hydrostatic_stiffness.clone()),
+            added_mass_infinite_frequency: database.added_mass_infinite_frequency.as_ref().map(|m| m.map(Some)),
+            metadata: TableMetadata::default(),
+            absent_off_diagonal_is_zero: false,
+        }
+    }
+
+    /// An absolute database: the hull's waterplane k_a, the lid's k_l = ρ g S_lid, coupled A, B.
+    fn absolute_database(k_a: f64, k_l: f64) -> HydroDatabase {
+        let table = table_with_pitch_coupling();
+        let a = table.added_mass[0].map(|v| v.expect("test data"));
+        let x = DVector::from_iterator(4, table.excitation[0].values[0].iter().map(|v| v.expect("test data")));
+        HydroDatabase {
+            dofs: Dof::ALL.to_vec(),
+            omega_rad_s: vec![2.0],
+            added_mass: vec![a.clone()],
+            radiation_damping: vec![&a * 0.5],
+            excitation: vec![x],
+            excitation_towards_negative_x: None,
+            hydrostatic_stiffness: DMatrix::from_diagonal(&DVector::from_vec(vec![0.0, k_a, 30.0, k_l])),
+            added_mass_infinite_frequency: Some(&a * 0.8),
+            metadata: TableMetadata::default(),
+        }
+    }
+
+    /// The lid relative to the hull, written from the absolute piston by the inverse change
+    /// (ξw = ξ_lid,rel + ξ3 − x_c ξ5), has WAMIT's hydrostatics (C33 the full disc, C37 = C77 =
+    /// ρ g S_lid, C57 = −x_c ρ g S_lid) and the hull's own heave force X3 − X7; reading it as
+    /// relative gives the absolute database back, A∞ included.
+    #[test]
+    fn a_lid_relative_to_the_hull_becomes_the_absolute_piston() {
+        let (k_a, k_l, x_c) = (100.0, 50.0, 0.3);
+        let absolute = absolute_database(k_a, k_l);
+        let mode = PistonMode::RelativeToHull { lid_centre_x_m: x_c };
+        let l = piston_coordinates(&absolute.dofs, mode);
+        let relative = change_of_coordinates(&absolute, &l.clone().try_inverse().expect("invertible"));
+        let c = &relative.hydrostatic_stiffness;
+        assert!((c[(1, 1)] - (k_a + k_l)).abs() < 1e-12);
+        assert!((c[(1, 3)] - k_l).abs() < 1e-12 && (c[(3, 1)] - k_l).abs() < 1e-12);
+        assert!((c[(3, 3)] - k_l).abs() < 1e-12);
+        assert!((c[(2, 3)] + x_c * k_l).abs() < 1e-12);
+        let (xa, xr) = (&absolute.excitation[0], &relative.excitation[0]);
+        assert!((xa[1] - (xr[1] - xr[3])).norm() < 1e-12);
+        assert!((xa[2] - (xr[2] + x_c * xr[3])).norm() < 1e-12);
+        assert!((xa[3] - xr[3]).norm() < 1e-15);
+
+        let table = table_of(&relative);
+        assert!(matches!(
+            table.piston_evidence(3, 7),
+            PistonEvidence::RelativeToHull { .. }
+        ));
+        assert!(matches!(
+            table_of(&absolute).piston_evidence(3, 7),
+            PistonEvidence::Absolute { .. }
+        ));
+        let mut o = options([0.0, 0.0], 0.0);
+        o.piston_mode = mode;
+        let back = table.to_database(Path::new("t"), &o).expect("test data");
+        let close = |a: &DMatrix<f64>, b: &DMatrix<f64>| (a - b).norm() <= 1e-12 * b.norm();
+        assert!(close(&back.added_mass[0], &absolute.added_mass[0]));
+        assert!(close(&back.radiation_damping[0], &absolute.radiation_damping[0]));
+        assert!(close(&back.hydrostatic_stiffness, &absolute.hydrostatic_stiffness));
+        assert!(close(
+            back.added_mass_infinite_frequency.as_ref().expect("A∞"),
+            absolute.added_mass_infinite_frequency.as_ref().expect("A∞")
+        ));
+        assert!((&back.excitation[0] - &absolute.excitation[0]).norm() < 1e-12);
+        // Read as absolute, the hull keeps the lid's waterplane and the piston a coupling.
+        let misread = table
+            .to_database(Path::new("t"), &options([0.0, 0.0], 0.0))
+            .expect("test data");
+        assert!((misread.hydrostatic_stiffness[(1, 3)] - k_l).abs() < 1e-12);
+    }
+
+    /// The lid change composes with the reference point and the mirroring: a relative file about
+    /// (x_r, z_r) with waves from the other side reads back to the absolute database.
+    #[test]
+    fn the_lid_change_composes_with_the_reference_point_and_the_mirror() {
+        let absolute = absolute_database(100.0, 50.0);
+        let mode = PistonMode::RelativeToHull { lid_centre_x_m: -0.2 };
+        let mut o = options([0.3, -0.1], 180.0);
+        o.piston_mode = mode;
+        // The file's coordinates: the rigid change P of `to_database` after the lid's L.
+        let mut p = DMatrix::<f64>::identity(4, 4);
+        p[(0, 2)] = -0.1;
+        p[(1, 2)] = -0.3;
+        for i in [0, 2] {
+            p.row_mut(i).neg_mut();
+        }
+        let p = p * piston_coordinates(&absolute.dofs, mode);
+        let file = change_of_coordinates(&absolute, &p.try_inverse().expect("invertible"));
+        let mut table = table_of(&file);
+        table.excitation[0].heading_deg = 180.0;
+        let back = table.to_database(Path::new("t"), &o).expect("test data");
+        assert!((&back.added_mass[0] - &absolute.added_mass[0]).norm() < 1e-12);
+        assert!((&back.hydrostatic_stiffness - &absolute.hydrostatic_stiffness).norm() < 1e-10);
+        assert!((&back.excitation[0] - &absolute.excitation[0]).norm() < 1e-12);
+    }
+
+    /// A relative lid without its own stiffness (a `.out` report's hydrostatics cover the rigid
+    /// modes only) is refused rather than given a piston with no restoring force.
+    #[test]
+    fn a_relative_lid_without_its_stiffness_is_refused() {
+        let mut table = table_with_pitch_coupling();
+        if let Some(c) = table.hydrostatic_stiffness.as_mut() {
+            c[(3, 3)] = 0.0;
+        }
+        assert!(matches!(
+            table.piston_evidence(3, 7),
+            PistonEvidence::Undetermined { stiffness: Some(_) }
+        ));
+        let mut o = options([0.0, 0.0], 0.0);
+        o.piston_mode = PistonMode::RelativeToHull { lid_centre_x_m: 0.0 };
+        let e = table
+            .to_database(Path::new("f.out"), &o)
+            .expect_err("refused")
+            .to_string();
+        assert!(
+            e.contains("f.out") && e.contains("piston_mode") && e.contains("C(7, 7)"),
+            "{e}"
+        );
     }
 
     /// The pitch-row moment about the origin is the moment about r plus r × F: M_0 = M_r +

@@ -12,8 +12,9 @@
 //! Modes 4, 5, 6 (roll, pitch, yaw) are rotational; generalized modes (≥ 7, Chapter 9) are
 //! normalized as translational modes, their displacement (u_j, v_j, w_j) carrying the unit of
 //! length; for several bodies the rotational modes are named in [`WamitOptions::rotational_modes`].
-//! Rows with PER = −1 are the ω = 0 limit (their added mass is dropped: owc has no use for it) and
-//! PER = 0 the ω = ∞ limit (A∞); WAMIT's time factor is e^{+iωt}, owc's.
+//! Rows with PER = −1 are the ω = 0 limit (their added mass is read and checked, then dropped with a
+//! note: owc has no use for it) and PER = 0 the ω = ∞ limit (A∞); WAMIT's time factor is e^{+iωt},
+//! owc's.
 
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -302,7 +303,8 @@ pub fn read_wamit(files: &WamitFiles, options: &WamitOptions) -> Result<ModeTabl
 /// the line of the report it came from (other lines blank), so that messages name report lines.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ReportTables {
-    /// `PER I J A [B]` rows from the `ADDED-MASS AND DAMPING COEFFICIENTS` tables.
+    /// `PER I J A [B]` rows from the `ADDED-MASS AND DAMPING COEFFICIENTS` tables and, for the
+    /// ω = 0 and ω = ∞ blocks, the `ADDED-MASS COEFFICIENTS` tables.
     pub radiation: String,
     /// `PER β I Mod Pha Re Im` rows from the `DIFFRACTION EXCITING FORCES AND MOMENTS` tables
     /// (the Haskind tables if the report has no diffraction ones).
@@ -310,6 +312,14 @@ pub struct ReportTables {
     /// `I J C` rows from the `Hydrostatic and gravitational restoring coefficients` lines (rigid
     /// modes 3–6 of the first body only), if the report has them.
     pub hydrostatics: Option<String>,
+}
+
+/// True for the title of a radiation table in a `.out` report: `ADDED-MASS AND DAMPING
+/// COEFFICIENTS` above a finite period's rows, `ADDED-MASS COEFFICIENTS` above the rows of the
+/// `Wave period = infinite` (ω = 0) and `zero` (ω = ∞) blocks, which hold A alone.
+fn is_radiation_title(line: &str) -> bool {
+    let title = line.trim();
+    title == "ADDED-MASS AND DAMPING COEFFICIENTS" || title == "ADDED-MASS COEFFICIENTS"
 }
 
 /// Reads the coefficient tables of a WAMIT `.out` report (see [`ReportTables`]); `origin` names
@@ -358,7 +368,7 @@ pub fn report_tables(text: &str, origin: &Path) -> Result<ReportTables> {
             }
             period = Some(token.to_string());
         }
-        if line.contains("ADDED-MASS AND DAMPING COEFFICIENTS") {
+        if is_radiation_title(line) {
             section = Section::Radiation;
             continue;
         }
@@ -566,14 +576,20 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
     let mut added_mass = vec![DMatrix::<Option<f64>>::from_element(n, n, None); nw];
     let mut radiation_damping = added_mass.clone();
     let mut infinite: Option<DMatrix<Option<f64>>> = None;
-    let mut seen: BTreeMap<(u64, usize, usize), usize> = BTreeMap::new();
+    let mut zero_frequency_rows = 0_usize;
+    let mut seen: BTreeMap<(u64, usize, usize), (usize, f64)> = BTreeMap::new();
     for row in &parsed {
         let key = match row.frequency {
             RowFrequency::Zero => u64::MAX,
             RowFrequency::Infinite => u64::MAX - 1,
             RowFrequency::Finite(w) => w.to_bits(),
         };
-        if let Some(first) = seen.insert((key, row.i, row.j), row.line) {
+        if let Some(&(first, a)) = seen.get(&(key, row.i, row.j)) {
+            // WAMIT repeats the ω = 0 block when the run lists PER = −1 twice (WEC-Sim's
+            // moonpool report has two identical ones): a repeat of the same value is no conflict.
+            if !matches!(row.frequency, RowFrequency::Finite(_)) && a == row.a {
+                continue;
+            }
             return Err(line_error(
                 radiation_path,
                 row.line,
@@ -583,6 +599,7 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
                 ),
             ));
         }
+        seen.insert((key, row.i, row.j), (row.line, row.a));
         let k = length_power(options, row.i, row.j);
         let scale = rho * length_m.powi(k);
         let omega = match row.frequency {
@@ -606,7 +623,7 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
         )?;
         let (ii, jj) = (index_of(row.i), index_of(row.j));
         match row.frequency {
-            RowFrequency::Zero => {}
+            RowFrequency::Zero => zero_frequency_rows += 1,
             RowFrequency::Infinite => {
                 infinite.get_or_insert_with(|| DMatrix::from_element(n, n, None))[(ii, jj)] = Some(a);
             }
@@ -793,6 +810,21 @@ pub fn parse_wamit(text: &WamitText<'_>, options: &WamitOptions) -> Result<ModeT
             ),
         )],
     };
+    if zero_frequency_rows > 0 {
+        metadata.notes.push((
+            "added_mass_zero_frequency".into(),
+            format!("{zero_frequency_rows} PER = −1 (ω = 0) rows read and checked, not kept (owc uses A(ω) in its band and A∞)"),
+        ));
+    }
+    if let Some(a) = &infinite {
+        metadata.notes.push((
+            "added_mass_infinite_frequency".into(),
+            format!(
+                "{} PER = 0 (ω = ∞) entries, kept as A∞",
+                a.iter().filter(|v| v.is_some()).count()
+            ),
+        ));
+    }
     if text.header.water_depth_m == Some(f64::INFINITY) {
         metadata
             .notes

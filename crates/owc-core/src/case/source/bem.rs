@@ -7,11 +7,11 @@ use std::path::{Path, PathBuf};
 use nalgebra::DMatrix;
 
 use crate::case::checks::Checker;
-use crate::case::file::HydrodynamicsSection;
+use crate::case::file::{ChamberSection, HydrodynamicsSection};
 use crate::dof::Dof;
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
-use crate::hydro::modes::{ImportOptions, ModeMap, ModeTable, MAXIMUM_MODES};
+use crate::hydro::modes::{ImportOptions, ModeMap, ModeTable, PistonEvidence, PistonMode, MAXIMUM_MODES};
 use crate::hydro::nemoh::{read_nemoh, NemohFiles};
 use crate::hydro::wamit::{read_wamit, FirstColumn, WamitFiles, WamitOptions, LENGTH_SCALE_RANGE_M};
 use crate::hydro::HydroDatabase;
@@ -45,6 +45,8 @@ pub(crate) fn bem_fields_given(hydro: &HydrodynamicsSection) -> Vec<&'static str
         ("iperout", hydro.iperout.is_some()),
         ("rotational_modes", hydro.rotational_modes.is_some()),
         ("hydrostatic_stiffness", hydro.hydrostatic_stiffness.is_some()),
+        ("piston_mode", hydro.piston_mode.is_some()),
+        ("lid_centre_x_m", hydro.lid_centre_x_m.is_some()),
     ]
     .into_iter()
     .filter_map(|(name, given)| given.then_some(name))
@@ -67,15 +69,52 @@ pub struct BemSource {
     pub import: ImportOptions,
     /// WAMIT's reading options (ρ, g, depth, ULEN, IPEROUT, rotational modes).
     pub wamit: WamitOptions,
+    /// `hydrodynamics.piston_mode` as the case states it (`None`: detected from the files).
+    pub piston_mode: Option<StatedPistonMode>,
+    /// The lid centre for a piston relative to the hull, if the case gives one.
+    pub lid_centre: Option<LidCentre>,
+}
+
+/// `hydrodynamics.piston_mode` as stated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StatedPistonMode {
+    /// `absolute`: the free surface's own heave.
+    Absolute,
+    /// `relative_to_hull`: a lid's heave relative to the hull.
+    RelativeToHull,
+}
+
+impl StatedPistonMode {
+    /// The name in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            StatedPistonMode::Absolute => "absolute",
+            StatedPistonMode::RelativeToHull => "relative_to_hull",
+        }
+    }
+}
+
+/// The lid centre x_c of a piston relative to the hull, and the case field it came from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LidCentre {
+    /// x_c in owc's axes, m.
+    pub x_m: f64,
+    /// `hydrodynamics.lid_centre_x_m` or `chamber.centroid_x_m`.
+    pub field: &'static str,
 }
 
 impl BemSource {
-    /// Reads the files into a table over their modes.
+    /// Reads the files into a table over their modes; the path is the main file read (the `.1`,
+    /// or the `.out` when only the report was kept).
     pub fn read_modes(&self) -> Result<(PathBuf, ModeTable)> {
         match self.format {
             BemFormat::Wamit => {
                 let files = WamitFiles::from_stem(&self.path);
-                Ok((files.radiation.clone(), read_wamit(&files, &self.wamit)?))
+                let origin = match &files.report {
+                    Some(report) if !files.radiation.exists() => report.clone(),
+                    _ => files.radiation.clone(),
+                };
+                Ok((origin, read_wamit(&files, &self.wamit)?))
             }
             BemFormat::Nemoh => {
                 let files = NemohFiles::from_directory(&self.path);
@@ -93,11 +132,122 @@ impl BemSource {
         }
     }
 
-    /// Reads the files and picks owc's DOFs (not yet [`HydroDatabase::check`]ed).
+    /// The file the hydrostatics came from (the `.hst`, `KH.dat` or `.out`), for messages.
+    fn hydrostatics_file(&self, origin: &Path) -> PathBuf {
+        let hydrostatics = match self.format {
+            BemFormat::Wamit => WamitFiles::from_stem(&self.path).hydrostatics,
+            BemFormat::Nemoh => NemohFiles::from_directory(&self.path).hydrostatics,
+        };
+        hydrostatics.unwrap_or_else(|| origin.to_path_buf())
+    }
+
+    /// Reads the files and picks owc's DOFs, the piston in owc's absolute convention (not yet
+    /// [`HydroDatabase::check`]ed); the convention used and why is a `piston_mode` note.
     pub fn read(&self) -> Result<(PathBuf, HydroDatabase)> {
         let (origin, table) = self.read_modes()?;
-        let database = table.to_database(&origin, &self.import)?;
+        let (piston_mode, note) = self.piston_mode(&origin, &table)?;
+        let import = ImportOptions {
+            piston_mode,
+            ..self.import.clone()
+        };
+        let mut database = table.to_database(&origin, &import)?;
+        if let Some(note) = note {
+            database.metadata.notes.push(("piston_mode".into(), note));
+        }
         Ok((origin, database))
+    }
+
+    /// The files' piston convention: the stated one checked against the hydrostatics, or the one
+    /// they show; a note saying which and why. Only a piston mapped with heave or pitch has a
+    /// convention to choose (with the hull held fixed both read the same).
+    fn piston_mode(&self, origin: &Path, table: &ModeTable) -> Result<(PistonMode, Option<String>)> {
+        let mode_of = |dof: Dof| self.import.modes.entries.iter().find(|e| e.0 == dof).map(|e| e.1);
+        let (Some(piston), heave, pitch) = (mode_of(Dof::Piston), mode_of(Dof::Heave), mode_of(Dof::Pitch)) else {
+            return Ok((PistonMode::Absolute, None));
+        };
+        if heave.is_none() && pitch.is_none() {
+            return Ok((PistonMode::Absolute, None));
+        }
+        let hydrostatics = self.hydrostatics_file(origin);
+        let evidence = heave.map_or(PistonEvidence::Undetermined { stiffness: None }, |h| {
+            table.piston_evidence(h, piston)
+        });
+        let h = heave.unwrap_or(3);
+        let values = |c_hp: f64, c_pp: f64| {
+            format!(
+                "C({h}, {piston}) = {} N/m, C({piston}, {piston}) = {} N/m",
+                Number::significant(c_hp, 5),
+                Number::significant(c_pp, 5)
+            )
+        };
+        let invalid = |rule: String| Error::invalid(&hydrostatics, "piston_mode", rule);
+        let (detected, shown) = match evidence {
+            PistonEvidence::Absolute {
+                heave_piston,
+                piston_piston,
+            } => (Some(StatedPistonMode::Absolute), values(heave_piston, piston_piston)),
+            PistonEvidence::RelativeToHull {
+                heave_piston,
+                piston_piston,
+            } => (
+                Some(StatedPistonMode::RelativeToHull),
+                values(heave_piston, piston_piston),
+            ),
+            PistonEvidence::Undetermined { stiffness } => (
+                None,
+                stiffness.map_or_else(|| "no hydrostatics for these modes".to_string(), |(a, b)| values(a, b)),
+            ),
+        };
+        let mark = |mode: StatedPistonMode| match mode {
+            StatedPistonMode::Absolute => "an absolute piston has C(heave, piston) = 0",
+            StatedPistonMode::RelativeToHull => {
+                "a lid relative to the hull has C(heave, lid) = C(lid, lid) = ρ g S_lid"
+            }
+        };
+        let (mode, how) = match (self.piston_mode, detected) {
+            (Some(stated), Some(detected)) if stated != detected => {
+                return Err(invalid(format!(
+                    "`{}` contradicts the files' hydrostatics ({shown}): {}, so mode {piston} is `{}`; state that, or correct the files",
+                    stated.name(),
+                    mark(detected),
+                    detected.name()
+                )))
+            }
+            (Some(stated), Some(_)) => (stated, format!("stated; the hydrostatics agree: {shown}")),
+            (Some(stated), None) => (stated, format!("stated; the hydrostatics cannot tell ({shown})")),
+            (None, Some(detected)) => (
+                detected,
+                format!("detected from the hydrostatics: {shown}, {}", mark(detected)),
+            ),
+            (None, None) => {
+                return Err(invalid(format!(
+                    "the files' hydrostatics cannot tell whether mode {piston} is the free surface's own heave or a lid's heave relative to the hull ({shown}; {}, {}): state `hydrodynamics.piston_mode = \"absolute\"` or `\"relative_to_hull\"` (WAMIT generalized lid modes and Capytaine lid dofs are relative to the hull)",
+                    mark(StatedPistonMode::Absolute),
+                    mark(StatedPistonMode::RelativeToHull)
+                )))
+            }
+        };
+        match mode {
+            StatedPistonMode::Absolute => Ok((PistonMode::Absolute, Some(format!("absolute ({how})")))),
+            StatedPistonMode::RelativeToHull => {
+                let (x_c, field) = match (self.lid_centre, pitch) {
+                    (Some(centre), _) => (centre.x_m, centre.field),
+                    (None, None) => (0.0, "not needed without pitch"),
+                    (None, Some(_)) => {
+                        return Err(invalid(
+                            "a lid relative to the hull with pitch needs the lid centre: give `hydrodynamics.lid_centre_x_m` or `[chamber]` with `centroid_x_m`".into(),
+                        ))
+                    }
+                };
+                Ok((
+                    PistonMode::RelativeToHull { lid_centre_x_m: x_c },
+                    Some(format!(
+                        "relative_to_hull ({how}); moved to owc's absolute piston ξw = ξ_lid,rel + ξ3 − x_c ξ5 with x_c = {} m ({field})",
+                        Number::significant(x_c, 6)
+                    )),
+                ))
+            }
+        }
     }
 }
 
@@ -106,6 +256,7 @@ pub(crate) fn bem_source(
     check: &Checker<'_>,
     hydro: &HydrodynamicsSection,
     environment: &Environment,
+    chamber: Option<&ChamberSection>,
 ) -> Result<BemSource> {
     let format = bem_format(check, hydro)?;
     let files = hydro.files.as_deref().unwrap_or_default();
@@ -118,6 +269,8 @@ pub(crate) fn bem_source(
     let heading_deg = heading_deg(check, hydro)?;
     let hydrostatic_stiffness = hydrostatic_stiffness(check, hydro, &entries)?;
     let wamit = wamit_options(check, hydro, environment)?;
+    let piston_mode = stated_piston_mode(check, hydro, &entries)?;
+    let lid_centre = lid_centre(check, hydro, chamber)?;
     Ok(BemSource {
         format,
         path,
@@ -126,16 +279,81 @@ pub(crate) fn bem_source(
             reference_point_m,
             heading_deg,
             hydrostatic_stiffness,
+            piston_mode: PistonMode::Absolute,
         },
         wamit,
+        piston_mode,
+        lid_centre,
     })
+}
+
+/// `hydrodynamics.piston_mode`, which needs the piston in the DOF map.
+fn stated_piston_mode(
+    check: &Checker<'_>,
+    hydro: &HydrodynamicsSection,
+    entries: &[(Dof, usize)],
+) -> Result<Option<StatedPistonMode>> {
+    let Some(name) = hydro.piston_mode.as_deref() else {
+        return Ok(None);
+    };
+    let field = "hydrodynamics.piston_mode";
+    let mode = match name {
+        "absolute" => StatedPistonMode::Absolute,
+        "relative_to_hull" => StatedPistonMode::RelativeToHull,
+        other => {
+            return Err(check.invalid(
+                field,
+                format!(
+                    "`{}` is not a piston convention; expected `absolute` (the free surface's own heave) or `relative_to_hull` (a lid's heave relative to the hull)",
+                    crate::error::compact_numbers(&other.chars().take(40).collect::<String>())
+                ),
+            ))
+        }
+    };
+    if !entries.iter().any(|e| e.0 == Dof::Piston) {
+        return Err(check.invalid(field, "the DOF map `modes` names no piston".into()));
+    }
+    Ok(Some(mode))
+}
+
+/// The lid centre: `hydrodynamics.lid_centre_x_m`, else the chamber's `centroid_x_m` (0 when the
+/// chamber leaves it out); both given must agree (the lid is the chamber's free surface).
+fn lid_centre(
+    check: &Checker<'_>,
+    hydro: &HydrodynamicsSection,
+    chamber: Option<&ChamberSection>,
+) -> Result<Option<LidCentre>> {
+    let chamber_x = chamber.map(|c| c.centroid_x_m.unwrap_or(0.0));
+    match hydro.lid_centre_x_m {
+        Some(x) => {
+            let x = check.finite("hydrodynamics.lid_centre_x_m", x, "m")?;
+            if let Some(c) = chamber_x.filter(|c| (c - x).abs() > 1e-9 * (1.0 + x.abs())) {
+                return Err(check.invalid(
+                    "hydrodynamics.lid_centre_x_m",
+                    format!(
+                        "{} m differs from `chamber.centroid_x_m` = {} m: the lid is the chamber's free surface",
+                        Number(x),
+                        Number(c)
+                    ),
+                ));
+            }
+            Ok(Some(LidCentre {
+                x_m: x,
+                field: "hydrodynamics.lid_centre_x_m",
+            }))
+        }
+        None => Ok(chamber_x.map(|x| LidCentre {
+            x_m: x,
+            field: "chamber.centroid_x_m",
+        })),
+    }
 }
 
 /// The same checks as [`bem_source`] for options given outside a case file (the Python
 /// module's `read_wamit` and `read_nemoh`): `origin` stands for the file in messages and `files`
 /// is taken as given; faults name the `hydrodynamics.` field of the option.
 pub fn check_bem_source(origin: &Path, hydro: &HydrodynamicsSection, environment: &Environment) -> Result<BemSource> {
-    let mut source = bem_source(&Checker { path: origin }, hydro, environment)?;
+    let mut source = bem_source(&Checker { path: origin }, hydro, environment, None)?;
     source.path = PathBuf::from(hydro.files.as_deref().unwrap_or_default());
     Ok(source)
 }
@@ -369,9 +587,16 @@ pub(crate) fn read_bem_source(
             format!("cannot read the {} file {}: {io}", source.format.name(), file.display()),
         ),
         Error::Invalid { file, field, rule }
-            if ["modes", "reference_point_m", "heading_deg", "hydrostatic_stiffness"]
-                .iter()
-                .any(|f| field.starts_with(f)) =>
+            if [
+                "modes",
+                "reference_point_m",
+                "heading_deg",
+                "hydrostatic_stiffness",
+                "piston_mode",
+                "lid_centre_x_m",
+            ]
+            .iter()
+            .any(|f| field.starts_with(f)) =>
         {
             check.invalid(
                 &format!("hydrodynamics.{field}"),

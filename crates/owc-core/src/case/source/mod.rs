@@ -137,7 +137,7 @@ impl CoefficientSource {
         }
         if hydro.files.is_some() {
             no_section_fields(check, hydro, "BEM files")?;
-            let source = bem::bem_source(check, hydro, environment)?;
+            let source = bem::bem_source(check, hydro, environment, file.chamber.as_ref())?;
             let (path, database) = bem::read_bem_source(check, &source, symmetry_tolerance)?;
             return Ok(CoefficientSource::Bem {
                 format: source.format,
