@@ -879,6 +879,270 @@ fn what_the_wamit_report_says_is_blamed_on_the_report() {
     });
     assert!(
         e.starts_with("run.out: field `length_scale_m`: ULEN must lie in [0.001, 10000] m") && e.contains("got 1e300"),
+// ---- Piston conventions (docs/HYDRO_FORMATS.md, "Piston conventions") -------------------------
+
+/// The shipped lab buoy's table (owc's absolute piston) rewritten with the piston as a lid
+/// relative to the hull, WAMIT's generalized-mode convention (ξ_lid,rel = ξw − ξ3 + x_c ξ5, the
+/// chamber centred: x_c = 0), and written by owc's WAMIT writer to `dir/relative.*`.
+fn lab_buoy_as_relative_lid(dir: &Path) -> HydroDatabase {
+    use owc_core::hydro::modes::{change_of_coordinates, piston_coordinates};
+    let mut original = read_table(&common::workspace().join("cases/lab_buoy_hydro.csv"), 0.10).unwrap();
+    original.added_mass_infinite_frequency = Some(original.added_mass[original.added_mass.len() - 1].clone());
+    let l = piston_coordinates(&original.dofs, PistonMode::RelativeToHull { lid_centre_x_m: 0.0 });
+    let relative = change_of_coordinates(&original, &l.try_inverse().unwrap());
+    // WAMIT's hydrostatics of a lid mode: C33 holds the full disc, C37 = C77 = ρ g S_lid.
+    let c = &relative.hydrostatic_stiffness;
+    assert!((c[(1, 3)] - c[(3, 3)]).abs() < 1e-9 * c[(3, 3)]);
+    let written = format_wamit(&relative, RHO, G, Some(0.75), "lab buoy, lid relative to the hull");
+    for (ext, text) in [
+        ("1", &written.radiation),
+        ("3", &written.excitation),
+        ("hst", &written.hydrostatics),
+        ("out", &written.report),
+    ] {
+        std::fs::write(dir.join(format!("relative.{ext}")), text).unwrap();
+    }
+    original
+}
+
+/// A case of the lab buoy (linear turbine) whose `[hydrodynamics]` is `hydrodynamics`.
+fn lab_buoy_case(dir: &Path, name: &str, hydrodynamics: &str) -> PathBuf {
+    let text = format!(
+        r#"[environment]
+water_depth_m = 0.75
+gravity_m_s2 = 9.81
+[waves]
+height_m = 0.05
+reference_width_m = 0.54
+table_frequencies = true
+[hydrodynamics]
+symmetry_tolerance = 0.10
+{hydrodynamics}
+[body]
+mass_kg = 31.008
+centre_of_gravity_m = [0.0, -0.20]
+pitch_inertia_kg_m2 = 1.0047
+mooring_stiffness = [[20.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+[chamber]
+free_surface_area_m2 = 0.1256637
+air_volume_m3 = 0.02513274
+water_depth_m = 0.30
+[pto]
+type = "linear_turbine"
+conductance_m3_s_pa = 2e-3
+[solve]
+models = ["sdof", "mdof"]
+"#
+    );
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Each entry of `got` within `relative` of the largest entry of `want` (the transform mixes
+/// entries, so rounding is relative to the matrix, not to each entry).
+fn assert_matrices_equal(got: &DMatrix<f64>, want: &DMatrix<f64>, relative: f64, what: &str) {
+    let scale = want.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    for (g, w) in got.iter().zip(want.iter()) {
+        assert!((g - w).abs() <= relative * scale, "{what}: {g} vs {w}");
+    }
+}
+
+/// WAMIT files holding the piston as a lid relative to the hull read back to the absolute table
+/// with `piston_mode = "relative_to_hull"` (and, unstated, by detection from C37 = C77, which
+/// `owc check` reports); stated `absolute`, they are refused by the same detection.
+#[test]
+fn a_lid_relative_to_the_hull_reads_back_to_the_absolute_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let original = lab_buoy_as_relative_lid(dir.path());
+    let files = "format = \"wamit\"\nfiles = \"relative\"\nmodes = { surge = 1, heave = 3, pitch = 5, piston = 7 }";
+    let stated = lab_buoy_case(
+        dir.path(),
+        "stated.toml",
+        &format!("{files}\npiston_mode = \"relative_to_hull\""),
+    );
+    let back = Case::from_file(&stated).unwrap().hydrodynamics;
+    assert_eq!(back.dofs, original.dofs);
+    for k in 0..original.omega_rad_s.len() {
+        assert_matrices_equal(&back.added_mass[k], &original.added_mass[k], 1e-13, "A");
+        assert_matrices_equal(&back.radiation_damping[k], &original.radiation_damping[k], 1e-13, "B");
+        let scale = original.excitation[k].iter().map(|x| x.norm()).fold(0.0, f64::max);
+        for (x, y) in back.excitation[k].iter().zip(original.excitation[k].iter()) {
+            assert!((x - y).norm() <= 1e-13 * scale, "X {x} vs {y}");
+        }
+    }
+    assert_matrices_equal(&back.hydrostatic_stiffness, &original.hydrostatic_stiffness, 1e-13, "C");
+    assert_matrices_equal(
+        back.added_mass_infinite_frequency.as_ref().unwrap(),
+        original.added_mass_infinite_frequency.as_ref().unwrap(),
+        1e-13,
+        "A∞",
+    );
+
+    let detected = lab_buoy_case(dir.path(), "detected.toml", files);
+    let out = common::owc(&["check", detected.to_str().unwrap()]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(
+        out.stdout.contains(
+            "piston_mode: relative_to_hull (detected from the hydrostatics: C(3, 7) = 1232.8 N/m, C(7, 7) = 1232.8 N/m"
+        ),
+        "{}",
+        out.stdout
+    );
+    let again = Case::from_file(&detected).unwrap().hydrodynamics;
+    assert_eq!(again.added_mass, back.added_mass);
+
+    let absolute = lab_buoy_case(
+        dir.path(),
+        "absolute.toml",
+        &format!("{files}\npiston_mode = \"absolute\""),
+    );
+    let out = common::owc(&["check", absolute.to_str().unwrap()]);
+    assert_eq!(out.code, 2, "{}", out.stdout);
+    assert!(
+        out.stderr.contains("absolute.toml: field `hydrodynamics.piston_mode`: `absolute` contradicts the files' hydrostatics (C(3, 7) = 1232.8 N/m, C(7, 7) = 1232.8 N/m)")
+            && out.stderr.contains("relative.hst"),
+        "{}",
+        out.stderr
+    );
+}
+
+/// The MDOF frequency-domain P̄ of the relative files read as relative equals the absolute
+/// table's; the same files misread as an absolute piston (the reading before piston_mode, kept
+/// here by building that database directly) miss it by more than 5 % at the peak. SDOF, the hull
+/// held fixed, reads the same either way.
+#[test]
+fn the_mdof_power_of_a_relative_lid_is_the_absolute_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    lab_buoy_as_relative_lid(dir.path());
+    let table = common::workspace().join("cases/lab_buoy_hydro.csv");
+    let from_table = lab_buoy_case(
+        dir.path(),
+        "table.toml",
+        &format!("table = {:?}", table.to_str().unwrap()),
+    );
+    let relative = lab_buoy_case(
+        dir.path(),
+        "relative.toml",
+        "format = \"wamit\"\nfiles = \"relative\"\nmodes = { surge = 1, heave = 3, pitch = 5, piston = 7 }\npiston_mode = \"relative_to_hull\"",
+    );
+    // The misreading: the relative files taken as owc's absolute piston, written as a table.
+    let files = WamitFiles::from_stem(&dir.path().join("relative"));
+    let mode_table = read_wamit(&files, &WamitOptions::new(RHO, G, 0.75)).unwrap();
+    let misread = mode_table
+        .to_database(&files.radiation, &options(&WAMIT_MODES, [0.0, 0.0]))
+        .unwrap();
+    let misread_table = dir.path().join("misread.csv");
+    std::fs::write(&misread_table, owc_core::hydro::table::format_table(&misread)).unwrap();
+    let misread = lab_buoy_case(
+        dir.path(),
+        "misread.toml",
+        &format!("table = {:?}", misread_table.to_str().unwrap()),
+    );
+    let power = |case: &Path, model: &str| -> Vec<f64> {
+        let case = Case::from_file(case).unwrap();
+        owc_core::sweep::frequency_domain(&case)
+            .unwrap()
+            .iter()
+            .filter(|r| r.model.name() == model)
+            .map(|r| r.mean_power_w)
+            .collect()
+    };
+    let peak = |p: &[f64]| p.iter().copied().fold(0.0, f64::max);
+    let (want, got, wrong) = (
+        power(&from_table, "mdof"),
+        power(&relative, "mdof"),
+        power(&misread, "mdof"),
+    );
+    for (w, g) in want.iter().zip(&got) {
+        assert!((w - g).abs() <= 1e-9 * peak(&want), "P̄ {g} vs {w}");
+    }
+    let miss = (peak(&wrong) - peak(&want)).abs() / peak(&want);
+    assert!(miss > 0.05, "the misreading moves the MDOF peak by {miss}");
+    let (sdof_right, sdof_wrong) = (power(&relative, "sdof"), power(&misread, "sdof"));
+    for (a, b) in sdof_right.iter().zip(&sdof_wrong) {
+        assert!((a - b).abs() <= 1e-9 * peak(&sdof_right));
+    }
+}
+
+// ---- .out reports: the ω = 0 and ω = ∞ blocks -------------------------------------------------
+
+/// A `.out` report in WAMIT's layout (written for this test, not copied): ULEN = 2 m, modes 3 and
+/// 7, the ω = 0 block twice (as WAMIT repeats it) and the ω = ∞ block titled `ADDED-MASS
+/// COEFFICIENTS` with `I J A` rows, then one period with `ADDED-MASS AND DAMPING COEFFICIENTS`.
+fn report_with_limit_blocks(zero_block_again: &str) -> String {
+    let limit_block = |period: &str, a33: &str, a37: &str, a77: &str| {
+        format!(
+            " ************************************************************************\n\n Wave period = {period}\n --------------------------------------------\n\n\n    ADDED-MASS COEFFICIENTS\n     I     J         A(I,J)\n\n     3     3   {a33}\n     3     7   {a37}\n     7     3   {a37}\n     7     7   {a77}\n\n\n"
+        )
+    };
+    let mut text = String::from(
+        " Gravity:     9.81                Length scale:        2.00000\n Water depth:        infinite       Water density:     1000.00000\n\n Hydrostatic and gravitational restoring coefficients:\n C(3,3),C(3,4),C(3,5):  0.50000       0.0000       0.0000\n\n",
+    );
+    text += &limit_block(
+        "infinite                                 Wavenumber = zero",
+        "4.0E-01",
+        "2.0E-01",
+        "1.5E-01",
+    );
+    text += &limit_block(zero_block_again, "4.0E-01", "2.0E-01", "1.5E-01");
+    text += &limit_block(
+        "zero                                 Wavenumber = infinite",
+        "1.2E-01",
+        "-3.0E-09",
+        "2.0E-09",
+    );
+    text += " ************************************************************************\n\n Wave period (sec) =  2.000000E+00        Wavenumber (kL) =  2.0E+00\n -----------------------------\n\n\n    ADDED-MASS AND DAMPING COEFFICIENTS\n     I     J         A(I,J)         B(I,J)\n\n     3     3   4.5E-01   1.0E-01\n     3     7   2.5E-01   2.0E-02\n     7     3   2.5E-01   2.0E-02\n     7     7   1.8E-01   5.0E-03\n\n\n\n    DIFFRACTION EXCITING FORCES AND MOMENTS\n\n  Wave Heading (deg) :      0\n\n     I     Mod[Xh(I)]     Pha[Xh(I)]\n\n     3   7.0E-01             10\n     7   2.0E-01             -5\n\n";
+    text
+}
+
+#[test]
+fn an_out_report_gives_a_infinity_from_its_added_mass_coefficients_block() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("limits.out"),
+        report_with_limit_blocks("infinite                                 Wavenumber = zero"),
+    )
+    .unwrap();
+    let files = WamitFiles::from_stem(&dir.path().join("limits"));
+    let table = read_wamit(&files, &WamitOptions::new(RHO, G, f64::INFINITY)).unwrap();
+    // A = Ā ρ L³ with L = 2 m (mode 7 is a translational generalized mode).
+    let a_inf = table
+        .added_mass_infinite_frequency
+        .as_ref()
+        .expect("A∞ from the ω = ∞ block");
+    let (i3, i7) = (table.mode_index(3).unwrap(), table.mode_index(7).unwrap());
+    assert!((a_inf[(i3, i3)].unwrap() - 0.12 * RHO * 8.0).abs() < 1e-9);
+    assert!((a_inf[(i7, i7)].unwrap() - 2.0e-9 * RHO * 8.0).abs() < 1e-15);
+    assert!(table
+        .metadata
+        .notes
+        .iter()
+        .any(|(k, v)| k == "added_mass_zero_frequency" && v.contains("4 PER = −1 (ω = 0) rows")));
+    assert_eq!(table.omega_rad_s, vec![PI]);
+
+    // Two ω = 0 blocks that disagree are refused, naming the report and the line.
+    let text = report_with_limit_blocks("infinite                                 Wavenumber = zero")
+        .replacen("4.0E-01", "4.0E-01", 1);
+    let conflicting = text.replacen("     7     7   1.5E-01", "     7     7   1.5E-01", 1);
+    let mut lines: Vec<String> = conflicting.lines().map(str::to_string).collect();
+    let second = lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.contains("     7     7   1.5E-01"))
+        .map(|(k, _)| k)
+        .nth(1)
+        .unwrap();
+    lines[second] = "     7     7   1.6E-01".into();
+    std::fs::write(dir.path().join("limits.out"), lines.join("\n")).unwrap();
+    let e = read_wamit(&files, &WamitOptions::new(RHO, G, f64::INFINITY))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(&format!(
+            "limits.out: line {}: modes (7, 7) at this frequency were already given",
+            second + 1
+        )),
         "{e}"
     );
 }
@@ -901,5 +1165,95 @@ fn a_far_length_scale_or_reference_point_is_refused_in_the_case() {
     assert!(
         e.contains("case.toml: field `hydrodynamics.reference_point_m[1]`: 1e300 m lies more than 1000 water depths"),
         "{e}"
+/// A case reading a `.out` alone names the `.out` (the file that exists) in its messages.
+#[test]
+fn a_report_only_case_names_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("limits.out"),
+        report_with_limit_blocks("infinite                                 Wavenumber = zero"),
+    )
+    .unwrap();
+    let case = dir.path().join("case.toml");
+    std::fs::write(
+        &case,
+        "[environment]\nwater_depth_m = 1000.0\ngravity_m_s2 = 9.81\n[waves]\nheight_m = 0.1\nreference_width_m = 1.0\ntable_frequencies = true\n[hydrodynamics]\nformat = \"wamit\"\nfiles = \"limits\"\nmodes = { heave = 3, piston = 8 }\n[body]\nmass_kg = 1000.0\ncentre_of_gravity_m = [0.0, -0.5]\npitch_inertia_kg_m2 = 100.0\n",
+    )
+    .unwrap();
+    let out = common::owc(&["check", "--hydrodynamics-only", case.to_str().unwrap()]);
+    assert_eq!(out.code, 2);
+    assert!(
+        out.stderr.contains("the file has no mode 8")
+            && out.stderr.contains("limits.out)")
+            && !out.stderr.contains("limits.1"),
+        "{}",
+        out.stderr
+    );
+}
+
+// ---- A hull alone: convert and check --hydrodynamics-only -------------------------------------
+
+/// The quirk files read as a rigid hull (surge, heave, pitch: no piston), in a case with no
+/// `[chamber]`, `[pto]` or `[solve]`.
+fn hull_case(dir: &Path, modes: &str) -> PathBuf {
+    for name in ["run.1", "run.3", "run.hst", "run.out"] {
+        std::fs::copy(fixtures().join("quirks").join(name), dir.join(name)).unwrap();
+    }
+    let path = dir.join("hull.toml");
+    std::fs::write(
+        &path,
+        format!("[environment]\nwater_depth_m = 1000.0\ngravity_m_s2 = 9.81\n[waves]\nheight_m = 0.1\nreference_width_m = 1.0\ntable_frequencies = true\n[hydrodynamics]\nformat = \"wamit\"\nfiles = \"run\"\n{modes}\n[body]\nmass_kg = 8000.0\ncentre_of_gravity_m = [0.0, -0.5]\npitch_inertia_kg_m2 = 1000.0\n"),
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn a_hull_without_chamber_or_pto_converts_and_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    for (modes, dofs) in [
+        (
+            "modes = { surge = 1, heave = 3, pitch = 5 }",
+            vec![Dof::Surge, Dof::Heave, Dof::Pitch],
+        ),
+        (
+            "modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }",
+            vec![Dof::Surge, Dof::Heave, Dof::Pitch, Dof::Piston],
+        ),
+    ] {
+        let case = hull_case(dir.path(), modes);
+        let table = dir.path().join("hull.csv");
+        let out = common::owc(&[
+            "convert",
+            case.to_str().unwrap(),
+            "--to",
+            "owc",
+            "--output",
+            table.to_str().unwrap(),
+        ]);
+        assert_eq!(out.code, 0, "{modes}: {}", out.stderr);
+        assert_eq!(read_table(&table, 0.05).unwrap().dofs, dofs);
+        let out = common::owc(&["check", "--hydrodynamics-only", case.to_str().unwrap()]);
+        assert_eq!(out.code, 0, "{modes}: {}", out.stderr);
+        assert!(
+            out.stdout.contains("valid coefficients of `hull` (the wamit file ")
+                && out
+                    .stdout
+                    .contains("hydrodynamics only: the device, chamber, PTO and models are not checked"),
+            "{}",
+            out.stdout
+        );
+        // The full check still asks for what a run needs.
+        let out = common::owc(&["check", case.to_str().unwrap()]);
+        assert_eq!(out.code, 2);
+    }
+    // With the piston, the convention is reported (the quirk .hst has C37 = 0: absolute).
+    let case = hull_case(dir.path(), "modes = { heave = 3, piston = 7 }");
+    let out = common::owc(&["check", "--hydrodynamics-only", case.to_str().unwrap()]);
+    assert!(
+        out.stdout
+            .contains("piston_mode: absolute (detected from the hydrostatics: C(3, 7) = 0 N/m"),
+        "{}",
+        out.stdout
     );
 }

@@ -165,7 +165,8 @@ impl BemSource {
         let (Some(piston), heave, pitch) = (mode_of(Dof::Piston), mode_of(Dof::Heave), mode_of(Dof::Pitch)) else {
             return Ok((PistonMode::Absolute, None));
         };
-        if heave.is_none() && pitch.is_none() {
+        // A mode the files lack is refused by the DOF map, naming the modes they have.
+        if (heave.is_none() && pitch.is_none()) || table.mode_index(piston).is_none() {
             return Ok((PistonMode::Absolute, None));
         }
         let hydrostatics = self.hydrostatics_file(origin);
