@@ -1122,10 +1122,8 @@ fn an_out_report_gives_a_infinity_from_its_added_mass_coefficients_block() {
     assert_eq!(table.omega_rad_s, vec![PI]);
 
     // Two ω = 0 blocks that disagree are refused, naming the report and the line.
-    let text = report_with_limit_blocks("infinite                                 Wavenumber = zero")
-        .replacen("4.0E-01", "4.0E-01", 1);
-    let conflicting = text.replacen("     7     7   1.5E-01", "     7     7   1.5E-01", 1);
-    let mut lines: Vec<String> = conflicting.lines().map(str::to_string).collect();
+    let text = report_with_limit_blocks("infinite                                 Wavenumber = zero");
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
     let second = lines
         .iter()
         .enumerate()

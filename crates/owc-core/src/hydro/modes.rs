@@ -224,7 +224,7 @@ impl ModeTable {
         // The mean of C_hp and C_ph: the files may print them to different digits.
         let (heave_piston, piston_piston) = (0.5 * (c[(h, p)] + c[(p, h)]), c[(p, p)]);
         let stiffness = Some((heave_piston, piston_piston));
-        if !(piston_piston > 0.0) {
+        if piston_piston.is_nan() || piston_piston <= 0.0 {
             return PistonEvidence::Undetermined { stiffness };
         }
         let tolerance = PISTON_EVIDENCE_TOLERANCE * piston_piston;
@@ -344,7 +344,7 @@ impl ModeTable {
                     .hydrostatic_stiffness
                     .as_ref()
                     .map_or(0.0, |c| c[(index[piston], index[piston])]);
-                if !(c > 0.0) {
+                if c.is_nan() || c <= 0.0 {
                     return Err(invalid(
                         "piston_mode",
                         format!(
