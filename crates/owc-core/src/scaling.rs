@@ -291,6 +291,8 @@ pub const RULES: &[(&str, Rule)] = &[
     ("hydrodynamics.iperout", Rule::Unchanged),
     ("hydrodynamics.rotational_modes", Rule::Unchanged),
     ("hydrodynamics.hydrostatic_stiffness", Rule::Unchanged),
+    ("hydrodynamics.piston_mode", Rule::Unchanged),
+    ("hydrodynamics.lid_centre_x_m", Rule::Scaled(METRE)),
     ("hydrodynamics.width_m", Rule::Scaled(METRE)),
     ("hydrodynamics.two_wall.chamber_width_m", Rule::Scaled(METRE)),
     ("hydrodynamics.two_wall.front_wall_draft_m", Rule::Scaled(METRE)),
