@@ -879,6 +879,31 @@ fn what_the_wamit_report_says_is_blamed_on_the_report() {
     });
     assert!(
         e.starts_with("run.out: field `length_scale_m`: ULEN must lie in [0.001, 10000] m") && e.contains("got 1e300"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_far_length_scale_or_reference_point_is_refused_in_the_case() {
+    // Before: "run.1: line 3: … overflows a 64-bit float" and "run.1: field `added_mass at ω =
+    // …`: holds NaN or infinite values".
+    let same = |text: String| text;
+    let e = quirks_case_error("modes = { piston = 7 }\nlength_scale_m = 1e300", same, same);
+    assert!(
+        e.contains("case.toml: field `hydrodynamics.length_scale_m`: must lie in [0.001, 10000] m"),
+        "{e}"
+    );
+    let e = quirks_case_error(
+        "modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }\nreference_point_m = [0.0, 1e300]",
+        same,
+        same,
+    );
+    assert!(
+        e.contains("case.toml: field `hydrodynamics.reference_point_m[1]`: 1e300 m lies more than 1000 water depths"),
+        "{e}"
+    );
+}
+
 // ---- Piston conventions (docs/HYDRO_FORMATS.md, "Piston conventions") -------------------------
 
 /// The shipped lab buoy's table (owc's absolute piston) rewritten with the piston as a lid
@@ -1145,24 +1170,6 @@ fn an_out_report_gives_a_infinity_from_its_added_mass_coefficients_block() {
     );
 }
 
-#[test]
-fn a_far_length_scale_or_reference_point_is_refused_in_the_case() {
-    // Before: "run.1: line 3: … overflows a 64-bit float" and "run.1: field `added_mass at ω =
-    // …`: holds NaN or infinite values".
-    let same = |text: String| text;
-    let e = quirks_case_error("modes = { piston = 7 }\nlength_scale_m = 1e300", same, same);
-    assert!(
-        e.contains("case.toml: field `hydrodynamics.length_scale_m`: must lie in [0.001, 10000] m"),
-        "{e}"
-    );
-    let e = quirks_case_error(
-        "modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }\nreference_point_m = [0.0, 1e300]",
-        same,
-        same,
-    );
-    assert!(
-        e.contains("case.toml: field `hydrodynamics.reference_point_m[1]`: 1e300 m lies more than 1000 water depths"),
-        "{e}"
 /// A case reading a `.out` alone names the `.out` (the file that exists) in its messages.
 #[test]
 fn a_report_only_case_names_the_report() {

@@ -740,6 +740,7 @@ mod tests {
             added_mass_infinite_frequency: database.added_mass_infinite_frequency.as_ref().map(|m| m.map(Some)),
             metadata: TableMetadata::default(),
             absent_off_diagonal_is_zero: false,
+            excitation_file: None,
         }
     }
 
