@@ -14,6 +14,7 @@ use owc_core::radiation::{RadiationModel, RadiationSettings};
 use owc_core::sea_state::{self, ResponseBasis};
 use owc_core::spectrum::Spectrum;
 use owc_core::time_domain::excitation::{Excitation, RegularWave};
+use owc_core::time_domain::irregular::components::{highest_component_rad_s, DEFAULT_ENERGY_FRACTION};
 use owc_core::time_domain::irregular::{
     discretize, integrate_irregular, DiscretizationSettings, IrregularOptions, IrregularWave,
 };
@@ -785,15 +786,10 @@ fn irregular_sea_check(model_kind: Model) {
     // 1e-3.
     let (case, conductance) = prototype();
     let model = prototype_model(&case, model_kind);
-    assert!(check_time_step(&model, RadiationKind::StateSpace, 0.1).is_ok());
-    let comparison = irregular_comparison(
-        &case,
-        &model,
-        model_kind,
-        &Spectrum::jonswap(2.0, 9.0, 3.3),
-        linear(conductance),
-        6,
-    );
+    let spectrum = Spectrum::jonswap(2.0, 9.0, 3.3);
+    let top = highest_component_rad_s(&spectrum, DEFAULT_ENERGY_FRACTION, model.report.band_rad_s);
+    assert!(check_time_step(&model, RadiationKind::StateSpace, 0.1, top).is_ok());
+    let comparison = irregular_comparison(&case, &model, model_kind, &spectrum, linear(conductance), 6);
     let c = &comparison;
     let allowed = 3.0 * c.standard_error_w + c.model_error * c.spectral_w;
     eprintln!(
@@ -850,4 +846,48 @@ fn orifice_study_time_domain_against_the_gaussian_linearization() {
             }
         }
     }
+}
+
+/// The shipped irregular case with one long-period sea state (JONSWAP Hm0 = 2.5 m, Te = 16 s,
+/// Tp ≈ 18.7 s), `[time_domain]` lines replaced by `time_domain`, in `dir`.
+fn long_period_case(dir: &std::path::Path, time_domain: &str) -> std::path::PathBuf {
+    let shipped =
+        std::fs::read_to_string(common::workspace().join("cases/bbdb_prototype_irregular.toml")).expect("reads");
+    let head = &shipped[..shipped.find("\n[sea_state]").expect("has a sea state")];
+    let table = common::workspace().join("cases/bbdb_prototype_hydro.csv");
+    let text = format!(
+        "{}\n[sea_state]\nspectrum = \"jonswap\"\nhm0_m = 2.5\nte_s = 16.0\n\n[solve]\nmodels = [\"sdof\", \"mdof\"]\ntime_domain = true\n\n[time_domain]\nseeds = [1]\nduration_s = 1300.0\ntransient_s = 100.0\n{time_domain}\n",
+        head.replace("\"bbdb_prototype_hydro.csv\"", &format!("{:?}", table.display().to_string()))
+    );
+    common::write_file(dir, "long_period.toml", &text)
+}
+
+#[test]
+fn the_irregular_time_step_is_checked_against_the_highest_wave_component_not_the_tables_top() {
+    // The table reaches 3.6 rad/s (period 1.75 s); this sea's components stop at the top of its
+    // 99.5 % energy band, ≈ 1.6 rad/s (period ≈ 4 s). 60 steps per Tp (Δt ≈ 0.31 s) leave ≈ 13
+    // steps in the highest component's period but only 5.6 in the table's top's, which the
+    // previous rule refused. The convolution (which folds B(2π/Δt − ω) onto the components) and
+    // the state space at its own limit accept it.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let accepted = long_period_case(dir.path(), "radiation = \"convolution\"\nsteps_per_peak_period = 60");
+    let case = Case::from_file(&accepted).unwrap_or_else(|e| panic!("accepted: {e}"));
+    let spectral = case.spectral.as_ref().expect("a sea state");
+    let state = &spectral.sea_states[0];
+    let top = highest_component_rad_s(&state.spectrum, DEFAULT_ENERGY_FRACTION, (0.0, 3.6));
+    assert!(top < 1.7 && top > 1.4, "highest component {top} rad/s");
+    let dt = state.spectrum.peak_period_s() / 60.0;
+    assert!(dt > 2.0 * PI / 3.6 / 8.0, "Δt {dt} s breaks the previous rule");
+
+    // Too few steps for the highest component: refused, naming it.
+    let refused = long_period_case(dir.path(), "radiation = \"convolution\"\nsteps_per_peak_period = 20");
+    let error = Case::from_file(&refused).expect_err("refused").to_string();
+    assert!(
+        error.contains("time_domain.steps_per_peak_period") && error.contains("highest wave component"),
+        "{error}"
+    );
+    assert!(
+        error.contains(&format!("{}", owc_core::Number::significant(top, 5))),
+        "{error}"
+    );
 }

@@ -10,6 +10,7 @@ use crate::hydro::HydroDatabase;
 use crate::irregular_time_domain::{self, IrregularSettings, IrregularTimeStep};
 use crate::radiation::{RadiationModel, RadiationSettings};
 use crate::sea_state::SpectralSettings;
+use crate::time_domain::irregular::components::{highest_component_rad_s, DEFAULT_ENERGY_FRACTION};
 use crate::time_domain::{self as td, memory, RadiationKind, TimeDomainOptions, TimeStep};
 
 /// Operations a time step of the memory-free model costs, as the limit on time steps counts
@@ -51,36 +52,39 @@ impl Checker<'_> {
         if kind == RadiationKind::Constant {
             return Ok(Vec::new());
         }
-        // The largest Δt of the runs resolves the poles least: (Δt, the field that sets it, what).
-        let mut steps_of_runs: Vec<(f64, &str, String)> = Vec::new();
+        // Every run's Δt against the highest frequency it must resolve: (Δt, that ω, the field
+        // that sets Δt, what). Regular waves: the wave frequency; a sea state: its highest component.
+        let mut steps_of_runs: Vec<(f64, f64, &str, String)> = Vec::new();
         if let Some((options, omega_rad_s)) = regular {
-            let longest = omega_rad_s.iter().copied().fold(f64::INFINITY, f64::min);
-            let period = 2.0 * std::f64::consts::PI / longest;
             let field = match options.time_step {
                 TimeStep::Fixed(_) => "time_domain.time_step_s",
                 TimeStep::StepsPerPeriod(_) => "time_domain.steps_per_period",
             };
-            let dt = td::time_step_s(options.time_step, period);
-            steps_of_runs.push((
-                dt,
-                field,
-                format!("the regular wave of T = {} s", Number::significant(period, 5)),
-            ));
+            for &omega in omega_rad_s {
+                let period = 2.0 * std::f64::consts::PI / omega;
+                steps_of_runs.push((
+                    td::time_step_s(options.time_step, period),
+                    omega,
+                    field,
+                    format!("the regular wave of T = {} s", Number::significant(period, 5)),
+                ));
+            }
         }
         if let Some((settings, spectral)) = irregular {
             let field = match settings.time_step {
                 IrregularTimeStep::Fixed(_) => "time_domain.time_step_s",
                 IrregularTimeStep::StepsPerPeakPeriod(_) => "time_domain.steps_per_peak_period",
             };
-            let longest = irregular_time_domain::sea_states(spectral)
-                .iter()
-                .map(|s| s.spectrum.peak_period_s())
-                .fold(0.0, f64::max);
-            steps_of_runs.push((
-                settings.time_step_s(longest),
-                field,
-                format!("the sea state of Tp = {} s", Number::significant(longest, 5)),
-            ));
+            let band = irregular_time_domain::band_rad_s(spectral);
+            for state in irregular_time_domain::sea_states(spectral) {
+                let tp = state.spectrum.peak_period_s();
+                steps_of_runs.push((
+                    settings.time_step_s(tp),
+                    highest_component_rad_s(&state.spectrum, DEFAULT_ENERGY_FRACTION, band),
+                    field,
+                    format!("the sea state of Tp = {} s", Number::significant(tp, 5)),
+                ));
+            }
         }
         let mut built = Vec::with_capacity(models.len());
         for &model in models {
@@ -95,8 +99,8 @@ impl Checker<'_> {
                     ),
                     other => other,
                 })?;
-            for (dt, field, what) in &steps_of_runs {
-                memory::check_time_step(&radiation, kind, *dt).map_err(|rule| {
+            for (dt, omega, field, what) in &steps_of_runs {
+                memory::check_time_step(&radiation, kind, *dt, *omega).map_err(|rule| {
                     self.invalid(
                         field,
                         format!(

@@ -170,6 +170,9 @@ pub struct RadiationReport {
     pub passivity: Passivity,
     /// The fit's relative error target.
     pub fit_error_target: f64,
+    /// Per DOF, max |K̃_ii(iω)| = |B_ii + iω (A_ii − A∞_ii)| over the table's frequencies, unit of
+    /// B_ii: the scale errors of the memory's response are measured against.
+    pub response_scale: Vec<f64>,
 }
 
 /// The radiation model of one set of DOFs: what the time-domain plant uses.
@@ -419,6 +422,7 @@ impl RadiationModel {
             fastest_pole_rad_s: poles.iter().map(|p| p.norm()).fold(0.0, f64::max),
             passivity,
             fit_error_target: settings.fit_error_target,
+            response_scale: (0..n).map(|i| peak(i, i)).collect(),
         };
         Ok(RadiationModel {
             added_mass_infinite,

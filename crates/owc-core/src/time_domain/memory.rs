@@ -24,39 +24,83 @@ use super::RadiationKind;
 use crate::error::{Error, Number, Result};
 use crate::radiation::{ConvolutionMemory, RadiationModel};
 
-/// The rule [`check_time_step`] applies to the state space: the trapezoidal rule maps a pole λ
-/// to z = (1 + λΔt/2)/(1 − λΔt/2) = e^{λ'Δt} with λ' = λ (1 + (λΔt)²/12 + O((λΔt)⁴)): the
-/// discrete model has the pole moved by the relative amount (|λ|Δt)²/12 (a damped resonance's
-/// frequency and decay both). Requiring that this stays within the fit's own relative error
-/// target ε (`RadiationReport::fit_error_target`, 1e-2 by default) on the fastest pole keeps
-/// the discretized memory as accurate as the fitted one: |λ|_max Δt ≤ √(12 ε) (0.346 for ε =
-/// 1e-2, i.e. ≥ 18 steps per period of the fastest pole).
-pub fn largest_state_space_time_step_s(model: &RadiationModel) -> f64 {
-    let fastest = model.report.fastest_pole_rad_s;
-    if fastest > 0.0 {
-        (12.0 * model.report.fit_error_target).sqrt() / fastest
-    } else {
-        f64::INFINITY
+/// Frequencies (rad/s) at which [`state_space_warp_error`] compares the responses: uniform on
+/// (0, ω_top].
+const WARP_CHECK_POINTS: usize = 64;
+
+/// The error the trapezoidal rule adds to the state space's response at the wave components
+/// (the rule [`check_time_step`] applies). The whole step (average acceleration, the chamber's
+/// and the memory's trapezoidal rules) is the bilinear map of the continuous system, so under
+/// e^{iωt} the discrete memory responds exactly as the fitted K̃ at the warped frequency
+/// ω' = (2/Δt) tan(ωΔt/2) (tests/time_domain_memory.rs and the unit test below check it to
+/// 1e-10). The error at ω is therefore |K̃_fit(iω') − K̃_fit(iω)|: it grows with ωΔt (ω' − ω ≈
+/// ω(ωΔt)²/12) and with the slope of K̃ there, which a lightly damped pole in or near the band
+/// makes steep. It is evaluated over (0, ω_top], ω_top the highest wave component of the run,
+/// entry by entry relative to √(s_i s_j), s_i = max |K̃_ii| over the table's band
+/// ([`crate::radiation::RadiationReport::response_scale`]); the largest is returned. A pole far
+/// above the waves moves by (|λ|Δt)²/12 under the same map but changes the response at the
+/// components by what this measures only: the waves, not the table's top or the fastest pole,
+/// set Δt.
+pub fn state_space_warp_error(model: &RadiationModel, time_step_s: f64, highest_frequency_rad_s: f64) -> f64 {
+    let scale = &model.report.response_scale;
+    let n = scale.len();
+    let mut worst = 0.0f64;
+    for k in 1..=WARP_CHECK_POINTS {
+        let omega = highest_frequency_rad_s * k as f64 / WARP_CHECK_POINTS as f64;
+        let warped = 2.0 / time_step_s * (0.5 * omega * time_step_s).tan();
+        if !warped.is_finite() || warped <= 0.0 {
+            return f64::INFINITY;
+        }
+        let difference = model.fitted_response(warped) - model.fitted_response(omega);
+        for i in 0..n {
+            for j in 0..n {
+                let s = (scale[i] * scale[j]).sqrt();
+                if s > 0.0 {
+                    worst = worst.max(difference[(i, j)].norm() / s);
+                }
+            }
+        }
     }
+    worst
 }
 
-/// The rule [`check_time_step`] applies to the convolution: the samples K(kΔt) must resolve the
-/// table's band, Δt ω_max ≤ π. The trapezoidal sum Δt Σ' K_k e^{−iωkΔt} is the transform of the
-/// sampled kernel, which folds B(ω + 2πj/Δt) into B(ω); with Δt ≤ π/ω_max every folded
-/// frequency lies above the band, where only the extension's tail (≤ 5 % of ∫B dω by the build's
-/// rule) remains. Finer steps reduce the rule's O(Δt²) error (Δt²/12) iω K(0) further.
-pub fn largest_convolution_time_step_s(model: &RadiationModel) -> f64 {
-    std::f64::consts::PI / model.report.band_rad_s.1
+/// The largest Δt (s) whose [`state_space_warp_error`] up to `highest_frequency_rad_s` stays within
+/// the fit's error target ε (`RadiationReport::fit_error_target`): bisection on ω_top Δt ∈ (0, π)
+/// (the error grows with the warp), to 0.1 %.
+pub fn largest_state_space_time_step_s(model: &RadiationModel, highest_frequency_rad_s: f64) -> f64 {
+    let target = model.report.fit_error_target;
+    let (mut lo, mut hi) = (0.0, std::f64::consts::PI / highest_frequency_rad_s);
+    while hi - lo > 1e-3 * hi {
+        let mid = 0.5 * (lo + hi);
+        if state_space_warp_error(model, mid, highest_frequency_rad_s) <= target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
-/// Whether Δt (s) resolves the fitted poles (state space, rule of
-/// [`largest_state_space_time_step_s`]) or the kernel (convolution, rule of
-/// [`largest_convolution_time_step_s`]); `Err` states the rule broken with the numbers; the
-/// caller adds file and field. [`RadiationKind::Constant`] needs nothing.
+/// The rule [`check_time_step`] applies to the convolution: the trapezoidal sum
+/// Δt Σ' K_k e^{−iωkΔt} is the transform of the sampled kernel, which folds B(2π/Δt − ω) (and the
+/// further images) into B(ω). At the highest wave component ω_top the nearest image must lie
+/// above the table's band, 2π/Δt − ω_top ≥ ω_max, so that what folds onto any component comes from
+/// the continuation beyond the band only (its share of ∫B dω is in the report); finer steps reduce
+/// the rule's O(Δt²) error (Δt²/12) iω K(0) further.
+pub fn largest_convolution_time_step_s(model: &RadiationModel, highest_frequency_rad_s: f64) -> f64 {
+    2.0 * std::f64::consts::PI / (model.report.band_rad_s.1 + highest_frequency_rad_s)
+}
+
+/// Whether Δt (s) resolves the radiation memory's response up to the highest wave component
+/// `highest_frequency_rad_s` of the run (the wave frequency of a regular run): the state space
+/// by the rule of [`state_space_warp_error`], the convolution by the rule of
+/// [`largest_convolution_time_step_s`]. `Err` states the rule broken with the numbers; the caller
+/// adds file and field. [`RadiationKind::Constant`] needs nothing.
 pub fn check_time_step(
     model: &RadiationModel,
     kind: RadiationKind,
     time_step_s: f64,
+    highest_frequency_rad_s: f64,
 ) -> std::result::Result<(), String> {
     if !(time_step_s.is_finite() && time_step_s > 0.0) {
         return Err(format!(
@@ -64,39 +108,49 @@ pub fn check_time_step(
             Number(time_step_s)
         ));
     }
+    if !(highest_frequency_rad_s.is_finite() && highest_frequency_rad_s > 0.0) {
+        return Err(format!(
+            "the highest wave component must be finite and > 0 rad/s, got {}",
+            Number(highest_frequency_rad_s)
+        ));
+    }
+    let n4 = |x: f64| Number::significant(x, 4);
     match kind {
         RadiationKind::Constant => Ok(()),
         RadiationKind::StateSpace => {
-            let largest = largest_state_space_time_step_s(model);
-            if time_step_s <= largest {
-                Ok(())
+            let target = model.report.fit_error_target;
+            let error = if highest_frequency_rad_s * time_step_s < std::f64::consts::PI {
+                state_space_warp_error(model, time_step_s, highest_frequency_rad_s)
             } else {
-                let fastest = model.report.fastest_pole_rad_s;
-                Err(format!(
-                    "Δt = {} s is too large for the radiation state space: its fastest pole |λ| = {} rad/s needs \
-                     |λ|Δt ≤ √(12 ε) = {} (the trapezoidal rule moves a pole by (|λ|Δt)²/12, here {}, at most the \
-                     fit's error target ε = {}), i.e. Δt ≤ {} s",
-                    Number::significant(time_step_s, 4),
-                    Number::significant(fastest, 4),
-                    Number::significant((12.0 * model.report.fit_error_target).sqrt(), 3),
-                    Number::significant((fastest * time_step_s).powi(2) / 12.0, 3),
-                    Number::significant(model.report.fit_error_target, 3),
-                    Number::significant(largest, 4)
-                ))
+                f64::INFINITY
+            };
+            if error <= target {
+                return Ok(());
             }
+            Err(format!(
+                "Δt = {} s is too large for the radiation state space at the highest wave component ω = {} rad/s: \
+                 the trapezoidal rule gives the memory the fitted response at the warped frequency (2/Δt) tan(ωΔt/2), \
+                 which differs from it by {} of max |K̃| (at most the fit's error target ε = {}); Δt ≤ {} s",
+                n4(time_step_s),
+                n4(highest_frequency_rad_s),
+                Number::significant(error, 3),
+                Number::significant(target, 3),
+                n4(largest_state_space_time_step_s(model, highest_frequency_rad_s))
+            ))
         }
         RadiationKind::Convolution => {
-            let largest = largest_convolution_time_step_s(model);
+            let largest = largest_convolution_time_step_s(model, highest_frequency_rad_s);
             if time_step_s <= largest {
                 Ok(())
             } else {
                 Err(format!(
-                    "Δt = {} s is too large for the radiation convolution: the kernel must resolve the table's band, \
-                     Δt ω_max ≤ π with ω_max = {} rad/s (here {}), i.e. Δt ≤ {} s",
-                    Number::significant(time_step_s, 4),
-                    Number::significant(model.report.band_rad_s.1, 4),
-                    Number::significant(time_step_s * model.report.band_rad_s.1, 3),
-                    Number::significant(largest, 4)
+                    "Δt = {} s is too large for the radiation convolution: the sampled kernel folds B(2π/Δt − ω) onto the \
+                     highest wave component ω = {} rad/s, which must come from above the table's band ω_max = {} rad/s \
+                     (2π/Δt ≥ ω_max + ω), i.e. Δt ≤ {} s",
+                    n4(time_step_s),
+                    n4(highest_frequency_rad_s),
+                    n4(model.report.band_rad_s.1),
+                    n4(largest)
                 ))
             }
         }
@@ -567,43 +621,96 @@ mod tests {
         }
     }
 
+    /// The steady-state response of the discrete memory to ξ̇ = cos ωt on the piston, measured
+    /// after the transients (decaying at ≥ 0.6/s) have gone: the complex amplitude of μ.
+    fn discrete_response(model: &RadiationModel, dt: f64, omega: f64) -> Complex64 {
+        let mut memory = StateSpaceMemory::new(model, dt).expect("discretizes");
+        let w = Dof::Piston.index();
+        let settle = (80.0 / dt).ceil() as usize;
+        let mut velocity = piston(1.0);
+        // μ sampled at the steps, fitted by Re{c e^{iωt}} in least squares (two unknowns): the
+        // steady state is exactly such a sinusoid.
+        let (mut cc, mut cs, mut ss, mut rc, mut rs) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let total = settle + 8000;
+        for n in 1..=total {
+            let t = n as f64 * dt;
+            let new_velocity = piston((omega * t).cos());
+            memory.advance(&velocity, &new_velocity);
+            velocity = new_velocity;
+            if n > settle {
+                let (c, s) = ((omega * t).cos(), (omega * t).sin());
+                let mu = memory.force(&velocity)[w];
+                cc += c * c;
+                cs += c * s;
+                ss += s * s;
+                rc += mu * c;
+                rs += mu * s;
+            }
+        }
+        // μ = x c − y s for μ = Re{(x + iy) e^{iωt}}.
+        let det = cc * ss - cs * cs;
+        let x = (rc * ss + rs * cs) / det;
+        let y = -(rs * cc + rc * cs) / det;
+        Complex64::new(x, y)
+    }
+
     #[test]
-    fn time_step_rules_refuse_steps_that_do_not_resolve_the_poles_or_the_band() {
+    fn the_state_space_time_step_follows_the_wave_components_not_the_fastest_pole() {
+        // Waves at ω ≤ 0.5 rad/s, four times below the fit's resonance |−0.6 ± 2i| = 2.09 rad/s.
+        // The rule of the fastest pole, |λ|Δt ≤ √(12ε) (ε = 1e-2), would need Δt ≤ 0.166 s; what
+        // the run sees is the response at the waves, which the trapezoidal rule gives as the
+        // fit's at the warped frequency. At the largest Δt the new rule allows, the discrete
+        // memory's measured steady-state response is within ε of the continuous fit's at every
+        // wave frequency up to the top, and that Δt is several times the pole rule's.
         let model = piston_model(0.6, 2.0);
+        let top = 0.5;
         let fastest = model.report.fastest_pole_rad_s;
         assert!(fastest > 1.9, "the fit holds the pole |−0.6 ± 2i| = 2.09: {fastest}");
-        let limit = (12.0 * model.report.fit_error_target).sqrt() / fastest;
-        assert!(check_time_step(&model, RadiationKind::StateSpace, 0.99 * limit).is_ok());
-        let refused = check_time_step(&model, RadiationKind::StateSpace, 1.01 * limit).expect_err("refused");
+        let pole_rule = (12.0 * model.report.fit_error_target).sqrt() / fastest;
+        let limit = largest_state_space_time_step_s(&model, top);
         assert!(
-            refused.contains("fastest pole") && refused.contains("Δt ≤"),
+            limit > 5.0 * pole_rule,
+            "limit {limit} s vs the pole rule's {pole_rule} s"
+        );
+        assert!(check_time_step(&model, RadiationKind::StateSpace, 0.99 * limit, top).is_ok());
+        let refused = check_time_step(&model, RadiationKind::StateSpace, 1.01 * limit, top).expect_err("refused");
+        assert!(
+            refused.contains("highest wave component") && refused.contains("Δt ≤"),
             "{refused}"
         );
-        // The rule's reason: at its limit the trapezoidal map moves the fastest pole by ε.
-        let lambda = model
-            .report
-            .pairs
-            .iter()
-            .flat_map(|p| p.poles.iter())
-            .copied()
-            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
-            .expect("poles");
-        let x = lambda * (0.5 * limit);
-        let mapped = ((Complex64::new(1.0, 0.0) + x) / (Complex64::new(1.0, 0.0) - x)).ln() / limit;
-        let moved = (mapped - lambda).norm() / lambda.norm();
+        let scale = model.report.response_scale[0];
         let target = model.report.fit_error_target;
-        assert!(
-            moved > 0.8 * target && moved < 1.2 * target,
-            "moved {moved}, ε {target}"
-        );
+        let mut worst = 0.0f64;
+        for omega in [0.125, 0.25, 0.375, 0.5] {
+            let measured = discrete_response(&model, limit, omega);
+            let fitted = model.fitted_response(omega)[(0, 0)];
+            worst = worst.max((measured - fitted).norm() / scale);
+        }
+        eprintln!("limit {limit} s, pole rule {pole_rule} s, measured error at the limit {worst:e}");
+        assert!(worst <= 1.001 * target, "error {worst:e} at the limit, target {target}");
+        assert!(worst > 0.3 * target, "the limit is not far inside the rule: {worst:e}");
+        // The same Δt for waves up to the pole is refused.
+        assert!(check_time_step(&model, RadiationKind::StateSpace, limit, fastest).is_err());
+    }
 
-        let band_limit = std::f64::consts::PI / model.report.band_rad_s.1;
-        assert!(check_time_step(&model, RadiationKind::Convolution, band_limit).is_ok());
-        let refused = check_time_step(&model, RadiationKind::Convolution, 1.01 * band_limit).expect_err("refused");
-        assert!(refused.contains("ω_max"), "{refused}");
-        assert!(check_time_step(&model, RadiationKind::Constant, 10.0).is_ok());
+    #[test]
+    fn time_step_rules_refuse_steps_that_do_not_resolve_the_components_or_fold_the_band_onto_them() {
+        let model = piston_model(0.6, 2.0);
+        let top = 3.0;
+        let w_max = model.report.band_rad_s.1;
+        let fold_limit = 2.0 * std::f64::consts::PI / (w_max + top);
+        assert!(check_time_step(&model, RadiationKind::Convolution, fold_limit, top).is_ok());
+        let refused = check_time_step(&model, RadiationKind::Convolution, 1.01 * fold_limit, top).expect_err("refused");
+        assert!(
+            refused.contains("ω_max") && refused.contains("highest wave component"),
+            "{refused}"
+        );
+        assert!(check_time_step(&model, RadiationKind::Constant, 10.0, top).is_ok());
+        // A step at or beyond the component's Nyquist limit is refused whatever the fit.
+        assert!(check_time_step(&model, RadiationKind::StateSpace, std::f64::consts::PI / top, top).is_err());
         for bad in [0.0, -1.0, f64::NAN] {
-            assert!(check_time_step(&model, RadiationKind::StateSpace, bad).is_err());
+            assert!(check_time_step(&model, RadiationKind::StateSpace, bad, top).is_err());
+            assert!(check_time_step(&model, RadiationKind::StateSpace, 0.01, bad).is_err());
             assert!(StateSpaceMemory::new(&model, bad).is_err());
             assert!(KernelMemory::new(&model, bad).is_err());
         }

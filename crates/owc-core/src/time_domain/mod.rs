@@ -272,7 +272,8 @@ pub fn simulate_with_memory(
     }
     let period = 2.0 * PI / system.omega_rad_s;
     let dt = time_step_s(options.time_step, period);
-    memory::check_time_step(model, kind, dt).map_err(|rule| Error::invalid("<memory>", "time_step", rule))?;
+    memory::check_time_step(model, kind, dt, system.omega_rad_s)
+        .map_err(|rule| Error::invalid("<memory>", "time_step", rule))?;
     let wave = RegularWave::new(system, inputs.wave_amplitude_m, options.ramp_periods * period);
     let plant = Plant::cummins(system, model);
     let omega = system.omega_rad_s;

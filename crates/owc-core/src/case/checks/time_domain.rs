@@ -11,10 +11,10 @@ use crate::error::{Number, Result};
 use crate::irregular_time_domain::{
     self, IrregularSettings, IrregularTimeStep, DEFAULT_STEPS_PER_PEAK_PERIOD, MINIMUM_DEFAULT_COMPONENTS,
 };
-use crate::sea_state::SpectralSettings;
+use crate::sea_state::{SeaState, SpectralSettings};
 use crate::time_domain::irregular::components::discretized_band;
 use crate::time_domain::irregular::components::{
-    energy_band_rad_s, DEFAULT_ENERGY_FRACTION, MAXIMUM_COMPONENT_COUNT as MAXIMUM_COMPONENTS,
+    energy_band_rad_s, highest_component_rad_s, DEFAULT_ENERGY_FRACTION, MAXIMUM_COMPONENT_COUNT as MAXIMUM_COMPONENTS,
 };
 use crate::time_domain::irregular::run_steps;
 use crate::time_domain::RadiationKind;
@@ -163,7 +163,9 @@ impl Checker<'_> {
                 ),
             ));
         }
-        let shortest_period = 2.0 * std::f64::consts::PI / hi;
+        // Each sea state's components stop below the top of its own energy band (or the
+        // coefficients' band): that component's period, not the table's top, is what Δt resolves.
+        let highest = |state: &SeaState| highest_component_rad_s(&state.spectrum, DEFAULT_ENERGY_FRACTION, (lo, hi));
         let time_step = match (section.time_step_s, section.steps_per_peak_period) {
             (Some(_), Some(_)) => {
                 return Err(self.invalid(
@@ -173,16 +175,21 @@ impl Checker<'_> {
             }
             (Some(dt), None) => {
                 // `time_step_s` is checked against the case's periods with the regular runs.
-                if dt > shortest_period / MINIMUM_STEPS_PER_PERIOD as f64 {
-                    return Err(self.invalid(
-                        "time_domain.time_step_s",
-                        format!(
-                            "{} s leaves fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the period {} s of the highest wave component (ω = {} rad/s, the top of the coefficients' band)",
-                            Number(dt),
-                            Number::significant(shortest_period, 5),
-                            Number::significant(hi, 6)
-                        ),
-                    ));
+                for state in irregular_time_domain::sea_states(spectral) {
+                    let top = highest(state);
+                    let period = 2.0 * std::f64::consts::PI / top;
+                    if dt > period / MINIMUM_STEPS_PER_PERIOD as f64 {
+                        return Err(self.invalid(
+                            "time_domain.time_step_s",
+                            format!(
+                                "{} s leaves fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the period {} s of the highest wave component (ω = {} rad/s) of the sea state of Tp = {} s",
+                                Number(dt),
+                                Number::significant(period, 5),
+                                Number::significant(top, 5),
+                                Number::significant(state.spectrum.peak_period_s(), 5)
+                            ),
+                        ));
+                    }
                 }
                 IrregularTimeStep::Fixed(dt)
             }
@@ -199,14 +206,16 @@ impl Checker<'_> {
                 };
                 for state in irregular_time_domain::sea_states(spectral) {
                     let tp = state.spectrum.peak_period_s();
-                    if tp / n as f64 > shortest_period / MINIMUM_STEPS_PER_PERIOD as f64 {
+                    let top = highest(state);
+                    let period = 2.0 * std::f64::consts::PI / top;
+                    if tp / n as f64 > period / MINIMUM_STEPS_PER_PERIOD as f64 {
                         return Err(self.invalid(
                             "time_domain.steps_per_peak_period",
                             format!(
-                                "{n} steps per peak period Tp = {} s leave fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the period {} s of the highest wave component (ω = {} rad/s, the top of the coefficients' band)",
+                                "{n} steps per peak period Tp = {} s leave fewer than {MINIMUM_STEPS_PER_PERIOD} steps in the period {} s of the highest wave component (ω = {} rad/s)",
                                 Number::significant(tp, 5),
-                                Number::significant(shortest_period, 5),
-                                Number::significant(hi, 6)
+                                Number::significant(period, 5),
+                                Number::significant(top, 5)
                             ),
                         ));
                     }

@@ -89,6 +89,13 @@ pub fn energy_band_rad_s(spectrum: &Spectrum, energy_fraction: f64) -> (f64, f64
     (2.0 * PI * ends[0], 2.0 * PI * ends[1])
 }
 
+/// The top of the band [`discretize`] spreads the components over (rad/s): the spectrum's own
+/// band holding `energy_fraction` of m0, cut at the top of the coefficients' band `band_rad_s`.
+/// No component lies above it, so it is the frequency a time step must resolve.
+pub fn highest_component_rad_s(spectrum: &Spectrum, energy_fraction: f64, band_rad_s: (f64, f64)) -> f64 {
+    energy_band_rad_s(spectrum, energy_fraction).1.min(band_rad_s.1)
+}
+
 /// A uniform number in [0, 1) from the top 53 bits of the next 64-bit output.
 fn uniform(rng: &mut ChaCha20Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
