@@ -8,8 +8,14 @@
 //!   m_i is chosen per DOF in [0, 3] so that Ogilvie's relation best reproduces the table's A
 //!   (see [`super::kernel::choose_low_frequency_exponents`]);
 //! - between table frequencies: linear, as [`crate::hydro::HydroDatabase::coefficients_at`] interpolates;
-//! - above ω_max: B(ω) = D(ω) B(ω_max) D(ω), D = diag((ω_max/ω)^{n_i/2}), with n_i from a
-//!   log–log least-squares fit of B_ii over the last table points, at nodes spaced by 5 %.
+//! - above ω_max: B(ω) = D(ω) B(ω_max) D(ω), D = diag((ω_max/ω)^{n_i/2}), at nodes spaced by 5 %,
+//!   with n_i from a log–log least-squares fit of B_ii over the top of the band
+//!   ([ω_max/1.5, ω_max] by default, [`tail_fits`]); the same fit over the lower and the upper half
+//!   of that range (in ln ω) gives the exponent's uncertainty, whose effect on K̃ in the band
+//!   ([`tail_response_error`]) is reported and bounded. A surface-piercing body's damping decays as
+//!   a power of ω: the slowest, ω⁻³, is a wall's horizontal motion at the waterline (a wavemaker
+//!   whose far wave tends to twice the stroke, B → 2ρg² L/ω³ per length L of wall facing the
+//!   motion); motions without horizontal wall motion at the waterline decay faster.
 //!
 //! Both extensions are congruences of a positive semi-definite matrix by a positive diagonal
 //! one, so the extended B stays positive semi-definite (no energy flows in from radiation).
@@ -55,8 +61,31 @@ pub struct DofExtension {
     pub low_frequency_fraction: f64,
     /// Exponent n of B_ii ∝ ω^−n above the band (0 when B_ii(ω_max) = 0: no tail).
     pub tail_exponent: f64,
-    /// Fraction of ∫₀^∞ B_ii dω that lies above the band (in the tail).
+    /// The exponents fitted over the lower and the upper half of the fit range (smallest,
+    /// largest, with `tail_exponent` inside): the continuation's uncertainty.
+    pub tail_exponent_range: (f64, f64),
+    /// The band the tail was fitted over, rad/s.
+    pub tail_fit_band_rad_s: (f64, f64),
+    /// Fraction of ∫₀^∞ B_ii dω that lies above the band (in the tail): the share of
+    /// K_ii(0) = (2/π) ∫ B_ii dω that rests on the continuation.
     pub tail_fraction: f64,
+    /// Fraction of ∫₀^∞ K_ii(t)² dt that rests on the continuation: by Parseval
+    /// (∫K² dt = (2/π) ∫B² dω) the tail's share of ∫B_ii² dω.
+    pub tail_kernel_energy_fraction: f64,
+    /// The error the continuation's uncertainty implies in the memory's response in the band:
+    /// max over j and the table's ω of |δK̃_ij| / √(s_i s_j) ([`tail_response_error`]).
+    pub tail_response_error: f64,
+}
+
+/// The continuation of one DOF's B_ii above the band: B_ii(ω_max) (ω_max/ω)^n.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TailFit {
+    /// n over the whole fit range (0: no tail, B_ii(ω_max) = 0).
+    pub exponent: f64,
+    /// (smallest, largest) of n over the whole range and its lower and upper halves.
+    pub exponent_range: (f64, f64),
+    /// The range of table frequencies fitted, rad/s.
+    pub fit_band_rad_s: (f64, f64),
 }
 
 /// The table's damping restricted to `index` (positions of the DOFs in the table).
@@ -67,18 +96,32 @@ pub fn band_damping(damping: &[DMatrix<f64>], index: &[usize]) -> Vec<DMatrix<f6
         .collect()
 }
 
-/// Checks the band rules that do not depend on the extension and returns the tail exponents
-/// n_i (0 for a DOF whose B vanishes at the top of the band).
-pub fn tail_exponents(
+/// The table points the tail is fitted over: every ω_k ≥ ω_max / `tail_fit_range_ratio`, and at
+/// least `tail_fit_points` (≥ 4: two halves of ≥ 2) of the last ones.
+fn tail_fit_range(omega_rad_s: &[f64], settings: &RadiationSettings) -> usize {
+    let count = omega_rad_s.len();
+    let top = omega_rad_s[count - 1];
+    let in_range = omega_rad_s
+        .iter()
+        .filter(|&&w| w >= top / settings.tail_fit_range_ratio.max(1.0))
+        .count();
+    in_range.max(settings.tail_fit_points.max(4)).min(count)
+}
+
+/// Checks the band rules that do not depend on the extension and fits each DOF's tail
+/// B_ii(ω_max)(ω_max/ω)^n by log–log least squares over the top of the band, and again over its
+/// lower and upper halves in ln ω (the uncertainty). Refused when any of the three exponents is
+/// ≤ 1 (∫B dω would diverge: B does not decay at the top of the band).
+pub fn tail_fits(
     omega_rad_s: &[f64],
     damping: &[DMatrix<f64>],
     dofs: &[Dof],
     origin: &Path,
     settings: &RadiationSettings,
-) -> Result<Vec<f64>> {
+) -> Result<Vec<TailFit>> {
     let count = omega_rad_s.len();
-    // A tail fit needs two points and a band at least one interval: never fewer than 3.
-    let minimum = settings.minimum_frequencies.max(3);
+    // Two halves of two points each and a band of at least one interval: never fewer than 5.
+    let minimum = settings.minimum_frequencies.max(5);
     if count < minimum {
         return Err(Error::invalid(
             origin,
@@ -88,33 +131,59 @@ pub fn tail_exponents(
             ),
         ));
     }
-    let points = settings.tail_fit_points.clamp(2, count);
+    let points = tail_fit_range(omega_rad_s, settings);
+    let first = count - points;
+    let fit_band_rad_s = (omega_rad_s[first], omega_rad_s[count - 1]);
+    let middle = (fit_band_rad_s.0 * fit_band_rad_s.1).sqrt();
+    // The halves split at the range's geometric middle, each keeping ≥ 2 points.
+    let split = (first + omega_rad_s[first..].iter().filter(|&&w| w <= middle).count()).clamp(first + 2, count - 2);
     (0..dofs.len())
         .map(|i| {
-            let top: Vec<(f64, f64)> = omega_rad_s[count - points..]
-                .iter()
-                .zip(&damping[count - points..])
-                .map(|(&w, b)| (w, b[(i, i)]))
-                .collect();
-            if top.iter().any(|&(_, b)| b <= 0.0) {
+            let b_top = damping[count - 1][(i, i)];
+            if b_top <= 0.0 {
                 // B_ii reaches zero at the top of the band: no tail.
-                return Ok(0.0);
+                return Ok(TailFit {
+                    exponent: 0.0,
+                    exponent_range: (0.0, 0.0),
+                    fit_band_rad_s,
+                });
             }
-            let exponent = -log_log_slope(&top);
-            if exponent.is_nan() || exponent <= 1.0 {
-                let (w_top, b_top) = top[top.len() - 1];
+            let slope = |from: usize, to: usize| {
+                let points: Vec<(f64, f64)> = (from..to)
+                    .filter(|&k| damping[k][(i, i)] > 0.0)
+                    .map(|k| (omega_rad_s[k], damping[k][(i, i)]))
+                    .collect();
+                if points.len() < 2 {
+                    f64::NAN
+                } else {
+                    -log_log_slope(&points)
+                }
+            };
+            let exponents = [slope(first, count), slope(first, split), slope(split, count)];
+            let slowest = exponents.iter().copied().fold(f64::INFINITY, f64::min);
+            if exponents.iter().any(|n| n.is_nan()) || slowest <= 1.0 {
                 return Err(Error::invalid(
                     origin,
-                    format!("radiation_damping({}, {}) at ω = {} rad/s", dofs[i], dofs[i], Number(w_top)),
+                    format!("radiation_damping({}, {}) at ω = {} rad/s", dofs[i], dofs[i], Number(fit_band_rad_s.1)),
                     format!(
-                        "B must decay at the top of the band for a radiation kernel: over the last {points} frequencies B ∝ ω^−{} (B = {} there), \
-                         but ∫B dω converges only for an exponent > 1; extend the table to higher frequencies",
-                        Number::significant(exponent, 3),
+                        "B must decay at the top of the band for a radiation kernel: fitted as B ∝ ω^−n over {}–{} rad/s, n = {} \
+                         ({} over the lower half, {} over the upper half; B = {} at the top), but ∫B dω converges only for n > 1; \
+                         extend the table to higher frequencies",
+                        Number::significant(fit_band_rad_s.0, 4),
+                        Number::significant(fit_band_rad_s.1, 4),
+                        Number::significant(exponents[0], 3),
+                        Number::significant(exponents[1], 3),
+                        Number::significant(exponents[2], 3),
                         Number::significant(b_top, 4)
                     ),
                 ));
             }
-            Ok(exponent.min(MAXIMUM_TAIL_EXPONENT))
+            let cap = |n: f64| n.min(MAXIMUM_TAIL_EXPONENT);
+            Ok(TailFit {
+                exponent: cap(exponents[0]),
+                exponent_range: (cap(slowest), cap(exponents.iter().copied().fold(0.0, f64::max))),
+                fit_band_rad_s,
+            })
         })
         .collect()
 }
@@ -204,7 +273,7 @@ pub fn describe(
     extended: &ExtendedDamping,
     dofs: &[Dof],
     low: &[f64],
-    tail: &[f64],
+    tails: &[TailFit],
     origin: &Path,
     settings: &RadiationSettings,
 ) -> Result<Vec<DofExtension>> {
@@ -217,19 +286,33 @@ pub fn describe(
             // The analytic tail (the nodes stop where the rest is negligible).
             let w_max = extended.omega_rad_s[extended.band_end];
             let b_top = extended.damping[extended.band_end][(i, i)];
-            let above = if tail[i] > 1.0 {
-                b_top * w_max / (tail[i] - 1.0)
+            let n = tails[i].exponent;
+            let above = if n > 1.0 {
+                b_top * w_max / (n - 1.0)
             } else {
                 damping_integral(extended, i, extended.band_end, last)
             };
             let total = below + band + above;
-            let fraction = |part: f64| if total > 0.0 { part / total } else { 0.0 };
+            let fraction = |part: f64, whole: f64| if whole > 0.0 { part / whole } else { 0.0 };
+            // ∫B² dω: piecewise-linear segments exactly, the tail analytically.
+            let squared: f64 = (0..extended.band_end)
+                .map(|k| {
+                    let (a, b) = (extended.damping[k][(i, i)], extended.damping[k + 1][(i, i)]);
+                    (a * a + a * b + b * b) / 3.0 * (extended.omega_rad_s[k + 1] - extended.omega_rad_s[k])
+                })
+                .sum();
+            let squared_tail = if n > 0.5 { b_top * b_top * w_max / (2.0 * n - 1.0) } else { 0.0 };
             let extension = DofExtension {
                 dof,
                 low_frequency_exponent: low[i],
-                low_frequency_fraction: fraction(below),
-                tail_exponent: tail[i],
-                tail_fraction: fraction(above),
+                low_frequency_fraction: fraction(below, total),
+                tail_exponent: n,
+                tail_exponent_range: tails[i].exponent_range,
+                tail_fit_band_rad_s: tails[i].fit_band_rad_s,
+                tail_fraction: fraction(above, total),
+                tail_kernel_energy_fraction: fraction(squared_tail, squared + squared_tail),
+                // Set by [`check_tail_response`] once the response scale is known.
+                tail_response_error: 0.0,
             };
             let w_min = extended.omega_rad_s[extended.band_start];
             if extension.tail_fraction > settings.maximum_tail_fraction {
@@ -237,9 +320,9 @@ pub fn describe(
                     origin,
                     format!("radiation_damping({dof}, {dof}) at ω = {} rad/s", Number(w_max)),
                     format!(
-                        "B does not decay enough at the top of the band for a radiation kernel: the tail B ∝ ω^−{} fitted to the last points \
+                        "B does not decay enough at the top of the band for a radiation kernel: the tail B ∝ ω^−{} fitted to the top of the band \
                          would hold {} % of ∫B dω (at most {} % allowed); extend the table to higher frequencies",
-                        Number::significant(tail[i], 3),
+                        Number::significant(n, 3),
                         Number::significant(100.0 * extension.tail_fraction, 3),
                         Number(100.0 * settings.maximum_tail_fraction)
                     ),
@@ -261,6 +344,117 @@ pub fn describe(
             Ok(extension)
         })
         .collect()
+}
+
+/// Records each DOF's [`tail_response_error`] (`errors`, the largest at `worst_omega_rad_s`) in
+/// its extension and refuses a continuation the data do not pin down: one whose uncertainty moves
+/// K̃ in the band by more than `maximum_tail_response_error` of its peak.
+pub fn check_tail_response(
+    extensions: &mut [DofExtension],
+    errors: &[f64],
+    worst_omega_rad_s: f64,
+    origin: &Path,
+    settings: &RadiationSettings,
+) -> Result<()> {
+    for (extension, &error) in extensions.iter_mut().zip(errors) {
+        extension.tail_response_error = error;
+        if error > settings.maximum_tail_response_error {
+            let dof = extension.dof;
+            let (lo, hi) = extension.tail_exponent_range;
+            let (from, to) = extension.tail_fit_band_rad_s;
+            return Err(Error::invalid(
+                origin,
+                format!("radiation_damping({dof}, {dof}) at ω = {} rad/s", Number(to)),
+                format!(
+                    "the data do not pin down the continuation of B above the band: fitted as B ∝ ω^−n over {}–{} rad/s,                      n = {} lies between {} and {} over the halves of that range, which moves the memory's K̃ by {} % of its peak                      (at ω = {} rad/s; at most {} % allowed); extend the table to higher frequencies",
+                    Number::significant(from, 4),
+                    Number::significant(to, 4),
+                    Number::significant(extension.tail_exponent, 3),
+                    Number::significant(lo, 3),
+                    Number::significant(hi, 3),
+                    Number::significant(100.0 * error, 3),
+                    Number::significant(worst_omega_rad_s, 4),
+                    Number(100.0 * settings.maximum_tail_response_error)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Nodes in ln(ω/ω_max) of the tail integrals of [`tail_response_error`] (midpoint rule up to
+/// ω = 10⁴ ω_max, where the extension's nodes end too).
+const TAIL_INTEGRAL_NODES: usize = 4000;
+
+/// What the tail's uncertainty does to the memory in the band: the largest change, over the
+/// table's frequencies, of K̃_ij(iω) between the continuations with every exponent at the low
+/// and at the high end of its range ([`TailFit::exponent_range`]), relative to √(s_i s_j)
+/// (`response_scale`, max |K̃_ii| over the band). Per DOF i, the largest over j, and the ω (rad/s)
+/// where the largest of all is.
+///
+/// In the band B is the table's, so only the reactive part moves: with K̃ = B + iω(A − A∞)
+/// causal, Im K̃(ω) = (2/π) ω P∫₀^∞ B(ω')/(ω'² − ω²) dω' (Kramers–Kronig), and a tail change
+/// δB(ω') = B_ij(ω_max) [(ω_max/ω')^{m₁} − (ω_max/ω')^{m₂}], m = (n_i + n_j)/2 (the congruence),
+/// moves the model's added mass A∞ + Im K̃/ω by δA(ω) = (2/(πω_max)) B_ij(ω_max) I(ω/ω_max) + δA∞,
+/// I(r) = ∫₁^∞ (x^{−m₁} − x^{−m₂})/(x² − r²) dx (finite at r = 1: the two tails start equal).
+/// When A∞ comes from Ogilvie's least squares it moves by δA∞ = −Σω²(δA − δA∞)/Σω² with it (most of
+/// a distant tail is a constant added mass, which A∞ absorbs); a table's A∞ stays. The error is
+/// ω |δA(ω)|.
+pub fn tail_response_error(
+    omega_rad_s: &[f64],
+    damping_at_top: &DMatrix<f64>,
+    tails: &[TailFit],
+    response_scale: &[f64],
+    infinite_from_table: bool,
+) -> (Vec<f64>, f64) {
+    let n = tails.len();
+    let w_max = omega_rad_s[omega_rad_s.len() - 1];
+    let upper = (1e4f64).ln();
+    let h = upper / TAIL_INTEGRAL_NODES as f64;
+    let integral = |m1: f64, m2: f64, r: f64| -> f64 {
+        (0..TAIL_INTEGRAL_NODES)
+            .map(|k| {
+                let x = ((k as f64 + 0.5) * h).exp();
+                // dx = x du.
+                (x.powf(1.0 - m1) - x.powf(1.0 - m2)) / (x * x - r * r)
+            })
+            .sum::<f64>()
+            * h
+    };
+    let mut per_dof = vec![0.0f64; n];
+    let mut worst = (0.0f64, w_max);
+    for i in 0..n {
+        for j in i..n {
+            let b = 0.5 * (damping_at_top[(i, j)] + damping_at_top[(j, i)]);
+            let scale = (response_scale[i] * response_scale[j]).sqrt();
+            let (m1, m2) = (
+                0.5 * (tails[i].exponent_range.0 + tails[j].exponent_range.0),
+                0.5 * (tails[i].exponent_range.1 + tails[j].exponent_range.1),
+            );
+            if b == 0.0 || scale == 0.0 || m1 == m2 {
+                continue;
+            }
+            let shift: Vec<f64> = omega_rad_s
+                .iter()
+                .map(|&w| 2.0 / (std::f64::consts::PI * w_max) * b * integral(m1, m2, w / w_max))
+                .collect();
+            let offset = if infinite_from_table {
+                0.0
+            } else {
+                let weight: f64 = omega_rad_s.iter().map(|w| w * w).sum();
+                -omega_rad_s.iter().zip(&shift).map(|(w, d)| w * w * d).sum::<f64>() / weight
+            };
+            for (&w, d) in omega_rad_s.iter().zip(&shift) {
+                let error = w * (d + offset).abs() / scale;
+                per_dof[i] = per_dof[i].max(error);
+                per_dof[j] = per_dof[j].max(error);
+                if error > worst.0 {
+                    worst = (error, w);
+                }
+            }
+        }
+    }
+    (per_dof, worst.1)
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! ```text
 //! HydroDatabase (A(ω), B(ω) on [ω_min, ω_max], optional A∞), the model's DOFs
 //!   ──► extension      B(ω) on [0, ∞): B ∝ ω^m below the band (m per DOF, from Ogilvie's
-//!                      relation), B ∝ ω^−n above it (n fitted to the last points); the rules a
+//!                      relation), B ∝ ω^−n above it (n fitted over the top of the band); the rules a
 //!                      band must meet (enough frequencies, B decaying, low end covered)
 //!   ──► kernel         K(t) = (2/π) ∫₀^∞ B cos ωt dω, exact per linear segment, sampled at
 //!                      Δt = π/(8 ω_max) until it has decayed; Ogilvie's relations back to A, B;
@@ -61,8 +61,14 @@ pub enum LowFrequencyTreatment {
 pub struct RadiationSettings {
     /// Fewest table frequencies a kernel may be built from (default 8).
     pub minimum_frequencies: usize,
-    /// Table points at the top of the band for the tail's power law (default 3).
+    /// Fewest table points at the top of the band the tail's power law is fitted to (default 4;
+    /// never fewer than 4: two halves of two).
     pub tail_fit_points: usize,
+    /// The tail is fitted over every table frequency ≥ ω_max / this ratio (default 1.5).
+    pub tail_fit_range_ratio: f64,
+    /// Largest change of the memory's K̃ in the band, relative to its peak, that the tail's
+    /// uncertainty (the exponent fitted over either half of the fit range) may cause (default 0.02).
+    pub maximum_tail_response_error: f64,
     /// Largest fraction of ∫B_ii dω the tail beyond the band may hold (default 0.05).
     pub maximum_tail_fraction: f64,
     /// Largest fraction of ∫B_ii dω the extension below the band may hold (default 0.3).
@@ -89,7 +95,9 @@ impl Default for RadiationSettings {
     fn default() -> Self {
         RadiationSettings {
             minimum_frequencies: 8,
-            tail_fit_points: 3,
+            tail_fit_points: 4,
+            tail_fit_range_ratio: 1.5,
+            maximum_tail_response_error: 0.02,
             maximum_tail_fraction: 0.05,
             maximum_low_frequency_fraction: 0.3,
             low_frequency: LowFrequencyTreatment::FittedPowerLaw,
@@ -226,7 +234,8 @@ impl RadiationModel {
         let added_mass: Vec<DMatrix<f64>> = database.added_mass.iter().map(pick).collect();
         let table_infinite = database.added_mass_infinite_frequency.as_ref().map(pick);
 
-        let tail = extension::tail_exponents(omega, &damping, dofs, origin, settings)?;
+        let tails = extension::tail_fits(omega, &damping, dofs, origin, settings)?;
+        let tail: Vec<f64> = tails.iter().map(|t| t.exponent).collect();
         let (w_min, w_max) = database.frequency_range();
         let time_step_s = std::f64::consts::PI / (settings.kernel_oversampling * w_max);
         let window_s = 2.0 * std::f64::consts::PI / w_min;
@@ -256,7 +265,7 @@ impl RadiationModel {
             }
         };
         let extended = extension::extend(omega, &damping, &low, &tail);
-        let extensions = extension::describe(&extended, dofs, &low, &tail, origin, settings)?;
+        let mut extensions = extension::describe(&extended, dofs, &low, &tails, origin, settings)?;
         let evaluator = kernel::KernelEvaluator::new(&extended);
         let (samples, truncation) = kernel::decayed_samples(
             &evaluator,
@@ -290,6 +299,15 @@ impl RadiationModel {
             })
             .collect();
         let peak = |i: usize, j: usize| table_response.iter().map(|k| k[(i, j)].norm()).fold(0.0, f64::max);
+        let response_scale: Vec<f64> = (0..n).map(|i| peak(i, i)).collect();
+        let (tail_errors, tail_worst_omega) = extension::tail_response_error(
+            omega,
+            &damping[omega.len() - 1],
+            &tails,
+            &response_scale,
+            source == AddedMassInfiniteSource::Table,
+        );
+        extension::check_tail_response(&mut extensions, &tail_errors, tail_worst_omega, origin, settings)?;
         // The fit's target: K̃ of the kernel itself (causal: its real and imaginary parts are a
         // Hilbert pair, which the table's A and B are only to the Ogilvie residual), at the table
         // frequencies and at points beyond the band.
@@ -422,7 +440,7 @@ impl RadiationModel {
             fastest_pole_rad_s: poles.iter().map(|p| p.norm()).fold(0.0, f64::max),
             passivity,
             fit_error_target: settings.fit_error_target,
-            response_scale: (0..n).map(|i| peak(i, i)).collect(),
+            response_scale,
         };
         Ok(RadiationModel {
             added_mass_infinite,
@@ -569,6 +587,33 @@ pub fn kernel_unit(dof_i: Dof, dof_j: Dof) -> &'static str {
     }
 }
 
+/// The continuation above the band in words: its law, what of the kernel rests on it and the
+/// error its uncertainty implies.
+struct TailDescription<'a>(&'a DofExtension);
+
+impl fmt::Display for TailDescription<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let e = self.0;
+        let n3 = |x: f64| Number::significant(x, 3);
+        if e.tail_exponent <= 0.0 {
+            return write!(f, "none (B = 0 at the top of the band)");
+        }
+        write!(
+            f,
+            "∝ ω^−{} fitted over {}–{} rad/s (n from {} to {} over its halves): {} % of ∫B dω = (π/2) K(0), {} % of ∫K² dt; \
+             its uncertainty moves K̃ in the band by ≤ {} % of its peak",
+            n3(e.tail_exponent),
+            n3(e.tail_fit_band_rad_s.0),
+            n3(e.tail_fit_band_rad_s.1),
+            n3(e.tail_exponent_range.0),
+            n3(e.tail_exponent_range.1),
+            n3(100.0 * e.tail_fraction),
+            n3(100.0 * e.tail_kernel_energy_fraction),
+            n3(100.0 * e.tail_response_error)
+        )
+    }
+}
+
 impl fmt::Display for RadiationReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let n3 = |x: f64| Number::significant(x, 3);
@@ -586,11 +631,10 @@ impl fmt::Display for RadiationReport {
         for e in &self.extensions {
             writeln!(
                 f,
-                "  B_{dof}: below the band ∝ ω^{} ({} % of ∫B dω), tail ∝ ω^−{} ({} %)",
+                "  B_{dof}: below the band ∝ ω^{} ({} % of ∫B dω); above it {}",
                 n3(e.low_frequency_exponent),
                 n3(100.0 * e.low_frequency_fraction),
-                n3(e.tail_exponent),
-                n3(100.0 * e.tail_fraction),
+                TailDescription(e),
                 dof = e.dof
             )?;
         }
