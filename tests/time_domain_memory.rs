@@ -891,3 +891,106 @@ fn the_irregular_time_step_is_checked_against_the_highest_wave_component_not_the
         "{error}"
     );
 }
+
+/// The prototype's table replaced by a causal random one (so the frequency domain's K̃ is one a
+/// memory model can reproduce exactly): K̃(s) = Σ_k S W_k S 2a_k s/((s + a_k)² + b_k²), W_k
+/// random positive definite, S = diag(√max B_ii) of the shipped table, poles in the band;
+/// A = A∞ + Im K̃/ω, B = Re K̃ on the table's frequencies, A∞ the shipped top A.
+fn causal_random_prototype(seed: u64) -> (Case, f64) {
+    let (mut case, conductance) = prototype();
+    let mut rng = common::Rng::new(seed);
+    let database = &mut case.hydrodynamics;
+    let n = database.dofs.len();
+    let scale: Vec<f64> = (0..n)
+        .map(|i| {
+            database
+                .radiation_damping
+                .iter()
+                .map(|b| b[(i, i)])
+                .fold(0.0, f64::max)
+                .sqrt()
+        })
+        .collect();
+    let terms: Vec<(f64, f64, DMatrix<f64>)> = (0..3)
+        .map(|_| {
+            let b = rng.range(0.6, 1.4);
+            let a = rng.range(0.25, 0.5) * b;
+            let w = common::random_spd(&mut rng, n, 1.0 / 3.0);
+            (a, b, DMatrix::from_fn(n, n, |i, j| scale[i] * w[(i, j)] * scale[j]))
+        })
+        .collect();
+    let response = |omega: f64| {
+        let s = Complex64::new(0.0, omega);
+        terms.iter().fold(DMatrix::<Complex64>::zeros(n, n), |k, (a, b, r)| {
+            k + r.map(Complex64::from) * (2.0 * a * s / ((s + a) * (s + a) + b * b))
+        })
+    };
+    // The table continued to 20 rad/s (X held at its top value; no wave is run there), so that
+    // the kernel's ω^−2 tail lies mostly inside it.
+    let top = database.omega_rad_s.len() - 1;
+    for k in 1..=164 {
+        database.omega_rad_s.push(3.6 + 0.1 * k as f64);
+        database.excitation.push(database.excitation[top].clone());
+        if let Some(x) = database.excitation_towards_negative_x.as_mut() {
+            x.push(x[top].clone());
+        }
+    }
+    let infinite = database.added_mass[top].clone();
+    database.radiation_damping = database
+        .omega_rad_s
+        .iter()
+        .map(|&w| response(w).map(|k| k.re))
+        .collect();
+    database.added_mass = database
+        .omega_rad_s
+        .iter()
+        .map(|&w| &infinite + response(w).map(|k| k.im / w))
+        .collect();
+    database.added_mass_infinite_frequency = Some(infinite);
+    (case, conductance)
+}
+
+/// On causal random MDOF tables the state-space memory — one shared-pole fit of the coupled
+/// kernel, every entry within 2e-3 of √(s_i s_j) — reproduces the frequency domain's P̄ of regular
+/// waves within 1 % (measured ≤ 0.69 %; the constant-coefficient run's own Newmark error at 200
+/// steps per period is ≤ 0.16 %), as the convolution of the same kernel does (≤ 0.43 %). The
+/// per-pair fits to 1e-2 of each pair's own peak missed by 2.5 % (seed 11, ω = 0.6 rad/s).
+#[test]
+fn regular_waves_with_state_space_memory_match_the_frequency_domain_on_causal_random_mdof_tables() {
+    let amplitude = 0.5;
+    let fd_options = FrequencyDomainOptions::default();
+    for seed in [3, 11, 29] {
+        let (case, conductance) = causal_random_prototype(seed);
+        let inputs = TimeDomainInputs {
+            wave_amplitude_m: amplitude,
+            ..sweep::time_domain_inputs(&case)
+        };
+        let model = prototype_model(&case, Model::Mdof);
+        for omega in [0.6, 0.9, 1.2] {
+            let system = sweep::system(&case, Model::Mdof, omega).expect("system");
+            let fd = frequency::solve(&system, amplitude, &linear(conductance), AIR_DENSITY, &fd_options).expect("fd");
+            let run = |kind| {
+                time_domain::simulate_with_memory(
+                    &system,
+                    &model,
+                    kind,
+                    &inputs,
+                    &options(omega, 200, 700.0, 150.0),
+                    &InitialState::default(),
+                    false,
+                )
+                .expect("runs")
+            };
+            let (ss, conv) = (run(RadiationKind::StateSpace), run(RadiationKind::Convolution));
+            let state_space = relative_difference(ss.mean_power_w, fd.mean_power_w);
+            let convolution = relative_difference(conv.mean_power_w, fd.mean_power_w);
+            eprintln!(
+                "seed {seed} ω = {omega}: state space (order {}) P̄ {state_space:.2e}, convolution {convolution:.2e}; steady {:.1e}",
+                model.report.total_order,
+                relative_difference(ss.mean_power_w, ss.previous_mean_power_w)
+            );
+            assert!(state_space < 1e-2, "seed {seed} ω = {omega}: {state_space:e}");
+            assert!(convolution < 1e-2, "seed {seed} ω = {omega}: {convolution:e}");
+        }
+    }
+}

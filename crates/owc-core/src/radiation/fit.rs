@@ -252,16 +252,84 @@ pub fn vector_fit(data: &[FitPoint], order: usize, iterations: usize) -> Option<
             break;
         }
     }
-    let n = order_of(&poles);
+    residues(data, &poles)
+}
+
+/// Fits several responses sampled at the same frequencies with one pole set (`order` poles, an
+/// even number) and their own coefficients: vector fitting with the weight σ shared (Gustavsen &
+/// Semlyen 1999), its unknowns solved as in fast vector fitting (Deschrijver et al. 2008): per
+/// response the QR factor of [Φ | −fΦ | f], whose rows for the weight's unknowns no longer
+/// involve the response's own coefficients, stacked over the responses. One fit per response,
+/// all with the same poles; `None` if a solve or an eigenvalue problem fails.
+pub fn vector_fit_shared(responses: &[Vec<FitPoint>], order: usize, iterations: usize) -> Option<Vec<RationalFit>> {
+    let first = responses.first()?;
+    let (lo, hi) = first.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
+        (lo.min(p.omega_rad_s), hi.max(p.omega_rad_s))
+    });
+    let lo = lo.max(1e-3 * hi);
+    let pairs = (order / 2).max(1);
+    let mut poles: Vec<Pole> = (0..pairs)
+        .map(|k| {
+            let im = if pairs == 1 {
+                (lo * hi).sqrt()
+            } else {
+                lo + (hi - lo) * k as f64 / (pairs - 1) as f64
+            };
+            Pole::Pair { re: -0.01 * im, im }
+        })
+        .collect();
+    let floor = 1e-6 * hi;
+    let mut phi = Vec::new();
+    for _ in 0..iterations {
+        let n = order_of(&poles);
+        let mut stacked = DMatrix::zeros(n * responses.len(), n);
+        let mut stacked_rhs = DVector::zeros(n * responses.len());
+        for (e, data) in responses.iter().enumerate() {
+            let rows = 2 * data.len();
+            let mut matrix = DMatrix::zeros(rows, 2 * n + 1);
+            let mut rhs = DVector::zeros(rows);
+            for (k, point) in data.iter().enumerate() {
+                basis(&poles, Complex64::new(0.0, point.omega_rad_s), &mut phi);
+                fill_rows(&mut matrix, &mut rhs, 2 * k, &phi, point, true);
+            }
+            matrix.set_column(2 * n, &rhs);
+            let r = matrix.qr().r();
+            if r.nrows() < 2 * n + 1 {
+                return None;
+            }
+            stacked.view_mut((e * n, 0), (n, n)).copy_from(&r.view((n, n), (n, n)));
+            stacked_rhs
+                .rows_mut(e * n, n)
+                .copy_from(&r.view((n, 2 * n), (n, 1)).column(0));
+        }
+        let c_tilde = least_squares(stacked, stacked_rhs)?;
+        let (a, b) = block_diagonal(&poles);
+        let h = a - &b * c_tilde.transpose();
+        let eigenvalues: Vec<Complex64> = h.complex_eigenvalues().iter().copied().collect();
+        let relocated = poles_from_eigenvalues(&eigenvalues, floor)?;
+        let change = pole_change(&poles, &relocated);
+        poles = relocated;
+        if change < 1e-10 {
+            break;
+        }
+    }
+    responses.iter().map(|data| residues(data, &poles)).collect()
+}
+
+/// The coefficients of `data` on fixed `poles` by least squares.
+fn residues(data: &[FitPoint], poles: &[Pole]) -> Option<RationalFit> {
+    let n = order_of(poles);
+    let rows = 2 * data.len();
     let mut matrix = DMatrix::zeros(rows, n);
     let mut rhs = DVector::zeros(rows);
+    let mut phi = Vec::new();
     for (k, point) in data.iter().enumerate() {
-        basis(&poles, Complex64::new(0.0, point.omega_rad_s), &mut phi);
+        basis(poles, Complex64::new(0.0, point.omega_rad_s), &mut phi);
         fill_rows(&mut matrix, &mut rhs, 2 * k, &phi, point, false);
     }
     let coefficients = least_squares(matrix, rhs)?;
     Some(RationalFit {
-        poles,
+        poles: poles.to_vec(),
         coefficients: coefficients.iter().copied().collect(),
     })
 }

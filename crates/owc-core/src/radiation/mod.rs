@@ -82,10 +82,14 @@ pub struct RadiationSettings {
     pub kernel_truncation_tolerance: f64,
     /// Most kernel samples (default 200 000); a kernel not decayed by then is an error.
     pub maximum_kernel_samples: usize,
-    /// Relative error target of each pair's fit of K̃ over the band (default 1e-2).
+    /// Error target of the fit of every entry of K̃ over the band, relative to √(s_i s_j),
+    /// s_i = max |K̃_ii| (default 1e-2).
     pub fit_error_target: f64,
-    /// Largest state-space order of one DOF pair (default 10).
-    pub maximum_order_per_pair: usize,
+    /// Largest error the time step's trapezoidal warp may add to the memory's response at the
+    /// wave components, relative to √(s_i s_j) (default 1e-2; `time_domain::memory::check_time_step`).
+    pub time_step_error_target: f64,
+    /// Most poles the entries share (default 40); the realization has n states per pole.
+    pub maximum_shared_order: usize,
     /// Off-diagonal pairs with max |K̃_ij| below this fraction of √(max|K̃_ii| max|K̃_jj|) are
     /// held at zero (default 1e-3).
     pub negligible_coupling: f64,
@@ -104,8 +108,9 @@ impl Default for RadiationSettings {
             kernel_oversampling: 8.0,
             kernel_truncation_tolerance: 1e-3,
             maximum_kernel_samples: 200_000,
-            fit_error_target: 1e-2,
-            maximum_order_per_pair: 10,
+            fit_error_target: 2e-3,
+            time_step_error_target: 1e-2,
+            maximum_shared_order: 40,
             negligible_coupling: 1e-3,
         }
     }
@@ -136,8 +141,8 @@ pub struct PairReport {
     pub negligible: bool,
     /// Relative L2 error of the fitted K_ij(t) against the kernel samples.
     pub kernel_error: f64,
-    /// max |K̃_fit − K̃_kernel| / max |K̃_table| over the table frequencies (without D): the
-    /// fit's own error, which chooses the order.
+    /// max |K̃_fit − K̃_kernel| / √(s_i s_j) over the table frequencies (without D),
+    /// s_i = max |K̃_ii|: the fit's own error, which chooses the shared order.
     pub fit_error: f64,
     /// max |K̃_fit − K̃_table| / max |K̃_table| over the table frequencies (with D).
     pub frequency_error: f64,
@@ -178,6 +183,8 @@ pub struct RadiationReport {
     pub passivity: Passivity,
     /// The fit's relative error target.
     pub fit_error_target: f64,
+    /// The time step's relative error target (its warp of the memory's response).
+    pub time_step_error_target: f64,
     /// Per DOF, max |K̃_ii(iω)| = |B_ii + iω (A_ii − A∞_ii)| over the table's frequencies, unit of
     /// B_ii: the scale errors of the memory's response are measured against.
     pub response_scale: Vec<f64>,
@@ -319,41 +326,75 @@ impl RadiationModel {
             .map(|w| (w, samples.frequency_response(w)))
             .collect();
 
-        let mut fits = Vec::new();
+        // Which pairs are fitted: a coupling below `negligible_coupling` of √(s_i s_j) is held at
+        // zero; every other entry is fitted with one shared pole set (a MIMO fit), its error
+        // measured against √(s_i s_j), the scale on which entries add up in the coupled response.
+        let mut pair_index = Vec::new();
         let mut negligible = Vec::new();
-        let mut target_met = Vec::new();
-        let mut fit_errors = Vec::new();
         for i in 0..n {
             for j in i..n {
                 let scale = peak(i, j);
                 let is_negligible =
                     i != j && scale <= settings.negligible_coupling * (peak(i, i) * peak(j, j)).sqrt() || scale == 0.0;
                 negligible.push(is_negligible);
-                if is_negligible {
-                    fits.push(PairFit { i, j, fit: None });
-                    target_met.push(true);
-                    fit_errors.push(0.0);
-                    continue;
-                }
-                let data: Vec<FitPoint> = omega
+                pair_index.push((i, j));
+            }
+        }
+        let entry_scale = |i: usize, j: usize| (peak(i, i) * peak(j, j)).sqrt();
+        let fitted: Vec<(usize, usize)> = pair_index
+            .iter()
+            .zip(&negligible)
+            .filter(|(_, &z)| !z)
+            .map(|(&p, _)| p)
+            .collect();
+        let data: Vec<Vec<FitPoint>> = fitted
+            .iter()
+            .map(|&(i, j)| {
+                let weight = 1.0 / entry_scale(i, j);
+                omega
                     .iter()
                     .zip(&kernel_response)
                     .map(|(&w, k)| FitPoint {
                         omega_rad_s: w,
                         value: k[(i, j)],
-                        weight: 1.0 / scale,
+                        weight,
                     })
                     .chain(extension_response.iter().map(|(w, k)| FitPoint {
                         omega_rad_s: *w,
                         value: k[(i, j)],
-                        weight: EXTENSION_WEIGHT / scale,
+                        weight: EXTENSION_WEIGHT * weight,
                     }))
-                    .collect();
-                let (fit, error) = fit_pair(&data, &kernel_response, omega, i, j, scale, settings);
-                target_met.push(error <= settings.fit_error_target);
-                fit_errors.push(error);
-                fits.push(PairFit { i, j, fit });
+                    .collect()
+            })
+            .collect();
+        let entry_error = |fit: &RationalFit, i: usize, j: usize| {
+            omega
+                .iter()
+                .zip(&kernel_response)
+                .map(|(&w, k)| (fit.evaluate(Complex64::new(0.0, w)) - k[(i, j)]).norm())
+                .fold(0.0, f64::max)
+                / entry_scale(i, j)
+        };
+        let shared = fit_shared(&data, &fitted, &entry_error, settings);
+        let mut fits = Vec::new();
+        let mut target_met = Vec::new();
+        let mut fit_errors = Vec::new();
+        let mut next = 0;
+        for (&(i, j), &is_negligible) in pair_index.iter().zip(&negligible) {
+            if is_negligible {
+                fits.push(PairFit { i, j, fit: None });
+                target_met.push(true);
+                fit_errors.push(0.0);
+                continue;
             }
+            let (fit, error) = match &shared {
+                Some(found) => (Some(found[next].clone()), entry_error(&found[next], i, j)),
+                None => (None, f64::INFINITY),
+            };
+            next += 1;
+            target_met.push(error <= settings.fit_error_target);
+            fit_errors.push(error);
+            fits.push(PairFit { i, j, fit });
         }
         let peak_damping: Vec<f64> = (0..n)
             .map(|i| damping.iter().map(|b| b[(i, i)]).fold(0.0, f64::max))
@@ -440,6 +481,7 @@ impl RadiationModel {
             fastest_pole_rad_s: poles.iter().map(|p| p.norm()).fold(0.0, f64::max),
             passivity,
             fit_error_target: settings.fit_error_target,
+            time_step_error_target: settings.time_step_error_target,
             response_scale,
         };
         Ok(RadiationModel {
@@ -520,44 +562,41 @@ impl RadiationModel {
     }
 }
 
-/// Fits one pair at increasing even orders until the error target is met (against `target`, the
-/// kernel's K̃ at the table frequencies); the best fit (lowest error) and its error.
-fn fit_pair(
-    data: &[FitPoint],
-    target: &[DMatrix<Complex64>],
-    omega: &[f64],
-    i: usize,
-    j: usize,
-    scale: f64,
+/// Fits every entry of `data` (pairs `entries`) with one shared pole set at increasing even
+/// orders until each entry's error (`error`: max over the band against the kernel's K̃, relative
+/// to √(s_i s_j)) meets the target; the fits of the order with the smallest largest error
+/// (`None` if no order could be fitted).
+fn fit_shared(
+    data: &[Vec<FitPoint>],
+    entries: &[(usize, usize)],
+    error: &dyn Fn(&RationalFit, usize, usize) -> f64,
     settings: &RadiationSettings,
-) -> (Option<RationalFit>, f64) {
-    let mut best: Option<(f64, RationalFit)> = None;
-    let cap = settings.maximum_order_per_pair.max(2);
+) -> Option<Vec<RationalFit>> {
+    if data.is_empty() {
+        return Some(Vec::new());
+    }
+    let mut best: Option<(f64, Vec<RationalFit>)> = None;
+    let cap = settings.maximum_shared_order.max(2);
     for order in (2..=cap).step_by(2) {
-        let Some(fit) = fit::vector_fit(data, order, FIT_ITERATIONS) else {
+        let Some(fits) = fit::vector_fit_shared(data, order, FIT_ITERATIONS) else {
             continue;
         };
-        let error = omega
+        let worst = fits
             .iter()
-            .zip(target)
-            .map(|(&w, k)| (fit.evaluate(Complex64::new(0.0, w)) - k[(i, j)]).norm())
-            .fold(0.0, f64::max)
-            / scale;
-        if !error.is_finite() {
+            .zip(entries)
+            .map(|(fit, &(i, j))| error(fit, i, j))
+            .fold(0.0, f64::max);
+        if !worst.is_finite() {
             continue;
         }
-        let better = best.as_ref().is_none_or(|(e, _)| error < *e);
-        if better {
-            best = Some((error, fit));
+        if best.as_ref().is_none_or(|(e, _)| worst < *e) {
+            best = Some((worst, fits));
         }
-        if error <= settings.fit_error_target {
+        if worst <= settings.fit_error_target {
             break;
         }
     }
-    match best {
-        Some((error, fit)) => (Some(fit), error),
-        None => (None, f64::INFINITY),
-    }
+    best.map(|(_, fits)| fits)
 }
 
 /// One row of `radiation.csv`.
@@ -666,9 +705,13 @@ impl fmt::Display for RadiationReport {
         }
         write!(
             f,
-            "  state space: order {}, max Re(pole) {} rad/s, fastest |pole| {} rad/s; passivity: min eig {} before, \
+            "  state space: order {} ({} poles shared by every pair, each pair within ε = {} of √(max|K̃_ii| max|K̃_jj|){}), \
+             max Re(pole) {} rad/s, fastest |pole| {} rad/s; passivity: min eig {} before, \
              at ω = {} rad/s, feedthrough δ = {} of max B_ii, min eig {} after ({} ω up to {} rad/s)",
             self.total_order,
+            self.pairs.iter().map(|p| p.order).max().unwrap_or(0),
+            n3(self.fit_error_target),
+            if self.pairs.iter().all(|p| p.target_met) { "" } else { "; target not met" },
             n3(self.maximum_pole_real_part_rad_s),
             n3(self.fastest_pole_rad_s),
             n3(self.passivity.minimum_eigenvalue_before),

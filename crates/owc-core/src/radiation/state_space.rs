@@ -1,9 +1,9 @@
 //! The memory force as one MIMO state-space system assembled from per-pair rational fits, and
 //! its passivity check and enforcement.
 //!
-//! Pair (i, j) with a fit of order r contributes r states driven by ξ̇_j and read into μ_i; an
-//! off-diagonal pair contributes a second block (driven by ξ̇_i, read into μ_j) with the same
-//! fit, so K̃ stays symmetric. Passivity (no energy created by the memory force): the Hermitian
+//! The pairs (i, j) share their poles (one MIMO fit): per pole and per input DOF j one block of
+//! states driven by ξ̇_j and read into every μ_i with pair (i, j)'s coefficients, so n states
+//! per pole and K̃ symmetric. Passivity (no energy created by the memory force): the Hermitian
 //! part of K̃(iω) = C (iωI − A)⁻¹ B + D must be positive semi-definite at every ω; it is checked
 //! on a dense grid after scaling by S = diag(1/√max B_ii) (DOFs of different units compare), and
 //! a violation −λ is removed by the feedthrough D = λ S⁻² (a damping δ·max B_ii on each DOF),
@@ -72,28 +72,60 @@ pub fn fitted_kernel(fits: &[PairFit], n: usize, time_s: f64) -> DMatrix<f64> {
     k
 }
 
-/// Assembles the MIMO realization (D = 0).
+/// Assembles the MIMO realization (D = 0) of fits that share their poles (a shared-pole fit; fits
+/// with different poles form groups of their own). Per pole block (1 or 2 states) and per input
+/// DOF j that any fitted pair (·, j) uses, one block of states driven by ξ̇_j alone and read into
+/// every μ_i with the coefficients of pair (i, j): n states per pole, A block diagonal, each row of
+/// B one velocity, C dense. K̃ stays symmetric: (i, j) and (j, i) read the same fit.
 pub fn assemble(fits: &[PairFit], n: usize) -> RadiationStateSpace {
-    let blocks: Vec<(usize, usize, &RationalFit)> = fits
+    let fitted: Vec<(usize, usize, &RationalFit)> = fits
         .iter()
         .filter_map(|pair| pair.fit.as_ref().map(|fit| (pair.i, pair.j, fit)))
-        .flat_map(|(i, j, fit)| {
-            let mirrored = (i != j).then_some((j, i, fit));
-            std::iter::once((i, j, fit)).chain(mirrored)
-        })
         .collect();
-    let order: usize = blocks.iter().map(|(_, _, fit)| fit.order()).sum();
+    let mut groups: Vec<Vec<(usize, usize, &RationalFit)>> = Vec::new();
+    for entry in fitted {
+        match groups.iter_mut().find(|g| g[0].2.poles == entry.2.poles) {
+            Some(group) => group.push(entry),
+            None => groups.push(vec![entry]),
+        }
+    }
+    // (group, input DOF) blocks with the outputs they feed: (output i, fit).
+    let mut blocks = Vec::new();
+    for group in &groups {
+        for input in 0..n {
+            let outputs: Vec<(usize, &RationalFit)> = group
+                .iter()
+                .filter_map(|&(i, j, fit)| {
+                    if j == input {
+                        Some((i, fit))
+                    } else if i == input {
+                        Some((j, fit))
+                    } else {
+                        None
+                    }
+                })
+                .collect();
+            if !outputs.is_empty() {
+                blocks.push((input, outputs));
+            }
+        }
+    }
+    let order: usize = blocks.iter().map(|(_, outputs)| outputs[0].1.order()).sum();
     let mut a = DMatrix::zeros(order, order);
     let mut b = DMatrix::zeros(order, n);
     let mut c = DMatrix::zeros(n, order);
     let mut offset = 0;
-    for (output, input, fit) in blocks {
-        let (block_a, block_b, block_c) = fit.realization();
+    for (input, outputs) in blocks {
+        let (block_a, block_b, _) = outputs[0].1.realization();
         let r = block_a.nrows();
         a.view_mut((offset, offset), (r, r)).copy_from(&block_a);
         for k in 0..r {
             b[(offset + k, input)] = block_b[k];
-            c[(output, offset + k)] = block_c[k];
+        }
+        for (output, fit) in outputs {
+            for k in 0..r {
+                c[(output, offset + k)] = fit.coefficients[k];
+            }
         }
         offset += r;
     }

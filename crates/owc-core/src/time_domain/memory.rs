@@ -65,10 +65,10 @@ pub fn state_space_warp_error(model: &RadiationModel, time_step_s: f64, highest_
 }
 
 /// The largest Δt (s) whose [`state_space_warp_error`] up to `highest_frequency_rad_s` stays within
-/// the fit's error target ε (`RadiationReport::fit_error_target`): bisection on ω_top Δt ∈ (0, π)
+/// the time step's error target ε (`RadiationReport::time_step_error_target`): bisection on ω_top Δt ∈ (0, π)
 /// (the error grows with the warp), to 0.1 %.
 pub fn largest_state_space_time_step_s(model: &RadiationModel, highest_frequency_rad_s: f64) -> f64 {
-    let target = model.report.fit_error_target;
+    let target = model.report.time_step_error_target;
     let (mut lo, mut hi) = (0.0, std::f64::consts::PI / highest_frequency_rad_s);
     while hi - lo > 1e-3 * hi {
         let mid = 0.5 * (lo + hi);
@@ -118,7 +118,7 @@ pub fn check_time_step(
     match kind {
         RadiationKind::Constant => Ok(()),
         RadiationKind::StateSpace => {
-            let target = model.report.fit_error_target;
+            let target = model.report.time_step_error_target;
             let error = if highest_frequency_rad_s * time_step_s < std::f64::consts::PI {
                 state_space_warp_error(model, time_step_s, highest_frequency_rad_s)
             } else {
@@ -130,7 +130,7 @@ pub fn check_time_step(
             Err(format!(
                 "Δt = {} s is too large for the radiation state space at the highest wave component ω = {} rad/s: \
                  the trapezoidal rule gives the memory the fitted response at the warped frequency (2/Δt) tan(ωΔt/2), \
-                 which differs from it by {} of max |K̃| (at most the fit's error target ε = {}); Δt ≤ {} s",
+                 which differs from it by {} of max |K̃| (at most the time step's error target ε = {}); Δt ≤ {} s",
                 n4(time_step_s),
                 n4(highest_frequency_rad_s),
                 Number::significant(error, 3),
@@ -666,7 +666,7 @@ mod tests {
         let top = 0.5;
         let fastest = model.report.fastest_pole_rad_s;
         assert!(fastest > 1.9, "the fit holds the pole |−0.6 ± 2i| = 2.09: {fastest}");
-        let pole_rule = (12.0 * model.report.fit_error_target).sqrt() / fastest;
+        let pole_rule = (12.0 * model.report.time_step_error_target).sqrt() / fastest;
         let limit = largest_state_space_time_step_s(&model, top);
         assert!(
             limit > 5.0 * pole_rule,
@@ -679,7 +679,7 @@ mod tests {
             "{refused}"
         );
         let scale = model.report.response_scale[0];
-        let target = model.report.fit_error_target;
+        let target = model.report.time_step_error_target;
         let mut worst = 0.0f64;
         for omega in [0.125, 0.25, 0.375, 0.5] {
             let measured = discrete_response(&model, limit, omega);
