@@ -51,7 +51,14 @@ Usage:  /work/main/.venv/bin/python tools/capytaine_bbdb.py [--output cases/bbdb
 
 The shipped table: 2729 panels (2.2 cm), 66 frequencies, 13 headings; 30 min on 2 cores shared
 with other jobs (about 8 s per frequency unloaded).  `--quick` (6 cm panels, 4 frequencies) runs in
-seconds and only tests the script.  Mesh convergence at omega = 5 rad/s, piston Haskind ratio:
+seconds and only tests the script.  `--extend [--cache DIR]` continues the table above 9 rad/s
+(see `extend`); its rows are not shipped: the run of 2026-12-18 (24 frequencies 9.25-20 rad/s, a
+355-panel lid, 1-3 min per frequency) gave a smooth surge and pitch (Haskind within 1-14 % to
+16 rad/s, surge B 155 -> 20 N s/m, about omega^-2.8 at the top) but heave and piston damping that
+alternate from one frequency to the next (Haskind 0.23-1.54 from 9.25 rad/s) and turn negative at
+11.75, 13, 15.5 and 16 rad/s, with B(heave, pitch) asymmetric by 0.28 of its scale at 10.5 rad/s:
+irregular frequencies or resonances of the thin-walled chamber the waterplane lid does not remove,
+which the table's checks rightly refuse.  Mesh convergence at omega = 5 rad/s, piston Haskind ratio:
 1.10 (1288 panels), 1.08 (1824), 1.04 (2309), 1.03 (3877).
 """
 import argparse
@@ -85,6 +92,7 @@ ROOF_HEIGHT = 0.30  # chamber roof above the still water level, m (air volume)
 Z_COG = -0.10  # centre of gravity, m
 PISTON_DEPTH = 0.015  # piston disc below the still water level, m (PHYSICS section 10)
 N_HEADINGS = 13  # wave directions 0..pi for the Haskind check
+LID_DEPTH = 0.005  # the extension's lid (irregular-frequency removal) below the still water level, m
 DOF_NAMES = ["surge", "heave", "pitch", "piston"]
 
 INNER = BREADTH - 2 * WALL  # inside breadth of the chamber and duct, m
@@ -255,10 +263,26 @@ def mesh_from_patches(patches, size, name):
     return cpt.Mesh(vertices=np.vstack(verts), faces=np.vstack(faces), name=name)
 
 
-def build_bodies(x_stern, size):
+def lid_patches(x_stern):
+    """The hull's waterplane (the outer rectangle minus the chamber opening) as a lid LID_DEPTH
+    below the still water level: the interior surface on which Capytaine removes the irregular
+    frequencies (the first, the buoyancy block's interior sloshing mode, is near 11 rad/s)."""
+    yb, yi = BREADTH / 2.0, INNER / 2.0
+    z = -LID_DEPTH
+    down = (0, 0, -1)
+    pats = [([(X_BOW, -yb, z), (X_FRONT_IN, -yb, z), (X_FRONT_IN, yb, z), (X_BOW, yb, z)], down),
+            ([(X_REAR, -yb, z), (x_stern, -yb, z), (x_stern, yb, z), (X_REAR, yb, z)], down)]
+    for s in (1.0, -1.0):
+        pats.append(([(X_FRONT_IN, s * yi, z), (X_REAR, s * yi, z), (X_REAR, s * yb, z), (X_FRONT_IN, s * yb, z)], down))
+    return pats
+
+
+def build_bodies(x_stern, size, lid=False):
+    """Hull (surge, heave, pitch), piston disc and the two joined; `lid` adds the hull's lid."""
     hull_mesh = mesh_from_patches(section_patches(x_stern), size, "hull")
     hull = cpt.FloatingBody(
         mesh=hull_mesh,
+        lid_mesh=mesh_from_patches(lid_patches(x_stern), size, "lid") if lid else None,
         dofs=cpt.rigid_body_dofs(only=["Surge", "Heave", "Pitch"], rotation_center=(0, 0, 0)),
         name="hull",
     )
@@ -283,6 +307,19 @@ def table_frequencies(quick):
     band = [round(3.1 + 0.1 * i, 10) for i in range(50)]  # 3.1 .. 8.0
     high = [8.25, 8.5, 8.75, 9.0]
     return np.array(low + band + high)
+
+
+def extension_frequencies():
+    """omega (rad/s) of the table's continuation above 9 rad/s (`--extend`), where B(surge) is still
+    at its peak: every 0.25 rad/s to 12 rad/s, then by 0.5 to 16 and by 1 to 20 rad/s (the 2.2 cm
+    panels give 7 per wavelength there), and the rows recomputed to check the continuation's
+    method against the table (OVERLAP)."""
+    fine = [round(9.25 + 0.25 * i, 10) for i in range(12)]  # 9.25 .. 12
+    coarse = [round(12.5 + 0.5 * i, 10) for i in range(8)] + [17.0, 18.0, 19.0, 20.0]
+    return np.array(fine + coarse)
+
+
+OVERLAP = [3.0, 6.0, 9.0]  # table rows recomputed by `--extend` with the lid, rad/s
 
 
 def wavenumber(omega):
@@ -343,12 +380,152 @@ def solve(test_matrix, body):
     return solver.fill_dataset(test_matrix, body, progress_bar=False, hydrostatics=False)
 
 
+def solve_frequencies(omegas, body, betas, cache):
+    """solve() one frequency at a time, each dataset pickled into the directory `cache` (if given)
+    and read back on a rerun: the continuation takes minutes per frequency on a loaded machine."""
+    import pickle
+    parts = []
+    for w in omegas:
+        path = os.path.join(cache, f"omega_{w:.4f}.pickle") if cache else None
+        if path and os.path.exists(path):
+            with open(path, "rb") as f:
+                parts.append(pickle.load(f))
+            continue
+        started = datetime.datetime.now()
+        test_matrix = xr.Dataset(coords={
+            "omega": [w], "wave_direction": betas, "radiating_dof": list(body.dofs),
+            "water_depth": [DEPTH], "rho": [RHO], "g": [G],
+        })
+        ds = solve(test_matrix, body)
+        print(f"omega = {w} rad/s solved in {(datetime.datetime.now() - started).total_seconds():.0f} s", file=sys.stderr)
+        if path:
+            os.makedirs(cache, exist_ok=True)
+            with open(path + ".part", "wb") as f:
+                pickle.dump(ds, f)
+            os.replace(path + ".part", path)
+        parts.append(ds)
+    return xr.concat(parts, dim="omega")
+
+
+def read_table(path):
+    """(header lines before the CSV header row, data rows as tuples of strings) of an owc table."""
+    header, rows, seen = [], [], False
+    with open(path) as f:
+        for line in f:
+            line = line.rstrip("\n")
+            if not seen:
+                if line.startswith("quantity,"):
+                    seen = True
+                else:
+                    header.append(line)
+                continue
+            if line and not line.startswith("#"):
+                rows.append(tuple(line.split(",")))
+    return header, rows
+
+
+def table_matrices(rows, omega):
+    """A, B (4x4, owc's [force dof, motion dof]) and X (4, towards +x) of a table at one frequency."""
+    index = {d: k for k, d in enumerate(DOF_NAMES)}
+    a, b, x = np.zeros((4, 4)), np.zeros((4, 4)), np.zeros(4, complex)
+    for q, w, di, dj, re, im in rows:
+        if w == "" or abs(float(w) - omega) > 1e-9:
+            continue
+        if q == "added_mass":
+            a[index[di], index[dj]] = float(re)
+        elif q == "radiation_damping":
+            b[index[di], index[dj]] = float(re)
+        elif q == "excitation":
+            x[index[di]] = complex(float(re), float(im))
+    return a, b, x
+
+
+def overlap_differences(ds, names, rows, omegas):
+    """Per recomputed frequency: max |dM_ij| / sqrt(M_ii M_jj) of A and B and max |dX_i| / |X_i|
+    (towards +x) between the recomputation and the table's row."""
+    new_rows = table_rows(ds, names, omegas, np.zeros((4, 4)))
+    out = []
+    for w in omegas:
+        a0, b0, x0 = table_matrices(rows, w)
+        a1, b1, x1 = table_matrices([tuple(str(v) for v in r) for r in new_rows], w)
+        def scaled(m0, m1):
+            return max(abs(m1[i, j] - m0[i, j]) / math.sqrt(abs(m0[i, i] * m0[j, j]))
+                       for i in range(4) for j in range(4) if m0[i, i] * m0[j, j] != 0)
+        dx = max(abs(x1[i] - x0[i]) / abs(x0[i]) for i in range(4) if abs(x0[i]) > 0)
+        out.append((w, scaled(a0, a1), scaled(b0, b1), dx))
+    return out
+
+
+def extend(args):
+    """`--extend`: the table continued above its top frequency (extension_frequencies) with the same
+    mesh and solver and a lid on the hull's waterplane (irregular frequencies start near 11 rad/s),
+    the OVERLAP rows recomputed the same way to show the continuation agrees with the table, and
+    the new rows appended; the header states both."""
+    header, rows = read_table(args.output)
+    old_top = max(float(r[1]) for r in rows if r[1] != "")
+    omegas = np.array([w for w in extension_frequencies() if w > old_top + 1e-9])
+    x_stern = solve_stern()
+    c, _ = hydrostatics(x_stern)
+    size = args.panel_size or 0.022
+    hull, piston, bbdb = build_bodies(x_stern, size, lid=True)
+    n_panels = hull.mesh.nb_faces + piston.mesh.nb_faces
+    n_lid = hull.lid_mesh.nb_faces
+    print(f"{n_panels} panels and a {n_lid}-panel lid; overlap {OVERLAP}, {len(omegas)} new frequencies "
+          f"{omegas[0]}-{omegas[-1]} rad/s", file=sys.stderr)
+    betas = np.linspace(0.0, math.pi, N_HEADINGS)
+    names = {"hull__Surge": "surge", "hull__Heave": "heave", "hull__Pitch": "pitch", "piston__Heave": "piston"}
+    overlap = overlap_differences(solve_frequencies(OVERLAP, bbdb, betas, args.cache), names, rows, OVERLAP)
+    print("overlap omega_rad_s  dA  dB  dX (scaled, see overlap_differences)", file=sys.stderr)
+    for w, da, db, dx in overlap:
+        print(f"{w:6.3f} {da:8.4f} {db:8.4f} {dx:8.4f}", file=sys.stderr)
+    ds = solve_frequencies(list(omegas), bbdb, betas, args.cache)
+    dofs = list(names)
+    check_rows = checks(ds, dofs, omegas, betas)
+    print("omega_rad_s  kh  recipA  recipB  B/B_haskind(surge heave pitch piston)", file=sys.stderr)
+    for w, kh, ra, rb, ratio in check_rows:
+        print(f"{w:6.3f} {kh:6.3f} {ra:8.4f} {rb:8.4f}  " + " ".join(f"{r:7.4f}" for r in ratio), file=sys.stderr)
+    worst_a = max(r[2] for r in check_rows)
+    worst_b = max(r[3] for r in check_rows)
+    worst_h = [max(abs(r[4][j] - 1.0) for r in check_rows) for j in range(4)]
+    new_rows = table_rows(ds, names, omegas, np.zeros((4, 4)))
+    band_rows = [r for r in rows if r[0] != "hydrostatic_stiffness"]
+    stiffness_rows = [r for r in rows if r[0] == "hydrostatic_stiffness"]
+    keys = [line for line in header if line.startswith("# water_") or line.startswith("# gravity_")]
+    notes = [line for line in header if line not in keys]
+    with open(args.output, "w") as f:
+        for line in notes:
+            f.write(line + "\n")
+        f.write(f"# extension = {len(omegas)} frequencies {omegas[0]}-{omegas[-1]} rad/s by tools/capytaine_bbdb.py --extend, "
+                f"{datetime.date.today()}: the same {n_panels} panels and solver with a {n_lid}-panel lid {LID_DEPTH} m below "
+                f"the water on the hull's waterplane (irregular frequencies from 11 rad/s); the rows at "
+                + ", ".join(f"{w}" for w in OVERLAP) + " rad/s recomputed so, max scaled differences from the rows above "
+                + "; ".join(f"{w} rad/s: A {da:.4f}, B {db:.4f}, X {dx:.4f}" for w, da, db, dx in overlap) + "\n")
+        f.write(f"# extension_checks = reciprocity A {worst_a:.4f}, B {worst_b:.4f}; Haskind 3D max |B_jj/B_jj_haskind - 1|: "
+                f"surge {worst_h[0]:.4f}, heave {worst_h[1]:.4f}, pitch {worst_h[2]:.4f}, piston {worst_h[3]:.4f}\n")
+        for line in keys:
+            f.write(line + "\n")
+        f.write("quantity,omega_rad_s,dof_i,dof_j,real,imag\n")
+        for r in band_rows:
+            f.write(",".join(r) + "\n")
+        for q, w, di, dj, re, im in new_rows:
+            f.write(f"{q},{float(w)!r},{di},{dj},{float(re)!r},{float(im)!r}\n")
+        for r in stiffness_rows:
+            f.write(",".join(r) + "\n")
+    print(f"wrote {args.output}: {len(omegas)} frequencies appended", file=sys.stderr)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--output", default="cases/bbdb_basin_hydro.csv")
     parser.add_argument("--quick", action="store_true", help="coarse mesh, 4 frequencies (to test the script)")
     parser.add_argument("--panel-size", type=float, default=None, help="panel edge, m (default 0.022; quick 0.06)")
+    parser.add_argument("--extend", action="store_true",
+                        help="continue the table at --output above its top frequency (see `extend`)")
+    parser.add_argument("--cache", default=None, help="directory for the per-frequency datasets of --extend (reruns reuse them)")
     args = parser.parse_args()
+    if args.extend:
+        extend(args)
+        return
 
     x_stern = solve_stern()
     c, props = hydrostatics(x_stern)
