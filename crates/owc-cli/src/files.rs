@@ -195,13 +195,13 @@ impl OutputFiles {
 
     /// Writes `contents[k]` to `paths()[k]`, every file to its `.partial` sibling first, then all
     /// renamed into place. A write error is exit 1 (the paths were usable when prepared).
-    pub fn write(mut self, contents: &[String]) -> Result<Vec<PathBuf>, CliError> {
+    pub fn write<C: AsRef<[u8]>>(mut self, contents: &[C]) -> Result<Vec<PathBuf>, CliError> {
         debug_assert_eq!(contents.len(), self.paths.len());
         let mut staged = Vec::with_capacity(self.paths.len());
         let mut outcome = Ok(());
         for (path, text) in self.paths.iter().zip(contents) {
             let temporary = partial(path);
-            if let Err(source) = fs::write(&temporary, text) {
+            if let Err(source) = fs::write(&temporary, text.as_ref()) {
                 outcome = Err(CliError::Write {
                     path: path.clone(),
                     source,

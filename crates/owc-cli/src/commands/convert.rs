@@ -4,6 +4,8 @@ use std::path::{Path, PathBuf};
 use clap::{Args, ValueEnum};
 use owc_core::case::source::SYMMETRY_TOLERANCE_RANGE;
 use owc_core::case::{parse_case_file, HydrodynamicsCase, SectionCase};
+use owc_core::hydro::capytaine::capytaine_dataset;
+use owc_core::hydro::netcdf::format_netcdf3;
 use owc_core::hydro::table::{format_table, read_table};
 use owc_core::hydro::wamit::format_wamit;
 use owc_core::hydro::{HydroDatabase, DEFAULT_SYMMETRY_TOLERANCE};
@@ -19,6 +21,8 @@ pub enum Target {
     Owc,
     /// WAMIT `.1`, `.3`, `.hst` and a `.out` report (ULEN = 1 m; the output path is the stem).
     Wamit,
+    /// Capytaine's NetCDF dataset (NetCDF3, 64-bit offset): one `.nc` file.
+    Capytaine,
 }
 
 /// Arguments of `owc convert`.
@@ -30,8 +34,8 @@ pub struct ConvertArgs {
     /// The format to write.
     #[arg(long, value_enum)]
     pub to: Target,
-    /// The table file (`--to owc`) or the WAMIT stem (`--to wamit`: STEM.1, .3, .hst, .out);
-    /// never a file the source reads.
+    /// The table file (`--to owc`), the WAMIT stem (`--to wamit`: STEM.1, .3, .hst, .out) or
+    /// the NetCDF file (`--to capytaine`); never a file the source reads.
     #[arg(short, long, value_name = "PATH")]
     pub output: PathBuf,
     /// Relative tolerance of the symmetry check of A and B, in [1e-12, 1], as the case field
@@ -174,7 +178,7 @@ fn output_paths(args: &ConvertArgs) -> Result<Vec<PathBuf>, CliError> {
         });
     }
     Ok(match args.to {
-        Target::Owc => vec![args.output.clone()],
+        Target::Owc | Target::Capytaine => vec![args.output.clone()],
         Target::Wamit => WAMIT_EXTENSIONS
             .iter()
             .map(|ext| {
@@ -199,14 +203,16 @@ pub fn run(args: &ConvertArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     let outputs = OutputFiles::prepare("--output", &args.output, output_paths(args)?, &inputs)?;
     let (mut database, environment, description) = coefficients(&args.source, source)?;
     let dofs = database.dofs.iter().map(|d| d.name()).collect::<Vec<_>>().join(", ");
+    if let Some(water) = environment {
+        let meta = &mut database.metadata;
+        meta.water_density_kg_m3.get_or_insert(water.density_kg_m3);
+        meta.gravity_m_s2.get_or_insert(water.gravity_m_s2);
+    }
     match args.to {
         Target::Owc => {
             database.metadata.notes.push(("converted_from".into(), description));
             if let Some(water) = environment {
-                let meta = &mut database.metadata;
-                meta.water_depth_m.get_or_insert(water.depth_m);
-                meta.water_density_kg_m3.get_or_insert(water.density_kg_m3);
-                meta.gravity_m_s2.get_or_insert(water.gravity_m_s2);
+                database.metadata.water_depth_m.get_or_insert(water.depth_m);
             }
             outputs.write(&[format_table(&database)])?;
             writeln!(
@@ -214,6 +220,27 @@ pub fn run(args: &ConvertArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
                 "wrote {} ({} frequencies, DOFs {dofs})",
                 args.output.display(),
                 database.omega_rad_s.len()
+            )?;
+        }
+        Target::Capytaine => {
+            let depth = environment.map(|w| w.depth_m);
+            let dataset = capytaine_dataset(&database, depth, &description);
+            outputs.write(&[format_netcdf3(&dataset)])?;
+            writeln!(
+                stdout,
+                "wrote {} (Capytaine NetCDF3, {} frequencies; radiating_dof {}: modes {} when read back)",
+                args.output.display(),
+                database.omega_rad_s.len(),
+                database
+                    .dofs
+                    .iter()
+                    .map(|&d| owc_core::hydro::capytaine::capytaine_dof_name(d))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                (1..=database.dofs.len())
+                    .map(|k| k.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
             )?;
         }
         Target::Wamit => {

@@ -32,6 +32,8 @@ pub fn case_input_files(file: &CaseFile, path: &Path) -> Vec<PathBuf> {
                 files.extend([nemoh.radiation, nemoh.excitation]);
                 files.extend(nemoh.hydrostatics);
             }
+            // One file: Capytaine's NetCDF, BEMIO's .h5, AQWA's listing.
+            Some("capytaine" | "bemio" | "aqwa") => files.push(location),
             _ => {
                 let wamit = WamitFiles::from_stem(&location);
                 let haskind = wamit.radiation.with_extension("2");

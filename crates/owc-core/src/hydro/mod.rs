@@ -7,8 +7,11 @@
 //! Units follow the DOFs: A in kg, kg·m or kg·m²; B in N·s/m, N·s or N·m·s/rad; X in N/m or
 //! N·m/m; C in N/m, N or N·m/rad.
 
+pub mod capytaine;
 pub mod modes;
 pub mod nemoh;
+pub mod netcdf;
+pub mod netcdf4;
 pub mod table;
 pub mod wamit;
 

@@ -1,4 +1,5 @@
-//! The BEM coefficient sources of `[hydrodynamics]`: `format = "wamit"` or `"nemoh"` with
+//! The BEM coefficient sources of `[hydrodynamics]`: `format = "wamit"`, `"nemoh"` or
+//! `"capytaine"` with
 //! `files`, the DOF map `modes` and the options of docs/HYDRO_FORMATS.md, checked and read into a
 //! [`HydroDatabase`].
 
@@ -11,6 +12,7 @@ use crate::case::file::{ChamberSection, HydrodynamicsSection};
 use crate::dof::Dof;
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
+use crate::hydro::capytaine::read_capytaine;
 use crate::hydro::modes::{ImportOptions, ModeMap, ModeTable, PistonEvidence, PistonMode, MAXIMUM_MODES};
 use crate::hydro::nemoh::{read_nemoh, NemohFiles};
 use crate::hydro::wamit::{read_wamit, FirstColumn, WamitFiles, WamitOptions, LENGTH_SCALE_RANGE_M};
@@ -23,6 +25,8 @@ pub enum BemFormat {
     Wamit,
     /// Nemoh `RadiationCoefficients.tec`, `ExcitationForce.tec`, `KH.dat`.
     Nemoh,
+    /// Capytaine's NetCDF export (`.nc`, NetCDF3 or NetCDF4).
+    Capytaine,
 }
 
 impl BemFormat {
@@ -31,6 +35,7 @@ impl BemFormat {
         match self {
             BemFormat::Wamit => "wamit",
             BemFormat::Nemoh => "nemoh",
+            BemFormat::Capytaine => "capytaine",
         }
     }
 }
@@ -73,6 +78,9 @@ pub struct BemSource {
     pub piston_mode: Option<StatedPistonMode>,
     /// The lid centre for a piston relative to the hull, if the case gives one.
     pub lid_centre: Option<LidCentre>,
+    /// Whether the case gave `reference_point_m` (a file that records its rotation centre is
+    /// checked against it, else supplies it).
+    pub reference_point_given: bool,
 }
 
 /// `hydrodynamics.piston_mode` as stated.
@@ -120,6 +128,7 @@ impl BemSource {
                 let files = NemohFiles::from_directory(&self.path);
                 Ok((files.radiation.clone(), read_nemoh(&files)?))
             }
+            BemFormat::Capytaine => Ok((self.path.clone(), read_capytaine(&self.path)?.table)),
         }
     }
 
@@ -128,7 +137,7 @@ impl BemSource {
     pub fn metadata_file(&self) -> Option<PathBuf> {
         match self.format {
             BemFormat::Wamit => WamitFiles::from_stem(&self.path).report,
-            BemFormat::Nemoh => None,
+            BemFormat::Nemoh | BemFormat::Capytaine => None,
         }
     }
 
@@ -137,6 +146,7 @@ impl BemSource {
         let hydrostatics = match self.format {
             BemFormat::Wamit => WamitFiles::from_stem(&self.path).hydrostatics,
             BemFormat::Nemoh => NemohFiles::from_directory(&self.path).hydrostatics,
+            BemFormat::Capytaine => None,
         };
         hydrostatics.unwrap_or_else(|| origin.to_path_buf())
     }
@@ -144,6 +154,21 @@ impl BemSource {
     /// Reads the files and picks owc's DOFs, the piston in owc's absolute convention (not yet
     /// [`HydroDatabase::check`]ed); the convention used and why is a `piston_mode` note.
     pub fn read(&self) -> Result<(PathBuf, HydroDatabase)> {
+        if self.format == BemFormat::Capytaine {
+            let run = read_capytaine(&self.path)?;
+            // A Capytaine lid dof is a generalized mode too: the same convention rules.
+            let (piston_mode, note) = self.piston_mode(&self.path, &run.table)?;
+            let import = ImportOptions {
+                reference_point_m: run.reference_point_m(&self.path, &self.import, self.reference_point_given)?,
+                piston_mode,
+                ..self.import.clone()
+            };
+            let mut database = run.table.to_database(&self.path, &import)?;
+            if let Some(note) = note {
+                database.metadata.notes.push(("piston_mode".into(), note));
+            }
+            return Ok((self.path.clone(), database));
+        }
         let (origin, table) = self.read_modes()?;
         let (piston_mode, note) = self.piston_mode(&origin, &table)?;
         let import = ImportOptions {
@@ -285,6 +310,7 @@ pub(crate) fn bem_source(
         wamit,
         piston_mode,
         lid_centre,
+        reference_point_given: hydro.reference_point_m.is_some(),
     })
 }
 
@@ -364,11 +390,12 @@ fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFo
     let format = match hydro.format.as_deref() {
         Some("wamit") => BemFormat::Wamit,
         Some("nemoh") => BemFormat::Nemoh,
+        Some("capytaine") => BemFormat::Capytaine,
         Some(other) => {
             return Err(check.invalid(
                 "hydrodynamics.format",
                 format!(
-                    "`{}` is not a format of `files`; expected `wamit` or `nemoh` (`owc` tables go in `table`)",
+                    "`{}` is not a format of `files`; expected `wamit`, `nemoh` or `capytaine` (`owc` tables go in `table`)",
                     crate::error::compact_numbers(&other.chars().take(40).collect::<String>())
                 ),
             ))
@@ -376,11 +403,11 @@ fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFo
         None => {
             return Err(check.invalid(
                 "hydrodynamics.format",
-                "`files` needs `format = \"wamit\"` or `format = \"nemoh\"`".into(),
+                "`files` needs `format = \"wamit\"`, `\"nemoh\"` or `\"capytaine\"`".into(),
             ))
         }
     };
-    if format == BemFormat::Nemoh {
+    if format != BemFormat::Wamit {
         for (name, given) in [
             ("length_scale_m", hydro.length_scale_m.is_some()),
             ("iperout", hydro.iperout.is_some()),
@@ -389,7 +416,10 @@ fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFo
             if given {
                 return Err(check.invalid(
                     &format!("hydrodynamics.{name}"),
-                    "belongs to WAMIT files; Nemoh writes dimensional values with ω in the first column".into(),
+                    format!(
+                        "belongs to WAMIT files; {} files hold dimensional values over ω",
+                        format.name()
+                    ),
                 ));
             }
         }
@@ -408,6 +438,7 @@ fn dof_map(check: &Checker<'_>, hydro: &HydrodynamicsSection, format: BemFormat)
                 match format {
                     BemFormat::Wamit => "`modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }`",
                     BemFormat::Nemoh => "`modes = { surge = 1, heave = 2, pitch = 3, piston = 4 }` (zone order)",
+                    BemFormat::Capytaine => "`modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }` (the order of `radiating_dof`, from 1)",
                 }
             ),
         ));

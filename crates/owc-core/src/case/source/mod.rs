@@ -308,14 +308,14 @@ fn no_bem_fields(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<()
     if let Some(field) = bem::bem_fields_given(hydro).first() {
         return Err(check.invalid(
             &format!("hydrodynamics.{field}"),
-            "belongs to BEM files (`files` with `format = \"wamit\"` or `\"nemoh\"`)".into(),
+            "belongs to BEM files (`files` with `format = \"wamit\"`, `\"nemoh\"` or another BEM format)".into(),
         ));
     }
     if let Some(format) = hydro.format.as_deref().filter(|f| *f != "owc" || hydro.table.is_none()) {
         return Err(check.invalid(
             "hydrodynamics.format",
             format!(
-                "`{}` needs its files: `format = \"owc\"` goes with `table`, `wamit` and `nemoh` with `files`",
+                "`{}` needs its files: `format = \"owc\"` goes with `table`, BEM formats (`wamit`, `nemoh`, `capytaine` …) with `files`",
                 format.chars().take(40).collect::<String>()
             ),
         ));

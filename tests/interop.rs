@@ -1,0 +1,221 @@
+//! Capytaine NetCDF, WEC-Sim's BEMIO `.h5` and AQWA listings in and out (docs/HYDRO_FORMATS.md,
+//! "Capytaine NetCDF", "BEMIO .h5", "AQWA .LIS").
+//!
+//! - Capytaine 3.0's own NetCDF4 exports (tests/fixtures/bem/*/dataset.nc) read from a case equal
+//!   `owc_py.hydro_from_capytaine` of the same files (`reference.csv`) to rounding, with the pitch
+//!   about the origin and about (0.05, −0.10) m.
+//! - owc → file → owc round trips through the CLI (`owc convert --to capytaine`) are exact.
+//! - Damaged files exit 2 naming the file and the byte or variable.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use owc_core::hydro::table::read_table;
+use owc_core::{Case, HydroDatabase};
+
+/// The symmetry tolerance of the coarse-mesh Capytaine fixtures (A, B asymmetric by up to 6 %).
+const FIXTURE_SYMMETRY: f64 = 0.2;
+
+fn fixtures() -> PathBuf {
+    common::workspace().join("tests/fixtures/bem")
+}
+
+/// The laboratory buoy's case with `[hydrodynamics]` reading `files` in `format`, written to
+/// `dir/case.toml`.
+fn lab_buoy_case(dir: &Path, hydrodynamics: &str) -> PathBuf {
+    let text = std::fs::read_to_string(common::workspace().join("cases/lab_buoy.toml")).unwrap();
+    let text = text.replace("table = \"lab_buoy_hydro.csv\"", hydrodynamics);
+    assert!(text.contains(hydrodynamics));
+    let path = dir.join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The fixtures' OWC buoy (tools/bem_format_fixtures.py): a case reading `files` as Capytaine's.
+fn fixture_case(dir: &Path, files: &Path, extra: &str) -> PathBuf {
+    let text = format!(
+        r#"[environment]
+water_depth_m = 0.75
+water_density_kg_m3 = 1000.0
+gravity_m_s2 = 9.81
+[waves]
+height_m = 0.01
+reference_width_m = 0.4
+table_frequencies = true
+[hydrodynamics]
+format = "capytaine"
+files = "{}"
+modes = {{ surge = 1, heave = 2, pitch = 3, piston = 4 }}
+symmetry_tolerance = {FIXTURE_SYMMETRY}
+{extra}
+[body]
+mass_kg = 8.0
+centre_of_gravity_m = [0.0, -0.05]
+pitch_inertia_kg_m2 = 1.0
+[chamber]
+free_surface_area_m2 = 0.1256637
+air_volume_m3 = 0.04
+water_depth_m = 0.2
+[pto]
+type = "linear_turbine"
+conductance_m3_s_pa = 0.001
+[solve]
+models = ["sdof"]
+"#,
+        files.display()
+    );
+    let path = dir.join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The largest difference of two databases over the same DOFs and frequencies, relative to each
+/// quantity's largest entry.
+fn largest_relative_difference(got: &HydroDatabase, want: &HydroDatabase) -> f64 {
+    assert_eq!(got.dofs, want.dofs);
+    assert_eq!(got.omega_rad_s, want.omega_rad_s);
+    let relative = |a: Vec<f64>, b: Vec<f64>| -> f64 {
+        let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+        a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs() / scale))
+    };
+    let flat = |m: &[nalgebra::DMatrix<f64>]| m.iter().flat_map(|a| a.iter().copied()).collect::<Vec<_>>();
+    let complex = |x: &[nalgebra::DVector<num_complex::Complex64>]| {
+        x.iter()
+            .flat_map(|v| v.iter().flat_map(|c| [c.re, c.im]))
+            .collect::<Vec<_>>()
+    };
+    let mut worst = relative(flat(&got.added_mass), flat(&want.added_mass))
+        .max(relative(flat(&got.radiation_damping), flat(&want.radiation_damping)))
+        .max(relative(complex(&got.excitation), complex(&want.excitation)))
+        .max(relative(
+            got.hydrostatic_stiffness.iter().copied().collect(),
+            want.hydrostatic_stiffness.iter().copied().collect(),
+        ));
+    match (&got.excitation_towards_negative_x, &want.excitation_towards_negative_x) {
+        (Some(a), Some(b)) => worst = worst.max(relative(complex(a), complex(b))),
+        (None, None) => {}
+        _ => panic!("one database has waves towards −x, the other not"),
+    }
+    worst
+}
+
+/// Capytaine's own NetCDF4 export, read from a case through the CLI path, is
+/// `owc_py.hydro_from_capytaine`'s database of the same file (reference.csv, 17 digits) to
+/// rounding: the same DOF map, the rotation centre of the file (0.05, −0.10) m moved to owc's
+/// origin, and the conjugated excitation.
+#[test]
+fn capytaine_netcdf4_exports_read_as_hydro_from_capytaine_reads_them() {
+    for variant in ["origin", "shifted"] {
+        let dir = tempfile::tempdir().unwrap();
+        let case = fixture_case(dir.path(), &fixtures().join(variant).join("dataset.nc"), "");
+        let case = Case::from_file(&case).unwrap_or_else(|e| panic!("{variant}: {e}"));
+        let want = read_table(&fixtures().join(variant).join("reference.csv"), FIXTURE_SYMMETRY).unwrap();
+        let worst = largest_relative_difference(&case.hydrodynamics, &want);
+        // Both sides compute Tᵀ A T in double precision, in other orders.
+        assert!(worst < 1e-14, "{variant}: largest relative difference {worst:e}");
+        assert_eq!(case.hydrodynamics.metadata.water_depth_m, Some(0.75));
+    }
+}
+
+/// The file records its rotation centre: a `reference_point_m` that contradicts it is refused,
+/// naming both; one that agrees is accepted.
+#[test]
+fn a_reference_point_contradicting_the_files_rotation_centre_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = fixtures().join("shifted").join("dataset.nc");
+    let case = fixture_case(dir.path(), &files, "reference_point_m = [0.0, 0.0]");
+    let e = Case::from_file(&case).unwrap_err().to_string();
+    assert!(
+        e.contains("hydrodynamics.reference_point_m") && e.contains("hull__Pitch") && e.contains("(0.05, -0.1)"),
+        "{e}"
+    );
+    let case = fixture_case(dir.path(), &files, "reference_point_m = [0.05, -0.1]");
+    Case::from_file(&case).unwrap();
+}
+
+/// owc table → `owc convert --to capytaine` → a case reading the NetCDF3 file: every
+/// coefficient bit for bit (A, B, X both ways, C), and Capytaine's conventions on the way
+/// (conjugated excitation, wave_direction in radians, influenced_dof as the row).
+#[test]
+fn owc_tables_round_trip_through_capytaine_netcdf_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = common::workspace().join("cases/lab_buoy_hydro.csv");
+    let nc = dir.path().join("lab.nc");
+    let out = common::owc(&[
+        "convert",
+        table.to_str().unwrap(),
+        "--to",
+        "capytaine",
+        "--symmetry-tolerance",
+        "0.1",
+        "--output",
+        nc.to_str().unwrap(),
+    ]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.stdout.contains("modes 1, 2, 3, 4"), "{}", out.stdout);
+    assert_eq!(&std::fs::read(&nc).unwrap()[..4], b"CDF\x02");
+    let case = lab_buoy_case(
+        dir.path(),
+        "format = \"capytaine\"\nfiles = \"lab.nc\"\nmodes = { surge = 1, heave = 2, pitch = 3, piston = 4 }",
+    );
+    let case = Case::from_file(&case).unwrap();
+    let original = read_table(&table, 0.10).unwrap();
+    let back = &case.hydrodynamics;
+    assert_eq!(back.dofs, original.dofs);
+    assert_eq!(back.omega_rad_s, original.omega_rad_s);
+    assert_eq!(back.added_mass, original.added_mass);
+    assert_eq!(back.radiation_damping, original.radiation_damping);
+    assert_eq!(back.excitation, original.excitation);
+    assert_eq!(
+        back.excitation_towards_negative_x,
+        original.excitation_towards_negative_x
+    );
+    assert_eq!(back.hydrostatic_stiffness, original.hydrostatic_stiffness);
+    assert_eq!(
+        back.added_mass_infinite_frequency,
+        original.added_mass_infinite_frequency
+    );
+}
+
+/// A damaged NetCDF file exits 2 naming the file and the byte; a file that is no NetCDF says so.
+#[test]
+fn damaged_capytaine_files_exit_2_naming_file_and_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = common::workspace().join("cases/lab_buoy_hydro.csv");
+    let nc = dir.path().join("lab.nc");
+    let out = common::owc(&[
+        "convert",
+        table.to_str().unwrap(),
+        "--to",
+        "capytaine",
+        "--symmetry-tolerance",
+        "0.1",
+        "-o",
+        nc.to_str().unwrap(),
+    ]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let bytes = std::fs::read(&nc).unwrap();
+    let case = lab_buoy_case(
+        dir.path(),
+        "format = \"capytaine\"\nfiles = \"lab.nc\"\nmodes = { surge = 1, heave = 2, pitch = 3, piston = 4 }",
+    );
+    std::fs::write(&nc, &bytes[..bytes.len() / 2]).unwrap();
+    let out = common::owc(&["check", case.to_str().unwrap()]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("lab.nc")
+            && out.stderr.contains("byte ")
+            && out.stderr.contains("past the end of the file"),
+        "{}",
+        out.stderr
+    );
+    std::fs::write(&nc, "omega,added_mass\n1,2\n").unwrap();
+    let out = common::owc(&["check", case.to_str().unwrap()]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("lab.nc") && out.stderr.contains("not a NetCDF file"),
+        "{}",
+        out.stderr
+    );
+}
