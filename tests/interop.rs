@@ -219,3 +219,47 @@ fn damaged_capytaine_files_exit_2_naming_file_and_byte() {
         out.stderr
     );
 }
+
+/// owc table → `owc convert --to bemio` → a case reading the `.h5` (owc's DOFs as BEMIO modes
+/// 1, 3, 5, 7): the coefficients back to rounding (BEMIO stores A/ρ, B/(ρω), X/(ρg), C/(ρg):
+/// one division and one multiplication each, ≤ 2 ulp), no A∞ where the table had none.
+#[test]
+fn owc_tables_round_trip_through_bemio_h5() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = common::workspace().join("cases/lab_buoy_hydro.csv");
+    let h5 = dir.path().join("lab.h5");
+    let out = common::owc(&[
+        "convert",
+        table.to_str().unwrap(),
+        "--to",
+        "bemio",
+        "--symmetry-tolerance",
+        "0.1",
+        "--output",
+        h5.to_str().unwrap(),
+    ]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.stdout.contains("modes 1, 3, 5, 7 of body1"), "{}", out.stdout);
+    let case = lab_buoy_case(
+        dir.path(),
+        "format = \"bemio\"\nfiles = \"lab.h5\"\nmodes = { surge = 1, heave = 3, pitch = 5, piston = 7 }",
+    );
+    let case = Case::from_file(&case).unwrap();
+    let original = read_table(&table, 0.10).unwrap();
+    let back = &case.hydrodynamics;
+    let worst = largest_relative_difference(back, &original);
+    assert!(worst < 1e-15, "largest relative difference {worst:e}");
+    for (a, b) in back.added_mass.iter().zip(&original.added_mass) {
+        for (x, y) in a.iter().zip(b.iter()) {
+            assert!((x - y).abs() <= 4.0 * f64::EPSILON * y.abs(), "{x} vs {y}");
+        }
+    }
+    assert!(back.added_mass_infinite_frequency.is_none());
+    assert_eq!(back.metadata.water_depth_m, Some(0.75));
+    // A damaged file: exit 2, the file named.
+    let bytes = std::fs::read(&h5).unwrap();
+    std::fs::write(&h5, &bytes[..bytes.len() / 3]).unwrap();
+    let out = common::owc(&["check", dir.path().join("case.toml").to_str().unwrap()]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("lab.h5"), "{}", out.stderr);
+}

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, ValueEnum};
 use owc_core::case::source::SYMMETRY_TOLERANCE_RANGE;
 use owc_core::case::{parse_case_file, HydrodynamicsCase, SectionCase};
+use owc_core::hydro::bemio::format_bemio;
 use owc_core::hydro::capytaine::capytaine_dataset;
 use owc_core::hydro::netcdf::format_netcdf3;
 use owc_core::hydro::table::{format_table, read_table};
@@ -23,6 +24,8 @@ pub enum Target {
     Wamit,
     /// Capytaine's NetCDF dataset (NetCDF3, 64-bit offset): one `.nc` file.
     Capytaine,
+    /// WEC-Sim's BEMIO `.h5`: one body, the piston as generalized mode 7.
+    Bemio,
 }
 
 /// Arguments of `owc convert`.
@@ -35,7 +38,8 @@ pub struct ConvertArgs {
     #[arg(long, value_enum)]
     pub to: Target,
     /// The table file (`--to owc`), the WAMIT stem (`--to wamit`: STEM.1, .3, .hst, .out) or
-    /// the NetCDF file (`--to capytaine`); never a file the source reads.
+    /// the NetCDF file (`--to capytaine`) or the `.h5` file (`--to bemio`); never a file the
+    /// source reads.
     #[arg(short, long, value_name = "PATH")]
     pub output: PathBuf,
     /// Relative tolerance of the symmetry check of A and B, in [1e-12, 1], as the case field
@@ -178,7 +182,7 @@ fn output_paths(args: &ConvertArgs) -> Result<Vec<PathBuf>, CliError> {
         });
     }
     Ok(match args.to {
-        Target::Owc | Target::Capytaine => vec![args.output.clone()],
+        Target::Owc | Target::Capytaine | Target::Bemio => vec![args.output.clone()],
         Target::Wamit => WAMIT_EXTENSIONS
             .iter()
             .map(|ext| {
@@ -243,22 +247,27 @@ pub fn run(args: &ConvertArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
                     .join(", "),
             )?;
         }
+        Target::Bemio => {
+            let (rho, g, depth) = water_of(&args.source, &database, environment, "BEMIO .h5 files")?;
+            let bytes = format_bemio(&database, rho, g, depth, &description, &args.output)?;
+            outputs.write(&[bytes])?;
+            writeln!(
+                stdout,
+                "wrote {} (BEMIO .h5, {} frequencies, DOFs {dofs} as modes {} of body1; ρ = {} kg/m³, g = {} m/s²)",
+                args.output.display(),
+                database.omega_rad_s.len(),
+                database
+                    .dofs
+                    .iter()
+                    .map(|&d| owc_core::hydro::bemio::bemio_mode(d).to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                Number(rho),
+                Number(g)
+            )?;
+        }
         Target::Wamit => {
-            let meta = &database.metadata;
-            let (rho, g, depth) = match environment {
-                Some(w) => (w.density_kg_m3, w.gravity_m_s2, Some(w.depth_m)),
-                None => match (meta.water_density_kg_m3, meta.gravity_m_s2) {
-                    (Some(rho), Some(g)) => (rho, g, meta.water_depth_m),
-                    _ => {
-                        return Err(Error::invalid(
-                            &args.source,
-                            "water_density_kg_m3",
-                            "WAMIT files are normalized by ρ and g: the table must state `# water_density_kg_m3` and `# gravity_m_s2` (or convert the case that uses it)",
-                        )
-                        .into())
-                    }
-                },
-            };
+            let (rho, g, depth) = water_of(&args.source, &database, environment, "WAMIT files")?;
             let output = format_wamit(&database, rho, g, depth, &description);
             let written = outputs.write(&[output.radiation, output.excitation, output.hydrostatics, output.report])?;
             let written: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
@@ -279,4 +288,27 @@ pub fn run(args: &ConvertArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// ρ (kg/m³), g (m/s²) and the depth (m, `None`: unknown or infinite) a normalized format is
+/// written with: the case's, or the table's notes.
+fn water_of(
+    source: &Path,
+    database: &HydroDatabase,
+    environment: Option<Water>,
+    format: &str,
+) -> Result<(f64, f64, Option<f64>), CliError> {
+    let meta = &database.metadata;
+    match environment {
+        Some(w) => Ok((w.density_kg_m3, w.gravity_m_s2, Some(w.depth_m))),
+        None => match (meta.water_density_kg_m3, meta.gravity_m_s2) {
+            (Some(rho), Some(g)) => Ok((rho, g, meta.water_depth_m)),
+            _ => Err(Error::invalid(
+                source,
+                "water_density_kg_m3",
+                format!("{format} are normalized by ρ and g: the table must state `# water_density_kg_m3` and `# gravity_m_s2` (or convert the case that uses it)"),
+            )
+            .into()),
+        },
+    }
 }

@@ -1,5 +1,5 @@
-//! The BEM coefficient sources of `[hydrodynamics]`: `format = "wamit"`, `"nemoh"` or
-//! `"capytaine"` with
+//! The BEM coefficient sources of `[hydrodynamics]`: `format = "wamit"`, `"nemoh"`,
+//! `"capytaine"` or `"bemio"` with
 //! `files`, the DOF map `modes` and the options of docs/HYDRO_FORMATS.md, checked and read into a
 //! [`HydroDatabase`].
 
@@ -12,6 +12,7 @@ use crate::case::file::{ChamberSection, HydrodynamicsSection};
 use crate::dof::Dof;
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
+use crate::hydro::bemio::read_bemio;
 use crate::hydro::capytaine::read_capytaine;
 use crate::hydro::modes::{ImportOptions, ModeMap, ModeTable, PistonEvidence, PistonMode, MAXIMUM_MODES};
 use crate::hydro::nemoh::{read_nemoh, NemohFiles};
@@ -27,6 +28,8 @@ pub enum BemFormat {
     Nemoh,
     /// Capytaine's NetCDF export (`.nc`, NetCDF3 or NetCDF4).
     Capytaine,
+    /// WEC-Sim's BEMIO `.h5`.
+    Bemio,
 }
 
 impl BemFormat {
@@ -36,6 +39,7 @@ impl BemFormat {
             BemFormat::Wamit => "wamit",
             BemFormat::Nemoh => "nemoh",
             BemFormat::Capytaine => "capytaine",
+            BemFormat::Bemio => "bemio",
         }
     }
 }
@@ -129,6 +133,10 @@ impl BemSource {
                 Ok((files.radiation.clone(), read_nemoh(&files)?))
             }
             BemFormat::Capytaine => Ok((self.path.clone(), read_capytaine(&self.path)?.table)),
+            BemFormat::Bemio => Ok((
+                self.path.clone(),
+                read_bemio(&self.path, self.wamit.water_density_kg_m3, self.wamit.gravity_m_s2)?,
+            )),
         }
     }
 
@@ -137,7 +145,7 @@ impl BemSource {
     pub fn metadata_file(&self) -> Option<PathBuf> {
         match self.format {
             BemFormat::Wamit => WamitFiles::from_stem(&self.path).report,
-            BemFormat::Nemoh | BemFormat::Capytaine => None,
+            BemFormat::Nemoh | BemFormat::Capytaine | BemFormat::Bemio => None,
         }
     }
 
@@ -146,7 +154,7 @@ impl BemSource {
         let hydrostatics = match self.format {
             BemFormat::Wamit => WamitFiles::from_stem(&self.path).hydrostatics,
             BemFormat::Nemoh => NemohFiles::from_directory(&self.path).hydrostatics,
-            BemFormat::Capytaine => None,
+            BemFormat::Capytaine | BemFormat::Bemio => None,
         };
         hydrostatics.unwrap_or_else(|| origin.to_path_buf())
     }
@@ -391,11 +399,12 @@ fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFo
         Some("wamit") => BemFormat::Wamit,
         Some("nemoh") => BemFormat::Nemoh,
         Some("capytaine") => BemFormat::Capytaine,
+        Some("bemio") => BemFormat::Bemio,
         Some(other) => {
             return Err(check.invalid(
                 "hydrodynamics.format",
                 format!(
-                    "`{}` is not a format of `files`; expected `wamit`, `nemoh` or `capytaine` (`owc` tables go in `table`)",
+                    "`{}` is not a format of `files`; expected `wamit`, `nemoh`, `capytaine` or `bemio` (`owc` tables go in `table`)",
                     crate::error::compact_numbers(&other.chars().take(40).collect::<String>())
                 ),
             ))
@@ -403,7 +412,7 @@ fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFo
         None => {
             return Err(check.invalid(
                 "hydrodynamics.format",
-                "`files` needs `format = \"wamit\"`, `\"nemoh\"` or `\"capytaine\"`".into(),
+                "`files` needs `format = \"wamit\"`, `\"nemoh\"`, `\"capytaine\"` or `\"bemio\"`".into(),
             ))
         }
     };
@@ -439,6 +448,7 @@ fn dof_map(check: &Checker<'_>, hydro: &HydrodynamicsSection, format: BemFormat)
                     BemFormat::Wamit => "`modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }`",
                     BemFormat::Nemoh => "`modes = { surge = 1, heave = 2, pitch = 3, piston = 4 }` (zone order)",
                     BemFormat::Capytaine => "`modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }` (the order of `radiating_dof`, from 1)",
+                    BemFormat::Bemio => "`modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }` (the run's DOFs, body 1 first)",
                 }
             ),
         ));
