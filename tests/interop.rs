@@ -263,3 +263,132 @@ fn owc_tables_round_trip_through_bemio_h5() {
     assert_eq!(out.code, 2, "{}", out.stderr);
     assert!(out.stderr.contains("lab.h5"), "{}", out.stderr);
 }
+
+/// What BEMIO's readWAMIT.m does with a `.cfg` and `.mmx`: the body's DOFs are 6 plus the
+/// `NEWMDS` of the `.cfg` (the line without its leading blanks, value after `=`), and with
+/// generalized modes the (6 + NEWMDS)² lines after the header under "External force matrices"
+/// give I, J, MASS, DAMP, STIF.
+fn bemio_reads_cfg_and_mmx(cfg: &str, mmx: &str) -> (usize, Vec<[f64; 5]>) {
+    let mut dof = 6;
+    for line in cfg.lines().map(str::trim_start) {
+        if let Some(rest) = line.strip_prefix("NEWMDS") {
+            let value = rest.trim_start_matches(['=', ' ']);
+            dof += value.trim().parse::<usize>().expect("NEWMDS = a whole number");
+        }
+    }
+    let lines: Vec<&str> = mmx.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+    let start = lines
+        .iter()
+        .position(|l| l.contains("External force matrices"))
+        .expect("the table's title");
+    let rows = (1..=dof * dof)
+        .map(|k| {
+            let v: Vec<f64> = lines[start + k + 1]
+                .split_whitespace()
+                .map(|f| f.parse().expect("a number"))
+                .collect();
+            [v[0], v[1], v[2], v[3], v[4]]
+        })
+        .collect();
+    (dof, rows)
+}
+
+/// `owc convert --to wamit` writes a `.cfg` with NEWMDS = 1 and a `.mmx` whose external force
+/// matrices cover modes 1–7, so that BEMIO counts 7 DOFs (the piston as generalized mode 7, with
+/// zero external mass, damping and stiffness: owc's piston is massless, its restoring is in the
+/// `.hst`); without the piston NEWMDS = 0 and 6 modes.
+#[test]
+fn wamit_export_declares_the_piston_as_a_generalized_mode() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = common::workspace().join("cases/lab_buoy_hydro.csv");
+    let stem = dir.path().join("lab");
+    let out = common::owc(&[
+        "convert",
+        table.to_str().unwrap(),
+        "--to",
+        "wamit",
+        "--symmetry-tolerance",
+        "0.1",
+        "--output",
+        stem.to_str().unwrap(),
+    ]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let cfg = std::fs::read_to_string(dir.path().join("lab.cfg")).unwrap();
+    let mmx = std::fs::read_to_string(dir.path().join("lab.mmx")).unwrap();
+    let (dof, rows) = bemio_reads_cfg_and_mmx(&cfg, &mmx);
+    assert_eq!(dof, 7);
+    let pairs: Vec<(usize, usize)> = rows.iter().map(|r| (r[0] as usize, r[1] as usize)).collect();
+    let expected: Vec<(usize, usize)> = (1..=7).flat_map(|i| (1..=7).map(move |j| (i, j))).collect();
+    assert_eq!(pairs, expected);
+    assert!(rows.iter().all(|r| r[2] == 0.0 && r[3] == 0.0 && r[4] == 0.0));
+    assert!(cfg.contains("IPEROUT=1") && cfg.contains("IALTFRC=2"), "{cfg}");
+    assert!(mmx.contains("Gravity:") && mmx.contains("9.81"), "{mmx}");
+
+    let mut hull = read_table(&table, 0.10).unwrap();
+    let keep = 3; // surge, heave, pitch
+    hull.dofs.truncate(keep);
+    let cut = |m: &nalgebra::DMatrix<f64>| m.view((0, 0), (keep, keep)).into_owned();
+    hull.added_mass = hull.added_mass.iter().map(cut).collect();
+    hull.radiation_damping = hull.radiation_damping.iter().map(cut).collect();
+    hull.excitation = hull.excitation.iter().map(|x| x.rows(0, keep).into_owned()).collect();
+    hull.excitation_towards_negative_x = None;
+    hull.hydrostatic_stiffness = cut(&hull.hydrostatic_stiffness);
+    let written = owc_core::hydro::wamit::format_wamit(&hull, 1000.0, 9.81, Some(0.75), "hull");
+    let (dof, rows) = bemio_reads_cfg_and_mmx(&written.configuration, &written.mass_matrices);
+    assert_eq!((dof, rows.len()), (6, 36));
+    assert!(written.configuration.contains("NEWMDS=0"));
+}
+
+/// The public Capytaine exports of WEC-Sim's BEMIO examples (Capytaine 2.3.1, NetCDF3 64-bit
+/// offset; not committed: `OWC_WECSIM_DIR` names the folder that holds
+/// `WEC-Sim/examples/BEMIO/CAPYTAINE/`), read over their rigid-body modes: every frequency and
+/// DOF name, the rows A(ω) finite except Capytaine's NaN at the lowest frequencies, heave added
+/// mass and damping positive, the excitation conjugated (waves towards +x at wave_direction 0).
+#[test]
+fn public_capytaine_exports_read_when_present() {
+    let Some(folder) = std::env::var_os("OWC_WECSIM_DIR").map(PathBuf::from) else {
+        eprintln!("OWC_WECSIM_DIR not set: the public Capytaine exports are not read");
+        return;
+    };
+    let root = folder.join("WEC-Sim/examples/BEMIO/CAPYTAINE");
+    for (name, frequencies) in [("sphere", 420), ("cylinder", 0), ("rm3", 0)] {
+        let path = root.join(name).join("outputs").join(format!("{name}_hydrodynamics.nc"));
+        let run = owc_core::hydro::capytaine::read_capytaine(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let table = &run.table;
+        if frequencies > 0 {
+            assert_eq!(table.omega_rad_s.len(), frequencies, "{name}");
+        }
+        assert!(
+            run.dof_names.iter().any(|d| d.ends_with("Heave")),
+            "{name}: {:?}",
+            run.dof_names
+        );
+        let heave = run.dof_names.iter().position(|d| d.ends_with("Heave")).unwrap();
+        let nan: Vec<f64> = table
+            .omega_rad_s
+            .iter()
+            .zip(&table.added_mass)
+            .filter(|(_, a)| a.iter().any(|v| v.is_none_or(f64::is_nan)))
+            .map(|(w, _)| *w)
+            .collect();
+        let k = table.omega_rad_s.len() / 2;
+        let a33 = table.added_mass[k][(heave, heave)].unwrap();
+        let b33 = table.radiation_damping[k][(heave, heave)].unwrap();
+        let x3 = table.excitation[0].values[k][heave].unwrap();
+        eprintln!(
+            "{name}: {} frequencies {:.3}–{:.3} rad/s, DOFs {:?}, NaN rows at ω = {nan:?} rad/s; at ω = {:.3} rad/s A33 = {a33:.6e} kg, B33 = {b33:.6e} N·s/m, X3 = {x3:.6e} N/m; rotation centre {:?}; notes {:?}",
+            table.omega_rad_s.len(),
+            table.omega_rad_s[0],
+            table.omega_rad_s[table.omega_rad_s.len() - 1],
+            run.dof_names,
+            table.omega_rad_s[k],
+            run.rotation_centres_m[heave],
+            table.metadata.notes
+        );
+        assert!(a33 > 0.0 && b33 > 0.0, "{name}");
+        assert!(
+            nan.iter().all(|&w| w < 0.1),
+            "{name}: NaN rows above 0.1 rad/s: {nan:?}"
+        );
+    }
+}

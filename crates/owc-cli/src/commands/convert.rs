@@ -20,7 +20,8 @@ use crate::CliError;
 pub enum Target {
     /// owc's hydrodynamic table (docs/HYDRO_TABLE.md): one CSV file.
     Owc,
-    /// WAMIT `.1`, `.3`, `.hst` and a `.out` report (ULEN = 1 m; the output path is the stem).
+    /// WAMIT `.1`, `.3`, `.hst`, a `.out` report, `.cfg` and `.mmx` (ULEN = 1 m; the output path is
+    /// the stem; the piston is generalized mode 7, NEWMDS = 1).
     Wamit,
     /// Capytaine's NetCDF dataset (NetCDF3, 64-bit offset): one `.nc` file.
     Capytaine,
@@ -37,7 +38,7 @@ pub struct ConvertArgs {
     /// The format to write.
     #[arg(long, value_enum)]
     pub to: Target,
-    /// The table file (`--to owc`), the WAMIT stem (`--to wamit`: STEM.1, .3, .hst, .out) or
+    /// The table file (`--to owc`), the WAMIT stem (`--to wamit`: STEM.1, .3, .hst, .out, .cfg, .mmx) or
     /// the NetCDF file (`--to capytaine`) or the `.h5` file (`--to bemio`); never a file the
     /// source reads.
     #[arg(short, long, value_name = "PATH")]
@@ -196,7 +197,7 @@ fn output_paths(args: &ConvertArgs) -> Result<Vec<PathBuf>, CliError> {
 }
 
 /// The WAMIT files written, in the order of [`format_wamit`]'s output.
-const WAMIT_EXTENSIONS: [&str; 4] = ["1", "3", "hst", "out"];
+const WAMIT_EXTENSIONS: [&str; 6] = ["1", "3", "hst", "out", "cfg", "mmx"];
 
 /// Writes a case's or a table's coefficients as an owc table or as WAMIT files.
 ///
@@ -269,7 +270,14 @@ pub fn run(args: &ConvertArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         Target::Wamit => {
             let (rho, g, depth) = water_of(&args.source, &database, environment, "WAMIT files")?;
             let output = format_wamit(&database, rho, g, depth, &description);
-            let written = outputs.write(&[output.radiation, output.excitation, output.hydrostatics, output.report])?;
+            let written = outputs.write(&[
+                output.radiation,
+                output.excitation,
+                output.hydrostatics,
+                output.report,
+                output.configuration,
+                output.mass_matrices,
+            ])?;
             let written: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
             writeln!(
                 stdout,

@@ -866,6 +866,10 @@ pub struct WamitOutput {
     pub hydrostatics: String,
     /// `.out`: the header BEMIO reads (gravity, ULEN, depth) and the coefficient tables.
     pub report: String,
+    /// `.cfg`: the configuration lines BEMIO reads (`NEWMDS`: the piston as a generalized mode).
+    pub configuration: String,
+    /// `.mmx`: the external force matrices BEMIO reads for generalized modes ([`format_mmx`]).
+    pub mass_matrices: String,
 }
 
 /// A number as the files write it: shortest round-trip scientific notation.
@@ -958,7 +962,60 @@ pub fn format_wamit(
         excitation,
         hydrostatics,
         report,
+        configuration: format_cfg(database),
+        mass_matrices: format_mmx(database, g),
     }
+}
+
+/// Generalized modes of owc's export: 1 (mode 7, the piston) when the database has the piston.
+fn generalized_modes(database: &HydroDatabase) -> usize {
+    usize::from(database.dofs.contains(&Dof::Piston))
+}
+
+/// The `.cfg` of owc's export: IPEROUT = 1 (periods), no header lines, IALTFRC = 2 (external
+/// force matrices in the `.mmx`) and `NEWMDS`, the number of generalized modes, which is how
+/// BEMIO's readWAMIT counts a body's DOFs (6 + NEWMDS) and finds the piston as mode 7.
+pub fn format_cfg(database: &HydroDatabase) -> String {
+    format!(
+        "! owc {}: configuration of a WAMIT-format export (not a WAMIT run); modes 1-6 rigid body, 7 = owc's water-column piston\n IPEROUT=1\n NUMHDR=0\n IALTFRC=2\n NEWMDS={}\n",
+        env!("CARGO_PKG_VERSION"),
+        generalized_modes(database)
+    )
+}
+
+/// The `.mmx` of owc's export, as WAMIT writes it with IALTFRC = 2: the header (gravity, ULEN =
+/// 1 m, one body) and the "External force matrices" table I, J, MASS, DAMP, STIF over every mode
+/// 1 … 6 + NEWMDS. owc's piston is massless, undamped and without external stiffness (its
+/// restoring ρ g S_w is hydrostatic, in the `.hst`), and owc adds no external matrices to the
+/// rigid-body modes, so every entry is 0: BEMIO's generalized-mode mass, damping and stiffness.
+pub fn format_mmx(database: &HydroDatabase, gravity_m_s2: f64) -> String {
+    let modes = 6 + generalized_modes(database);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        " WAMIT -- Force Output File -- written by owc {} (not by WAMIT)",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        " Gravity:     {}                Length scale:        {}",
+        sci(gravity_m_s2),
+        sci(1.0)
+    );
+    let _ = writeln!(out);
+    let _ = writeln!(out, " NBODY =     1       IALTFRC = 2");
+    let _ = writeln!(out);
+    let _ = writeln!(out, " WAMIT  Ouputs for body N =     1    IALTFRCN = 2");
+    let _ = writeln!(out);
+    let _ = writeln!(out, " External force matrices:");
+    let _ = writeln!(out, "     I     J      MASS(I,J)      DAMP(I,C)      STIF(I,J)");
+    for i in 1..=modes {
+        for j in 1..=modes {
+            let _ = writeln!(out, " {i:5} {j:5}   {}   {}   {}", sci(0.0), sci(0.0), sci(0.0));
+        }
+    }
+    out
 }
 
 /// The `.out` report: the lines WEC-Sim's BEMIO (readWAMIT.m) looks for — `Gravity:` and
