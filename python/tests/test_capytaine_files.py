@@ -106,6 +106,11 @@ def convert(tmp_path, files):
     return owc_py.HydroDatabase.read_table(table, symmetry_tolerance=SYMMETRY)
 
 
+def close(a, b, name):
+    """Equal to rounding of the largest entry (the pitch moved by T^T A T in Rust or in numpy)."""
+    np.testing.assert_allclose(a, b, rtol=0, atol=1e-13 * np.max(np.abs(b)), err_msg=name)
+
+
 def assert_same(got, want):
     assert got.dofs == want.dofs == ["surge", "heave", "pitch", "piston"]
     np.testing.assert_array_equal(got.omega, want.omega)
@@ -144,14 +149,14 @@ def test_owcs_netcdf_is_read_by_xarray_with_capytaines_conventions(dataset, tmp_
     want = owc_py.hydro_from_capytaine(str(path), piston="piston__Heave", symmetry_tolerance=SYMMETRY)
     # xarray (scipy or netCDF4 backend) reads owc's file, and hydro_from_capytaine with it.
     back = owc_py.hydro_from_capytaine(str(via_owc), piston="Piston", symmetry_tolerance=SYMMETRY)
-    np.testing.assert_array_equal(back.added_mass, want.added_mass)
-    np.testing.assert_array_equal(back.excitation, want.excitation)
-    np.testing.assert_array_equal(back.hydrostatic_stiffness, want.hydrostatic_stiffness)
+    # owc's file holds owc's reading (Rust's T^T A T), want is Python's: equal to rounding.
+    assert_same(back, want)
     with xr.open_dataset(via_owc) as opened:
         assert list(opened["radiating_dof"].values) == ["Surge", "Heave", "Pitch", "Piston"]
         # Capytaine's e^{-i omega t}: the file holds the conjugate of owc's excitation.
         x = opened["excitation_force"].sel(complex="re") + 1j * opened["excitation_force"].sel(complex="im")
-        np.testing.assert_array_equal(np.conj(x.isel(wave_direction=0).values), want.excitation)
+        scale = np.max(np.abs(want.excitation))
+        np.testing.assert_allclose(np.conj(x.isel(wave_direction=0).values), want.excitation, rtol=0, atol=1e-13 * scale)
         assert float(opened["wave_direction"][1]) == pytest.approx(math.pi, abs=0.0)
 
 
@@ -180,11 +185,10 @@ def test_owcs_bemio_file_has_the_layout_readbemioh5_reads(dataset, tmp_path):
         assert list(f["simulation_parameters/wave_dir"][()]) == [0.0, 180.0]
     assert a.shape == (7, 7, len(w)) and re.shape == (7, 2, len(w))
     sel = np.ix_(modes, modes)
-    np.testing.assert_allclose(np.moveaxis(a, 2, 0)[:, modes][:, :, modes] * rho, want.added_mass, rtol=1e-15)
-    np.testing.assert_allclose(np.moveaxis(b, 2, 0)[:, modes][:, :, modes] * rho * w[:, None, None],
-                               want.radiation_damping, rtol=1e-15)
-    np.testing.assert_allclose((re[modes, 0, :] + 1j * im[modes, 0, :]).T * rho * g, want.excitation, rtol=1e-15)
-    np.testing.assert_allclose(c[sel] * rho * g, want.hydrostatic_stiffness, rtol=1e-15)
+    close(np.moveaxis(a, 2, 0)[:, modes][:, :, modes] * rho, want.added_mass, "A")
+    close(np.moveaxis(b, 2, 0)[:, modes][:, :, modes] * rho * w[:, None, None], want.radiation_damping, "B")
+    close((re[modes, 0, :] + 1j * im[modes, 0, :]).T * rho * g, want.excitation, "X")
+    close(c[sel] * rho * g, want.hydrostatic_stiffness, "C")
     # The modes owc does not have (sway, roll, yaw) are zero.
     assert not a[[1, 3, 5]].any() and not re[[1, 3, 5]].any()
 
