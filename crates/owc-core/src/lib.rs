@@ -15,8 +15,9 @@
 //!                 │                  solve and time domain, spectral (sea states), and with the
 //!                 │                  coefficients an isentropic chamber's stroke (checks::stroke)
 //!          ──► case::source          the coefficient source, CoefficientSource: owc's table
-//!                 │                  (hydro::table), WAMIT or Nemoh files (source::bem), a database
-//!                 │                  handed in, or a 2D section (source::section, not solved yet)
+//!                 │                  (hydro::table), WAMIT, Nemoh, Capytaine or BEMIO files
+//!                 │                  (source::bem), a database handed in, or a 2D section
+//!                 │                  (source::section, not solved yet)
 //!          ──► case::limits          WorkEstimate: panels, memory, time steps, against Limits
 //!          ──► case::CheckedCase     CaseSettings + the source + the estimate      (`owc check`)
 //!          ──► CheckedCase::build ──► Case: the same CaseSettings + its HydroDatabase (+ the
