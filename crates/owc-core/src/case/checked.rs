@@ -77,7 +77,7 @@ impl CheckedCase {
         let environment = check.environment(&file.environment)?;
         let limits = check.limits(&file.limits)?;
         let symmetry_tolerance = check.symmetry_tolerance(&file.hydrodynamics)?;
-        let source = CoefficientSource::choose(&check, &file, &environment, symmetry_tolerance, database)?;
+        let (source, hygiene) = CoefficientSource::choose(&check, &file, &environment, symmetry_tolerance, database)?;
         source.check_metadata(&check, &environment)?;
 
         let waves = check.waves(&file.waves, &environment, source.table_frequencies())?;
@@ -116,6 +116,7 @@ impl CheckedCase {
             irregular,
             catenary,
             validation,
+            hygiene,
         };
         if let Some(database) = source.database() {
             check.isentropic_stroke(&settings, database)?;

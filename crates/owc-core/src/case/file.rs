@@ -235,6 +235,12 @@ pub struct HydrodynamicsSection {
     pub lid_centre_x_m: Option<f64>,
     /// Tolerance of the A and B symmetry check, relative (default 0.05).
     pub symmetry_tolerance: Option<f64>,
+    /// The band of the files kept, [lo, hi] in rad/s, 0 ≤ lo < hi (default: every frequency).
+    pub frequency_range_rad_s: Option<Vec<f64>>,
+    /// What to do with irregular frequencies: `refuse` (default), `drop` or `interpolate`.
+    pub irregular_frequencies: Option<String>,
+    /// Repair of A and B: `none` (default) or `symmetrize` ((M + Mᵀ)/2, reported).
+    pub repair: Option<String>,
     /// Width of a 2D section along the crests, m (default 1: per unit width).
     pub width_m: Option<f64>,
     /// A classic floating two-wall OWC section, solved by the built-in solver.

@@ -32,6 +32,8 @@ pub struct HydrodynamicsCase {
     pub origin: PathBuf,
     /// The coefficients, read and checked.
     pub database: HydroDatabase,
+    /// What the hygiene stage changed in the coefficients (docs/HYDRO_FORMATS.md, "Hygiene").
+    pub hygiene: crate::hydro::hygiene::HygieneReport,
 }
 
 impl HydrodynamicsCase {
@@ -62,7 +64,7 @@ impl HydrodynamicsCase {
         if hydro.two_wall.is_some() || hydro.polygons.is_some() {
             return Err(section());
         }
-        let source = CoefficientSource::choose(&check, file, &environment, symmetry_tolerance, None)?;
+        let (source, hygiene) = CoefficientSource::choose(&check, file, &environment, symmetry_tolerance, None)?;
         source.check_metadata(&check, &environment)?;
         let description = source.describe();
         let (origin, database) = match source {
@@ -80,6 +82,7 @@ impl HydrodynamicsCase {
             source: description,
             origin,
             database,
+            hygiene,
         })
     }
 }

@@ -10,6 +10,7 @@ use crate::assembly::Model;
 use crate::device::Device;
 use crate::environment::Environment;
 use crate::frequency::FrequencyDomainOptions;
+use crate::hydro::hygiene::HygieneReport;
 use crate::irregular_time_domain::IrregularSettings;
 use crate::mooring::CatenaryMooring;
 use crate::sea_state::SpectralSettings;
@@ -59,6 +60,9 @@ pub struct CaseSettings {
     pub catenary: Option<CatenaryMooring>,
     /// The `[validation]` points, read and checked.
     pub validation: Option<Validation>,
+    /// What the hygiene stage changed in the coefficients read (band, irregular frequencies,
+    /// repairs; empty for a section and when nothing changed).
+    pub hygiene: HygieneReport,
 }
 
 /// The case's name: `case.name`, or the file stem.

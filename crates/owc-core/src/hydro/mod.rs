@@ -9,6 +9,7 @@
 
 pub mod bemio;
 pub mod capytaine;
+pub mod hygiene;
 pub mod modes;
 pub mod nemoh;
 pub mod netcdf;
@@ -23,6 +24,7 @@ use num_complex::Complex64;
 
 use crate::dof::Dof;
 use crate::error::{Error, Number, Result};
+use hygiene::NoiseFloor;
 
 /// Default tolerance of the symmetry check on A and B, relative to √|M_ii M_jj|.
 pub const DEFAULT_SYMMETRY_TOLERANCE: f64 = 0.05;
@@ -145,10 +147,12 @@ impl HydroDatabase {
             );
         }
         let finite_matrix = |m: &DMatrix<f64>| m.iter().all(|v| v.is_finite());
+        let added_mass_floor = NoiseFloor::of(self.added_mass.iter().chain(&self.added_mass_infinite_frequency), n);
+        let damping_floor = NoiseFloor::of(self.radiation_damping.iter(), n);
         for (k, &w) in self.omega_rad_s.iter().enumerate() {
-            for (name, m) in [
-                ("added_mass", &self.added_mass[k]),
-                ("radiation_damping", &self.radiation_damping[k]),
+            for (name, m, floor) in [
+                ("added_mass", &self.added_mass[k], &added_mass_floor),
+                ("radiation_damping", &self.radiation_damping[k], &damping_floor),
             ] {
                 if !finite_matrix(m) {
                     return invalid(
@@ -156,7 +160,7 @@ impl HydroDatabase {
                         "holds NaN or infinite values".into(),
                     );
                 }
-                self.check_symmetric(origin, name, m, Some(w), symmetry_tolerance)?;
+                self.check_symmetric(origin, name, m, floor, Some(w), symmetry_tolerance)?;
             }
             if !self.excitation[k].iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
                 return invalid(
@@ -164,7 +168,13 @@ impl HydroDatabase {
                     "holds NaN or infinite values".into(),
                 );
             }
-            check_positive_semidefinite(origin, &self.radiation_damping[k], w, symmetry_tolerance)?;
+            check_positive_semidefinite(
+                origin,
+                &self.radiation_damping[k],
+                &damping_floor,
+                w,
+                symmetry_tolerance,
+            )?;
         }
         if let Some(x) = &self.excitation_towards_negative_x {
             if !x
@@ -188,7 +198,14 @@ impl HydroDatabase {
                     "holds NaN or infinite values".into(),
                 );
             }
-            self.check_symmetric(origin, "added_mass_infinite_frequency", a, None, symmetry_tolerance)?;
+            self.check_symmetric(
+                origin,
+                "added_mass_infinite_frequency",
+                a,
+                &added_mass_floor,
+                None,
+                symmetry_tolerance,
+            )?;
         }
         Ok(())
     }
@@ -198,20 +215,14 @@ impl HydroDatabase {
         origin: &Path,
         name: &str,
         m: &DMatrix<f64>,
+        floor: &NoiseFloor,
         omega: Option<f64>,
         tolerance: f64,
     ) -> Result<()> {
         let n = m.nrows();
-        // Off-diagonal entries of DOFs with different units compare on the scale √|M_ii M_jj|,
-        // which has the unit of M_ij; a floor from the largest diagonal keeps near-zero rows sane.
-        let largest_diagonal = (0..n).map(|i| m[(i, i)].abs()).fold(0.0, f64::max);
         for i in 0..n {
             for j in (i + 1)..n {
-                let scale = (m[(i, i)] * m[(j, j)])
-                    .abs()
-                    .sqrt()
-                    .max(1e-9 * largest_diagonal)
-                    .max(f64::MIN_POSITIVE);
+                let scale = floor.pair_scale(m, i, j);
                 let gap = (m[(i, j)] - m[(j, i)]).abs();
                 if gap > tolerance * scale {
                     let at = omega
@@ -221,8 +232,9 @@ impl HydroDatabase {
                         origin,
                         format!("{name}({}, {}){at}", self.dofs[i], self.dofs[j]),
                         format!(
-                            "must be symmetric within {} of √|M_ii·M_jj| = {scale:.6e}: M_ij = {:.6e}, M_ji = {:.6e}",
+                            "must be symmetric within {} of max(√|M_ii·M_jj|, the noise floor {} × the band's largest) = {scale:.6e}: M_ij = {:.6e}, M_ji = {:.6e} (`hydrodynamics.repair = \"symmetrize\"` averages the pair, reported)",
                             Number(tolerance),
+                            Number(hygiene::NOISE_FLOOR_RELATIVE),
                             m[(i, j)],
                             m[(j, i)]
                         ),
@@ -307,43 +319,69 @@ pub fn interpolation_weights(omega_table: &[f64], omega_rad_s: f64) -> Result<(u
     })
 }
 
-/// B must be positive semi-definite: no energy may flow in from radiation.
-fn check_positive_semidefinite(origin: &Path, damping: &DMatrix<f64>, omega: f64, tolerance: f64) -> Result<()> {
+/// B must be positive semi-definite: no energy may flow in from radiation. A diagonal entry
+/// within the noise floor of zero counts as the floor ([`NoiseFloor`]): noise where B ≈ 0 is
+/// not a defect, a negative entry beyond the floor is.
+fn check_positive_semidefinite(
+    origin: &Path,
+    damping: &DMatrix<f64>,
+    floor: &NoiseFloor,
+    omega: f64,
+    tolerance: f64,
+) -> Result<()> {
     let n = damping.nrows();
-    // Scale by the diagonal so that DOFs of different units compare: D^{-1/2} B D^{-1/2}.
-    let diagonal: Vec<f64> = (0..n).map(|i| damping[(i, i)]).collect();
-    if let Some(i) = diagonal.iter().position(|&d| d < 0.0) {
+    if let Some(i) = (0..n).find(|&i| damping[(i, i)] < -floor.at(i, i)) {
         return Err(Error::invalid(
             origin,
             format!("radiation_damping at ω = {} rad/s", Number::significant(omega, 6)),
             format!(
-                "must be positive semi-definite: diagonal entry {i} is {:.6e} < 0",
-                diagonal[i]
+                "must be positive semi-definite: diagonal entry {i} is {:.6e} < 0, beyond the noise floor {:.6e} (an irregular frequency? `hydrodynamics.irregular_frequencies` drops or interpolates it)",
+                damping[(i, i)],
+                floor.at(i, i)
             ),
         ));
     }
-    let scale: Vec<f64> = diagonal
-        .iter()
-        .map(|&d| if d > 0.0 { 1.0 / d.sqrt() } else { 0.0 })
-        .collect();
-    let scaled = DMatrix::from_fn(n, n, |i, j| {
-        0.5 * (damping[(i, j)] + damping[(j, i)]) * scale[i] * scale[j]
-    });
-    let smallest = scaled
-        .symmetric_eigenvalues()
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
+    let smallest = scaled_smallest_eigenvalue(damping, floor);
     if smallest < -tolerance {
         return Err(Error::invalid(
             origin,
             format!("radiation_damping at ω = {} rad/s", Number::significant(omega, 6)),
             format!(
-                "must be positive semi-definite: the diagonally scaled matrix has eigenvalue {} < −{}",
-                Number(smallest),
+                "must be positive semi-definite: the diagonally scaled matrix (diagonal at least its noise floor) has eigenvalue {} < −{}",
+                Number::significant(smallest, 4),
                 Number(tolerance)
             ),
         ));
     }
     Ok(())
+}
+
+/// The smallest eigenvalue of D^{-1/2} sym(B) D^{-1/2}, D the diagonal of B with each entry at
+/// least its noise floor, so that DOFs of different units compare; a negative diagonal entry
+/// within the floor counts as zero.
+pub(crate) fn scaled_smallest_eigenvalue(damping: &DMatrix<f64>, floor: &NoiseFloor) -> f64 {
+    let n = damping.nrows();
+    let scale: Vec<f64> = (0..n)
+        .map(|i| {
+            let d = damping[(i, i)].max(floor.at(i, i));
+            if d > 0.0 {
+                1.0 / d.sqrt()
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let scaled = DMatrix::from_fn(n, n, |i, j| {
+        let entry = if i == j {
+            damping[(i, i)].max(0.0)
+        } else {
+            0.5 * (damping[(i, j)] + damping[(j, i)])
+        };
+        entry * scale[i] * scale[j]
+    });
+    scaled
+        .symmetric_eigenvalues()
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
 }

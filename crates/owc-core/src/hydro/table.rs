@@ -75,13 +75,19 @@ type EntryKey = (Quantity, usize, Dof, Option<Dof>);
 
 /// Reads and checks a table file.
 pub fn read_table(path: &Path, symmetry_tolerance: f64) -> Result<HydroDatabase> {
+    let database = read_table_unchecked(path)?;
+    database.check(path, symmetry_tolerance)?;
+    Ok(database)
+}
+
+/// Reads a table file without [`HydroDatabase::check`] (a case passes it through the hygiene
+/// stage first, `hydro::hygiene`).
+pub fn read_table_unchecked(path: &Path) -> Result<HydroDatabase> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
         file: path.to_path_buf(),
         source,
     })?;
-    let database = parse_table(&text, path)?;
-    database.check(path, symmetry_tolerance)?;
-    Ok(database)
+    parse_table(&text, path)
 }
 
 /// A UTF-8 byte-order mark, as some spreadsheet programs write at the start of a file.

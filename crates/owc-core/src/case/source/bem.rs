@@ -14,6 +14,7 @@ use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
 use crate::hydro::bemio::read_bemio;
 use crate::hydro::capytaine::read_capytaine;
+use crate::hydro::hygiene::{HygieneOptions, HygieneReport};
 use crate::hydro::modes::{ImportOptions, ModeMap, ModeTable, PistonEvidence, PistonMode, MAXIMUM_MODES};
 use crate::hydro::nemoh::{read_nemoh, NemohFiles};
 use crate::hydro::wamit::{read_wamit, FirstColumn, WamitFiles, WamitOptions, LENGTH_SCALE_RANGE_M};
@@ -393,6 +394,21 @@ pub fn check_bem_source(origin: &Path, hydro: &HydrodynamicsSection, environment
     Ok(source)
 }
 
+/// The BEM source of `hydro` given outside a case file (as [`check_bem_source`]: `origin` stands
+/// for the file in messages), read, through the hygiene stage and checked: what a case with these
+/// `[hydrodynamics]` fields would hold, and the report of what the hygiene changed.
+pub fn read_checked_bem_source(
+    origin: &Path,
+    hydro: &HydrodynamicsSection,
+    environment: &Environment,
+    symmetry_tolerance: f64,
+) -> Result<(PathBuf, HydroDatabase, HygieneReport)> {
+    let check = Checker { path: origin };
+    let source = check_bem_source(origin, hydro, environment)?;
+    let hygiene = check.hygiene_options(hydro, symmetry_tolerance)?;
+    read_bem_source(&check, &source, &hygiene, symmetry_tolerance)
+}
+
 /// `hydrodynamics.format` of `files`, and no WAMIT-only field with Nemoh files.
 fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFormat> {
     let format = match hydro.format.as_deref() {
@@ -616,13 +632,14 @@ fn wamit_options(check: &Checker<'_>, hydro: &HydrodynamicsSection, environment:
     Ok(wamit)
 }
 
-/// Reads and checks a BEM source; a file that cannot be read, or a DOF map the files do not
-/// fit, is named with its case field.
+/// Reads a BEM source, passes it through the hygiene stage and checks it; a file that cannot be
+/// read, or a DOF map the files do not fit, is named with its case field.
 pub(crate) fn read_bem_source(
     check: &Checker<'_>,
     source: &BemSource,
+    hygiene: &HygieneOptions,
     symmetry_tolerance: f64,
-) -> Result<(PathBuf, HydroDatabase)> {
+) -> Result<(PathBuf, HydroDatabase, HygieneReport)> {
     let (origin, database) = source.read().map_err(|error| match error {
         Error::Read { file, source: io } => check.invalid(
             "hydrodynamics.files",
@@ -647,6 +664,6 @@ pub(crate) fn read_bem_source(
         }
         other => other,
     })?;
-    database.check(&origin, symmetry_tolerance)?;
-    Ok((origin, database))
+    let (database, report) = super::clean_and_check(check, &origin, database, hygiene, symmetry_tolerance)?;
+    Ok((origin, database, report))
 }

@@ -12,6 +12,7 @@
 //! against them; a section is only checked then (geometry and mesh) and solved last.
 
 pub mod bem;
+pub mod hygiene;
 pub mod section;
 
 use std::path::{Path, PathBuf};
@@ -23,6 +24,7 @@ use super::file::{CaseFile, HydrodynamicsSection};
 use crate::dof::Dof;
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
+use crate::hydro::hygiene::{self as cleaning, HygieneOptions, HygieneOrigin, HygieneReport};
 use crate::hydro::{table, HydroDatabase, DEFAULT_SYMMETRY_TOLERANCE};
 use crate::section::{Section, SectionModel};
 
@@ -117,19 +119,22 @@ impl CoefficientSource {
         }
     }
 
-    /// The coefficient source of `[hydrodynamics]` (or the database handed in), read and checked.
-    /// A section is checked here for the geometry alone, with a provisional frequency list; its
-    /// mesh is set by [`for_frequencies`](Self::for_frequencies) once the frequencies are known.
+    /// The coefficient source of `[hydrodynamics]` (or the database handed in), read, through
+    /// the hygiene stage ([`cleaning::apply`]) and checked, with the report of what the hygiene
+    /// changed. A section is checked here for the geometry alone, with a provisional frequency
+    /// list; its mesh is set by [`for_frequencies`](Self::for_frequencies) once the frequencies
+    /// are known.
     pub(crate) fn choose(
         check: &Checker<'_>,
         file: &CaseFile,
         environment: &Environment,
         symmetry_tolerance: f64,
         database: Option<HydroDatabase>,
-    ) -> Result<CoefficientSource> {
+    ) -> Result<(CoefficientSource, HygieneReport)> {
         let hydro = &file.hydrodynamics;
+        let hygiene = check.hygiene_options(hydro, symmetry_tolerance)?;
         if let Some(database) = database {
-            return handed_in(check, hydro, database, symmetry_tolerance);
+            return handed_in(check, hydro, database, &hygiene, symmetry_tolerance);
         }
         exactly_one_source(check, hydro)?;
         if hydro.files.is_none() {
@@ -138,25 +143,28 @@ impl CoefficientSource {
         if hydro.files.is_some() {
             no_section_fields(check, hydro, "BEM files")?;
             let source = bem::bem_source(check, hydro, environment, file.chamber.as_ref())?;
-            let (path, database) = bem::read_bem_source(check, &source, symmetry_tolerance)?;
-            return Ok(CoefficientSource::Bem {
+            let (path, database, report) = bem::read_bem_source(check, &source, &hygiene, symmetry_tolerance)?;
+            let source = CoefficientSource::Bem {
                 format: source.format,
                 path,
                 metadata_file: source.metadata_file(),
                 database,
-            });
+            };
+            return Ok((source, report));
         }
         if let Some(table) = &hydro.table {
             no_section_fields(check, hydro, "a table")?;
-            return read_table_source(check, table, symmetry_tolerance);
+            return read_table_source(check, table, &hygiene, symmetry_tolerance);
+        }
+        if let Some(field) = hygiene::hygiene_fields_given(hydro).first() {
+            return Err(check.invalid(
+                &format!("hydrodynamics.{field}"),
+                "belongs to coefficients read from files (a table or BEM files), not to a section, which owc solves at the case's frequencies".into(),
+            ));
         }
         let provisional = check.frequencies(&file.waves, None)?;
-        Ok(CoefficientSource::Section(check.section_model(
-            hydro,
-            environment,
-            &file.body,
-            &provisional,
-        )?))
+        let section = check.section_model(hydro, environment, &file.body, &provisional)?;
+        Ok((CoefficientSource::Section(section), HygieneReport::default()))
     }
 
     /// The source for the case's checked frequencies (rad/s): a section's mesh is rebuilt for
@@ -291,16 +299,35 @@ fn handed_in(
     check: &Checker<'_>,
     hydro: &HydrodynamicsSection,
     database: HydroDatabase,
+    hygiene: &HygieneOptions,
     symmetry_tolerance: f64,
-) -> Result<CoefficientSource> {
+) -> Result<(CoefficientSource, HygieneReport)> {
     if sources_given(hydro) != 0 {
         return Err(check.invalid(
             "hydrodynamics",
             "the coefficients are given as a database: leave out `table`, `files`, `two_wall` and `polygons`".into(),
         ));
     }
-    database.check(check.path, symmetry_tolerance)?;
-    Ok(CoefficientSource::Database(database))
+    let (database, report) = clean_and_check(check, check.path, database, hygiene, symmetry_tolerance)?;
+    Ok((CoefficientSource::Database(database), report))
+}
+
+/// The hygiene stage, then the database checks: the one path every source read from data takes
+/// (`data` names the coefficients' file in messages).
+pub(crate) fn clean_and_check(
+    check: &Checker<'_>,
+    data: &Path,
+    database: HydroDatabase,
+    hygiene: &HygieneOptions,
+    symmetry_tolerance: f64,
+) -> Result<(HydroDatabase, HygieneReport)> {
+    let origin = HygieneOrigin {
+        case: Some(check.path),
+        data,
+    };
+    let (database, report) = cleaning::apply(database, origin, hygiene)?;
+    database.check(data, symmetry_tolerance)?;
+    Ok((database, report))
 }
 
 /// Without `files`, neither the BEM fields nor a BEM `format` may be given.
@@ -334,16 +361,22 @@ fn no_section_fields(check: &Checker<'_>, hydro: &HydrodynamicsSection, what: &s
     Ok(())
 }
 
-/// owc's table `table` (relative to the case file), read and checked; a file that cannot be read
-/// is named with its case field.
-fn read_table_source(check: &Checker<'_>, table: &str, symmetry_tolerance: f64) -> Result<CoefficientSource> {
+/// owc's table `table` (relative to the case file), read, cleaned and checked; a file that cannot
+/// be read is named with its case field.
+fn read_table_source(
+    check: &Checker<'_>,
+    table: &str,
+    hygiene: &HygieneOptions,
+    symmetry_tolerance: f64,
+) -> Result<(CoefficientSource, HygieneReport)> {
     let path = check.path.parent().unwrap_or(Path::new("")).join(table);
-    let database = table::read_table(&path, symmetry_tolerance).map_err(|error| match error {
+    let database = table::read_table_unchecked(&path).map_err(|error| match error {
         Error::Read { file, source } => check.invalid(
             "hydrodynamics.table",
             format!("cannot read the table {}: {source}", file.display()),
         ),
         other => other,
     })?;
-    Ok(CoefficientSource::Table { path, database })
+    let (database, report) = clean_and_check(check, &path, database, hygiene, symmetry_tolerance)?;
+    Ok((CoefficientSource::Table { path, database }, report))
 }
