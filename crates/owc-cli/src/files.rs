@@ -24,6 +24,10 @@ pub const POWER_MATRIX_FILE: &str = "power_matrix.csv";
 /// File name of the annual energy.
 pub const ANNUAL_ENERGY_FILE: &str = "annual_energy.csv";
 
+/// File name of what the hygiene stage changed in the coefficients read (written only when it
+/// changed something; the text comes from `owc_core::hydro::hygiene::HygieneReport::to_text`).
+pub const HYGIENE_FILE: &str = "hydrodynamics_hygiene.txt";
+
 /// File name of the irregular time-domain runs.
 pub const IRREGULAR_TIME_DOMAIN_FILE: &str = "irregular_time_domain.csv";
 

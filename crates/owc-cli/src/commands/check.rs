@@ -73,6 +73,9 @@ pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
         models.join(", ")
     )?;
     writeln!(stdout, "  work: {}", case.work)?;
+    for line in case.hygiene.lines() {
+        writeln!(stdout, "  hydrodynamics hygiene: {line}")?;
+    }
     if let Some(mooring) = &case.catenary {
         catenary(stdout, mooring)?;
     }

@@ -7,7 +7,7 @@ use owc_core::{Column, Model, ResponseRow};
 
 pub use crate::files::{
     irregular_time_series_file, time_series_file, ANNUAL_ENERGY_FILE, COMPARISON_FILE, FREQUENCY_DOMAIN_FILE,
-    IRREGULAR_TIME_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE, TIME_DOMAIN_FILE,
+    HYGIENE_FILE, IRREGULAR_TIME_DOMAIN_FILE, POWER_MATRIX_FILE, SEA_STATES_FILE, TIME_DOMAIN_FILE,
 };
 use crate::files::{refuse_overwriting_inputs, write_csv};
 use crate::CliError;
@@ -139,9 +139,15 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     if let Some(validation) = &case.validation {
         staging.write_text(owc_core::validation::VALIDATION_FILE, &validation.to_csv()?)?;
     }
+    if !case.hygiene.is_empty() {
+        staging.write_text(HYGIENE_FILE, &case.hygiene.to_text())?;
+    }
     let written = staging.commit()?;
     for path in &written {
         writeln!(stdout, "{}: wrote {}", case.name, path.display())?;
+    }
+    for line in case.hygiene.lines() {
+        writeln!(stdout, "  hydrodynamics hygiene: {line}")?;
     }
     for (label, rows) in [
         ("frequency domain", frequency_rows.as_ref()),
@@ -236,6 +242,9 @@ pub fn planned_files(case: &owc_core::CaseSettings) -> Vec<String> {
     }
     if case.validation.is_some() {
         names.push(owc_core::validation::VALIDATION_FILE.to_string());
+    }
+    if !case.hygiene.is_empty() {
+        names.push(HYGIENE_FILE.to_string());
     }
     if case.time_domain.is_some() {
         if let Some(settings) = &case.irregular {

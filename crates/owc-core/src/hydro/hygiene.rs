@@ -237,6 +237,18 @@ impl HygieneReport {
         self.actions.iter().map(|a| a.to_string()).collect()
     }
 
+    /// The report as a text file: a title line, then one line per change.
+    pub fn to_text(&self) -> String {
+        let mut text = String::from(
+            "# What owc's hygiene stage changed in the coefficients read (docs/HYDRO_FORMATS.md, Hygiene)\n",
+        );
+        for line in self.lines() {
+            text.push_str(&line);
+            text.push('\n');
+        }
+        text
+    }
+
     /// Appends one `hygiene = …` note per change to the table's notes.
     pub fn annotate(&self, metadata: &mut TableMetadata) {
         metadata
@@ -476,9 +488,11 @@ fn keep_mask(database: &HydroDatabase, found: &[IrregularFrequency]) -> Vec<bool
 /// - an isolated spike in A_ii, B_ii or |X_i| (either heading): the residual of the value against
 ///   the straight line in ω through its two neighbours exceeds [`SPIKE_TO_LOCAL_RATIO`] times the
 ///   median residual of the [`SPIKE_WINDOW`] neighbours on each side and [`SPIKE_RELATIVE`] of the
-///   band's largest |value|. A spike found is replaced by that line and the search repeated, so
-///   that the shoulders of a wide irregular frequency (whose residuals the spike itself hid) are
-///   found too. Needs [`SPIKE_MINIMUM_FREQUENCIES`]; the two end frequencies cannot be tested.
+///   band's largest |value|, and is the largest of itself and its two neighbours (whose residuals
+///   a spike raises by half its own). A spike found is bridged (replaced by the line between its
+///   nearest sound neighbours) and the search repeated, so that the shoulders of a wide irregular
+///   frequency, which the spike hid, are found too. Needs [`SPIKE_MINIMUM_FREQUENCIES`]; the two
+///   end frequencies cannot be tested.
 pub fn find_irregular_frequencies(database: &HydroDatabase, definiteness_tolerance: f64) -> Vec<IrregularFrequency> {
     let n = database.dofs.len();
     let omega = &database.omega_rad_s;
@@ -505,8 +519,9 @@ pub fn find_irregular_frequencies(database: &HydroDatabase, definiteness_toleran
         }
     }
     if omega.len() >= SPIKE_MINIMUM_FREQUENCIES {
+        let defective: Vec<bool> = found.iter().map(Option::is_some).collect();
         for (name, series) in spike_channels(database) {
-            for (k, evidence) in spikes(omega, &series, &name) {
+            for (k, evidence) in spikes(omega, &series, &name, &defective) {
                 found[k].get_or_insert(evidence);
             }
         }
@@ -549,36 +564,43 @@ fn spike_channels(database: &HydroDatabase) -> Vec<(String, Vec<f64>)> {
     channels
 }
 
-/// Indices of the isolated spikes of `series` over `omega` (rad/s), found and replaced by the
-/// line through their neighbours until none is left (at most one pass per point).
-fn spikes(omega: &[f64], series: &[f64], name: &str) -> Vec<(usize, String)> {
+/// Indices of the isolated spikes of `series` over `omega` (rad/s) with their evidence. The
+/// frequencies already found `defective` are first put on the line through their neighbours;
+/// then, pass by pass, the largest residual of each neighbourhood that stands out is a spike, and
+/// is put on the line through its neighbours in turn, until none stands out.
+fn spikes(omega: &[f64], series: &[f64], name: &str, defective: &[bool]) -> Vec<(usize, String)> {
     let largest = series.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     if largest == 0.0 || !largest.is_finite() {
         return Vec::new();
     }
+    let mut flagged = defective.to_vec();
     let mut values = series.to_vec();
+    for k in (0..values.len()).filter(|&k| flagged[k]) {
+        values[k] -= line_residual(omega, &values, k);
+    }
     let mut found: Vec<(usize, String)> = Vec::new();
     for _ in 0..omega.len() {
         let residual: Vec<f64> = (0..omega.len()).map(|k| line_residual(omega, &values, k)).collect();
-        let mut new = Vec::new();
-        for k in 1..omega.len() - 1 {
-            let local = local_median(&residual, k);
+        let stands_out = |k: usize| {
             let r = residual[k].abs();
-            if r > SPIKE_RELATIVE * largest && r > SPIKE_TO_LOCAL_RATIO * local && !found.iter().any(|f| f.0 == k) {
-                new.push(k);
-            }
-        }
+            r > SPIKE_RELATIVE * largest && r > SPIKE_TO_LOCAL_RATIO * local_median(&residual, k)
+        };
+        // A spike at k raises its neighbours' residuals by half its own: only the peak counts.
+        let new: Vec<usize> = (1..omega.len() - 1)
+            .filter(|&k| !flagged[k] && stands_out(k))
+            .filter(|&k| residual[k].abs() >= residual[k - 1].abs() && residual[k].abs() >= residual[k + 1].abs())
+            .collect();
         if new.is_empty() {
             break;
         }
         for &k in &new {
-            let expected = values[k] - line_residual(omega, &values, k);
+            flagged[k] = true;
             found.push((
                 k,
                 format!(
                     "{name} = {} is {} off the line through its neighbours, {}× the local scatter",
                     Number::significant(series[k], 4),
-                    Number::significant(values[k] - expected, 3),
+                    Number::significant(residual[k], 3),
                     Number::significant(residual[k].abs() / local_median(&residual, k).max(f64::MIN_POSITIVE), 2)
                 ),
             ));
