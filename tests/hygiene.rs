@@ -399,13 +399,14 @@ fn wecsim_files_load_with_documented_options() {
         return;
     };
     let dir = PathBuf::from(dir);
-    for (stem, gravity, options, kept, irregular) in [
+    for (stem, gravity, options, kept, irregular, band) in [
         (
             "Mean_Drift/WAMIT/outputFiles/sphere",
             9.80665,
             "irregular_frequencies = \"drop\"\nrepair = \"symmetrize\"",
             161,
             39,
+            "frequency_range_rad_s = [0.0, 4.5]",
         ),
         (
             "Generalized_Body_Modes/hydroData/WAMIT/barge",
@@ -413,6 +414,7 @@ fn wecsim_files_load_with_documented_options() {
             "irregular_frequencies = \"drop\"\nrepair = \"symmetrize\"",
             994,
             6,
+            "frequency_range_rad_s = [0.0, 4.2]",
         ),
     ] {
         let files = dir.join(stem);
@@ -448,5 +450,13 @@ fn wecsim_files_load_with_documented_options() {
         for line in report.lines() {
             println!("{stem}: {line}");
         }
+        // Or only the resolved, regular part of the band: the band is the one change.
+        let (_, database, report) = read(band).unwrap_or_else(|e| panic!("{stem}: {band}: {e}"));
+        assert_eq!(report.actions.len(), 1, "{stem}: {:?}", report.lines());
+        println!(
+            "{stem}: {} ({} frequencies)",
+            report.lines()[0],
+            database.omega_rad_s.len()
+        );
     }
 }

@@ -17,7 +17,9 @@
 //!          ──► case::source          the coefficient source, CoefficientSource: owc's table
 //!                 │                  (hydro::table), WAMIT, Nemoh, Capytaine or BEMIO files
 //!                 │                  (source::bem), a database handed in, or a 2D section
-//!                 │                  (source::section, not solved yet)
+//!                 │                  (source::section, not solved yet); read data through
+//!                 │                  hydro::hygiene (band, irregular frequencies, repair; a
+//!                 │                  HygieneReport) before its checks
 //!          ──► case::limits          WorkEstimate: panels, memory, time steps, against Limits
 //!          ──► case::CheckedCase     CaseSettings + the source + the estimate      (`owc check`)
 //!          ──► CheckedCase::build ──► Case: the same CaseSettings + its HydroDatabase (+ the

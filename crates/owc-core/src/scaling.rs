@@ -280,6 +280,10 @@ pub const RULES: &[(&str, Rule)] = &[
     ("waves.table_frequencies", Rule::Unchanged),
     ("hydrodynamics.table", Rule::File(FileKind::HydroTable)),
     ("hydrodynamics.symmetry_tolerance", Rule::Unchanged),
+    // The hygiene of the table: its band is a frequency; the handlings are words.
+    ("hydrodynamics.frequency_range_rad_s", Rule::Scaled(PER_SECOND)),
+    ("hydrodynamics.irregular_frequencies", Rule::Unchanged),
+    ("hydrodynamics.repair", Rule::Unchanged),
     // BEM files (`files`) are refused by scale_case_files before any rule applies (convert them
     // to a table first); the rules say what the fields are.
     ("hydrodynamics.format", Rule::Unchanged),
