@@ -406,7 +406,7 @@ fn wecsim_files_load_with_documented_options() {
             "irregular_frequencies = \"drop\"\nrepair = \"symmetrize\"",
             161,
             39,
-            "frequency_range_rad_s = [0.0, 4.5]",
+            ("frequency_range_rad_s = [0.0, 4.5]", 1),
         ),
         (
             "Generalized_Body_Modes/hydroData/WAMIT/barge",
@@ -414,7 +414,7 @@ fn wecsim_files_load_with_documented_options() {
             "irregular_frequencies = \"drop\"\nrepair = \"symmetrize\"",
             994,
             6,
-            "frequency_range_rad_s = [0.0, 4.2]",
+            ("frequency_range_rad_s = [0.0, 4.2]\nrepair = \"symmetrize\"", 4),
         ),
     ] {
         let files = dir.join(stem);
@@ -450,9 +450,10 @@ fn wecsim_files_load_with_documented_options() {
         for line in report.lines() {
             println!("{stem}: {line}");
         }
-        // Or only the resolved, regular part of the band: the band is the one change.
+        // Or only the resolved, regular part of the band: no irregular frequency is left.
+        let (band, changes) = band;
         let (_, database, report) = read(band).unwrap_or_else(|e| panic!("{stem}: {band}: {e}"));
-        assert_eq!(report.actions.len(), 1, "{stem}: {:?}", report.lines());
+        assert_eq!(report.actions.len(), changes, "{stem}: {:?}", report.lines());
         println!(
             "{stem}: {} ({} frequencies)",
             report.lines()[0],

@@ -270,8 +270,8 @@ impl fmt::Display for HygieneAction {
                 "frequency_range_rad_s = [{}, {}]: kept {kept} frequencies, dropped {dropped} of the files' {}–{} rad/s",
                 Number(range_rad_s[0]),
                 Number(range_rad_s[1]),
-                Number(table_range_rad_s.0),
-                Number(table_range_rad_s.1)
+                Number::significant(table_range_rad_s.0, 5),
+                Number::significant(table_range_rad_s.1, 5)
             ),
             HygieneAction::Dropped(found) => write!(f, "irregular frequencies dropped: {}", list(found)),
             HygieneAction::Interpolated(found) => write!(
