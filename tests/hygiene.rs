@@ -404,8 +404,8 @@ fn wecsim_files_load_with_documented_options() {
             "Mean_Drift/WAMIT/outputFiles/sphere",
             9.80665,
             "irregular_frequencies = \"drop\"\nrepair = \"symmetrize\"",
-            161,
-            39,
+            185,
+            15,
             ("frequency_range_rad_s = [0.0, 4.5]", 1),
         ),
         (

@@ -32,14 +32,14 @@ use crate::error::{Error, Number, Result};
 pub const NOISE_FLOOR_RELATIVE: f64 = 1e-6;
 
 /// An isolated spike: the residual of an entry against the straight line through its two
-/// neighbours is more than this many times the median residual around it …
+/// neighbours is more than this many times the mean residual around it …
 pub const SPIKE_TO_LOCAL_RATIO: f64 = 30.0;
 
 /// … and more than this share of the band's largest value of the entry (so that smooth data at
 /// rounding level is never a spike).
 pub const SPIKE_RELATIVE: f64 = 1e-3;
 
-/// Half-width of the window of neighbours whose median residual is a spike's reference.
+/// Half-width of the window of neighbours whose mean residual is a spike's reference.
 pub const SPIKE_WINDOW: usize = 8;
 
 /// Fewest frequencies for spike detection (a window's worth of residuals besides the point).
@@ -487,7 +487,7 @@ fn keep_mask(database: &HydroDatabase, found: &[IrregularFrequency]) -> Vec<bool
 ///   flowing in, which no sound radiation problem allows;
 /// - an isolated spike in A_ii, B_ii or |X_i| (either heading): the residual of the value against
 ///   the straight line in ω through its two neighbours exceeds [`SPIKE_TO_LOCAL_RATIO`] times the
-///   median residual of the [`SPIKE_WINDOW`] neighbours on each side and [`SPIKE_RELATIVE`] of the
+///   mean residual of the [`SPIKE_WINDOW`] neighbours on each side and [`SPIKE_RELATIVE`] of the
 ///   band's largest |value|, and is the largest of itself and its two neighbours (whose residuals
 ///   a spike raises by half its own). A spike found is bridged (replaced by the line between its
 ///   nearest sound neighbours) and the search repeated, so that the shoulders of a wide irregular
@@ -583,7 +583,7 @@ fn spikes(omega: &[f64], series: &[f64], name: &str, defective: &[bool]) -> Vec<
         let residual: Vec<f64> = (0..omega.len()).map(|k| line_residual(omega, &values, k)).collect();
         let stands_out = |k: usize| {
             let r = residual[k].abs();
-            r > SPIKE_RELATIVE * largest && r > SPIKE_TO_LOCAL_RATIO * local_median(&residual, k)
+            r > SPIKE_RELATIVE * largest && r > SPIKE_TO_LOCAL_RATIO * local_scatter(&residual, k)
         };
         // A spike at k raises its neighbours' residuals by half its own: only the peak counts.
         let new: Vec<usize> = (1..omega.len() - 1)
@@ -601,7 +601,10 @@ fn spikes(omega: &[f64], series: &[f64], name: &str, defective: &[bool]) -> Vec<
                     "{name} = {} is {} off the line through its neighbours, {}× the local scatter",
                     Number::significant(series[k], 4),
                     Number::significant(residual[k], 3),
-                    Number::significant(residual[k].abs() / local_median(&residual, k).max(f64::MIN_POSITIVE), 2)
+                    Number::significant(
+                        residual[k].abs() / local_scatter(&residual, k).max(f64::MIN_POSITIVE),
+                        2
+                    )
                 ),
             ));
         }
@@ -622,20 +625,20 @@ fn line_residual(omega: &[f64], values: &[f64], k: usize) -> f64 {
     values[k] - (values[k - 1] * (1.0 - t) + values[k + 1] * t)
 }
 
-/// The median |residual| of the [`SPIKE_WINDOW`] points on each side of k, without k and its
-/// two neighbours (whose residuals a spike at k raises).
-fn local_median(residual: &[f64], k: usize) -> f64 {
+/// The mean |residual| of the [`SPIKE_WINDOW`] points on each side of k, without k and its two
+/// neighbours (whose residuals a spike at k raises). The mean, not the median: runs of equal
+/// values (a synthetic table's) have a median residual of zero, beside which anything stands out.
+fn local_scatter(residual: &[f64], k: usize) -> f64 {
     let lo = k.saturating_sub(SPIKE_WINDOW).max(1);
     let hi = (k + SPIKE_WINDOW).min(residual.len().saturating_sub(2));
-    let mut window: Vec<f64> = (lo..=hi)
+    let window: Vec<f64> = (lo..=hi)
         .filter(|&j| j + 1 < k || j > k + 1)
         .map(|j| residual[j].abs())
         .collect();
     if window.is_empty() {
         return f64::INFINITY;
     }
-    window.sort_by(f64::total_cmp);
-    window[window.len() / 2]
+    window.iter().sum::<f64>() / window.len() as f64
 }
 
 /// Replaces the frequencies not kept by linear interpolation in ω between the nearest kept ones;
