@@ -129,7 +129,7 @@ pub fn run(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
 fn hydrodynamics_only(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     let file = owc_core::case::parse_case_file(&owc_core::case::file::read_case_text(&args.case)?, &args.case)?;
     let hydro = &file.hydrodynamics;
-    let (name, source, database) = if hydro.two_wall.is_some() || hydro.polygons.is_some() {
+    let (name, source, database, hygiene) = if hydro.two_wall.is_some() || hydro.polygons.is_some() {
         let case = owc_core::case::SectionCase::from_file(&args.case)?;
         let database = if args.estimate_only { None } else { Some(case.solve()?) };
         let source = format!(
@@ -142,10 +142,10 @@ fn hydrodynamics_only(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), Cl
                 " (not solved: --estimate-only)"
             }
         );
-        (case.name, source, database)
+        (case.name, source, database, Vec::new())
     } else {
         let case = owc_core::case::HydrodynamicsCase::from_file(&args.case, None)?;
-        (case.name, case.source, Some(case.database))
+        (case.name, case.source, Some(case.database), case.hygiene.lines())
     };
     let summary = match &database {
         Some(database) => {
@@ -163,6 +163,9 @@ fn hydrodynamics_only(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), Cl
         "{}: valid coefficients of `{name}` ({source}){summary}; hydrodynamics only: the device, chamber, PTO and models are not checked",
         args.case.display()
     )?;
+    for line in hygiene {
+        writeln!(stdout, "  hydrodynamics hygiene: {line}")?;
+    }
     if let Some(database) = &database {
         conventions(stdout, database)?;
     }
