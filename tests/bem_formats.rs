@@ -1207,7 +1207,8 @@ fn hull_case(dir: &Path, modes: &str) -> PathBuf {
     let path = dir.join("hull.toml");
     std::fs::write(
         &path,
-        format!("[environment]\nwater_depth_m = 1000.0\ngravity_m_s2 = 9.81\n[waves]\nheight_m = 0.1\nreference_width_m = 1.0\ntable_frequencies = true\n[hydrodynamics]\nformat = \"wamit\"\nfiles = \"run\"\n{modes}\n[body]\nmass_kg = 8000.0\ncentre_of_gravity_m = [0.0, -0.5]\npitch_inertia_kg_m2 = 1000.0\n"),
+        // No [waves], [body], [chamber] or [pto]: a conversion needs the coefficients only.
+        format!("[environment]\nwater_depth_m = 1000.0\ngravity_m_s2 = 9.81\n[hydrodynamics]\nformat = \"wamit\"\nfiles = \"run\"\n{modes}\n"),
     )
     .unwrap();
     path
@@ -1248,9 +1249,15 @@ fn a_hull_without_chamber_or_pto_converts_and_checks() {
             "{}",
             out.stdout
         );
-        // The full check still asks for what a run needs.
+        // The full check still asks for what a run needs, by name.
         let out = common::owc(&["check", case.to_str().unwrap()]);
         assert_eq!(out.code, 2);
+        assert!(
+            out.stderr
+                .contains("hull.toml: field `waves`: missing: a case that solves needs `[waves]`"),
+            "{}",
+            out.stderr
+        );
     }
     // With the piston, the convention is reported (the quirk .hst has C37 = 0: absolute).
     let case = hull_case(dir.path(), "modes = { heave = 3, piston = 7 }");

@@ -80,7 +80,7 @@ impl CheckedCase {
         let (source, hygiene) = CoefficientSource::choose(&check, &file, &environment, symmetry_tolerance, database)?;
         source.check_metadata(&check, &environment)?;
 
-        let waves = check.waves(&file.waves, &environment, source.table_frequencies())?;
+        let waves = check.waves(check.waves_section(&file)?, &environment, source.table_frequencies())?;
         let source = source.for_frequencies(&check, &file, &environment, &waves.omega_rad_s)?;
         let models = check.models(&file.solve, &source.dofs(), &source.describe())?;
         let (device, catenary) = check.device(

@@ -73,12 +73,13 @@ pub struct CaseFile {
     pub case: CaseSection,
     /// Water and air.
     pub environment: EnvironmentSection,
-    /// Regular waves.
-    pub waves: WavesSection,
+    /// Regular waves (not needed to convert or check a hull's coefficients alone).
+    #[serde(default)]
+    pub waves: Option<WavesSection>,
     /// Where the coefficients come from.
     pub hydrodynamics: HydrodynamicsSection,
-    /// The hull.
-    pub body: BodySection,
+    /// The hull (not needed to convert or check a hull's coefficients alone).
+    pub body: Option<BodySection>,
     /// The air chamber (required by `owc run`; a plain hull for `owc hydro` may leave it out).
     pub chamber: Option<ChamberSection>,
     /// The turbine or orifice (required by `owc run`).

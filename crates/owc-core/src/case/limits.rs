@@ -379,9 +379,10 @@ fn mesh_driver(file: &CaseFile) -> &'static str {
 
 /// The field of `[waves]` that gives the frequencies.
 fn wave_frequency_field(file: &CaseFile) -> &'static str {
-    if file.waves.periods_s.is_some() {
+    let waves = file.waves.as_ref();
+    if waves.is_some_and(|w| w.periods_s.is_some()) {
         "waves.periods_s"
-    } else if file.waves.omega_rad_s.is_some() {
+    } else if waves.is_some_and(|w| w.omega_rad_s.is_some()) {
         "waves.omega_rad_s"
     } else {
         "waves.table_frequencies"

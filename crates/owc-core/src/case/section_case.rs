@@ -52,9 +52,10 @@ impl SectionCase {
                     .into(),
             ));
         }
-        let omega_rad_s = check.frequencies(&file.waves, None)?;
-        let model = check.section_model(hydro, &environment, &file.body, &omega_rad_s)?;
-        check.body(&file.body, &environment, Some(&model.section))?;
+        let omega_rad_s = check.frequencies(check.waves_section(&file)?, None)?;
+        let body = check.body_section(&file)?;
+        let model = check.section_model(hydro, &environment, body, &omega_rad_s)?;
+        check.body(body, &environment, Some(&model.section))?;
         let work = section_work(&model, omega_rad_s.len());
         let case = SectionCase {
             path: path.to_path_buf(),

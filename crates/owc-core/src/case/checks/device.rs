@@ -53,8 +53,9 @@ impl Checker<'_> {
         piston_stiffness: Option<f64>,
         omega_rad_s: &[f64],
     ) -> Result<(Device, Option<CatenaryMooring>)> {
-        let mut body = self.body(&file.body, env, section)?;
-        let catenary = self.catenary(&file.body, env)?;
+        let body_section = self.body_section(file)?;
+        let mut body = self.body(body_section, env, section)?;
+        let catenary = self.catenary(body_section, env)?;
         if let Some(lines) = &catenary {
             body.mooring_stiffness += lines.linearization.stiffness;
         }

@@ -47,6 +47,29 @@ pub(crate) struct Waves {
 impl Checker<'_> {
     /// `[waves]`: the frequencies (within `table_frequencies`, the coefficients' band, if any),
     /// the height against breaking and the reference width.
+    /// `[body]`, which every case that solves needs (a conversion does not).
+    pub(crate) fn body_section<'f>(
+        &self,
+        file: &'f crate::case::file::CaseFile,
+    ) -> Result<&'f crate::case::file::BodySection> {
+        file.body.as_ref().ok_or_else(|| {
+            self.invalid(
+                "body",
+                "missing: a case that solves needs `[body]` with `mass_kg`, `centre_of_gravity_m` and `pitch_inertia_kg_m2`".into(),
+            )
+        })
+    }
+
+    /// `[waves]`, which every case that solves needs (a conversion does not).
+    pub(crate) fn waves_section<'f>(&self, file: &'f crate::case::file::CaseFile) -> Result<&'f WavesSection> {
+        file.waves.as_ref().ok_or_else(|| {
+            self.invalid(
+                "waves",
+                "missing: a case that solves needs `[waves]` with `height_m`, `reference_width_m` and its frequencies (`periods_s`, `omega_rad_s` or `table_frequencies = true`)".into(),
+            )
+        })
+    }
+
     pub(crate) fn waves(
         &self,
         section: &WavesSection,

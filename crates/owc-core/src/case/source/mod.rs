@@ -162,8 +162,8 @@ impl CoefficientSource {
                 "belongs to coefficients read from files (a table or BEM files), not to a section, which owc solves at the case's frequencies".into(),
             ));
         }
-        let provisional = check.frequencies(&file.waves, None)?;
-        let section = check.section_model(hydro, environment, &file.body, &provisional)?;
+        let provisional = check.frequencies(check.waves_section(file)?, None)?;
+        let section = check.section_model(hydro, environment, check.body_section(file)?, &provisional)?;
         Ok((CoefficientSource::Section(section), HygieneReport::default()))
     }
 
@@ -180,7 +180,7 @@ impl CoefficientSource {
             CoefficientSource::Section(_) => Ok(CoefficientSource::Section(check.section_model(
                 &file.hydrodynamics,
                 environment,
-                &file.body,
+                check.body_section(file)?,
                 omega_rad_s,
             )?)),
             other => Ok(other),
