@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 use owc_core::case::CheckedCase;
 use owc_core::{annual_energy_columns, sea_state_columns, sweep, Case, Cell, Column};
 
-use crate::targets::{rejected, Outcome};
+use crate::outcome::{rejected, Outcome};
 
 /// The three kinds of file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -15,6 +15,8 @@
 pub mod input_files;
 /// Structure-aware mutation operators on text.
 pub mod mutate;
+/// A target's outcome on one input, and what a refusal must name.
+pub mod outcome;
 /// What each fuzz target runs, and the properties it asserts.
 pub mod targets;
 

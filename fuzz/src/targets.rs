@@ -10,16 +10,7 @@ use std::path::{Path, PathBuf};
 use owc_core::hydro::table::{format_table, parse_table};
 
 use crate::input_files::{self, InputFile};
-
-/// What a target made of one input.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Outcome {
-    /// The input was accepted; the text sums up what it held (a class for the feedback: inputs
-    /// of a new shape are kept and mutated further).
-    Accepted(String),
-    /// The input was refused with this message (an input error).
-    Rejected(String),
-}
+pub use crate::outcome::{rejected, Outcome};
 
 /// A fuzz target.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -100,22 +91,6 @@ impl Target {
 /// The file the case target's input stands for.
 pub fn case_path() -> PathBuf {
     crate::workspace().join("cases").join(CASE_FILE_NAME)
-}
-
-/// A refusal: an input error whose message starts with one of `files` (the input, or a file it
-/// names, such as a case's table).
-pub(crate) fn rejected(error: owc_core::Error, files: &[&str]) -> Outcome {
-    let message = error.to_string();
-    assert!(
-        error.is_input_error(),
-        "a checker may only refuse input, got a solver error: {message}"
-    );
-    assert!(
-        files.iter().any(|file| message.starts_with(file)),
-        "the message does not name the file ({}): {message}",
-        files.join(" or ")
-    );
-    Outcome::Rejected(message)
 }
 
 /// The table target: parse and check; an accepted table must come back unchanged from

@@ -11,7 +11,6 @@
 use std::fmt;
 use std::mem::size_of;
 
-use super::checks::spectral::DEFAULT_SPECTRAL_FREQUENCIES;
 use super::checks::Checker;
 use super::file::{CaseFile, LimitsSection};
 use super::settings::CaseSettings;
@@ -37,6 +36,9 @@ pub const DEFAULT_MAXIMUM_TIME_STEPS: f64 = 1e9;
 /// ten times the finest IEC TS 62600-100 matrices (0.25 m × 0.5 s bins ≈ 1 000); ≈ 3 s of
 /// `owc check` on two cores.
 pub const DEFAULT_MAXIMUM_SEA_STATES: usize = 10_000;
+/// Default quadrature nodes of the spectral solve.
+pub const DEFAULT_SPECTRAL_FREQUENCIES: usize = 200;
+
 /// Default most spectral points (models × sea states × quadrature nodes): each costs a weight
 /// and the orifice's fixed-point sums, ≈ 1 µs, so 1e8 is about a minute on two cores.
 pub const DEFAULT_MAXIMUM_SPECTRAL_POINTS: f64 = 1e8;

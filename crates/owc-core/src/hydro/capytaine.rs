@@ -20,7 +20,11 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::modes::{check_size, normalized_heading_deg, HeadingExcitation, ImportOptions, ModeTable};
-use super::netcdf::{read_netcdf, scalar, shown, variable_error, Attribute, Dataset, Values, Variable};
+use super::netcdf::{
+    netcdf_kind, parse_error, parse_netcdf3, scalar, shown, variable_error, Attribute, Dataset, NetcdfKind, Values,
+    Variable,
+};
+use super::netcdf4::parse_netcdf4;
 use super::{HydroDatabase, TableMetadata};
 use crate::dof::Dof;
 use crate::error::{Error, Result};
@@ -35,6 +39,26 @@ pub struct CapytaineRun {
     /// The point each mode's rotation is about, (x, z) in m, where the file records it
     /// (`rotation_center`, Capytaine ≥ 3).
     pub rotation_centres_m: Vec<Option<[f64; 2]>>,
+}
+
+/// Reads a NetCDF3 or NetCDF4 file.
+fn read_netcdf(path: &Path) -> Result<Dataset> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Read {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    match netcdf_kind(&bytes) {
+        Some(NetcdfKind::Netcdf3) => parse_netcdf3(&bytes, path),
+        Some(NetcdfKind::Netcdf4) => parse_netcdf4(bytes, path),
+        None => Err(parse_error(
+            path,
+            0,
+            format!(
+                "not a NetCDF file: it starts with {:?}, not `CDF\\x01`, `CDF\\x02` (NetCDF3) or the HDF5 signature (NetCDF4)",
+                String::from_utf8_lossy(&bytes[..bytes.len().min(4)])
+            ),
+        )),
+    }
 }
 
 /// Reads a Capytaine NetCDF file (NetCDF3 or NetCDF4).

@@ -8,7 +8,8 @@
 //!   dimensions, global attributes and variables, then each variable's values at its `begin`
 //!   offset (record variables interleaved per record). A `char` variable is text: its last
 //!   dimension is the string length (xarray's `string5` …), trailing NULs dropped.
-//! - NetCDF4 is HDF5; [`super::netcdf4`] reads it into the same [`Dataset`].
+//! - NetCDF4 is HDF5; the sibling module `netcdf4` reads it into the same [`Dataset`] (the
+//!   Capytaine reader picks one by [`netcdf_kind`]).
 //!
 //! Errors name the file and the byte offset or the variable (exit 2 from the CLI).
 
@@ -121,26 +122,6 @@ pub enum NetcdfKind {
 
 /// The HDF5 signature (NetCDF4 files start with it, or have it at 512, 1024, … after a user block).
 pub(crate) const HDF5_SIGNATURE: [u8; 8] = [0x89, b'H', b'D', b'F', b'\r', b'\n', 0x1a, b'\n'];
-
-/// Reads a NetCDF3 or NetCDF4 file.
-pub fn read_netcdf(path: &Path) -> Result<Dataset> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Read {
-        file: path.to_path_buf(),
-        source,
-    })?;
-    match netcdf_kind(&bytes) {
-        Some(NetcdfKind::Netcdf3) => parse_netcdf3(&bytes, path),
-        Some(NetcdfKind::Netcdf4) => super::netcdf4::parse_netcdf4(bytes, path),
-        None => Err(parse_error(
-            path,
-            0,
-            format!(
-                "not a NetCDF file: it starts with {:?}, not `CDF\\x01`, `CDF\\x02` (NetCDF3) or the HDF5 signature (NetCDF4)",
-                String::from_utf8_lossy(&bytes[..bytes.len().min(4)])
-            ),
-        )),
-    }
-}
 
 /// The kind of a NetCDF file from its first bytes, if it is one.
 pub fn netcdf_kind(bytes: &[u8]) -> Option<NetcdfKind> {

@@ -210,15 +210,16 @@ fn fill_rows(
     rhs[row + 1] = w * point.value.im;
 }
 
-/// Fits `order` poles (an even number: `order / 2` starting pairs) to `data` with `iterations`
-/// pole relocations. `None` if a least-squares solve or an eigenvalue problem fails.
-pub fn vector_fit(data: &[FitPoint], order: usize, iterations: usize) -> Option<RationalFit> {
+/// The starting poles of a fit of `order` to `data`: `order / 2` lightly damped pairs spread
+/// evenly over the data's band (its bottom held at 1e-3 of its top), and the floor (1/s) below
+/// which a pole's real part is held off the imaginary axis (a stability margin).
+fn starting_poles(data: &[FitPoint], order: usize) -> (Vec<Pole>, f64) {
     let (lo, hi) = data.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
         (lo.min(p.omega_rad_s), hi.max(p.omega_rad_s))
     });
     let lo = lo.max(1e-3 * hi);
     let pairs = (order / 2).max(1);
-    let mut poles: Vec<Pole> = (0..pairs)
+    let poles = (0..pairs)
         .map(|k| {
             let im = if pairs == 1 {
                 (lo * hi).sqrt()
@@ -228,8 +229,13 @@ pub fn vector_fit(data: &[FitPoint], order: usize, iterations: usize) -> Option<
             Pole::Pair { re: -0.01 * im, im }
         })
         .collect();
-    // Poles slower than this are held off the imaginary axis (stability margin).
-    let floor = 1e-6 * hi;
+    (poles, 1e-6 * hi)
+}
+
+/// Fits `order` poles (an even number: `order / 2` starting pairs) to `data` with `iterations`
+/// pole relocations. `None` if a least-squares solve or an eigenvalue problem fails.
+pub fn vector_fit(data: &[FitPoint], order: usize, iterations: usize) -> Option<RationalFit> {
+    let (mut poles, floor) = starting_poles(data, order);
     let rows = 2 * data.len();
     let mut phi = Vec::new();
     for _ in 0..iterations {
@@ -262,23 +268,7 @@ pub fn vector_fit(data: &[FitPoint], order: usize, iterations: usize) -> Option<
 /// involve the response's own coefficients, stacked over the responses. One fit per response,
 /// all with the same poles; `None` if a solve or an eigenvalue problem fails.
 pub fn vector_fit_shared(responses: &[Vec<FitPoint>], order: usize, iterations: usize) -> Option<Vec<RationalFit>> {
-    let first = responses.first()?;
-    let (lo, hi) = first.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
-        (lo.min(p.omega_rad_s), hi.max(p.omega_rad_s))
-    });
-    let lo = lo.max(1e-3 * hi);
-    let pairs = (order / 2).max(1);
-    let mut poles: Vec<Pole> = (0..pairs)
-        .map(|k| {
-            let im = if pairs == 1 {
-                (lo * hi).sqrt()
-            } else {
-                lo + (hi - lo) * k as f64 / (pairs - 1) as f64
-            };
-            Pole::Pair { re: -0.01 * im, im }
-        })
-        .collect();
-    let floor = 1e-6 * hi;
+    let (mut poles, floor) = starting_poles(responses.first()?, order);
     let mut phi = Vec::new();
     for _ in 0..iterations {
         let n = order_of(&poles);

@@ -15,14 +15,13 @@ use std::path::{Path, PathBuf};
 
 use super::{Checker, DEPTH_LIMITED_HEIGHT_RATIO};
 use crate::case::file::{CaseFile, PowerMatrixSection, SeaStateSection};
+pub use crate::case::limits::DEFAULT_SPECTRAL_FREQUENCIES;
 use crate::case::limits::{Bytes, Limits};
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
 use crate::sea_state::{self, BandEnergy, PowerMatrix, ScatterBin, SeaState, SpectralSettings, HOURS_PER_YEAR};
 use crate::spectrum::{self, Shape, Spectrum, TabulatedSpectrum};
 
-/// Default quadrature nodes of the spectral solve.
-pub const DEFAULT_SPECTRAL_FREQUENCIES: usize = 200;
 /// Largest share of m0 a sea state may have outside the coefficients' band, unless allowed.
 pub const MAXIMUM_ENERGY_OUTSIDE_BAND: f64 = 0.01;
 /// Smallest share of m0 a sea state must have inside the band even when energy outside it is
