@@ -60,13 +60,14 @@ impl UnitPowerBounds {
         // B's radiating modes so that noise in B cannot make it zero or negative.
         let w = system.omega_rad_s;
         let loss = w * w * radiating.quadratic_form(&chamber_motion);
-        let unbounded = |p: f64| -> Option<f64> { (q2 == 0.0).then_some(0.0).or((p.is_finite()).then_some(p)) };
+        // Without loss: zero if nothing is driven, else unbounded (no value).
+        let lossless = (q2 == 0.0).then_some(0.0);
         let reactive = if !finite {
             None
         } else if loss > LOSSLESS_ADMITTANCE_FRACTION * y.norm() {
             Some(q2 / (8.0 * loss))
         } else {
-            unbounded(f64::INFINITY)
+            lossless
         };
         // The passive optimum is reached by the solver itself, so it uses Y as solved.
         let passive = if !finite {
@@ -74,7 +75,7 @@ impl UnitPowerBounds {
         } else if y.norm() + y.re > LOSSLESS_ADMITTANCE_FRACTION * y.norm() {
             Some(q2 / (4.0 * (y.norm() + y.re)))
         } else {
-            unbounded(f64::INFINITY)
+            lossless
         };
         UnitPowerBounds {
             all_modes_w_m2,
