@@ -85,5 +85,5 @@ def test_bad_files_raise_value_errors_naming_file_and_line(tmp_path):
     one.write_text((FIXTURES / "quirks" / "run.1").read_text())
     with pytest.raises(ValueError, match="not an owc DOF"):
         owc_py.HydroDatabase.read_wamit(tmp_path / "run", {"yaw": 6}, length_scale=1.0)
-    with pytest.raises(ValueError, match=r"modes\.piston.*no mode 8"):
+    with pytest.raises(ValueError, match=r"`modes\[\"piston\"\]`: the file has no mode 8"):
         owc_py.HydroDatabase.read_wamit(tmp_path / "run", {"piston": 8}, length_scale=1.0)

@@ -35,9 +35,10 @@ impl HydroDatabase {
     }
 }
 
-/// The arguments `read_wamit` and `read_nemoh` share with a case file's `[hydrodynamics]` (the
-/// DOF map, the reference point, the heading, a replacing stiffness), read into its mirror so
-/// that the engine checks them by the case file's rules.
+/// The arguments the BEM readers share with a case file's `[hydrodynamics]` (the DOF map, the
+/// reference point, the heading, a replacing stiffness, the hygiene and piston options), read
+/// into its mirror so that the engine checks them by the case file's rules.
+#[allow(clippy::too_many_arguments)]
 fn bem_section(
     function: &str,
     format: &str,
@@ -46,6 +47,7 @@ fn bem_section(
     reference_point: Option<&Bound<'_, PyAny>>,
     heading: Option<&Bound<'_, PyAny>>,
     hydrostatic_stiffness: Option<&Bound<'_, PyAny>>,
+    cleaning: &Cleaning<'_, '_>,
 ) -> PyResult<HydrodynamicsSection> {
     let argument = |name| Argument { function, name };
     Ok(HydrodynamicsSection {
@@ -59,17 +61,69 @@ fn bem_section(
         iperout: None,
         rotational_modes: None,
         hydrostatic_stiffness: argument("hydrostatic_stiffness").optional(hydrostatic_stiffness)?,
-        piston_mode: None,
-        lid_centre_x_m: None,
+        piston_mode: argument("piston_mode").optional(cleaning.piston_mode)?,
+        lid_centre_x_m: argument("lid_centre_x").optional(cleaning.lid_centre_x)?,
         symmetry_tolerance: None,
-        frequency_range_rad_s: None,
-        irregular_frequencies: None,
-        repair: None,
+        frequency_range_rad_s: argument("frequency_range").optional(cleaning.frequency_range)?,
+        irregular_frequencies: argument("irregular_frequencies").optional(cleaning.irregular_frequencies)?,
+        repair: argument("repair").optional(cleaning.repair)?,
         width_m: None,
         two_wall: None,
         polygons: None,
         mesh: None,
     })
+}
+
+/// The keyword arguments every BEM reader shares with `[hydrodynamics]`'s hygiene and piston
+/// fields (docs/HYDRO_FORMATS.md): `piston_mode` ("absolute" | "relative_to_hull"),
+/// `lid_centre_x` (m), `frequency_range` ([lo, hi] rad/s), `irregular_frequencies`
+/// ("refuse" | "drop" | "interpolate") and `repair` ("none" | "symmetrize").
+struct Cleaning<'a, 'py> {
+    piston_mode: Option<&'a Bound<'py, PyAny>>,
+    lid_centre_x: Option<&'a Bound<'py, PyAny>>,
+    frequency_range: Option<&'a Bound<'py, PyAny>>,
+    irregular_frequencies: Option<&'a Bound<'py, PyAny>>,
+    repair: Option<&'a Bound<'py, PyAny>>,
+}
+
+/// The section of a reader of dimensional files (Nemoh, Capytaine, BEMIO): the path argument
+/// `path_name`, the DOF map and the shared arguments; the environment is not used to read them
+/// (deep water, for the reference point's range); the symmetry tolerance (default 0.05).
+#[allow(clippy::type_complexity)]
+fn file_section(
+    function: &str,
+    format: &str,
+    path_name: &'static str,
+    (path, modes): (&Bound<'_, PyAny>, &Bound<'_, PyAny>),
+    (reference_point, heading, hydrostatic_stiffness, symmetry_tolerance): (
+        Option<&Bound<'_, PyAny>>,
+        Option<&Bound<'_, PyAny>>,
+        Option<&Bound<'_, PyAny>>,
+        Option<&Bound<'_, PyAny>>,
+    ),
+    cleaning: &Cleaning<'_, '_>,
+) -> PyResult<(HydrodynamicsSection, owc_core::Environment, f64)> {
+    let path = Argument {
+        function,
+        name: path_name,
+    }
+    .path(path)?;
+    let section = bem_section(
+        function,
+        format,
+        &path,
+        modes,
+        reference_point,
+        heading,
+        hydrostatic_stiffness,
+        cleaning,
+    )?;
+    let symmetry_tolerance = symmetry_tolerance_argument(function, symmetry_tolerance)?;
+    Ok((
+        section,
+        owc_core::Environment::with_depth(f64::INFINITY),
+        symmetry_tolerance,
+    ))
 }
 
 /// The engine's check of a BEM section given as arguments: its faults name the
@@ -79,15 +133,45 @@ fn check_bem_section(
     section: &HydrodynamicsSection,
     environment: &owc_core::Environment,
 ) -> PyResult<owc_core::case::source::bem::BemSource> {
-    owc_core::case::source::bem::check_bem_source(Path::new(function), section, environment).map_err(
-        |error| match error {
-            owc_core::Error::Invalid { file, field, rule } if file == Path::new(function) => {
-                let field = field.strip_prefix("hydrodynamics.").unwrap_or(&field);
-                PyValueError::new_err(format!("{function}: `{}`: {rule}", argument_of_field(field)))
-            }
-            other => errors::to_py(other),
-        },
-    )
+    owc_core::case::source::bem::check_bem_source(Path::new(function), section, environment)
+        .map_err(|error| argument_error(function, error))
+}
+
+/// An engine error about a `hydrodynamics.` field of the arguments' mirror as a `ValueError`
+/// naming the argument; any other error as [`errors::to_py`] maps it.
+fn argument_error(function: &str, error: owc_core::Error) -> PyErr {
+    match error {
+        owc_core::Error::Invalid { file, field, rule } if file == Path::new(function) => {
+            let field = field.strip_prefix("hydrodynamics.").unwrap_or(&field);
+            PyValueError::new_err(format!(
+                "{function}: `{}`: {}",
+                argument_of_field(field),
+                arguments_in(&rule)
+            ))
+        }
+        other => errors::to_py(other),
+    }
+}
+
+/// A rule's text with the case fields it names (`` `hydrodynamics.lid_centre_x_m` ``) as the
+/// reader's arguments (`` `lid_centre_x` ``).
+fn arguments_in(rule: &str) -> String {
+    let mut text = String::with_capacity(rule.len());
+    let mut rest = rule;
+    while let Some(start) = rest.find("`hydrodynamics.") {
+        text.push_str(&rest[..start]);
+        let after = &rest[start + "`hydrodynamics.".len()..];
+        let Some(end) = after.find('`') else {
+            rest = &rest[start..];
+            break;
+        };
+        text.push('`');
+        text.push_str(&argument_of_field(&after[..end]));
+        text.push('`');
+        rest = &after[end + 1..];
+    }
+    text.push_str(rest);
+    text
 }
 
 /// The argument a `[hydrodynamics]` field stands for: `reference_point_m[1]` →
@@ -97,6 +181,8 @@ fn argument_of_field(field: &str) -> String {
         ("reference_point_m", "reference_point"),
         ("heading_deg", "heading"),
         ("length_scale_m", "length_scale"),
+        ("frequency_range_rad_s", "frequency_range"),
+        ("lid_centre_x_m", "lid_centre_x"),
     ] {
         if let Some(rest) = field.strip_prefix(mirror) {
             return format!("{argument}{rest}");
@@ -108,14 +194,25 @@ fn argument_of_field(field: &str) -> String {
     }
 }
 
-/// Reads and checks the files of a BEM source; the database remembers them.
+/// Reads the files of a BEM source, passes them through the hygiene stage and checks them, as a
+/// case with these fields would (`section`, `environment`: already checked by
+/// [`check_bem_section`]); what the hygiene changed becomes `hygiene` notes. The database
+/// remembers the files.
 fn read_bem_source(
-    source: &owc_core::case::source::bem::BemSource,
+    function: &str,
+    section: &HydrodynamicsSection,
+    environment: &owc_core::Environment,
     files: Vec<PathBuf>,
     symmetry_tolerance: f64,
 ) -> PyResult<HydroDatabase> {
-    let (origin, inner) = source.read().map_err(errors::to_py)?;
-    inner.check(&origin, symmetry_tolerance).map_err(errors::to_py)?;
+    let (_, mut inner, report) = owc_core::case::source::bem::read_checked_bem_source(
+        Path::new(function),
+        section,
+        environment,
+        symmetry_tolerance,
+    )
+    .map_err(|error| argument_error(function, error))?;
+    report.annotate(&mut inner.metadata);
     Ok(HydroDatabase { inner, sources: files })
 }
 
@@ -332,20 +429,26 @@ impl HydroDatabase {
     }
 
     /// Reads WAMIT output (`STEM.1`, `STEM.3` or `.2`, `STEM.hst`, `STEM.out` if present) with the
-    /// same reader and the same checks as case files (docs/HYDRO_FORMATS.md). `modes` maps owc
-    /// DOF names to the files' mode numbers, e.g. ``{"surge": 1, "heave": 3, "pitch": 5,
+    /// same reader, hygiene stage and checks as case files (docs/HYDRO_FORMATS.md). `modes` maps
+    /// owc DOF names to the files' mode numbers, e.g. ``{"surge": 1, "heave": 3, "pitch": 5,
     /// "piston": 7}``; ``length_scale`` is ULEN in m (default: the `.out`'s);
     /// ``reference_point`` the (x, z) in m the files' rotations are about (default (0, 0));
     /// ``heading`` 0 (default) or 180 degrees; ``iperout`` 1 (default) to 4;
     /// ``rotational_modes`` default [4, 5, 6]; ``rho`` (default 1000 kg/m³), ``g`` (default
     /// 9.81 m/s²) the values to re-dimensionalize with; ``water_depth`` m (for IPEROUT 4;
     /// default inf, deep water); ``hydrostatic_stiffness`` an (n, n) array over the mapped DOFs
-    /// replacing the `.hst`. Every argument is read strictly (a bool is not a number, a float
-    /// not a mode number: TypeError; a value out of range: ValueError, naming the argument).
+    /// replacing the `.hst`. The hygiene and convention arguments are the case's fields of the
+    /// same names: ``piston_mode`` "absolute" or "relative_to_hull" (default: detected from the
+    /// hydrostatics), ``lid_centre_x`` m (the lid centre, for a relative piston with pitch),
+    /// ``frequency_range`` [lo, hi] rad/s, ``irregular_frequencies`` "refuse" (default), "drop"
+    /// or "interpolate", ``repair`` "none" (default) or "symmetrize"; what they changed is in
+    /// :attr:`hygiene`. Every argument is read strictly (a bool is not a number, a float not a
+    /// mode number: TypeError; a value out of range: ValueError, naming the argument).
     #[staticmethod]
     #[pyo3(signature = (stem, modes, *, length_scale=None, reference_point=None, heading=None, iperout=None,
         rotational_modes=None, rho=None, g=None, water_depth=None, hydrostatic_stiffness=None,
-        symmetry_tolerance=None))]
+        symmetry_tolerance=None, piston_mode=None, lid_centre_x=None, frequency_range=None,
+        irregular_frequencies=None, repair=None))]
     #[allow(clippy::too_many_arguments)]
     fn read_wamit(
         stem: &Bound<'_, PyAny>,
@@ -360,6 +463,11 @@ impl HydroDatabase {
         water_depth: Option<&Bound<'_, PyAny>>,
         hydrostatic_stiffness: Option<&Bound<'_, PyAny>>,
         symmetry_tolerance: Option<&Bound<'_, PyAny>>,
+        piston_mode: Option<&Bound<'_, PyAny>>,
+        lid_centre_x: Option<&Bound<'_, PyAny>>,
+        frequency_range: Option<&Bound<'_, PyAny>>,
+        irregular_frequencies: Option<&Bound<'_, PyAny>>,
+        repair: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         const FUNCTION: &str = "HydroDatabase.read_wamit";
         let argument = |name| Argument {
@@ -367,6 +475,13 @@ impl HydroDatabase {
             name,
         };
         let stem = argument("stem").path(stem)?;
+        let cleaning = Cleaning {
+            piston_mode,
+            lid_centre_x,
+            frequency_range,
+            irregular_frequencies,
+            repair,
+        };
         let mut section = bem_section(
             FUNCTION,
             "wamit",
@@ -375,6 +490,7 @@ impl HydroDatabase {
             reference_point,
             heading,
             hydrostatic_stiffness,
+            &cleaning,
         )?;
         section.length_scale_m = argument("length_scale").optional(length_scale)?;
         section.iperout = argument("iperout").optional::<WholeNumber>(iperout)?;
@@ -401,7 +517,13 @@ impl HydroDatabase {
             files.hydrostatics,
             files.report,
         ];
-        read_bem_source(&source, inputs.into_iter().flatten().collect(), symmetry_tolerance)
+        read_bem_source(
+            FUNCTION,
+            &section,
+            &environment,
+            inputs.into_iter().flatten().collect(),
+            symmetry_tolerance,
+        )
     }
 
     /// Reads Nemoh output (`RadiationCoefficients.tec`, `ExcitationForce.tec`, `KH.dat` in the
@@ -410,7 +532,9 @@ impl HydroDatabase {
     /// for `read_wamit`.
     #[staticmethod]
     #[pyo3(signature = (directory, modes, *, reference_point=None, heading=None, hydrostatic_stiffness=None,
-        symmetry_tolerance=None))]
+        symmetry_tolerance=None, piston_mode=None, lid_centre_x=None, frequency_range=None,
+        irregular_frequencies=None, repair=None))]
+    #[allow(clippy::too_many_arguments)]
     fn read_nemoh(
         directory: &Bound<'_, PyAny>,
         modes: &Bound<'_, PyAny>,
@@ -418,28 +542,146 @@ impl HydroDatabase {
         heading: Option<&Bound<'_, PyAny>>,
         hydrostatic_stiffness: Option<&Bound<'_, PyAny>>,
         symmetry_tolerance: Option<&Bound<'_, PyAny>>,
+        piston_mode: Option<&Bound<'_, PyAny>>,
+        lid_centre_x: Option<&Bound<'_, PyAny>>,
+        frequency_range: Option<&Bound<'_, PyAny>>,
+        irregular_frequencies: Option<&Bound<'_, PyAny>>,
+        repair: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         const FUNCTION: &str = "HydroDatabase.read_nemoh";
-        let directory = Argument {
-            function: FUNCTION,
-            name: "directory",
-        }
-        .path(directory)?;
-        let section = bem_section(
+        let cleaning = Cleaning {
+            piston_mode,
+            lid_centre_x,
+            frequency_range,
+            irregular_frequencies,
+            repair,
+        };
+        // Nemoh's files are dimensional: the environment is not used to read them.
+        let (section, environment, symmetry_tolerance) = file_section(
             FUNCTION,
             "nemoh",
-            &directory,
-            modes,
-            reference_point,
-            heading,
-            hydrostatic_stiffness,
+            "directory",
+            (directory, modes),
+            (reference_point, heading, hydrostatic_stiffness, symmetry_tolerance),
+            &cleaning,
         )?;
-        let symmetry_tolerance = symmetry_tolerance_argument(FUNCTION, symmetry_tolerance)?;
-        // Nemoh's files are dimensional: the environment is not used to read them.
-        let source = check_bem_section(FUNCTION, &section, &owc_core::Environment::with_depth(f64::INFINITY))?;
+        let source = check_bem_section(FUNCTION, &section, &environment)?;
         let files = owc_core::hydro::nemoh::NemohFiles::from_directory(&source.path);
         let inputs = [Some(files.radiation), Some(files.excitation), files.hydrostatics];
-        read_bem_source(&source, inputs.into_iter().flatten().collect(), symmetry_tolerance)
+        read_bem_source(
+            FUNCTION,
+            &section,
+            &environment,
+            inputs.into_iter().flatten().collect(),
+            symmetry_tolerance,
+        )
+    }
+
+    /// Reads a Capytaine dataset exported as NetCDF (`capytaine.export_dataset`, NetCDF4, or
+    /// `separate_complex_values(ds).to_netcdf`, NetCDF3) with the engine's reader, hygiene stage
+    /// and checks, as `format = "capytaine"` in a case (docs/HYDRO_FORMATS.md): `modes` maps owc
+    /// DOF names to the dataset's `radiating_dof` numbers (1-based, in its order), e.g.
+    /// ``{"surge": 1, "heave": 2, "pitch": 3, "piston": 4}``; the pitch is moved from the file's
+    /// `rotation_center` to owc's origin (``reference_point``, if given, must agree); Capytaine's
+    /// e^{−iωt} excitation is conjugated. ρ, g and depth are the file's (notes). The other
+    /// arguments as for `read_wamit`. :func:`owc_py.hydro_from_capytaine` reads a dataset in
+    /// memory (xarray) by the same conventions.
+    #[staticmethod]
+    #[pyo3(signature = (path, modes, *, reference_point=None, heading=None, hydrostatic_stiffness=None,
+        symmetry_tolerance=None, piston_mode=None, lid_centre_x=None, frequency_range=None,
+        irregular_frequencies=None, repair=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn read_capytaine(
+        path: &Bound<'_, PyAny>,
+        modes: &Bound<'_, PyAny>,
+        reference_point: Option<&Bound<'_, PyAny>>,
+        heading: Option<&Bound<'_, PyAny>>,
+        hydrostatic_stiffness: Option<&Bound<'_, PyAny>>,
+        symmetry_tolerance: Option<&Bound<'_, PyAny>>,
+        piston_mode: Option<&Bound<'_, PyAny>>,
+        lid_centre_x: Option<&Bound<'_, PyAny>>,
+        frequency_range: Option<&Bound<'_, PyAny>>,
+        irregular_frequencies: Option<&Bound<'_, PyAny>>,
+        repair: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        const FUNCTION: &str = "HydroDatabase.read_capytaine";
+        let cleaning = Cleaning {
+            piston_mode,
+            lid_centre_x,
+            frequency_range,
+            irregular_frequencies,
+            repair,
+        };
+        let (section, environment, symmetry_tolerance) = file_section(
+            FUNCTION,
+            "capytaine",
+            "path",
+            (path, modes),
+            (reference_point, heading, hydrostatic_stiffness, symmetry_tolerance),
+            &cleaning,
+        )?;
+        let source = check_bem_section(FUNCTION, &section, &environment)?;
+        let files = vec![source.path.clone()];
+        read_bem_source(FUNCTION, &section, &environment, files, symmetry_tolerance)
+    }
+
+    /// Reads a BEMIO `.h5` file (WEC-Sim's `writeBEMIOH5.m` layout) with the engine's reader,
+    /// hygiene stage and checks, as `format = "bemio"` in a case (docs/HYDRO_FORMATS.md):
+    /// `modes` maps owc DOF names to the run's DOF numbers (body 1's rigid modes 1–6, then its
+    /// generalized modes: a WAMIT-made file keeps WAMIT's numbers, piston 7); ``reference_point``
+    /// is the point the file's rotations are about (BEMIO records none; default (0, 0)). The
+    /// other arguments as for `read_wamit`.
+    #[staticmethod]
+    #[pyo3(signature = (path, modes, *, reference_point=None, heading=None, hydrostatic_stiffness=None,
+        symmetry_tolerance=None, piston_mode=None, lid_centre_x=None, frequency_range=None,
+        irregular_frequencies=None, repair=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn read_bemio(
+        path: &Bound<'_, PyAny>,
+        modes: &Bound<'_, PyAny>,
+        reference_point: Option<&Bound<'_, PyAny>>,
+        heading: Option<&Bound<'_, PyAny>>,
+        hydrostatic_stiffness: Option<&Bound<'_, PyAny>>,
+        symmetry_tolerance: Option<&Bound<'_, PyAny>>,
+        piston_mode: Option<&Bound<'_, PyAny>>,
+        lid_centre_x: Option<&Bound<'_, PyAny>>,
+        frequency_range: Option<&Bound<'_, PyAny>>,
+        irregular_frequencies: Option<&Bound<'_, PyAny>>,
+        repair: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        const FUNCTION: &str = "HydroDatabase.read_bemio";
+        let cleaning = Cleaning {
+            piston_mode,
+            lid_centre_x,
+            frequency_range,
+            irregular_frequencies,
+            repair,
+        };
+        let (section, environment, symmetry_tolerance) = file_section(
+            FUNCTION,
+            "bemio",
+            "path",
+            (path, modes),
+            (reference_point, heading, hydrostatic_stiffness, symmetry_tolerance),
+            &cleaning,
+        )?;
+        let source = check_bem_section(FUNCTION, &section, &environment)?;
+        let files = vec![source.path.clone()];
+        read_bem_source(FUNCTION, &section, &environment, files, symmetry_tolerance)
+    }
+
+    /// What the hygiene stage changed when the database was read (docs/HYDRO_FORMATS.md,
+    /// "Hygiene"): one line per frequency dropped or interpolated and per repair, in order; empty
+    /// when nothing was changed (and for tables, arrays and cases, whose reports are elsewhere).
+    #[getter]
+    fn hygiene(&self) -> Vec<String> {
+        self.inner
+            .metadata
+            .notes
+            .iter()
+            .filter(|(key, _)| key == "hygiene")
+            .map(|(_, line)| line.clone())
+            .collect()
     }
 
     /// Writes the database as WAMIT files `STEM.1`, `STEM.3`, `STEM.hst` and `STEM.out` (ULEN =

@@ -67,6 +67,11 @@ class HydroDatabase:
         water_depth: Optional[float] = None,
         hydrostatic_stiffness: Optional[npt.ArrayLike] = None,
         symmetry_tolerance: Optional[float] = 0.05,
+        piston_mode: Optional[str] = None,
+        lid_centre_x: Optional[float] = None,
+        frequency_range: Optional[Sequence[float]] = None,
+        irregular_frequencies: Optional[str] = None,
+        repair: Optional[str] = None,
     ) -> HydroDatabase:
         """WAMIT STEM.1, STEM.3 (or .2), STEM.hst, STEM.out (docs/HYDRO_FORMATS.md); modes maps owc
         DOF names to WAMIT mode numbers (1–600); length_scale (ULEN) m (default: the .out's),
@@ -74,7 +79,11 @@ class HydroDatabase:
         (default) to 4, rotational_modes (default [4, 5, 6]), rho kg/m³ (default 1000), g m/s²
         (default 9.81), water_depth m (> 0; default inf, deep water). The case file's rules: a bool
         or a float for a mode number is a TypeError, a value out of range a ValueError, each
-        naming the argument (`modes["piston"]`, `rotational_modes[0]`)."""
+        naming the argument (`modes["piston"]`, `rotational_modes[0]`). piston_mode "absolute" or
+        "relative_to_hull" (default: detected from the hydrostatics), lid_centre_x m,
+        frequency_range [lo, hi] rad/s, irregular_frequencies "refuse" (default) | "drop" |
+        "interpolate", repair "none" (default) | "symmetrize": the hygiene stage and piston
+        conventions of a case; what changed is in `hygiene`."""
     @staticmethod
     def read_nemoh(
         directory: str | PathLike[str],
@@ -84,8 +93,47 @@ class HydroDatabase:
         heading: Optional[float] = None,
         hydrostatic_stiffness: Optional[npt.ArrayLike] = None,
         symmetry_tolerance: Optional[float] = 0.05,
+        piston_mode: Optional[str] = None,
+        lid_centre_x: Optional[float] = None,
+        frequency_range: Optional[Sequence[float]] = None,
+        irregular_frequencies: Optional[str] = None,
+        repair: Optional[str] = None,
     ) -> HydroDatabase:
         """Nemoh RadiationCoefficients.tec, ExcitationForce.tec, KH.dat (e^{−iωt} conjugated)."""
+    @staticmethod
+    def read_capytaine(
+        path: str | PathLike[str],
+        modes: dict[str, int],
+        *,
+        reference_point: Optional[Sequence[float]] = None,
+        heading: Optional[float] = None,
+        hydrostatic_stiffness: Optional[npt.ArrayLike] = None,
+        symmetry_tolerance: Optional[float] = 0.05,
+        piston_mode: Optional[str] = None,
+        lid_centre_x: Optional[float] = None,
+        frequency_range: Optional[Sequence[float]] = None,
+        irregular_frequencies: Optional[str] = None,
+        repair: Optional[str] = None,
+    ) -> HydroDatabase:
+        """A Capytaine NetCDF export (NetCDF3 or 4); modes number its radiating_dof from 1; pitch
+        moved from the file's rotation_center to owc's origin; e^{−iωt} conjugated."""
+    @staticmethod
+    def read_bemio(
+        path: str | PathLike[str],
+        modes: dict[str, int],
+        *,
+        reference_point: Optional[Sequence[float]] = None,
+        heading: Optional[float] = None,
+        hydrostatic_stiffness: Optional[npt.ArrayLike] = None,
+        symmetry_tolerance: Optional[float] = 0.05,
+        piston_mode: Optional[str] = None,
+        lid_centre_x: Optional[float] = None,
+        frequency_range: Optional[Sequence[float]] = None,
+        irregular_frequencies: Optional[str] = None,
+        repair: Optional[str] = None,
+    ) -> HydroDatabase:
+        """A BEMIO .h5 (writeBEMIOH5.m's layout); modes number the run's DOFs (WAMIT's: piston 7);
+        reference_point (x, z) m the file's rotations are about (default (0, 0))."""
     def write_wamit(
         self,
         stem: str | PathLike[str],
@@ -102,6 +150,9 @@ class HydroDatabase:
     def to_table_string(self) -> str: ...
     @property
     def dofs(self) -> list[str]: ...
+    @property
+    def hygiene(self) -> list[str]:
+        """What the hygiene stage changed when the files were read, one line per change."""
     @property
     def omega(self) -> npt.NDArray[np.float64]: """rad/s"""
     @property
