@@ -1180,7 +1180,12 @@ fn a_table_coefficient_beyond_a_sane_magnitude_is_refused_naming_the_line() {
         "added_mass,2.5,heave,heave,8.254571585353247,0.0",
         "added_mass,2.5,heave,heave,8.254571585353247e300,0.0",
     );
-    refused_by_check_and_run(&path, &["edited_hydro.csv", "line 13", "exceeds 1e30"]);
+    let table = std::fs::read_to_string(dir.path().join("edited_hydro.csv")).expect("the edited table");
+    let line = 1 + table
+        .lines()
+        .position(|l| l.contains("8.254571585353247e300"))
+        .expect("the edited row");
+    refused_by_check_and_run(&path, &["edited_hydro.csv", &format!("line {line}:"), "exceeds 1e30"]);
 }
 
 #[test]

@@ -710,15 +710,21 @@ fn table_errors_name_the_file_the_line_and_the_field() {
         let check = owc(&["check", path_str(&case)]);
         assert_eq!(check.code, 2, "{}", check.stderr);
     };
-    // Blank and comment lines before the error: the line is the file's own line 11.
+    // The CSV header row's index (0-based) in the shipped table: its first data row is line h + 2.
+    let shipped = std::fs::read_to_string(workspace().join("cases/lab_buoy_hydro.csv")).expect("read");
+    let h = shipped
+        .lines()
+        .position(|l| l.starts_with("quantity,"))
+        .expect("the header row");
+    // Blank and comment lines before the error: the line is the file's own, h + 5.
     edit_table(
         &|t| {
             let mut lines: Vec<&str> = t.lines().collect();
-            lines.splice(7..7, ["", "# comment", ""]);
-            lines[10] = "added_mass,2.5,surge,heave,oops,0.0";
+            lines.splice(h + 1..h + 1, ["", "# comment", ""]);
+            lines[h + 4] = "added_mass,2.5,surge,heave,oops,0.0";
             lines.join("\n")
         },
-        &["line 11: real", "`oops` is not a number"],
+        &[&format!("line {}: real", h + 5), "`oops` is not a number"],
     );
     // An over-long row.
     edit_table(
@@ -729,7 +735,7 @@ fn table_errors_name_the_file_the_line_and_the_field() {
                 1,
             )
         },
-        &["line 8: 7 fields, expected 6"],
+        &[&format!("line {}: 7 fields, expected 6", h + 2)],
     );
     // A number far beyond the table, printed as 1e300.
     edit_table(

@@ -322,3 +322,259 @@ fn numbers_in_messages_print_compactly() {
         ],
     );
 }
+
+// ---- Weight and buoyancy (docs/CASE_FORMAT.md, "Weight and buoyancy") ---------------------
+
+mod weight {
+    use std::path::{Path, PathBuf};
+
+    use owc_core::case::Case;
+    use owc_core::Dof;
+
+    use super::common::workspace;
+
+    /// The shipped basin case and its table copied into `dir`, the case's text changed by
+    /// `edit` and the table's header lines by `table_edit`.
+    fn basin(dir: &Path, edit: impl Fn(String) -> String, table_edit: impl Fn(String) -> String) -> PathBuf {
+        let cases = workspace().join("cases");
+        let case = std::fs::read_to_string(cases.join("bbdb_basin.toml")).unwrap();
+        let table = std::fs::read_to_string(cases.join("bbdb_basin_hydro.csv")).unwrap();
+        std::fs::write(dir.join("bbdb_basin_hydro.csv"), table_edit(table)).unwrap();
+        std::fs::write(
+            dir.join("bbdb_basin_seed_points.csv"),
+            std::fs::read(cases.join("bbdb_basin_seed_points.csv")).unwrap(),
+        )
+        .unwrap();
+        let path = dir.join("case.toml");
+        std::fs::write(&path, edit(case)).unwrap();
+        path
+    }
+
+    fn pitch_stiffness(case: &Case) -> f64 {
+        let k = case.hydrodynamics.dofs.iter().position(|&d| d == Dof::Pitch).unwrap();
+        case.hydrodynamics.hydrostatic_stiffness[(k, k)]
+    }
+
+    const G: f64 = 9.81;
+    const SHIPPED_Z_G: &str = "centre_of_gravity_m = [0.0429956, -0.10]";
+
+    /// A table whose C(pitch, pitch) includes −m g z_G for z_G = −0.1 m refuses a case with
+    /// another z_G, with both numbers; the same table made buoyancy-only (`excluded`: the term
+    /// taken out of C) gives, with owc adding the case's term, exactly the shipped C for the
+    /// shipped z_G and C − m g Δz_G for another.
+    #[test]
+    fn the_weight_term_is_added_to_a_buoyancy_only_c_or_a_mismatch_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let shipped = Case::from_file(&workspace().join("cases/bbdb_basin.toml")).unwrap();
+        let c_shipped = pitch_stiffness(&shipped);
+        let moved = |case: String| case.replace(SHIPPED_Z_G, "centre_of_gravity_m = [0.0429956, -0.05]");
+        let e = Case::from_file(&basin(dir.path(), moved, |t| t))
+            .unwrap_err()
+            .to_string();
+        for needle in [
+            "field `body.centre_of_gravity_m[1]`",
+            "includes the weight term −m g z_G = 29.43 N·m/rad for m = 30 kg, z_G = -0.1 m",
+            "[body] gives m = 30 kg, z_G = -0.05 m (−m g z_G = 14.715 N·m/rad)",
+            "hydrostatics_gravity = excluded",
+        ] {
+            assert!(e.contains(needle), "{needle}: {e}");
+        }
+        // Buoyancy only: the weight term of the shipped z_G taken out of the table's C.
+        let mass = 29.999999999999993;
+        let term = -mass * G * -0.1;
+        let buoyancy_only = |table: String| {
+            let mut lines: Vec<String> = table
+                .lines()
+                .filter(|l| {
+                    !l.starts_with("# hydrostatics_mass_kg") && !l.starts_with("# hydrostatics_centre_of_gravity")
+                })
+                .map(|l| l.replace("# hydrostatics_gravity = included", "# hydrostatics_gravity = excluded"))
+                .collect();
+            for line in lines.iter_mut() {
+                if line.starts_with("hydrostatic_stiffness,,pitch,pitch,") {
+                    let value: f64 = line.split(',').nth(4).unwrap().parse().unwrap();
+                    *line = format!("hydrostatic_stiffness,,pitch,pitch,{:?},0.0", value - term);
+                }
+            }
+            lines.join("\n") + "\n"
+        };
+        let same = Case::from_file(&basin(dir.path(), |c| c, buoyancy_only)).unwrap();
+        assert!(
+            (pitch_stiffness(&same) - c_shipped).abs() <= 1e-12 * c_shipped,
+            "{} vs {c_shipped}",
+            pitch_stiffness(&same)
+        );
+        let note = same
+            .hydrodynamics
+            .metadata
+            .notes
+            .iter()
+            .find(|(k, _)| k == "weight_term")
+            .unwrap();
+        assert!(
+            note.1.contains("hydrostatics_gravity = excluded") && note.1.contains("added"),
+            "{note:?}"
+        );
+        let other = Case::from_file(&basin(dir.path(), moved, buoyancy_only)).unwrap();
+        let expected = c_shipped - 30.0 * G * (-0.05 - -0.1);
+        assert!(
+            (pitch_stiffness(&other) - expected).abs() <= 1e-9 * c_shipped,
+            "{} vs {expected}",
+            pitch_stiffness(&other)
+        );
+        // A converted table says what its C holds now: the case's weight term.
+        let back =
+            owc_core::hydro::weight::HydrostaticsBasis::from_notes(&other.hydrodynamics.metadata.notes, Path::new("x"))
+                .unwrap();
+        assert_eq!(
+            back.gravity,
+            owc_core::hydro::weight::GravityTerm::Included {
+                mass_kg: 30.0,
+                centre_of_gravity_z_m: -0.05
+            }
+        );
+    }
+
+    /// The case states what a table does not; where both state it they must agree.
+    #[test]
+    fn the_case_states_the_basis_a_table_lacks_and_contradictions_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let unstated = |table: String| {
+            table
+                .lines()
+                .filter(|l| !l.starts_with("# hydrostatics_") && !l.starts_with("# displacement_m3"))
+                .collect::<Vec<_>>()
+                .join("\n")
+                + "\n"
+        };
+        let stating = |gravity: &'static str| {
+            move |case: String| {
+                case.replace(
+                    "symmetry_tolerance = 0.10",
+                    &format!("symmetry_tolerance = 0.10\n{gravity}"),
+                )
+            }
+        };
+        let case = Case::from_file(&basin(dir.path(), |c| c, unstated)).unwrap();
+        let note = case
+            .hydrodynamics
+            .metadata
+            .notes
+            .iter()
+            .find(|(k, _)| k == "weight_term")
+            .unwrap();
+        assert!(note.1.contains("does not state the weight term"), "{note:?}");
+        let stated = "hydrostatics_gravity = \"included\"\nhydrostatics_mass_kg = 30.0\nhydrostatics_centre_of_gravity_z_m = -0.2";
+        let e = Case::from_file(&basin(dir.path(), stating(stated), unstated))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("field `body.centre_of_gravity_m[1]`") && e.contains("z_G = -0.2 m"),
+            "{e}"
+        );
+        let e = Case::from_file(&basin(dir.path(), stating(stated), |t| t))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("field `hydrodynamics.hydrostatics_gravity`") && e.contains("give it in one place"),
+            "{e}"
+        );
+        let e = Case::from_file(&basin(dir.path(), stating("hydrostatics_mass_kg = 30.0"), unstated))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("field `hydrodynamics.hydrostatics_gravity`") && e.contains("give `included` with both"),
+            "{e}"
+        );
+        let e = Case::from_file(&basin(dir.path(), stating("hydrostatics_gravity = \"some\""), unstated))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("expected `included` or `excluded`"), "{e}");
+    }
+
+    /// m = ρ∇ + F_z/g within 1 % of ρ∇: the shipped 30 kg (ρ∇ = 30 kg, the chains' mean pull
+    /// −2.38 N: 0.81 % off) floats; 31 kg does not, unless allowed by name; a section's ∇ is its
+    /// displaced area × width.
+    #[test]
+    fn a_mass_that_does_not_float_at_the_displacement_is_refused_unless_allowed() {
+        let dir = tempfile::tempdir().unwrap();
+        let heavy = |case: String| case.replace("mass_kg = 30.0 ", "mass_kg = 31.0 ");
+        // With the table's weight term, 31 kg contradicts its C(pitch, pitch) first.
+        let e = Case::from_file(&basin(dir.path(), heavy, |t| t))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("field `body.mass_kg`") && e.contains("[body] gives m = 31 kg"),
+            "{e}"
+        );
+        // The balance alone: a table that states its displacement but not its weight term.
+        let displacement_only = |table: String| {
+            table
+                .lines()
+                .filter(|l| !l.starts_with("# hydrostatics_"))
+                .collect::<Vec<_>>()
+                .join("\n")
+                + "\n"
+        };
+        let basin = |dir: &Path, edit: &dyn Fn(String) -> String| basin(dir, edit, displacement_only);
+        let e = Case::from_file(&basin(dir.path(), &heavy)).unwrap_err().to_string();
+        for needle in [
+            "field `body.mass_kg`",
+            "ρ∇ = 30 kg",
+            "-2.384 N",
+            "too heavy",
+            "allow_unbalanced_mass",
+        ] {
+            assert!(e.contains(needle), "{needle}: {e}");
+        }
+        let allowed = |case: String| {
+            heavy(case).replace(
+                "pitch_inertia_kg_m2 = 1.06043",
+                "pitch_inertia_kg_m2 = 1.06043\nallow_unbalanced_mass = true",
+            )
+        };
+        Case::from_file(&basin(dir.path(), &allowed)).expect("allowed by name");
+        // Without the pull the tolerance band is centred on ρ∇ itself: 30.25 kg passes, 30.4 does not.
+        let unmoored = |mass: &'static str| {
+            move |case: String| {
+                let start = case.find("\n[[body.catenary]]").unwrap() + 1;
+                let end = case.find("\n[chamber]").unwrap() + 1;
+                let case = format!(
+                    "{}mooring_stiffness = [[13.5, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.2]]\n\n{}",
+                    &case[..start],
+                    &case[end..]
+                );
+                case.replace("mass_kg = 30.0 ", mass)
+            }
+        };
+        Case::from_file(&basin(dir.path(), &unmoored("mass_kg = 30.25 "))).expect("within 1 %");
+        let e = Case::from_file(&basin(dir.path(), &unmoored("mass_kg = 30.4 ")))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("1.33 % of ρ∇ too heavy"), "{e}");
+        // A section: the shipped two-wall OWC balances; 5 % heavier does not.
+        let section = std::fs::read_to_string(workspace().join("cases/two_wall_owc.toml")).unwrap();
+        let mass_line = section.lines().find(|l| l.starts_with("mass_kg")).unwrap();
+        let mass: f64 = mass_line
+            .split('=')
+            .nth(1)
+            .unwrap()
+            .split('#')
+            .next()
+            .unwrap()
+            .trim()
+            .parse()
+            .unwrap();
+        let path = dir.path().join("section.toml");
+        std::fs::write(
+            &path,
+            section.replace(mass_line, &format!("mass_kg = {:?}", 1.05 * mass)),
+        )
+        .unwrap();
+        let e = owc_core::case::CheckedCase::from_file(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("field `body.mass_kg`") && e.contains("the section's displaced area × width"),
+            "{e}"
+        );
+    }
+}

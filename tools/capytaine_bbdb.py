@@ -274,6 +274,9 @@ def lid_patches(x_stern):
             ([(X_REAR, -yb, z), (x_stern, -yb, z), (x_stern, yb, z), (X_REAR, yb, z)], down)]
     for s in (1.0, -1.0):
         pats.append(([(X_FRONT_IN, s * yi, z), (X_REAR, s * yi, z), (X_REAR, s * yb, z), (X_FRONT_IN, s * yb, z)], down))
+    # The chamber opening too: the piston disc (PISTON_DEPTH, normal down) closes the cavity, so the
+    # layer above it is inside the body, and its free surface carries interior modes like the rest.
+    pats.append(([(X_FRONT_IN, -yi, z), (X_REAR, -yi, z), (X_REAR, yi, z), (X_FRONT_IN, yi, z)], down))
     return pats
 
 
@@ -314,8 +317,8 @@ def extension_frequencies():
     at its peak: every 0.25 rad/s to 12 rad/s, then by 0.5 to 16 and by 1 to 20 rad/s (the 2.2 cm
     panels give 7 per wavelength there), and the rows recomputed to check the continuation's
     method against the table (OVERLAP)."""
-    fine = [round(9.25 + 0.25 * i, 10) for i in range(12)]  # 9.25 .. 12
-    coarse = [round(12.5 + 0.5 * i, 10) for i in range(8)] + [17.0, 18.0, 19.0, 20.0]
+    fine = [round(9.5 + 0.5 * i, 10) for i in range(6)]  # 9.5 .. 12
+    coarse = [13.0, 14.0, 15.0, 16.0, 18.0, 20.0]
     return np.array(fine + coarse)
 
 
@@ -574,6 +577,9 @@ def main():
                 f"x_B={p['x_b_m']:.5f} m z_B={p['z_b_m']:.5f} m; waterplane {p['waterplane_m2']:.5f} m2 (chamber excluded); "
                 f"z_G={Z_COG} m; GM pitch {p['gm_pitch_m']:.4f} m, GM roll {p['gm_roll_m']:.4f} m; S_w={p['s_w_m2']:.5f} m2 "
                 f"x_c={p['x_c_m']:.4f} m\n")
+        # The weight term C(pitch, pitch) holds and the displacement, as owc checks them (docs/HYDRO_TABLE.md).
+        f.write(f"# hydrostatics_gravity = included\n# hydrostatics_mass_kg = {p['mass_kg']!r}\n"
+                f"# hydrostatics_centre_of_gravity_z_m = {Z_COG!r}\n# displacement_m3 = {p['volume_m3']!r}\n")
         f.write(f"# checks = reciprocity max |M_ij-M_ji|/sqrt(M_ii M_jj) over all frequencies: A {worst_a:.4f}, B {worst_b:.4f}; "
                 f"Haskind 3D max |B_jj/B_jj_haskind - 1|: surge {worst_h[0]:.4f}, heave {worst_h[1]:.4f}, "
                 f"pitch {worst_h[2]:.4f}, piston {worst_h[3]:.4f} ({N_HEADINGS} headings 0..180 deg, mirrored)\n")

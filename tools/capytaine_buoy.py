@@ -198,6 +198,9 @@ def main():
         f.write(f"# source = Capytaine {cpt.__version__}, method=direct, {n_panels} panels, tools/capytaine_buoy.py, {datetime.date.today()}\n")
         f.write(f"# geometry = annular buoy R_o={R_OUT} m R_i={R_IN} m draft={DRAFT} m; piston disc at z=-{PISTON_DEPTH} m; "
                 f"displacement={volume*RHO:.3f} kg; z_G={Z_COG} m\n")
+        # The weight term C(pitch, pitch) holds and the displacement, as owc checks them (docs/HYDRO_TABLE.md).
+        f.write(f"# hydrostatics_gravity = included\n# hydrostatics_mass_kg = {mass!r}\n"
+                f"# hydrostatics_centre_of_gravity_z_m = {Z_COG!r}\n# displacement_m3 = {volume!r}\n")
         f.write(f"# water_depth_m = {DEPTH}\n")
         f.write(f"# water_density_kg_m3 = {RHO}\n")
         f.write(f"# gravity_m_s2 = {G}\n")

@@ -24,6 +24,7 @@ use num_complex::Complex64;
 use crate::case::{CheckedCase, CoefficientSource};
 use crate::dof::Dof;
 use crate::error::{Error, Number, Result};
+use crate::hydro::weight::{GravityTerm, HydrostaticsBasis};
 use crate::hydro::{table, HydroDatabase};
 
 /// A physical unit kg^a m^b s^c (radians are dimensionless).
@@ -174,6 +175,26 @@ pub fn scale_database(database: &HydroDatabase, lambda: f64) -> HydroDatabase {
     let frequency = factor_of(lambda, ONE.per(SECOND));
     let mut metadata = database.metadata.clone();
     metadata.water_depth_m = metadata.water_depth_m.map(|h| h * lambda);
+    // The weight term and displacement the hydrostatics assume scale with the device (a basis
+    // that does not parse is kept as it is: the case check refuses it by name).
+    if let Ok(basis) = HydrostaticsBasis::from_notes(&metadata.notes, Path::new("")) {
+        let scaled = HydrostaticsBasis {
+            gravity: match basis.gravity {
+                GravityTerm::Included {
+                    mass_kg,
+                    centre_of_gravity_z_m,
+                } => GravityTerm::Included {
+                    mass_kg: mass_kg * factor_of(lambda, KILOGRAM),
+                    centre_of_gravity_z_m: centre_of_gravity_z_m * lambda,
+                },
+                other => other,
+            },
+            displacement_m3: basis.displacement_m3.map(|v| v * lambda.powi(3)),
+        };
+        if scaled != basis {
+            scaled.write_into(&mut metadata.notes);
+        }
+    }
     HydroDatabase {
         dofs: dofs.clone(),
         omega_rad_s: database.omega_rad_s.iter().map(|w| w * frequency).collect(),
@@ -296,6 +317,10 @@ pub const RULES: &[(&str, Rule)] = &[
     ("hydrodynamics.rotational_modes", Rule::Unchanged),
     ("hydrodynamics.hydrostatic_stiffness", Rule::Unchanged),
     ("hydrodynamics.piston_mode", Rule::Unchanged),
+    ("hydrodynamics.hydrostatics_gravity", Rule::Unchanged),
+    ("hydrodynamics.hydrostatics_mass_kg", Rule::Scaled(KILOGRAM)),
+    ("hydrodynamics.hydrostatics_centre_of_gravity_z_m", Rule::Scaled(METRE)),
+    ("hydrodynamics.displacement_m3", Rule::Scaled(Unit::new(0.0, 3.0, 0.0))),
     ("hydrodynamics.lid_centre_x_m", Rule::Scaled(METRE)),
     ("hydrodynamics.width_m", Rule::Scaled(METRE)),
     ("hydrodynamics.two_wall.chamber_width_m", Rule::Scaled(METRE)),
@@ -317,6 +342,7 @@ pub const RULES: &[(&str, Rule)] = &[
     ("body.pitch_inertia_kg_m2", Rule::Scaled(Unit::new(1.0, 2.0, 0.0))),
     ("body.mooring_stiffness", Rule::MooringStiffness),
     ("body.catenary", Rule::CatenaryLines),
+    ("body.allow_unbalanced_mass", Rule::Unchanged),
     // S_w, m²
     ("chamber.free_surface_area_m2", Rule::Scaled(Unit::new(0.0, 2.0, 0.0))),
     ("chamber.centroid_x_m", Rule::Scaled(METRE)),

@@ -177,6 +177,7 @@ fn hydrodynamics_only(args: &CheckArgs, stdout: &mut dyn Write) -> Result<(), Cl
 fn conventions(stdout: &mut dyn Write, database: &owc_core::HydroDatabase) -> Result<(), CliError> {
     for key in [
         "piston_mode",
+        "weight_term",
         "added_mass_infinite_frequency",
         "added_mass_zero_frequency",
     ] {

@@ -70,7 +70,8 @@ impl CheckedCase {
     ///
     /// The order of the checks is the order of the stages: the environment and limits, the
     /// coefficient source (read now unless a section), the waves against its band, the device
-    /// and models against its DOFs (with the device's static stability), the solve options, the sea states, `[validation]`, and last
+    /// and models against its DOFs (with the weight term of its pitch stiffness, the weight–buoyancy
+    /// balance and the device's static stability), the solve options, the sea states, `[validation]`, and last
     /// the work estimate against the limits.
     pub fn from_case_file(file: CaseFile, path: &Path, database: Option<HydroDatabase>) -> Result<CheckedCase> {
         let check = Checker { path };
@@ -81,7 +82,7 @@ impl CheckedCase {
         source.check_metadata(&check, &environment)?;
 
         let waves = check.waves(check.waves_section(&file)?, &environment, source.table_frequencies())?;
-        let source = source.for_frequencies(&check, &file, &environment, &waves.omega_rad_s)?;
+        let mut source = source.for_frequencies(&check, &file, &environment, &waves.omega_rad_s)?;
         let models = check.models(&file.solve, &source.dofs(), &source.describe())?;
         let (device, catenary) = check.device(
             &file,
@@ -90,6 +91,7 @@ impl CheckedCase {
             source.piston_stiffness(),
             &waves.omega_rad_s,
         )?;
+        check.weight_and_buoyancy(&mut source, &file, &device, catenary.as_ref(), &environment)?;
         check.static_stability(&device, catenary.as_ref(), &source, &models)?;
         let solve = check.solve_options(&file.solve, &file.time_domain, &waves.omega_rad_s)?;
         let band = spectral_band(&source, &waves.omega_rad_s);

@@ -236,6 +236,17 @@ pub struct HydrodynamicsSection {
     pub lid_centre_x_m: Option<f64>,
     /// Tolerance of the A and B symmetry check, relative (default 0.05).
     pub symmetry_tolerance: Option<f64>,
+    /// What the coefficients' C(pitch, pitch) holds of the weight, where the files do not say:
+    /// `included` (with the two fields below) or `excluded` (buoyancy only: owc adds the case's
+    /// −m g z_G). docs/CASE_FORMAT.md, "Weight and buoyancy".
+    pub hydrostatics_gravity: Option<String>,
+    /// The mass of the weight term the coefficients include, kg.
+    pub hydrostatics_mass_kg: Option<f64>,
+    /// The centre of gravity z of the weight term the coefficients include, m.
+    pub hydrostatics_centre_of_gravity_z_m: Option<f64>,
+    /// The displaced volume ∇ at rest the coefficients assume, m³ (for the weight–buoyancy
+    /// balance).
+    pub displacement_m3: Option<f64>,
     /// The band of the files kept, [lo, hi] in rad/s, 0 ≤ lo < hi (default: every frequency).
     pub frequency_range_rad_s: Option<Vec<f64>>,
     /// What to do with irregular frequencies: `refuse` (default), `drop` or `interpolate`.
@@ -312,6 +323,8 @@ pub struct BodySection {
     /// Quasi-static catenary mooring lines (`[[body.catenary]]`), linearized about the mean
     /// position.
     pub catenary: Option<Vec<CatenarySection>>,
+    /// Accept a mass that does not float at the coefficients' displacement (default false).
+    pub allow_unbalanced_mass: Option<bool>,
 }
 
 /// `[[body.catenary]]`: one quasi-static catenary line in the x–z plane.

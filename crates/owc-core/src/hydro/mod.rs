@@ -16,6 +16,7 @@ pub mod netcdf;
 pub mod netcdf4;
 pub mod table;
 pub mod wamit;
+pub mod weight;
 
 use std::path::Path;
 

@@ -206,6 +206,17 @@ impl SectionModel {
                 Number(self.width_m)
             ),
         )];
+        // What the hydrostatic stiffness holds (hydro::weight): a converted table says so.
+        notes.extend(
+            crate::hydro::weight::HydrostaticsBasis {
+                gravity: crate::hydro::weight::GravityTerm::Included {
+                    mass_kg: self.mass_kg,
+                    centre_of_gravity_z_m: self.centre_of_gravity_z_m,
+                },
+                displacement_m3: Some(self.section.displaced_area().0 * self.width_m),
+            }
+            .notes(),
+        );
         if let Some(error) = &error {
             let [a, b, x] = error.worst_relative_errors(&combined);
             notes.push((

@@ -8,6 +8,8 @@
 //! - [`solve`]: `[solve]` (models, frequency-domain options) and `[time_domain]`;
 //! - [`spectral`]: `[sea_state]`, `[power_matrix]`, `[scatter]` and the files they name;
 //! - [`time_domain`]: `[time_domain]`'s `radiation` and the fields of irregular runs;
+//! - [`weight`]: the weight term of the coefficients' pitch stiffness and the weight–buoyancy
+//!   balance against `[body]`;
 //! - [`stroke`]: an isentropic time domain against the linear response (the water column must
 //!   not fill the chamber), once the coefficients are known.
 //!
@@ -27,6 +29,7 @@ pub mod solve;
 pub mod spectral;
 pub mod stroke;
 pub mod time_domain;
+pub mod weight;
 
 pub use device::{
     CATENARY_SYMMETRY_TOLERANCE, CATENARY_WEIGHT_RANGE_N_PER_M, MAXIMUM_CATENARY_LENGTH_RATIO,
@@ -40,6 +43,7 @@ pub use solve::{
     DESCRIBING_FUNCTION_TOLERANCE_RANGE, MAXIMUM_DESCRIBING_FUNCTION_ITERATIONS, MAXIMUM_NEWTON_ITERATIONS,
     MINIMUM_STEPS_PER_PERIOD, NEWTON_TOLERANCE_RANGE,
 };
+pub use weight::{MASS_BALANCE_TOLERANCE, WEIGHT_TERM_TOLERANCE};
 
 /// Validation helpers that name the case file.
 pub(crate) struct Checker<'a> {
