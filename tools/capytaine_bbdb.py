@@ -52,14 +52,20 @@ Usage:  /work/main/.venv/bin/python tools/capytaine_bbdb.py [--output cases/bbdb
 The shipped table: 2729 panels (2.2 cm), 66 frequencies, 13 headings; 30 min on 2 cores shared
 with other jobs (about 8 s per frequency unloaded).  `--quick` (6 cm panels, 4 frequencies) runs in
 seconds and only tests the script.  `--extend [--cache DIR]` continues the table above 9 rad/s
-(see `extend`); its rows are not shipped: the run of 2026-12-18 (24 frequencies 9.25-20 rad/s, a
-355-panel lid, 1-3 min per frequency) gave a smooth surge and pitch (Haskind within 1-14 % to
-16 rad/s, surge B 155 -> 20 N s/m, about omega^-2.8 at the top) but heave and piston damping that
-alternate from one frequency to the next (Haskind 0.23-1.54 from 9.25 rad/s) and turn negative at
-11.75, 13, 15.5 and 16 rad/s, with B(heave, pitch) asymmetric by 0.28 of its scale at 10.5 rad/s:
-irregular frequencies or resonances of the thin-walled chamber the waterplane lid does not remove,
-which the table's checks rightly refuse.  Mesh convergence at omega = 5 rad/s, piston Haskind ratio:
-1.10 (1288 panels), 1.08 (1824), 1.04 (2309), 1.03 (3877).
+(see `extend`); its rows are not in the shipped table.  The run of 2026-12-24 (`--panel-size 0.015`:
+5548 panels and a 945-panel lid over the whole waterplane, the chamber opening included; 12
+frequencies 9.5-20 rad/s, 3-4 min each; output kept as tools/bbdb_basin_extension.csv, the shipped
+table with the rows appended) gives a smooth surge (Haskind within 0.7-16 %, B 149 -> 20 N s/m) and
+pitch (within 8 % to 15 rad/s), but heave and piston damping that alternate from 10 rad/s on
+(Haskind 0.36-1.67, B_heave 5.1, 1.1, 1.0, 1.2, 0.24, -0.25, 0.20, 1.6, 0.92, -1.7, 3.2 N s/m at
+10-20 rad/s, where the physics says a few tenths and falling) and turn negative at 13 and 18 rad/s:
+at the BEM's absolute accuracy (about 2 % of the largest damping entry, surge's 162 N s/m), with a
+finer mesh (2729 -> 5548 panels moved B_heave(11.75) from -0.19 to +0.21) and the full lid alike.
+The overlap rows differ from the shipped 2.2 cm table by up to 22 % in X at 9 rad/s (heave and
+piston, small there): the shipped table's own mesh error at its top.  A radiation kernel needs
+surge to about 20 rad/s (B still 50 % of its peak at 12) and heave and piston only to about
+10 rad/s: see docs/TIME_DOMAIN.md ("Radiation memory", the BBDB basin table).  Mesh convergence
+at omega = 5 rad/s, piston Haskind ratio: 1.10 (1288 panels), 1.08 (1824), 1.04 (2309), 1.03 (3877).
 """
 import argparse
 import datetime
