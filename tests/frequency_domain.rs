@@ -454,6 +454,7 @@ fn row_at_conductance(case: &owc_core::Case, row: &ResponseRow, conductance_m3_s
         chamber_water_depth_m: row.chamber_water_depth_m,
         water_density_kg_m3: row.water_density_kg_m3,
         gravity_m_s2: row.gravity_m_s2,
+        validity_limits: row.validity_limits,
     };
     ResponseRow::new(&system, &response, &context)
 }
@@ -662,5 +663,77 @@ fn model_template_assembles_what_coefficients_at_and_assemble_do() {
     }
     for outside in [0.99, 5.01, f64::NAN] {
         assert!(matches!(mdof.at(outside), Err(owc_core::Error::OutsideTable { .. })));
+    }
+}
+
+/// `[validity]` (crate::validity): every row's ratios are its amplitudes over the limits, and
+/// `beyond_linear_range` names exactly the limits a ratio exceeds. The shipped BBDB pitches up to
+/// 3.8 rad in linear theory (issue 20): with the default 0.25 rad most MDOF rows near resonance
+/// are beyond it; with a 10 rad limit none are; bad limits are refused by field.
+#[test]
+fn rows_beyond_the_linear_range_are_marked_by_the_cases_limits() {
+    let basin = common::workspace().join("cases/bbdb_basin.toml");
+    let case = owc_core::Case::from_file(&basin).expect("the basin case");
+    let rows = sweep::frequency_domain(&case).expect("solves");
+    let air_column = case.device.chamber.air_volume_m3 / case.device.chamber.free_surface_area_m2;
+    let columns = owc_core::results::frequency_domain_columns();
+    let column = |name: &str| columns.iter().find(|c| c.name == name).expect(name);
+    let mut beyond = 0;
+    for row in &rows {
+        let pitch = row.displacement[owc_core::Dof::Pitch.index()].map(|x| x.norm());
+        let ratios = row.validity();
+        assert_eq!(ratios.pitch, pitch.map(|p| p / 0.25));
+        assert!((ratios.relative_stroke - row.relative_stroke_m.norm() / air_column).abs() <= 1e-15);
+        assert_eq!(ratios.heave, None, "no heave limit by default");
+        let expected = match (pitch.is_some_and(|p| p > 0.25), ratios.relative_stroke > 1.0) {
+            (false, false) => "",
+            (true, false) => "pitch",
+            (false, true) => "stroke",
+            (true, true) => "pitch;stroke",
+        };
+        assert!(
+            matches!((column("beyond_linear_range").value)(row), Cell::Text(t) if t == expected),
+            "{expected}"
+        );
+        beyond += usize::from(!expected.is_empty());
+    }
+    assert!(
+        beyond > 0,
+        "no row beyond: the shipped BBDB pitches up to 3.8 rad near resonance"
+    );
+    assert!(rows
+        .iter()
+        .all(|r| r.model == Model::Mdof || r.validity().label().is_empty()));
+    // Raised limits: nothing is beyond them; a heave limit is reported as a ratio.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let shipped = std::fs::read_to_string(&basin).expect("case");
+    let with = |validity: &str| {
+        let path = dir.path().join("case.toml");
+        let cases = common::workspace().join("cases");
+        for file in ["bbdb_basin_hydro.csv", "bbdb_basin_seed_points.csv"] {
+            std::fs::copy(cases.join(file), dir.path().join(file)).expect("copy");
+        }
+        std::fs::write(&path, format!("{shipped}\n[validity]\n{validity}\n")).expect("write");
+        path
+    };
+    let raised = owc_core::Case::from_file(&with("maximum_pitch_rad = 10.0\nmaximum_heave_m = 0.01")).expect("case");
+    let rows = sweep::frequency_domain(&raised).expect("solves");
+    for row in rows.iter().filter(|r| r.model == Model::Mdof) {
+        let heave = row.displacement[owc_core::Dof::Heave.index()]
+            .expect("mdof heave")
+            .norm();
+        assert_eq!(row.validity().heave, Some(heave / 0.01));
+        assert!(!row.validity().label().contains("pitch"));
+    }
+    for (validity, field) in [
+        ("maximum_pitch_rad = -1.0", "validity.maximum_pitch_rad"),
+        ("maximum_relative_stroke_m = 0.0", "validity.maximum_relative_stroke_m"),
+        ("maximum_heave_m = inf", "validity.maximum_heave_m"),
+        ("maximum_roll_rad = 1.0", "maximum_roll_rad"),
+    ] {
+        let e = owc_core::CheckedCase::from_file(&with(validity))
+            .expect_err(validity)
+            .to_string();
+        assert!(e.contains(field), "{validity}: {e}");
     }
 }

@@ -986,3 +986,36 @@ fn a_power_matrix_with_too_many_bins_is_refused() {
     }
     assert!(!run.join("figures").exists(), "nothing written");
 }
+
+/// Figure 13 rings every row whose `beyond_linear_range` is not empty, in its model's colour, with
+/// one legend entry per model and domain (the shipped BBDB's pitch resonance, frequency domain).
+#[test]
+fn figure_13_rings_the_rows_beyond_the_linear_range() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let cases = common::workspace().join("cases");
+    for file in ["bbdb_basin_hydro.csv", "bbdb_basin_seed_points.csv"] {
+        fs::copy(cases.join(file), dir.path().join(file)).expect("copy");
+    }
+    let text = fs::read_to_string(cases.join("bbdb_basin.toml"))
+        .expect("case")
+        .replace("time_domain = true", "time_domain = false");
+    let case = dir.path().join("case.toml");
+    fs::write(&case, text).expect("write");
+    let run = dir.path().join("run");
+    run_case(&case, &run);
+    let table = fs::read_to_string(run.join("frequency_domain.csv")).expect("results");
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let flag = header.iter().position(|&c| c == "beyond_linear_range").expect("column");
+    let flagged = lines
+        .filter(|l| !l.split(',').nth(flag).unwrap_or("").is_empty())
+        .count();
+    assert!(flagged > 0, "the shipped BBDB pitches beyond 0.25 rad near resonance");
+    let figures = dir.path().join("figures");
+    let result = owc(&["plot", path_str(&run), "--output", path_str(&figures)]);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    let svg = fs::read_to_string(figures.join("fig13_capture_width_ratio.svg")).expect("fig13");
+    let large = svg.split("<circle").skip(1).filter(|c| c.contains("r=\"7\"")).count();
+    assert_eq!(large, flagged + 1, "a ring per flagged row and one legend sample");
+    assert!(svg.contains("MDOF frequency domain: beyond the linear range"));
+}

@@ -34,7 +34,8 @@
 //!     HydroDatabase::coefficients_at(ω)          A(ω), B(ω), X(ω), C      (hydro)
 //!     assembly::CoupledSystem::assemble          M, C_moor, f_p, C_a      (device, assembly)
 //!     frequency::solve                           (ξ̂, p̂), orifice G_eq   (frequency)
-//!     results::ResponseRow::new           power, CWR, m*, c*, Z*, P*, bounds::UnitPowerBounds
+//!     results::ResponseRow::new           power, CWR, m*, c*, Z*, P*, bounds::UnitPowerBounds,
+//!                                         validity::ValidityLimits (the linear range)
 //!   ──► Vec<ResponseRow>, written by the front ends through results::frequency_domain_columns
 //!
 //! sweep::sea_states(case)                 (sea states, power matrix, scatter; rayon over sea states)
@@ -101,6 +102,8 @@ pub mod sweep;
 pub mod time_domain;
 /// Measured points (`[validation]`) to set beside the results.
 pub mod validation;
+/// The range of a linear answer: amplitude limits (`[validity]`) and the ratios of a response.
+pub mod validity;
 /// Linear waves: dispersion, group velocity, incident power.
 pub mod waves;
 

@@ -9,6 +9,7 @@ use crate::frequency::FrequencyResponse;
 use crate::radiation::{kernel_unit, KernelRow};
 use crate::sea_state::{AnnualEnergyRow, SeaStateRow};
 use crate::time_domain::{NewtonStatistics, Sample, TimeDomainRun};
+use crate::validity::{ValidityLimits, ValidityRatios};
 
 /// Everything reported for one model at one frequency: from the frequency domain, or from the
 /// first harmonics of a time-domain run (then `time_domain` holds what only a run has).
@@ -42,6 +43,8 @@ pub struct ResponseRow {
     pub reference_width_m: f64,
     /// What the model could absorb at this frequency and wave height (crate::bounds).
     pub power_bounds: PowerBounds,
+    /// The case's limits of a linear answer (crate::validity).
+    pub validity_limits: ValidityLimits,
     /// Added-mass diagonal A_jj (kg, or kg·m² for pitch); `None` where fixed.
     pub added_mass: [Option<f64>; 4],
     /// Radiation-damping diagonal B_jj (N·s/m, or N·m·s/rad for pitch); `None` where fixed.
@@ -96,6 +99,8 @@ pub struct RowContext {
     pub water_density_kg_m3: f64,
     /// Gravity g, m/s².
     pub gravity_m_s2: f64,
+    /// The case's limits of a linear answer.
+    pub validity_limits: ValidityLimits,
 }
 
 impl ResponseRow {
@@ -111,6 +116,7 @@ impl ResponseRow {
             chamber_water_depth_m,
             water_density_kg_m3,
             gravity_m_s2,
+            validity_limits,
         } = *context;
         let mut displacement = [None; 4];
         let mut added_mass = [None; 4];
@@ -136,6 +142,7 @@ impl ResponseRow {
             incident_power_w,
             reference_width_m,
             power_bounds: UnitPowerBounds::of(system).at_amplitude(wave_height_m / 2.0),
+            validity_limits,
             added_mass,
             radiation_damping,
             chamber_water_depth_m,
@@ -144,6 +151,16 @@ impl ResponseRow {
             describing_function_iterations: response.describing_function_iterations,
             time_domain: None,
         }
+    }
+
+    /// How far the response goes towards the case's limits of a linear answer (> 1: beyond).
+    pub fn validity(&self) -> ValidityRatios {
+        let amplitude = |dof: Dof| self.displacement[dof.index()].map(|x| x.norm());
+        self.validity_limits.ratios(
+            amplitude(Dof::Pitch),
+            amplitude(Dof::Heave),
+            self.relative_stroke_m.norm(),
+        )
     }
 
     /// A row from the first harmonics of a time-domain run of `system`.
@@ -516,6 +533,32 @@ pub fn frequency_domain_columns() -> Vec<Column<ResponseRow>> {
         ResponseRow,
         "the real conductance |Y| that reaches the passive bound (Y = iω (f_pᵀ Z⁻¹ f_p + C_a), the chamber's admittance)"
     ));
+    columns.extend([
+        Column {
+            name: "validity_pitch_ratio",
+            unit: "-",
+            description: "pitch amplitude over `validity.maximum_pitch_rad` (default 0.25 rad): > 1 is beyond the linear range (empty where pitch is fixed)",
+            value: |r: &ResponseRow| number(r.validity().pitch),
+        },
+        Column {
+            name: "validity_stroke_ratio",
+            unit: "-",
+            description: "relative stroke amplitude over `validity.maximum_relative_stroke_m` (default: the air column's height V₀/S_w): > 1 is beyond the linear range",
+            value: |r| Cell::Number(r.validity().relative_stroke),
+        },
+        Column {
+            name: "validity_heave_ratio",
+            unit: "-",
+            description: "heave amplitude over `validity.maximum_heave_m` (empty where heave is fixed or no limit is set)",
+            value: |r| number(r.validity().heave),
+        },
+        Column {
+            name: "beyond_linear_range",
+            unit: "text",
+            description: "the limits exceeded, `;`-separated (`pitch`, `stroke`, `heave`); empty within all of them",
+            value: |r| Cell::Text(r.validity().label()),
+        },
+    ]);
     columns.extend([
         Column {
             name: "describing_function_iterations",

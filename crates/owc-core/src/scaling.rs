@@ -343,6 +343,9 @@ pub const RULES: &[(&str, Rule)] = &[
     ("body.mooring_stiffness", Rule::MooringStiffness),
     ("body.catenary", Rule::CatenaryLines),
     ("body.allow_unbalanced_mass", Rule::Unchanged),
+    ("validity.maximum_pitch_rad", Rule::Unchanged),
+    ("validity.maximum_relative_stroke_m", Rule::Scaled(METRE)),
+    ("validity.maximum_heave_m", Rule::Scaled(METRE)),
     // S_w, m²
     ("chamber.free_surface_area_m2", Rule::Scaled(Unit::new(0.0, 2.0, 0.0))),
     ("chamber.centroid_x_m", Rule::Scaled(METRE)),

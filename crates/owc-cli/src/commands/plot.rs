@@ -136,7 +136,7 @@ const RESPONSE_KEYS: [&str; 4] = ["omega_rad_s", "period_s", "kh", "wave_height_
 impl Response {
     fn read(path: &Path, domain: Domain, maximum_bytes: u64) -> Result<Response, CliError> {
         let table = Table::read(path, maximum_bytes)?;
-        check_cells(&table, &["model"])?;
+        check_cells(&table, &["model", "beyond_linear_range"])?;
         for key in RESPONSE_KEYS {
             table.required_numbers(key)?;
         }
@@ -629,6 +629,8 @@ fn capture_width_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError
         inputs,
         &[("bound_passive_pto_capture_width_ratio", "passive PTO bound")],
     )?);
+    // Rows beyond the linear range ([validity]): a ring over the model's own curve.
+    curves.extend(beyond_linear_range_series(inputs)?);
     if let (Some(table), false) = (&inputs.validation, curves.is_empty()) {
         // Colours after the models' (0, 1): black (6) first, the palette's most distinct.
         curves.extend(measured_series(table, 6)?);
@@ -648,6 +650,37 @@ fn capture_width_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError
         bounds_figure(inputs, plan)?;
     }
     Ok(())
+}
+
+/// Rings on Figure 13 at the rows whose `beyond_linear_range` is not empty (pitch, stroke or
+/// heave beyond `[validity]`'s limits), per model and domain, in the model's colour; none for a
+/// file from before the column existed or with every row in range.
+fn beyond_linear_range_series(inputs: &Inputs) -> Result<Vec<Series>, CliError> {
+    let mut rings = Vec::new();
+    for response in inputs.responses() {
+        if !response.table.has("beyond_linear_range") {
+            continue;
+        }
+        let flags = response.table.text("beyond_linear_range")?;
+        let periods = response.table.required_numbers("period_s")?;
+        let ratios = response.table.numbers("capture_width_ratio")?;
+        for (m, model) in Model::ALL.into_iter().enumerate() {
+            let points: Vec<(f64, Option<f64>)> = (0..flags.len())
+                .filter(|&i| response.models[i] == model && !flags[i].is_empty())
+                .map(|i| (periods[i], ratios[i]))
+                .collect();
+            if !points.is_empty() {
+                rings.push(Series::new(
+                    format!("{} {}: beyond the linear range", model.label(), response.domain.label()),
+                    points,
+                    m,
+                    Stroke::Rings,
+                    true,
+                ));
+            }
+        }
+    }
+    Ok(rings)
 }
 
 /// The case's capture width ratio beside its three bounds (docs/BOUNDS.md), from the frequency

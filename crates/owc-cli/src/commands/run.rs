@@ -162,6 +162,7 @@ pub fn run(args: &RunArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
             {
                 summary(stdout, label, *model, best)?;
             }
+            linear_range(stdout, label, *model, rows)?;
         }
     }
     if let Some(results) = &spectral {
@@ -435,6 +436,44 @@ fn summary(stdout: &mut dyn Write, label: &str, model: Model, best: &ResponseRow
         best.omega_rad_s,
         best.mean_power_w,
         best.pressure_pa.norm()
+    )?;
+    Ok(())
+}
+
+/// The rows of `model` beyond a limit of the linear range (`[validity]`), if any: how many, which
+/// limits, the periods and the largest pitch and stroke ratios.
+fn linear_range(stdout: &mut dyn Write, label: &str, model: Model, rows: &[ResponseRow]) -> Result<(), CliError> {
+    let rows: Vec<&ResponseRow> = rows.iter().filter(|r| r.model == model).collect();
+    let beyond: Vec<&&ResponseRow> = rows.iter().filter(|r| !r.validity().label().is_empty()).collect();
+    if beyond.is_empty() {
+        return Ok(());
+    }
+    let mut limits: Vec<&str> = beyond.iter().flat_map(|r| r.validity().exceeded()).collect();
+    limits.sort_unstable();
+    limits.dedup();
+    let periods: Vec<f64> = beyond
+        .iter()
+        .map(|r| owc_core::waves::period_from_omega(r.omega_rad_s))
+        .collect();
+    let (lo, hi) = periods.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &t| {
+        (lo.min(t), hi.max(t))
+    });
+    let largest =
+        |ratio: fn(&ResponseRow) -> Option<f64>| beyond.iter().filter_map(|r| ratio(r)).fold(0.0_f64, f64::max);
+    let limits_of = &rows[0].validity_limits;
+    writeln!(
+        stdout,
+        "  {label}, {}: {} of {} periods beyond the linear range ({}; T = {:.3}–{:.3} s): pitch up to {:.3} rad (limit {} rad), relative stroke up to {:.3} m (limit {:.3} m) — linear theory does not hold there ([validity], docs/CASE_FORMAT.md)",
+        model.name(),
+        beyond.len(),
+        rows.len(),
+        limits.join(", "),
+        lo,
+        hi,
+        largest(|r| r.validity().pitch) * limits_of.maximum_pitch_rad,
+        owc_core::Number(limits_of.maximum_pitch_rad),
+        largest(|r| Some(r.validity().relative_stroke)) * limits_of.maximum_relative_stroke_m,
+        limits_of.maximum_relative_stroke_m
     )?;
     Ok(())
 }

@@ -99,6 +99,7 @@ impl CheckedCase {
         let (radiation, irregular) =
             check.memory_and_irregular(&file, solve.time_domain.is_some(), spectral.as_ref(), band)?;
         let validation = validation(&file, path)?;
+        let validity = check.validity(file.validity.as_ref(), &device)?;
         let settings = CaseSettings {
             path: path.to_path_buf(),
             input_files: case_input_files(&file, path),
@@ -119,6 +120,7 @@ impl CheckedCase {
             catenary,
             validation,
             hygiene,
+            validity,
         };
         if let Some(database) = source.database() {
             check.isentropic_stroke(&settings, database)?;

@@ -101,6 +101,21 @@ pub struct CaseFile {
     pub scatter: Option<ScatterSection>,
     /// Measured capture width ratios to overlay on Figure 13.
     pub validation: Option<ValidationSection>,
+    /// The range of a linear answer (amplitude limits; defaults in crate::validity).
+    pub validity: Option<ValiditySection>,
+}
+
+/// `[validity]`: the amplitudes beyond which a linear answer is marked (crate::validity).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValiditySection {
+    /// Largest pitch amplitude, rad (default 0.25).
+    pub maximum_pitch_rad: Option<f64>,
+    /// Largest amplitude of the water surface relative to the chamber, m (default: the air
+    /// column's height `chamber.air_volume_m3` / `chamber.free_surface_area_m2`).
+    pub maximum_relative_stroke_m: Option<f64>,
+    /// Largest heave amplitude, m (default: not checked).
+    pub maximum_heave_m: Option<f64>,
 }
 
 /// `[validation]`: measured points (capture width ratio against period) for `owc plot`.

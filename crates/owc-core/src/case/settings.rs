@@ -16,6 +16,7 @@ use crate::mooring::CatenaryMooring;
 use crate::sea_state::SpectralSettings;
 use crate::time_domain::{RadiationKind, TimeDomainOptions};
 use crate::validation::Validation;
+use crate::validity::ValidityLimits;
 
 /// The checked settings of a case: everything but its coefficients. A [`CheckedCase`](super::CheckedCase) holds them
 /// beside the coefficient source, a [`Case`](super::Case) beside the coefficients; both read them as their own
@@ -63,6 +64,8 @@ pub struct CaseSettings {
     /// What the hygiene stage changed in the coefficients read (band, irregular frequencies,
     /// repairs; empty for a section and when nothing changed).
     pub hygiene: HygieneReport,
+    /// The range of a linear answer (`[validity]`).
+    pub validity: ValidityLimits,
 }
 
 /// The case's name: `case.name`, or the file stem.

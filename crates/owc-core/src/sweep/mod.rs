@@ -121,6 +121,7 @@ fn row_context(case: &Case, omega_rad_s: f64) -> RowContext {
         chamber_water_depth_m: case.device.chamber.water_depth_m,
         water_density_kg_m3: env.water_density_kg_m3,
         gravity_m_s2: env.gravity_m_s2,
+        validity_limits: case.validity,
     }
 }
 
@@ -245,6 +246,7 @@ fn fixed_row<const N: usize>(
         incident_power_w: context.incident_power_w,
         reference_width_m: context.reference_width_m,
         power_bounds: UnitPowerBounds::of(&system.to_coupled()).at_amplitude(context.wave_height_m / 2.0),
+        validity_limits: context.validity_limits,
         added_mass,
         radiation_damping,
         chamber_water_depth_m: context.chamber_water_depth_m,

@@ -20,6 +20,9 @@ pub enum Stroke {
     Dashed,
     /// No line: a filled triangle at every point (measured data, `validation.csv`).
     Points,
+    /// No line: a hollow circle around every point (results beyond the linear range, drawn over
+    /// their curve).
+    Rings,
 }
 
 /// One curve: its legend label, its points (a `None` ordinate is a gap in the line, never a
@@ -257,6 +260,9 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
                 Stroke::Points => chart
                     .draw_series(segment.iter().map(|&p| TriangleMarker::new(p, 6, style.filled())))
                     .map_err(|e| e.to_string())?,
+                Stroke::Rings => chart
+                    .draw_series(segment.iter().map(|&p| Circle::new(p, 7, style)))
+                    .map_err(|e| e.to_string())?,
                 Stroke::Dashed => {
                     if series.markers {
                         chart
@@ -277,6 +283,7 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
                         Stroke::Solid => PathElement::new(points, style).into_dyn(),
                         Stroke::Dashed => PathElement::new(vec![(x, y), (x + 9, y)], style).into_dyn(),
                         Stroke::Points => TriangleMarker::new((x + 12, y), 6, style.filled()).into_dyn(),
+                        Stroke::Rings => Circle::new((x + 12, y), 7, style).into_dyn(),
                     }
                 });
             }

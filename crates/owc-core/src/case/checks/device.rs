@@ -489,3 +489,37 @@ fn unstable_mode(stiffness: &DMatrix<f64>) -> Option<(f64, Vec<f64>)> {
     (lowest < -STATIC_STABILITY_TOLERANCE * largest)
         .then(|| (lowest, eigen.eigenvectors.column(k).iter().copied().collect()))
 }
+
+impl Checker<'_> {
+    /// `[validity]`: the amplitude limits of a linear answer, each finite and > 0; the relative
+    /// stroke defaults to the air column's height V₀/S_w (crate::validity).
+    pub(crate) fn validity(
+        &self,
+        section: Option<&crate::case::file::ValiditySection>,
+        device: &Device,
+    ) -> Result<crate::validity::ValidityLimits> {
+        let chamber = &device.chamber;
+        let air_column_m = chamber.air_volume_m3 / chamber.free_surface_area_m2;
+        let limit = |field: &str, value: Option<f64>, default: f64, unit: &str| -> Result<f64> {
+            value.map_or(Ok(default), |v| self.positive(&format!("validity.{field}"), v, unit))
+        };
+        Ok(crate::validity::ValidityLimits {
+            maximum_pitch_rad: limit(
+                "maximum_pitch_rad",
+                section.and_then(|s| s.maximum_pitch_rad),
+                crate::validity::DEFAULT_MAXIMUM_PITCH_RAD,
+                "rad",
+            )?,
+            maximum_relative_stroke_m: limit(
+                "maximum_relative_stroke_m",
+                section.and_then(|s| s.maximum_relative_stroke_m),
+                air_column_m,
+                "m",
+            )?,
+            maximum_heave_m: section
+                .and_then(|s| s.maximum_heave_m)
+                .map(|v| self.positive("validity.maximum_heave_m", v, "m"))
+                .transpose()?,
+        })
+    }
+}
