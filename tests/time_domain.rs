@@ -552,3 +552,91 @@ fn memory_states_plug_into_the_step_as_documented() {
         assert!(relative_difference(without.mean_power_w, fd.mean_power_w) > 1e-2);
     }
 }
+
+/// The hull's additional linear damping (`body.additional_damping`, issue 20's losses) acts in
+/// both domains alike: the frequency domain's power balance closes with its dissipation
+/// ½ω² ξ̂ᴴ B_add ξ̂ beside radiation's and the PTO's (to round-off: it fails if B_add is left out
+/// of the impedance), it lowers the MDOF power where the hull moves most, and the time domain's
+/// steady state equals the frequency domain to Newmark's step error (as without it, < 1e-4).
+#[test]
+fn additional_hull_damping_dissipates_alike_in_both_domains() {
+    let mut case = default_case();
+    let plain = case.clone();
+    // 20 N·s/m in heave, 2 N·m·s/rad in pitch, coupled: symmetric positive definite.
+    case.device.body.additional_damping = nalgebra::Matrix3::new(0.0, 0.0, 0.0, 0.0, 20.0, 1.0, 0.0, 1.0, 2.0);
+    let a = 0.05;
+    for omega in [3.0, 4.8, 6.5] {
+        let system = sweep::system(&case, Model::Mdof, omega).expect("system");
+        let fd = frequency::solve(&system, a, &LINEAR, 1.225, &FrequencyDomainOptions::default()).expect("fd");
+        let velocity = fd.displacement.map(|x| x * Complex64::new(0.0, omega));
+        let work =
+            |m: &nalgebra::DMatrix<f64>| 0.5 * velocity.dotc(&(m.map(|v| Complex64::new(v, 0.0)) * &velocity)).re;
+        let wave = 0.5 * velocity.dotc(&system.excitation.map(|x| x * a)).re;
+        let radiated = work(&system.radiation_damping);
+        let dissipated = work(&system.additional_damping);
+        assert!(dissipated > 0.0, "ω = {omega}: the hull moves in heave and pitch");
+        // The reactive forces' mean work, zero for symmetric M + A and C, is the table's
+        // asymmetry (≈ 1e-6 of the wave's here): counted, so that the balance is exact.
+        let reactive = -omega * omega * (&system.mass + &system.added_mass) + &system.stiffness;
+        let stored = 0.5 * velocity.dotc(&(reactive.map(|v| Complex64::new(v, 0.0)) * &fd.displacement)).re;
+        let residual = wave - radiated - dissipated - stored - fd.mean_power_w;
+        assert!(
+            residual.abs() <= 1e-10 * wave.abs(),
+            "ω = {omega}: balance off by {residual:e} of {wave:e}"
+        );
+        let undamped = frequency::solve(
+            &sweep::system(&plain, Model::Mdof, omega).expect("system"),
+            a,
+            &LINEAR,
+            1.225,
+            &FrequencyDomainOptions::default(),
+        )
+        .expect("fd");
+        assert!(
+            fd.mean_power_w != undamped.mean_power_w,
+            "ω = {omega}: the damping changes the response"
+        );
+        let td = run(
+            &case,
+            Model::Mdof,
+            omega,
+            &inputs(&case, LINEAR, a),
+            &options(2000, 200, ChamberLaw::Linearized),
+        );
+        let power = relative_difference(fd.mean_power_w, td.mean_power_w);
+        assert!(
+            power < 1e-4,
+            "ω = {omega}: P̄ fd {} td {} ({power:e})",
+            fd.mean_power_w,
+            td.mean_power_w
+        );
+    }
+    // A damping that feeds energy in, or an asymmetric one, is refused by field.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let cases = common::workspace().join("cases");
+    std::fs::copy(cases.join("lab_buoy_hydro.csv"), dir.path().join("lab_buoy_hydro.csv")).expect("copy");
+    let text = std::fs::read_to_string(cases.join("lab_buoy.toml")).expect("case");
+    for (damping, needle) in [
+        (
+            "[[0.0, 0.0, 0.0], [0.0, 1.0, 2.0], [0.0, 2.0, 1.0]]",
+            "must be positive semi-definite",
+        ),
+        (
+            "[[0.0, 0.0, 0.0], [0.0, 1.0, 0.5], [0.0, 0.0, 1.0]]",
+            "body.additional_damping[1][2]",
+        ),
+        ("[[1.0, 0.0], [0.0, 1.0]]", "3 rows"),
+    ] {
+        let path = dir.path().join("case.toml");
+        std::fs::write(
+            &path,
+            text.replace("[body]\n", &format!("[body]\nadditional_damping = {damping}\n")),
+        )
+        .expect("write");
+        let e = owc_core::CheckedCase::from_file(&path).expect_err(damping).to_string();
+        assert!(
+            e.contains("body.additional_damping") && e.contains(needle),
+            "{damping}: {e}"
+        );
+    }
+}

@@ -67,6 +67,7 @@ impl AnalyticPiston {
             mass: DMatrix::zeros(1, 1),
             added_mass: DMatrix::from_element(1, 1, self.analytic.added_mass_infinite[(1, 1)] + k.im / omega),
             radiation_damping: DMatrix::from_element(1, 1, k.re),
+            additional_damping: DMatrix::zeros(1, 1),
             stiffness: DMatrix::from_element(1, 1, 1025.0 * 9.81 * self.area_m2),
             excitation: DVector::from_element(1, Complex64::new(10.0, 0.0)),
             pressure_force: DVector::from_element(1, -self.area_m2),

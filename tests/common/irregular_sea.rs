@@ -62,6 +62,7 @@ pub fn system(omega_rad_s: f64) -> CoupledSystem {
         mass,
         added_mass,
         radiation_damping,
+        additional_damping: DMatrix::zeros(4, 4),
         stiffness,
         excitation: DVector::from_iterator(4, x.iter().copied()),
         pressure_force: DVector::from_vec(vec![0.0, FREE_SURFACE_AREA_M2, 0.0, -FREE_SURFACE_AREA_M2]),

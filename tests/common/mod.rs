@@ -139,6 +139,7 @@ pub fn device(power_take_off: PowerTakeOff, compressible: bool) -> Device {
             centre_of_gravity_m: [0.01, -0.2],
             pitch_inertia_kg_m2: 1.0,
             mooring_stiffness: Matrix3::new(20.0, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 1.0),
+            additional_damping: Matrix3::zeros(),
         },
         chamber: Chamber {
             free_surface_area_m2: area,

@@ -56,6 +56,9 @@ pub struct CoupledSystem {
     pub added_mass: DMatrix<f64>,
     /// Radiation damping B(ω).
     pub radiation_damping: DMatrix<f64>,
+    /// The hull's additional linear damping B_add (`body.additional_damping`: viscous and
+    /// other losses, not radiation; zero on the piston), SI of the DOF pair.
+    pub additional_damping: DMatrix<f64>,
     /// Hydrostatic plus mooring stiffness C + C_moor.
     pub stiffness: DMatrix<f64>,
     /// Exciting force per unit wave amplitude X(ω), e^{+iωt}.
@@ -100,6 +103,9 @@ impl CoupledSystem {
         let body_mass = device.body.mass_matrix();
         let mooring = device.body.mooring_stiffness;
         let mass = DMatrix::from_fn(n, n, |i, j| body_entry(&body_mass, dofs[i], dofs[j]));
+        let additional_damping = DMatrix::from_fn(n, n, |i, j| {
+            body_entry(&device.body.additional_damping, dofs[i], dofs[j])
+        });
         let stiffness =
             &hydro.hydrostatic_stiffness + DMatrix::from_fn(n, n, |i, j| body_entry(&mooring, dofs[i], dofs[j]));
         let pressure_force = DVector::from_fn(n, |i, _| device.chamber.pressure_force_vector_m2[dofs[i].index()]);
@@ -109,6 +115,7 @@ impl CoupledSystem {
             mass,
             added_mass: hydro.added_mass,
             radiation_damping: hydro.radiation_damping,
+            additional_damping,
             stiffness,
             excitation: hydro.excitation,
             pressure_force,
@@ -121,14 +128,15 @@ impl CoupledSystem {
         self.mass.nrows()
     }
 
-    /// Mechanical impedance Z(ω) = −ω²(M + A) + iωB + C (seed eq. 14/21, without the air).
+    /// Mechanical impedance Z(ω) = −ω²(M + A) + iω(B + B_add) + C (seed eq. 14/21, without the
+    /// air; B_add the hull's additional linear damping).
     pub fn impedance(&self) -> DMatrix<Complex64> {
         let w = self.omega_rad_s;
         let n = self.dof_count();
         DMatrix::from_fn(n, n, |i, j| {
             Complex64::new(
                 -w * w * (self.mass[(i, j)] + self.added_mass[(i, j)]) + self.stiffness[(i, j)],
-                w * self.radiation_damping[(i, j)],
+                w * (self.radiation_damping[(i, j)] + self.additional_damping[(i, j)]),
             )
         })
     }
@@ -186,6 +194,7 @@ pub struct ModelTemplate<const N: usize> {
     radiation_damping: Vec<SMatrix<f64, N, N>>,
     excitation: Vec<SVector<Complex64, N>>,
     mass: SMatrix<f64, N, N>,
+    additional_damping: SMatrix<f64, N, N>,
     stiffness: SMatrix<f64, N, N>,
     pressure_force: SVector<f64, N>,
     air_compliance_m3_pa: f64,
@@ -220,6 +229,7 @@ impl<const N: usize> ModelTemplate<N> {
                 .map(|x| SVector::<Complex64, N>::from_fn(|i, _| x[index[i]]))
                 .collect(),
             mass: body(&device.body.mass_matrix()),
+            additional_damping: body(&device.body.additional_damping),
             stiffness: pick(&database.hydrostatic_stiffness) + body(&device.body.mooring_stiffness),
             pressure_force: SVector::<f64, N>::from_fn(|i, _| device.chamber.pressure_force_vector_m2[dofs[i].index()]),
             air_compliance_m3_pa: device.chamber.air_compliance_m3_pa(atmospheric_pressure_pa),
@@ -242,6 +252,7 @@ impl<const N: usize> ModelTemplate<N> {
             mass: self.mass,
             added_mass: blend(&self.added_mass[lo], &self.added_mass[hi]),
             radiation_damping: blend(&self.radiation_damping[lo], &self.radiation_damping[hi]),
+            additional_damping: self.additional_damping,
             stiffness: self.stiffness,
             excitation: self.excitation[lo].map(|x| x * (1.0 - t)) + self.excitation[hi].map(|x| x * t),
             pressure_force: self.pressure_force,
@@ -264,6 +275,8 @@ pub struct FixedSystem<const N: usize> {
     pub added_mass: SMatrix<f64, N, N>,
     /// Radiation damping B(ω).
     pub radiation_damping: SMatrix<f64, N, N>,
+    /// The hull's additional linear damping B_add.
+    pub additional_damping: SMatrix<f64, N, N>,
     /// Hydrostatic plus mooring stiffness C + C_moor.
     pub stiffness: SMatrix<f64, N, N>,
     /// Exciting force per unit wave amplitude X(ω), e^{+iωt}.
@@ -275,13 +288,14 @@ pub struct FixedSystem<const N: usize> {
 }
 
 impl<const N: usize> FixedSystem<N> {
-    /// Mechanical impedance Z(ω) = −ω²(M + A) + iωB + C, as [`CoupledSystem::impedance`].
+    /// Mechanical impedance Z(ω) = −ω²(M + A) + iω(B + B_add) + C, as
+    /// [`CoupledSystem::impedance`].
     pub fn impedance(&self) -> SMatrix<Complex64, N, N> {
         let w = self.omega_rad_s;
         SMatrix::<Complex64, N, N>::from_fn(|i, j| {
             Complex64::new(
                 -w * w * (self.mass[(i, j)] + self.added_mass[(i, j)]) + self.stiffness[(i, j)],
-                w * self.radiation_damping[(i, j)],
+                w * (self.radiation_damping[(i, j)] + self.additional_damping[(i, j)]),
             )
         })
     }
@@ -305,6 +319,7 @@ impl<const N: usize> FixedSystem<N> {
             mass: dynamic(&self.mass),
             added_mass: dynamic(&self.added_mass),
             radiation_damping: dynamic(&self.radiation_damping),
+            additional_damping: dynamic(&self.additional_damping),
             stiffness: dynamic(&self.stiffness),
             excitation: DVector::from_fn(N, |i, _| self.excitation[i]),
             pressure_force: DVector::from_fn(N, |i, _| self.pressure_force[i]),

@@ -282,6 +282,7 @@ mod tests {
             mass: DMatrix::zeros(1, 1),
             added_mass: DMatrix::from_element(1, 1, added_mass),
             radiation_damping: DMatrix::from_element(1, 1, damping),
+            additional_damping: DMatrix::zeros(1, 1),
             stiffness: DMatrix::from_element(1, 1, stiffness),
             excitation: DVector::from_element(1, excitation),
             pressure_force: DVector::from_element(1, -4.0),

@@ -14,6 +14,9 @@ pub struct Body {
     pub pitch_inertia_kg_m2: f64,
     /// Mooring stiffness on (surge, heave, pitch): N/m, N/rad, N·m/m, N·m/rad.
     pub mooring_stiffness: Matrix3<f64>,
+    /// Additional linear damping of the hull on (surge, heave, pitch) (viscous and other losses
+    /// beyond radiation): N·s/m, N·s/rad, N·m·s/m, N·m·s/rad; symmetric, positive semi-definite.
+    pub additional_damping: Matrix3<f64>,
 }
 
 impl Body {

@@ -229,6 +229,8 @@ pub enum Rule {
     AirVolume,
     /// The 3×3 mooring stiffness on (surge, heave, pitch), by [`stiffness_unit`] per entry.
     MooringStiffness,
+    /// `body.additional_damping`: a 3×3 damping on (surge, heave, pitch), by entry.
+    BodyDamping,
     /// f_p on (surge, heave, pitch, piston), by [`pressure_force_unit`] per entry.
     PressureForceVector,
     /// A file the scaler rewrites beside the new case.
@@ -341,6 +343,7 @@ pub const RULES: &[(&str, Rule)] = &[
     // kg·m²
     ("body.pitch_inertia_kg_m2", Rule::Scaled(Unit::new(1.0, 2.0, 0.0))),
     ("body.mooring_stiffness", Rule::MooringStiffness),
+    ("body.additional_damping", Rule::BodyDamping),
     ("body.catenary", Rule::CatenaryLines),
     ("body.allow_unbalanced_mass", Rule::Unchanged),
     ("validity.maximum_pitch_rad", Rule::Unchanged),
@@ -518,6 +521,11 @@ fn scale_value(
         Rule::AirVolume => multiply(value, lambda.powf(options.air_volume.exponent()), path, origin),
         Rule::MooringStiffness => by_dof(
             &stiffness_unit,
+            &[Dof::Surge, Dof::Heave, Dof::Pitch],
+            "a 3×3 matrix of numbers",
+        ),
+        Rule::BodyDamping => by_dof(
+            &damping_unit,
             &[Dof::Surge, Dof::Heave, Dof::Pitch],
             "a 3×3 matrix of numbers",
         ),

@@ -340,6 +340,9 @@ pub struct BodySection {
     pub catenary: Option<Vec<CatenarySection>>,
     /// Accept a mass that does not float at the coefficients' displacement (default false).
     pub allow_unbalanced_mass: Option<bool>,
+    /// Additional linear damping 3×3 on (surge, heave, pitch), SI (N·s/m, N·s/rad, N·m·s/m,
+    /// N·m·s/rad; default zero): viscous and other losses beyond radiation, in every domain.
+    pub additional_damping: Option<Vec<Vec<f64>>>,
 }
 
 /// `[[body.catenary]]`: one quasi-static catenary line in the x–z plane.

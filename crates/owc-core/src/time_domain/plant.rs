@@ -16,7 +16,8 @@ use crate::radiation::RadiationModel;
 pub struct Plant {
     /// M + A on the canonical DOFs (unit diagonal on fixed DOFs), kg, kg·m, kg·m².
     pub inertia: Matrix4<f64>,
-    /// Radiation damping B, N·s/m (and the rotational units).
+    /// Damping B + B_add (radiation, or none with memory, plus the hull's additional linear
+    /// damping), N·s/m (and the rotational units).
     pub damping: Matrix4<f64>,
     /// Hydrostatic plus mooring stiffness C + C_moor, N/m (and the rotational units).
     pub stiffness: Matrix4<f64>,
@@ -41,7 +42,7 @@ impl Plant {
             for (j, dj) in dofs.iter().enumerate() {
                 let (r, c) = (di.index(), dj.index());
                 plant.inertia[(r, c)] = system.mass[(i, j)] + system.added_mass[(i, j)];
-                plant.damping[(r, c)] = system.radiation_damping[(i, j)];
+                plant.damping[(r, c)] = system.radiation_damping[(i, j)] + system.additional_damping[(i, j)];
                 plant.stiffness[(r, c)] = system.stiffness[(i, j)];
             }
             plant.pressure_force[di.index()] = system.pressure_force[i];
@@ -56,8 +57,14 @@ impl Plant {
     pub fn cummins(system: &CoupledSystem, model: &RadiationModel) -> Plant {
         debug_assert_eq!(model.dofs(), system.model.dofs());
         let mut plant = Plant::constant_coefficients(system);
+        // The radiation damping is the memory's; the hull's additional damping stays.
         plant.damping = Matrix4::zeros();
         let dofs = system.model.dofs();
+        for (i, di) in dofs.iter().enumerate() {
+            for (j, dj) in dofs.iter().enumerate() {
+                plant.damping[(di.index(), dj.index())] = system.additional_damping[(i, j)];
+            }
+        }
         let position = |d| model.dofs().iter().position(|m| *m == d);
         for (i, &di) in dofs.iter().enumerate() {
             for (j, &dj) in dofs.iter().enumerate() {
@@ -168,6 +175,7 @@ mod tests {
             mass: DMatrix::from_element(1, 1, 0.0),
             added_mass: DMatrix::from_element(1, 1, 3.0),
             radiation_damping: DMatrix::from_element(1, 1, 0.5),
+            additional_damping: DMatrix::zeros(1, 1),
             stiffness: DMatrix::from_element(1, 1, 70.0),
             excitation: DVector::from_element(1, Complex64::new(1.0, 2.0)),
             pressure_force: DVector::from_element(1, -0.02),

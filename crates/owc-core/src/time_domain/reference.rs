@@ -47,7 +47,7 @@ impl Plant {
             for (j, dj) in dofs.iter().enumerate() {
                 let (r, c) = (di.index(), dj.index());
                 plant.inertia[(r, c)] = system.mass[(i, j)] + system.added_mass[(i, j)];
-                plant.damping[(r, c)] = system.radiation_damping[(i, j)];
+                plant.damping[(r, c)] = system.radiation_damping[(i, j)] + system.additional_damping[(i, j)];
                 plant.stiffness[(r, c)] = system.stiffness[(i, j)];
             }
             plant.excitation[di.index()] = system.excitation[i];

@@ -110,44 +110,47 @@ impl Checker<'_> {
             None => Matrix3::zeros(),
             Some(rows) => {
                 let field = "body.mooring_stiffness";
-                if rows.len() != 3 {
-                    return Err(self.invalid(
-                        field,
-                        format!(
-                            "must be a 3×3 matrix on (surge, heave, pitch): 3 rows, got {}",
-                            rows.len()
-                        ),
-                    ));
-                }
-                let mut m = Matrix3::zeros();
-                for (i, row) in rows.iter().enumerate() {
-                    let row = self.array::<3>(&format!("{field}[{i}]"), row, "(a row of the 3×3 matrix, SI)")?;
-                    for (j, v) in row.into_iter().enumerate() {
-                        m[(i, j)] = v;
-                    }
-                }
+                let m = self.symmetric_matrix3(
+                    field,
+                    rows,
+                    "a linear mooring is conservative, so its stiffness must be symmetric",
+                    "an asymmetric one feeds energy into the motion",
+                )?;
                 if let Some(i) = (0..3).find(|&i| m[(i, i)] < 0.0) {
                     return Err(self.invalid(
                         &format!("{field}[{i}][{i}]"),
                         format!("diagonal entries must be ≥ 0, got {}", Number(m[(i, i)])),
                     ));
                 }
-                let scale = m.abs().max();
-                for (i, j) in [(0, 1), (0, 2), (1, 2)] {
-                    if (m[(i, j)] - m[(j, i)]).abs() > MOORING_SYMMETRY_TOLERANCE * scale {
-                        return Err(self.invalid(
-                            &format!("{field}[{i}][{j}]"),
-                            format!(
-                                "{} differs from the entry [{j}][{i}] = {}: a linear mooring is conservative, so its stiffness must be symmetric (within {} of max |K| = {}); an asymmetric one feeds energy into the motion",
-                                Number(m[(i, j)]),
-                                Number(m[(j, i)]),
-                                Number(MOORING_SYMMETRY_TOLERANCE),
-                                Number(scale)
-                            ),
-                        ));
-                    }
-                }
                 m
+            }
+        };
+        let additional_damping = match &body.additional_damping {
+            None => Matrix3::zeros(),
+            Some(rows) => {
+                let field = "body.additional_damping";
+                let d = self.symmetric_matrix3(
+                    field,
+                    rows,
+                    "a linear damping dissipates through its symmetric part, so it must be symmetric",
+                    "its antisymmetric part is a gyroscopic force, not a loss",
+                )?;
+                let eigen = SymmetricEigen::new(d);
+                let scale = d.abs().max();
+                if let Some(k) = (0..3).find(|&k| eigen.eigenvalues[k] < -MOORING_SYMMETRY_TOLERANCE * scale) {
+                    let v = eigen.eigenvectors.column(k);
+                    return Err(self.invalid(
+                        field,
+                        format!(
+                            "must be positive semi-definite (a damping takes energy out of the motion): it has the eigenvalue {} along (surge {}, heave {}, pitch {}), which would feed energy in",
+                            Number::significant(eigen.eigenvalues[k], 4),
+                            Number::significant(v[0], 3),
+                            Number::significant(v[1], 3),
+                            Number::significant(v[2], 3)
+                        ),
+                    ));
+                }
+                d
             }
         };
         Ok(Body {
@@ -155,7 +158,46 @@ impl Checker<'_> {
             centre_of_gravity_m: [x_g, z_g],
             pitch_inertia_kg_m2: self.positive("body.pitch_inertia_kg_m2", body.pitch_inertia_kg_m2, "kg·m²")?,
             mooring_stiffness,
+            additional_damping,
         })
+    }
+
+    /// A 3×3 matrix on (surge, heave, pitch) of `field`: exactly 3 rows of 3 finite numbers,
+    /// symmetric within [`MOORING_SYMMETRY_TOLERANCE`] of its largest entry (`why` says why it
+    /// must be, `otherwise` what an asymmetric one would do).
+    fn symmetric_matrix3(&self, field: &str, rows: &[Vec<f64>], why: &str, otherwise: &str) -> Result<Matrix3<f64>> {
+        if rows.len() != 3 {
+            return Err(self.invalid(
+                field,
+                format!(
+                    "must be a 3×3 matrix on (surge, heave, pitch): 3 rows, got {}",
+                    rows.len()
+                ),
+            ));
+        }
+        let mut m = Matrix3::zeros();
+        for (i, row) in rows.iter().enumerate() {
+            let row = self.array::<3>(&format!("{field}[{i}]"), row, "(a row of the 3×3 matrix, SI)")?;
+            for (j, v) in row.into_iter().enumerate() {
+                m[(i, j)] = v;
+            }
+        }
+        let scale = m.abs().max();
+        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+            if (m[(i, j)] - m[(j, i)]).abs() > MOORING_SYMMETRY_TOLERANCE * scale {
+                return Err(self.invalid(
+                    &format!("{field}[{i}][{j}]"),
+                    format!(
+                        "{} differs from the entry [{j}][{i}] = {}: {why} (within {} of max |K| = {}); {otherwise}",
+                        Number(m[(i, j)]),
+                        Number(m[(j, i)]),
+                        Number(MOORING_SYMMETRY_TOLERANCE),
+                        Number(scale)
+                    ),
+                ));
+            }
+        }
+        Ok(m)
     }
 
     /// The catenary lines of `[[body.catenary]]`, checked, and their linearization about the
