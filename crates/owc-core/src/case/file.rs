@@ -207,10 +207,11 @@ pub struct HydrodynamicsSection {
     /// Path of the table file, relative to the case file.
     pub table: Option<String>,
     /// Format of the coefficient files: `owc` (the table, the default with `table`), `wamit`,
-    /// `nemoh`, `capytaine` or `bemio` (with `files`).
+    /// `nemoh`, `capytaine`, `bemio` or `aqwa` (with `files`).
     pub format: Option<String>,
     /// BEM output, relative to the case file: a WAMIT stem (`runs/buoy` for `buoy.1`, `.3` or
-    /// `.2`, `.hst`, `.out`), a Nemoh run directory, a Capytaine `.nc` or a BEMIO `.h5` file.
+    /// `.2`, `.hst`, `.out`), a Nemoh run directory, a Capytaine `.nc`, a BEMIO `.h5` or an AQWA
+    /// `.AH1` file.
     pub files: Option<String>,
     /// Which mode of the files each owc DOF is: `{ surge = 1, heave = 3, pitch = 5, piston = 7 }`.
     pub modes: Option<std::collections::BTreeMap<String, WholeNumber>>,

@@ -7,6 +7,7 @@
 //! Units follow the DOFs: A in kg, kg·m or kg·m²; B in N·s/m, N·s or N·m·s/rad; X in N/m or
 //! N·m/m; C in N/m, N or N·m/rad.
 
+pub mod aqwa;
 pub mod bemio;
 pub mod capytaine;
 pub mod hygiene;

@@ -1,5 +1,5 @@
 //! The BEM coefficient sources of `[hydrodynamics]`: `format = "wamit"`, `"nemoh"`,
-//! `"capytaine"` or `"bemio"` with
+//! `"capytaine"`, `"bemio"` or `"aqwa"` with
 //! `files`, the DOF map `modes` and the options of docs/HYDRO_FORMATS.md, checked and read into a
 //! [`HydroDatabase`].
 
@@ -12,6 +12,7 @@ use crate::case::file::{ChamberSection, HydrodynamicsSection};
 use crate::dof::Dof;
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
+use crate::hydro::aqwa::read_aqwa;
 use crate::hydro::bemio::read_bemio;
 use crate::hydro::capytaine::read_capytaine;
 use crate::hydro::hygiene::{HygieneOptions, HygieneReport};
@@ -31,6 +32,8 @@ pub enum BemFormat {
     Capytaine,
     /// WEC-Sim's BEMIO `.h5`.
     Bemio,
+    /// ANSYS AQWA-LINE's ASCII database `.AH1`.
+    Aqwa,
 }
 
 impl BemFormat {
@@ -41,6 +44,7 @@ impl BemFormat {
             BemFormat::Nemoh => "nemoh",
             BemFormat::Capytaine => "capytaine",
             BemFormat::Bemio => "bemio",
+            BemFormat::Aqwa => "aqwa",
         }
     }
 }
@@ -138,6 +142,7 @@ impl BemSource {
                 self.path.clone(),
                 read_bemio(&self.path, self.wamit.water_density_kg_m3, self.wamit.gravity_m_s2)?,
             )),
+            BemFormat::Aqwa => Ok((self.path.clone(), read_aqwa(&self.path)?.table)),
         }
     }
 
@@ -146,7 +151,7 @@ impl BemSource {
     pub fn metadata_file(&self) -> Option<PathBuf> {
         match self.format {
             BemFormat::Wamit => WamitFiles::from_stem(&self.path).report,
-            BemFormat::Nemoh | BemFormat::Capytaine | BemFormat::Bemio => None,
+            BemFormat::Nemoh | BemFormat::Capytaine | BemFormat::Bemio | BemFormat::Aqwa => None,
         }
     }
 
@@ -155,7 +160,7 @@ impl BemSource {
         let hydrostatics = match self.format {
             BemFormat::Wamit => WamitFiles::from_stem(&self.path).hydrostatics,
             BemFormat::Nemoh => NemohFiles::from_directory(&self.path).hydrostatics,
-            BemFormat::Capytaine | BemFormat::Bemio => None,
+            BemFormat::Capytaine | BemFormat::Bemio | BemFormat::Aqwa => None,
         };
         hydrostatics.unwrap_or_else(|| origin.to_path_buf())
     }
@@ -167,6 +172,23 @@ impl BemSource {
             let run = read_capytaine(&self.path)?;
             // A Capytaine lid dof is a generalized mode too: the same convention rules.
             let (piston_mode, note) = self.piston_mode(&self.path, &run.table)?;
+            let import = ImportOptions {
+                reference_point_m: run.reference_point_m(&self.path, &self.import, self.reference_point_given)?,
+                piston_mode,
+                ..self.import.clone()
+            };
+            let mut database = run.table.to_database(&self.path, &import)?;
+            if let Some(note) = note {
+                database.metadata.notes.push(("piston_mode".into(), note));
+            }
+            return Ok((self.path.clone(), database));
+        }
+        if self.format == BemFormat::Aqwa {
+            let run = read_aqwa(&self.path)?;
+            run.check_modes(&self.path, &self.import)?;
+            let (piston_mode, note) = self.piston_mode(&self.path, &run.table)?;
+            // AQWA's coefficients are about each structure's COG: the mapped pitch's is the
+            // reference point.
             let import = ImportOptions {
                 reference_point_m: run.reference_point_m(&self.path, &self.import, self.reference_point_given)?,
                 piston_mode,
@@ -416,11 +438,12 @@ fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFo
         Some("nemoh") => BemFormat::Nemoh,
         Some("capytaine") => BemFormat::Capytaine,
         Some("bemio") => BemFormat::Bemio,
+        Some("aqwa") => BemFormat::Aqwa,
         Some(other) => {
             return Err(check.invalid(
                 "hydrodynamics.format",
                 format!(
-                    "`{}` is not a format of `files`; expected `wamit`, `nemoh`, `capytaine` or `bemio` (`owc` tables go in `table`)",
+                    "`{}` is not a format of `files`; expected `wamit`, `nemoh`, `capytaine`, `bemio` or `aqwa` (`owc` tables go in `table`)",
                     crate::error::compact_numbers(&other.chars().take(40).collect::<String>())
                 ),
             ))
@@ -428,7 +451,7 @@ fn bem_format(check: &Checker<'_>, hydro: &HydrodynamicsSection) -> Result<BemFo
         None => {
             return Err(check.invalid(
                 "hydrodynamics.format",
-                "`files` needs `format = \"wamit\"`, `\"nemoh\"`, `\"capytaine\"` or `\"bemio\"`".into(),
+                "`files` needs `format = \"wamit\"`, `\"nemoh\"`, `\"capytaine\"`, `\"bemio\"` or `\"aqwa\"`".into(),
             ))
         }
     };
@@ -465,6 +488,7 @@ fn dof_map(check: &Checker<'_>, hydro: &HydrodynamicsSection, format: BemFormat)
                     BemFormat::Nemoh => "`modes = { surge = 1, heave = 2, pitch = 3, piston = 4 }` (zone order)",
                     BemFormat::Capytaine => "`modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }` (the order of `radiating_dof`, from 1)",
                     BemFormat::Bemio => "`modes = { surge = 1, heave = 3, pitch = 5, piston = 7 }` (the run's DOFs, body 1 first)",
+                    BemFormat::Aqwa => "`modes = { surge = 1, heave = 3, pitch = 5, piston = 9 }` (structure k's X, Z, RY are modes 6k−5, 6k−3, 6k−1; the piston a lid structure's Z)",
                 }
             ),
         ));
