@@ -21,8 +21,8 @@ pub enum Target {
     /// estimate the work; the section is not solved.
     Case,
     /// The BEM readers on a bundle of files (`==> NAME <==` lines, as `head` prints several
-    /// files): WAMIT `.1`, `.3`, `.hst`, `.out` or Nemoh `.tec` and `KH.dat`, then the DOF map
-    /// and the load-time checks.
+    /// files): WAMIT `.1`, `.3`, `.hst`, `.out`, Nemoh `.tec` and `KH.dat`, or an AQWA `.AH1`,
+    /// then the DOF map and the load-time checks.
     Bem,
     /// A tabulated spectrum CSV read by a fixed case (`[sea_state] spectrum = "file"`), whose
     /// spectral solve must then write only finite cells (crate::input_files).
@@ -164,7 +164,8 @@ fn bundle_files(input: &str) -> Vec<(String, String)> {
     files
 }
 
-/// The BEM target: WAMIT files when the bundle holds a `.1`, Nemoh files otherwise. The DOF map
+/// The BEM target: an AQWA `.AH1` when the bundle holds one ([`aqwa_database`]), WAMIT files
+/// when it holds a `.1`, Nemoh files otherwise. The DOF map
 /// takes WAMIT's modes 1, 3, 5, 7 (Nemoh's 1–4) that the files have, else their first mode as
 /// the piston. A refusal names one of the bundle's files and a line that file has.
 pub fn bem(input: &str) -> Outcome {
@@ -175,6 +176,13 @@ pub fn bem(input: &str) -> Outcome {
     let find = |suffix: &str| files.iter().find(|(name, _)| name.ends_with(suffix));
     let empty = (String::new(), String::new());
     let path = |name: &str| PathBuf::from(format!("fuzz_bem/{name}"));
+    if let Some((name, text)) = files
+        .iter()
+        .find(|(name, _)| name.to_ascii_lowercase().ends_with(".ah1"))
+    {
+        let database = aqwa_database(text, &path(name));
+        return bem_outcome(database, &files);
+    }
     let report_only = find(".1").is_none() && find(".out").is_some();
     let wamit_run = find(".1").is_some() || report_only;
     let loaded = if report_only {
@@ -258,6 +266,40 @@ pub fn bem(input: &str) -> Outcome {
         database.check(&origin, SYMMETRY_TOLERANCE)?;
         Ok(database)
     });
+    bem_outcome(database, &files)
+}
+
+/// An AQWA `.AH1` read as a case reads it: structure 1's X, Z, RY as surge, heave and pitch about
+/// its COG, structure 2's Z (when there is one) as the piston, then the load-time checks.
+fn aqwa_database(text: &str, origin: &Path) -> owc_core::Result<owc_core::HydroDatabase> {
+    use owc_core::hydro::aqwa::parse_aqwa;
+    use owc_core::hydro::modes::{ImportOptions, ModeMap, PistonMode};
+    use owc_core::Dof;
+    let run = parse_aqwa(text, origin)?;
+    let mut entries = vec![(Dof::Surge, 1), (Dof::Heave, 3), (Dof::Pitch, 5)];
+    if run.table.modes.contains(&9) {
+        entries.push((Dof::Piston, 9));
+    }
+    let import = ImportOptions {
+        modes: ModeMap { entries },
+        reference_point_m: [0.0, 0.0],
+        heading_deg: 0.0,
+        hydrostatic_stiffness: None,
+        piston_mode: PistonMode::Absolute,
+    };
+    run.check_modes(origin, &import)?;
+    let import = ImportOptions {
+        reference_point_m: run.reference_point_m(origin, &import, false)?,
+        ..import
+    };
+    let database = run.table.to_database(origin, &import)?;
+    database.check(origin, SYMMETRY_TOLERANCE)?;
+    Ok(database)
+}
+
+/// What the BEM target asserts of a reading: accepted, or refused naming one of the bundle's
+/// files and a line that file has.
+fn bem_outcome(database: owc_core::Result<owc_core::HydroDatabase>, files: &[(String, String)]) -> Outcome {
     match database {
         Ok(database) => Outcome::Accepted(table_shape(&database)),
         Err(error) => {
@@ -394,5 +436,19 @@ mod tests {
         assert_eq!(longest_digit_run("ω = 1000000 rad/s, line 12"), 7);
         assert_eq!(line_number("fuzz_table.csv: line 12: 7 fields"), Some(12));
         assert_eq!(line_number("fuzz_table.csv: field `line 3: real`: x"), Some(3));
+    }
+
+    /// The AQWA seed reads with the piston of its lid structure; cut short, it is refused naming
+    /// the `.AH1` and a line it has.
+    #[test]
+    fn the_aqwa_seed_is_read_and_a_truncated_one_refused() {
+        let seed = std::fs::read_to_string(crate::workspace().join("fuzz/corpus/bem/aqwa_hull_lid.txt"))
+            .expect("the AQWA seed");
+        assert!(matches!(bem(&seed), Outcome::Accepted(shape) if shape.starts_with("4 DOFs")));
+        let cut: String = seed.lines().take(100).collect::<Vec<_>>().join("\n");
+        match bem(&cut) {
+            Outcome::Rejected(message) => assert!(message.starts_with("fuzz_bem/hull_lid.AH1"), "{message}"),
+            other => panic!("{other:?}"),
+        }
     }
 }
