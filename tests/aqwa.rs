@@ -661,3 +661,53 @@ fn wecsim_hemisphere_moves_from_its_cog_to_its_centre() {
     );
     assert!(worst < 0.02, "{worst}");
 }
+
+/// The cylinder's listing (`cylinder.LIS`, not read by owc) labels its columns: its first table
+/// "FROUDE KRYLOV + DIFFRACTION FORCES-VARIATION WITH WAVE PERIOD/FREQUENCY" (heading −180°, X, Y,
+/// Z, RX, RY, RZ, amplitude and phase each, three digits) is the `.AH1`'s `FORCERAO` as owc reads
+/// it: the DOF order, and X = |X| e^{−iφ} (the COG is at the origin: no shift).
+#[test]
+fn wecsim_cylinder_listing_labels_the_forces_owc_reads() {
+    let Some(dir) = wecsim_aqwa() else { return };
+    let run = read_aqwa(&dir.join("Cylinder/cylinder.AH1")).unwrap();
+    let listing = std::fs::read_to_string(dir.join("Cylinder/cylinder.LIS")).unwrap();
+    let lines: Vec<&str> = listing.lines().collect();
+    let title = lines
+        .iter()
+        .position(|l| l.contains("FROUDE KRYLOV + DIFFRACTION FORCES-VARIATION WITH WAVE PERIOD/FREQUENCY"))
+        .unwrap();
+    let rows: Vec<Vec<f64>> = lines[title..]
+        .iter()
+        .map(|l| {
+            l.split_whitespace()
+                .filter_map(|t| t.parse::<f64>().ok())
+                .collect::<Vec<_>>()
+        })
+        .filter(|numbers| numbers.len() >= 14)
+        .take(50)
+        .collect();
+    let heading = &run.table.excitation[0];
+    assert_eq!(heading.heading_deg, 180.0);
+    for (f, row) in rows.iter().enumerate() {
+        // (period, ω, [direction,] then amplitude and phase of X … RZ).
+        let values = &row[row.len() - 12..];
+        assert!(
+            (row[1] - run.table.omega_rad_s[f]).abs() < 1e-3,
+            "ω {} vs {}",
+            row[1],
+            run.table.omega_rad_s[f]
+        );
+        for dof in 0..6 {
+            let x = heading.values[f][dof].unwrap();
+            let (amplitude, phase_deg) = (values[2 * dof], values[2 * dof + 1]);
+            assert!(
+                (x.norm() - amplitude).abs() <= 5e-3 * amplitude,
+                "|X{}| at {f}",
+                dof + 1
+            );
+            let lag = Complex64::from_polar(1.0, (-phase_deg).to_radians());
+            // Both print the phase to 0.01°: two roundings of 0.005° (8.7e-5 rad) each.
+            assert!((x / x.norm() - lag).norm() < 1.8e-4, "arg X{} at {f}", dof + 1);
+        }
+    }
+}
