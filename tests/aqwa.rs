@@ -473,6 +473,21 @@ fn the_cli_converts_and_checks_an_aqwa_file_and_exits_2_on_a_bad_one() {
         "{}",
         out.stderr
     );
+    // The run's listing or stem names the .AH1 beside it.
+    for files in ["hull_lid.LIS", "hull_lid"] {
+        let case = case_file(dir.path(), files, "modes = { heave = 3, piston = 9 }");
+        let out = common::owc(&["check", "--hydrodynamics-only", case.to_str().unwrap()]);
+        assert_eq!(out.code, 0, "{files}: {}", out.stderr);
+        assert!(out.stdout.contains("hull_lid.AH1"), "{}", out.stdout);
+    }
+    let case = case_file(dir.path(), "other.LIS", "modes = { heave = 3 }");
+    let out = common::owc(&["check", "--hydrodynamics-only", case.to_str().unwrap()]);
+    assert_eq!(out.code, 2);
+    assert!(
+        out.stderr.contains("cannot read the aqwa file") && out.stderr.contains("other.AH1"),
+        "{}",
+        out.stderr
+    );
     // The case's environment must be the run's.
     let case = case_file(dir.path(), "hull_lid.AH1", "modes = { heave = 3 }");
     std::fs::write(

@@ -32,8 +32,9 @@ pub fn case_input_files(file: &CaseFile, path: &Path) -> Vec<PathBuf> {
                 files.extend([nemoh.radiation, nemoh.excitation]);
                 files.extend(nemoh.hydrostatics);
             }
-            // One file: Capytaine's NetCDF, BEMIO's .h5, AQWA's listing.
-            Some("capytaine" | "bemio" | "aqwa") => files.push(location),
+            // One file: Capytaine's NetCDF, BEMIO's .h5, AQWA's .AH1 (also for its .LIS or stem).
+            Some("capytaine" | "bemio") => files.push(location),
+            Some("aqwa") => files.push(crate::hydro::aqwa::database_file(&location)),
             _ => {
                 let wamit = WamitFiles::from_stem(&location);
                 let haskind = wamit.radiation.with_extension("2");

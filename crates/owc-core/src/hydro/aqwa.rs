@@ -78,6 +78,24 @@ fn dof_name(dof: usize) -> &'static str {
         .unwrap_or("?")
 }
 
+/// The `.AH1` database `files` names: the path itself, or for the run's listing (`NAME.LIS`) or
+/// its stem (`NAME`, no such file) the `NAME.AH1` beside it (`NAME.ah1` where only that exists):
+/// AQWA writes the database with `OPTIONS AHD1`, and the listing holds the same tables to fewer
+/// digits.
+pub fn database_file(path: &Path) -> std::path::PathBuf {
+    let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let stem_only = extension.is_none() && !path.exists();
+    if extension.as_deref() == Some("lis") || stem_only {
+        let upper = path.with_extension("AH1");
+        let lower = path.with_extension("ah1");
+        if !upper.exists() && lower.exists() {
+            return lower;
+        }
+        return upper;
+    }
+    path.to_path_buf()
+}
+
 /// Reads an `.AH1` file (see the module documentation).
 pub fn read_aqwa(path: &Path) -> Result<AqwaRun> {
     let bytes = std::fs::read(path).map_err(|source| Error::Read {

@@ -12,7 +12,7 @@ use crate::case::file::{ChamberSection, HydrodynamicsSection};
 use crate::dof::Dof;
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
-use crate::hydro::aqwa::read_aqwa;
+use crate::hydro::aqwa::{database_file, read_aqwa};
 use crate::hydro::bemio::read_bemio;
 use crate::hydro::capytaine::read_capytaine;
 use crate::hydro::hygiene::{HygieneOptions, HygieneReport};
@@ -142,7 +142,10 @@ impl BemSource {
                 self.path.clone(),
                 read_bemio(&self.path, self.wamit.water_density_kg_m3, self.wamit.gravity_m_s2)?,
             )),
-            BemFormat::Aqwa => Ok((self.path.clone(), read_aqwa(&self.path)?.table)),
+            BemFormat::Aqwa => {
+                let path = database_file(&self.path);
+                Ok((path.clone(), read_aqwa(&path)?.table))
+            }
         }
     }
 
@@ -184,21 +187,22 @@ impl BemSource {
             return Ok((self.path.clone(), database));
         }
         if self.format == BemFormat::Aqwa {
-            let run = read_aqwa(&self.path)?;
-            run.check_modes(&self.path, &self.import)?;
-            let (piston_mode, note) = self.piston_mode(&self.path, &run.table)?;
+            let path = database_file(&self.path);
+            let run = read_aqwa(&path)?;
+            run.check_modes(&path, &self.import)?;
+            let (piston_mode, note) = self.piston_mode(&path, &run.table)?;
             // AQWA's coefficients are about each structure's COG: the mapped pitch's is the
             // reference point.
             let import = ImportOptions {
-                reference_point_m: run.reference_point_m(&self.path, &self.import, self.reference_point_given)?,
+                reference_point_m: run.reference_point_m(&path, &self.import, self.reference_point_given)?,
                 piston_mode,
                 ..self.import.clone()
             };
-            let mut database = run.table.to_database(&self.path, &import)?;
+            let mut database = run.table.to_database(&path, &import)?;
             if let Some(note) = note {
                 database.metadata.notes.push(("piston_mode".into(), note));
             }
-            return Ok((self.path.clone(), database));
+            return Ok((path, database));
         }
         let (origin, table) = self.read_modes()?;
         let (piston_mode, note) = self.piston_mode(&origin, &table)?;
