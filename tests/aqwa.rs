@@ -515,20 +515,22 @@ fn wecsim_aqwa() -> Option<PathBuf> {
     Some(PathBuf::from(dir).join("WEC-Sim/examples/BEMIO/AQWA"))
 }
 
-/// Every example reads; A and B reciprocal, B's diagonal ≥ 0 and C symmetric where the run is
-/// regular.
+/// Every example reads with symmetric hydrostatics; A and B reciprocal where the run is regular
+/// (RM3's and OSWEC's A across their two structures included: the layout of the coupling blocks).
 #[test]
 fn wecsim_aqwa_examples_read_with_reciprocity_and_symmetric_hydrostatics() {
     let Some(dir) = wecsim_aqwa() else { return };
-    for (name, structures) in [
-        ("Cylinder/cylinder", 1),
-        ("Sphere/sphere", 1),
-        ("Cubes/cubes", 2),
-        ("Coer_Comp/coer_comp", 1),
-        ("Ellipsoid/ellipsoid", 1),
-        ("OSWEC/OSWEC", 2),
-        ("RM3/RM3", 2),
-        ("WEC3/WEC3", 3),
+    // (file, structures, band, tolerance on A's and on B's reciprocity where it is asserted: the
+    // multi-structure runs have noisy B for their deep bodies and A spoilt at low frequency.)
+    for (name, structures, band_rad_s, tolerance_a, tolerance_b) in [
+        ("Cylinder/cylinder", 1, (0.2, 6.0), Some(0.02), Some(0.02)),
+        ("Sphere/sphere", 1, (0.1, 1.5), Some(0.02), Some(0.02)),
+        ("Cubes/cubes", 2, (0.3, 1.0), None, None),
+        ("Coer_Comp/coer_comp", 1, (0.5, 6.0), Some(0.02), None),
+        ("Ellipsoid/ellipsoid", 1, (0.1, 2.0), Some(0.02), Some(0.02)),
+        ("OSWEC/OSWEC", 2, (0.3, 2.0), Some(0.02), None),
+        ("RM3/RM3", 2, (0.3, 2.0), Some(0.05), None),
+        ("WEC3/WEC3", 3, (0.3, 2.0), None, None),
     ] {
         let run = read_aqwa(&dir.join(format!("{name}.AH1"))).unwrap_or_else(|e| panic!("{name}: {e}"));
         let table = &run.table;
@@ -549,10 +551,41 @@ fn wecsim_aqwa_examples_read_with_reciprocity_and_symmetric_hydrostatics() {
                 k + 1
             );
         }
+        // Reciprocity M_ij = M_ji over the DOFs owc takes (each structure's X, Z, RY, across
+        // structures too: the (m, k) block is the (k, m) block transposed), relative to
+        // √|M_ii M_jj|, in the band where the run is regular.
+        let used: Vec<usize> = (0..table.modes.len())
+            .filter(|i| [0, 2, 4].contains(&(i % 6)))
+            .collect();
+        let in_band = |w: f64| w >= band_rad_s.0 && w <= band_rad_s.1;
+        let reciprocity = |matrices: &[DMatrix<Option<f64>>]| -> f64 {
+            let mut worst: f64 = 0.0;
+            for (m, _) in matrices.iter().zip(&table.omega_rad_s).filter(|(_, &w)| in_band(w)) {
+                let v = |i: usize, j: usize| m[(i, j)].unwrap();
+                for (a, &i) in used.iter().enumerate() {
+                    for &j in &used[a + 1..] {
+                        let scale = (v(i, i) * v(j, j)).abs().sqrt();
+                        if scale > 0.0 {
+                            worst = worst.max((v(i, j) - v(j, i)).abs() / scale);
+                        }
+                    }
+                }
+            }
+            worst
+        };
+        let (a, b) = (reciprocity(&table.added_mass), reciprocity(&table.radiation_damping));
         println!(
-            "{name}: read, {structures} structure(s), COG {:?}",
-            run.centres_of_gravity_m
+            "{name}: {structures} structure(s), COG {:?}; reciprocity of A within {:.2} %, of B within {:.2} % in {band_rad_s:?} rad/s",
+            run.centres_of_gravity_m,
+            100.0 * a,
+            100.0 * b
         );
+        if let Some(tolerance) = tolerance_a {
+            assert!(a < tolerance, "{name}: A {a}");
+        }
+        if let Some(tolerance) = tolerance_b {
+            assert!(b < tolerance, "{name}: B {b}");
+        }
     }
 }
 
