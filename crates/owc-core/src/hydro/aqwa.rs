@@ -118,7 +118,7 @@ struct Section<'a> {
     rows: Vec<(usize, Vec<&'a str>)>,
 }
 
-/// The sections a reading needs, and those it uses when present.
+/// The sections a reading needs (`MASS`, `DISPLACEMENT` and `ADDEDMASS_HF` are used when present).
 const REQUIRED_SECTIONS: [&str; 6] = ["GENERAL", "COG", "HYDSTIFFNESS", "ADDEDMASS", "DAMPING", "FORCERAO"];
 
 /// Parses the text of an `.AH1` file; `origin` names it in messages.
@@ -174,7 +174,8 @@ pub fn parse_aqwa(text: &str, origin: &Path) -> Result<AqwaRun> {
         .map(|s| reader.per_structure(s, "DISPLACEMENT", 1, "the displaced volume, m³"))
         .transpose()?;
 
-    let centres: Vec<[f64; 3]> = cog.iter().map(|c| [c[0], c[1], c[2]]).collect();
+    // `+ 0.0` turns AQWA's printed −0.000 into 0.
+    let centres: Vec<[f64; 3]> = cog.iter().map(|c| [c[0] + 0.0, c[1] + 0.0, c[2] + 0.0]).collect();
     let (added_mass, uncoupled) = assemble(origin, "ADDEDMASS", &added_mass, ns, nw)?;
     let (radiation_damping, _) = assemble(origin, "DAMPING", &damping, ns, nw)?;
     let infinite = high_frequency
@@ -200,26 +201,10 @@ pub fn parse_aqwa(text: &str, origin: &Path) -> Result<AqwaRun> {
             "coefficients about each structure's centre of gravity (COG); excitation phases moved from AQWA's lag after the crest at the COG to owc's e^{+iωt} about the origin of AQWA's fixed reference axes".to_string(),
         ),
     ];
-    for (k, c) in centres.iter().enumerate() {
-        let mut text = format!(
-            "modes {}–{} (X, Y, Z, RX, RY, RZ), COG ({}, {}, {}) m",
-            k * STRUCTURE_DOFS + 1,
-            (k + 1) * STRUCTURE_DOFS,
-            Number(c[0]),
-            Number(c[1]),
-            Number(c[2])
-        );
-        if let Some(m) = &mass {
-            text.push_str(&format!(", MASS {} kg", Number::significant(m[k][0], 5)));
-        }
-        if let Some(v) = &displacement {
-            text.push_str(&format!(
-                ", displacement {} m³ (ρV = {} kg)",
-                Number::significant(v[k][0], 5),
-                Number::significant(general.density_kg_m3 * v[k][0], 5)
-            ));
-        }
-        notes.push((format!("aqwa_structure_{}", k + 1), text));
+    for (k, centre) in centres.iter().enumerate() {
+        let mass = mass.as_ref().map(|m| m[k][0]);
+        let volume = displacement.as_ref().map(|v| v[k][0]);
+        notes.push(structure_note(k, centre, mass, volume, general.density_kg_m3));
     }
     if !uncoupled.is_empty() {
         notes.push((
@@ -249,17 +234,7 @@ pub fn parse_aqwa(text: &str, origin: &Path) -> Result<AqwaRun> {
         ));
     }
     if let (Some(h), Some(d)) = (header.duplicate_heading_deg, duplicate) {
-        let (k, dof) = structure_dof(d.mode);
-        notes.push((
-            "aqwa_headings".to_string(),
-            format!(
-                "heading {}° given twice (as −180° and 180°): the first is used; the two differ by at most {}% of the structure's largest force or moment (structure {k} {} at {} rad/s)",
-                Number(h),
-                Number::significant(100.0 * d.relative, 2),
-                dof_name(dof),
-                Number::significant(d.omega_rad_s, 5)
-            ),
-        ));
+        notes.push(heading_note(h, d));
     }
     Ok(AqwaRun {
         table: ModeTable {
@@ -281,6 +256,46 @@ pub fn parse_aqwa(text: &str, origin: &Path) -> Result<AqwaRun> {
         },
         centres_of_gravity_m: centres,
     })
+}
+
+/// The note on structure k (0-based): its modes, COG, and `MASS` (kg) and `DISPLACEMENT` (m³)
+/// where the file has them.
+fn structure_note(k: usize, c: &[f64; 3], mass: Option<f64>, volume: Option<f64>, density: f64) -> (String, String) {
+    let mut text = format!(
+        "modes {}–{} (X, Y, Z, RX, RY, RZ), COG ({}, {}, {}) m",
+        k * STRUCTURE_DOFS + 1,
+        (k + 1) * STRUCTURE_DOFS,
+        Number(c[0]),
+        Number(c[1]),
+        Number(c[2])
+    );
+    if let Some(m) = mass {
+        text.push_str(&format!(", MASS {} kg", Number::significant(m, 5)));
+    }
+    if let Some(v) = volume {
+        text.push_str(&format!(
+            ", displacement {} m³ (ρV = {} kg)",
+            Number::significant(v, 5),
+            Number::significant(density * v, 5)
+        ));
+    }
+    (format!("aqwa_structure_{}", k + 1), text)
+}
+
+/// The note on a heading the file gives twice (`heading_deg`, degrees) and how far its copies
+/// differ.
+fn heading_note(heading_deg: f64, d: DuplicateDifference) -> (String, String) {
+    let (k, dof) = structure_dof(d.mode);
+    (
+        "aqwa_headings".to_string(),
+        format!(
+            "heading {}° given twice (as −180° and 180°): the first is used; the two differ by at most {}% of the structure's largest force or moment (structure {k} {} at {} rad/s)",
+            Number(heading_deg),
+            Number::significant(100.0 * d.relative, 2),
+            dof_name(dof),
+            Number::significant(d.omega_rad_s, 5)
+        ),
+    )
 }
 
 /// The header tokens (before the first section) and the sections by name, in file order.
