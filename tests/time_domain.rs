@@ -578,7 +578,10 @@ fn additional_hull_damping_dissipates_alike_in_both_domains() {
         // The reactive forces' mean work, zero for symmetric M + A and C, is the table's
         // asymmetry (≈ 1e-6 of the wave's here): counted, so that the balance is exact.
         let reactive = -omega * omega * (&system.mass + &system.added_mass) + &system.stiffness;
-        let stored = 0.5 * velocity.dotc(&(reactive.map(|v| Complex64::new(v, 0.0)) * &fd.displacement)).re;
+        let stored = 0.5
+            * velocity
+                .dotc(&(reactive.map(|v| Complex64::new(v, 0.0)) * &fd.displacement))
+                .re;
         let residual = wave - radiated - dissipated - stored - fd.mean_power_w;
         assert!(
             residual.abs() <= 1e-10 * wave.abs(),

@@ -130,6 +130,28 @@ fn file_section(
     ))
 }
 
+/// A reader of one file (Capytaine, BEMIO, AQWA): the section of the arguments, checked, read
+/// through the hygiene stage; the database remembers the file.
+#[allow(clippy::type_complexity)]
+fn single_file(
+    function: &str,
+    format: &str,
+    path_and_modes: (&Bound<'_, PyAny>, &Bound<'_, PyAny>),
+    options: (
+        Option<&Bound<'_, PyAny>>,
+        Option<&Bound<'_, PyAny>>,
+        Option<&Bound<'_, PyAny>>,
+        Option<&Bound<'_, PyAny>>,
+    ),
+    cleaning: Cleaning<'_, '_>,
+) -> PyResult<HydroDatabase> {
+    let (section, environment, symmetry_tolerance) =
+        file_section(function, format, "path", path_and_modes, options, &cleaning)?;
+    let source = check_bem_section(function, &section, &environment)?;
+    let files = vec![source.path.clone()];
+    read_bem_source(function, &section, &environment, files, symmetry_tolerance)
+}
+
 /// The engine's check of a BEM section given as arguments: its faults name the
 /// `hydrodynamics.` field, here the argument it came from.
 fn check_bem_section(
@@ -608,25 +630,19 @@ impl HydroDatabase {
         irregular_frequencies: Option<&Bound<'_, PyAny>>,
         repair: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        const FUNCTION: &str = "HydroDatabase.read_capytaine";
-        let cleaning = Cleaning {
-            piston_mode,
-            lid_centre_x,
-            frequency_range,
-            irregular_frequencies,
-            repair,
-        };
-        let (section, environment, symmetry_tolerance) = file_section(
-            FUNCTION,
+        single_file(
+            "HydroDatabase.read_capytaine",
             "capytaine",
-            "path",
             (path, modes),
             (reference_point, heading, hydrostatic_stiffness, symmetry_tolerance),
-            &cleaning,
-        )?;
-        let source = check_bem_section(FUNCTION, &section, &environment)?;
-        let files = vec![source.path.clone()];
-        read_bem_source(FUNCTION, &section, &environment, files, symmetry_tolerance)
+            Cleaning {
+                piston_mode,
+                lid_centre_x,
+                frequency_range,
+                irregular_frequencies,
+                repair,
+            },
+        )
     }
 
     /// Reads a BEMIO `.h5` file (WEC-Sim's `writeBEMIOH5.m` layout) with the engine's reader,
@@ -653,25 +669,19 @@ impl HydroDatabase {
         irregular_frequencies: Option<&Bound<'_, PyAny>>,
         repair: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        const FUNCTION: &str = "HydroDatabase.read_bemio";
-        let cleaning = Cleaning {
-            piston_mode,
-            lid_centre_x,
-            frequency_range,
-            irregular_frequencies,
-            repair,
-        };
-        let (section, environment, symmetry_tolerance) = file_section(
-            FUNCTION,
+        single_file(
+            "HydroDatabase.read_bemio",
             "bemio",
-            "path",
             (path, modes),
             (reference_point, heading, hydrostatic_stiffness, symmetry_tolerance),
-            &cleaning,
-        )?;
-        let source = check_bem_section(FUNCTION, &section, &environment)?;
-        let files = vec![source.path.clone()];
-        read_bem_source(FUNCTION, &section, &environment, files, symmetry_tolerance)
+            Cleaning {
+                piston_mode,
+                lid_centre_x,
+                frequency_range,
+                irregular_frequencies,
+                repair,
+            },
+        )
     }
 
     /// What the hygiene stage changed when the database was read (docs/HYDRO_FORMATS.md,
