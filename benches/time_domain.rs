@@ -7,9 +7,13 @@
 //! Throughput = Newton-converged time steps. The machine is shared with other builds, so each
 //! run is also timed in the thread's own CPU time (`…_cpu_time`, /proc/thread-self/schedstat).
 //! With radiation memory (Cummins' equation, `time_domain::simulate_with_memory`): the BBDB
-//! prototype's MDOF with a linear turbine, the state space at total order 116 (the default fit)
-//! and at a coarser fit (`fit_error_target` 0.05, order printed), the SDOF's order 10, and the
-//! direct convolution (L n² per step).
+//! prototype's MDOF with a linear turbine, the state space of the default fit (16 shared poles,
+//! order 64) and of a coarser one (`fit_error_target` 0.05; orders in the names), the SDOF's, the
+//! direct convolution (L n² per step), and each state space also through the previous
+//! realization (`…/dense_reference`: `memory::DenseStateSpaceMemory`, the same discrete model
+//! with dense products). And the prototype's MDOF in a 3-hour sea of
+//! cases/bbdb_prototype_irregular.toml with that memory and the case's orifice
+//! (`time_domain_irregular_memory`).
 //! Figures: docs/PERFORMANCE.md.
 
 use std::hint::black_box;
@@ -17,13 +21,17 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use nalgebra::Vector4;
+use num_complex::Complex64;
 use owc_core::radiation::{RadiationModel, RadiationSettings};
 use owc_core::spectrum::Spectrum;
 use owc_core::time_domain::excitation::Excitation;
+use owc_core::time_domain::excitation::RegularWave;
 use owc_core::time_domain::irregular::{
     discretize, integrate_irregular, DiscretizationSettings, IrregularOptions, IrregularWave,
 };
-use owc_core::time_domain::plant::{NoMemory, Plant};
+use owc_core::time_domain::memory::{DenseStateSpaceMemory, StateSpaceMemory};
+use owc_core::time_domain::plant::{Memory, NoMemory, Plant};
 use owc_core::time_domain::{self, ChamberLaw, InitialState, RadiationKind, TimeDomainOptions, TimeStep};
 use owc_core::{sweep, Case, Model, PowerTakeOff};
 
@@ -262,9 +270,204 @@ fn memory_benchmarks(c: &mut Criterion) {
                 b.iter_custom(|iters| cpu_timed(iters, run))
             });
         }
+        if kind == RadiationKind::StateSpace && cpu_clock {
+            // The same run through the previous realization (what simulate_with_memory does,
+            // with DenseStateSpaceMemory in place of StateSpaceMemory).
+            let period = 2.0 * std::f64::consts::PI / omega;
+            let dt = period / 200.0;
+            let plant = Plant::cummins(&system, &model);
+            let wave = RegularWave::new(&system, inputs.wave_amplitude_m, options.ramp_periods * period);
+            // The integration alone (the memory discretized, no time-step check), with the
+            // memory of simulate_with_memory and with the previous realization.
+            let fast = || {
+                let mut memory = StateSpaceMemory::new(&model, dt).expect("memory");
+                time_domain::integrate(
+                    &plant,
+                    &mut memory,
+                    &wave,
+                    omega,
+                    &inputs,
+                    &options,
+                    &InitialState::default(),
+                    false,
+                )
+                .expect("runs")
+            };
+            let dense = || {
+                let mut memory = DenseStateSpaceMemory::new(&model, dt).expect("memory");
+                time_domain::integrate(
+                    &plant,
+                    &mut memory,
+                    &wave,
+                    omega,
+                    &inputs,
+                    &options,
+                    &InitialState::default(),
+                    false,
+                )
+                .expect("runs")
+            };
+            group.bench_function(format!("{name}/integrate_cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, fast))
+            });
+            group.bench_function(format!("{name}/dense_reference_cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, dense))
+            });
+            // The memory alone: 6000 steps of history_force + advance under a given velocity.
+            let velocities: Vec<Vector4<f64>> = (0..=6000)
+                .map(|k| {
+                    let t = k as f64 * dt;
+                    Vector4::new(
+                        (0.9 * t).sin(),
+                        (0.7 * t).cos(),
+                        0.01 * (1.3 * t).sin(),
+                        (0.9 * t).cos(),
+                    )
+                })
+                .collect();
+            fn steps<M: Memory>(memory: &mut M, velocities: &[Vector4<f64>]) -> f64 {
+                let mut sum = 0.0;
+                for pair in velocities.windows(2) {
+                    sum += memory.history_force(&pair[0]).sum();
+                    memory.advance(&pair[0], &pair[1]);
+                }
+                sum
+            }
+            let fast_alone = || steps(&mut StateSpaceMemory::new(&model, dt).expect("memory"), &velocities);
+            let dense_alone = || {
+                steps(
+                    &mut DenseStateSpaceMemory::new(&model, dt).expect("memory"),
+                    &velocities,
+                )
+            };
+            group.bench_function(format!("{name}/memory_alone_cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, fast_alone))
+            });
+            group.bench_function(format!("{name}/memory_alone_dense_reference_cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, dense_alone))
+            });
+            let check = || time_domain::memory::check_time_step(&model, kind, dt, omega);
+            group.bench_function(format!("{name}/time_step_check_cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, check))
+            });
+        }
     }
     group.finish();
 }
 
-criterion_group!(benches, benchmarks, irregular_benchmarks, memory_benchmarks);
+/// The BBDB prototype's MDOF in a 3-hour sea of cases/bbdb_prototype_irregular.toml (its
+/// [sea_state], JONSWAP Hm0 = 2.5 m, Te = 9 s; Δt = Tp/100; 300 s transient, then 3 h; the
+/// default component count for that duration), Cummins' equation with the default state-space
+/// memory (order 64) and the case's orifice; the linearized chamber (the case's law) and the
+/// isentropic one; the first also with the previous realization of the memory. Timed: the
+/// excitation's synthesizer, the memory's discretization and the integration (not the
+/// components' X(ω_k), interpolated once).
+fn irregular_memory_benchmarks(c: &mut Criterion) {
+    let cpu_clock = thread_cpu_time().is_some();
+    let root = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+    let path = root.join("cases/bbdb_prototype_irregular.toml");
+    let text = std::fs::read_to_string(&path)
+        .expect("the irregular prototype case reads")
+        .replace("duration_s = 1300.0", "duration_s = 11100.0")
+        .replace("transient_s = 100.0", "transient_s = 300.0")
+        .replace("seeds = [1, 2, 3]", "seeds = [1]")
+        .replace("time_series_sea_states = [0]", "time_series_sea_states = []")
+        .replace("models = [\"sdof\", \"mdof\"]", "models = [\"mdof\"]");
+    let case = Case::from_toml_str(&text, &path).expect("the 3-hour prototype case builds");
+    let model = Model::Mdof;
+    let settings = case.irregular.clone().expect("irregular runs");
+    let spectral = case.spectral.as_ref().expect("sea states");
+    let state = owc_core::irregular_time_domain::sea_states(spectral)[0];
+    let band = owc_core::irregular_time_domain::band_rad_s(spectral);
+    let components = discretize(&state.spectrum, band, &settings.discretization(1)).expect("discretizes");
+    let excitation: Vec<Vector4<Complex64>> = components
+        .omega_rad_s
+        .iter()
+        .map(|&omega| {
+            let system = sweep::system(&case, model, omega).expect("system");
+            let mut x = Vector4::zeros();
+            for (i, dof) in system.model.dofs().iter().enumerate() {
+                x[dof.index()] = system.excitation[i];
+            }
+            x
+        })
+        .collect();
+    let radiation = sweep::radiation_model(&case, model).expect("state-space memory");
+    let plant = Plant::cummins(&sweep::system(&case, model, band.0).expect("system"), radiation);
+    let time_step_s = settings.time_step_s(state.spectrum.peak_period_s());
+    let regular = case.time_domain.unwrap_or_default();
+    let inputs = sweep::time_domain_inputs(&case);
+    let steps = (settings.duration_s / time_step_s).round() as u64;
+    let mut group = c.benchmark_group("time_domain_irregular_memory");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(steps));
+    for (law, law_name) in [
+        (ChamberLaw::Linearized, "linearized"),
+        (ChamberLaw::Isentropic, "isentropic"),
+    ] {
+        let options = IrregularOptions {
+            time_step_s,
+            duration_s: settings.duration_s,
+            transient_s: settings.transient_s,
+            chamber_law: law,
+            newton_tolerance: regular.newton_tolerance,
+            maximum_newton_iterations: regular.maximum_newton_iterations,
+            water_column_drag_coefficient: regular.water_column_drag_coefficient,
+        };
+        let name = format!("prototype_mdof_3h_orifice_{law_name}");
+        eprintln!(
+            "{name}: {} components, Δt = {time_step_s} s, {steps} steps, state space of order {}",
+            components.omega_rad_s.len(),
+            radiation.report.total_order
+        );
+        let run = || {
+            let wave = IrregularWave::new(&components, &excitation, settings.ramp_s);
+            let mut memory = StateSpaceMemory::new(radiation, time_step_s).expect("memory");
+            integrate_irregular(
+                &plant,
+                &mut memory,
+                &wave,
+                &inputs,
+                &options,
+                &InitialState::default(),
+                false,
+            )
+            .expect("converges")
+        };
+        group.bench_function(&name, |b| b.iter(run));
+        if cpu_clock {
+            group.bench_function(format!("{name}/cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, run))
+            });
+        }
+        if law == ChamberLaw::Linearized && cpu_clock {
+            let dense = || {
+                let wave = IrregularWave::new(&components, &excitation, settings.ramp_s);
+                let mut memory = DenseStateSpaceMemory::new(radiation, time_step_s).expect("memory");
+                integrate_irregular(
+                    &plant,
+                    &mut memory,
+                    &wave,
+                    &inputs,
+                    &options,
+                    &InitialState::default(),
+                    false,
+                )
+                .expect("converges")
+            };
+            group.bench_function(format!("{name}/dense_reference_cpu_time"), |b| {
+                b.iter_custom(|iters| cpu_timed(iters, dense))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    benchmarks,
+    irregular_benchmarks,
+    memory_benchmarks,
+    irregular_memory_benchmarks
+);
 criterion_main!(benches);

@@ -331,6 +331,12 @@ fn check_prints_the_radiation_model_and_writes_radiation_csv() {
         "{stdout}"
     );
     assert!(stdout.contains("piston–piston: order"), "{stdout}");
+    // The fit's error in mean power, solved with the case's waves and PTO.
+    assert!(
+        stdout.contains("mean power of regular waves (H = ")
+            && stdout.contains("the fit's K̃ moves P̄ from the table's by ≤"),
+        "{stdout}"
+    );
     assert!(
         stdout.contains("radiation memory (mdof): not available") && stdout.contains("radiation_damping(surge, surge)"),
         "{stdout}"

@@ -18,7 +18,7 @@ use owc_core::time_domain::irregular::components::{highest_component_rad_s, DEFA
 use owc_core::time_domain::irregular::{
     discretize, integrate_irregular, DiscretizationSettings, IrregularOptions, IrregularWave,
 };
-use owc_core::time_domain::memory::{check_time_step, KernelMemory, StateSpaceMemory};
+use owc_core::time_domain::memory::{check_time_step, DenseStateSpaceMemory, KernelMemory, StateSpaceMemory};
 use owc_core::time_domain::plant::{Memory, Plant, WaterColumnDrag};
 use owc_core::time_domain::step::{CorrectionScales, NewmarkStep, NewtonSettings};
 use owc_core::time_domain::{
@@ -992,5 +992,170 @@ fn regular_waves_with_state_space_memory_match_the_frequency_domain_on_causal_ra
             assert!(state_space < 1e-2, "seed {seed} ω = {omega}: {state_space:e}");
             assert!(convolution < 1e-2, "seed {seed} ω = {omega}: {convolution:e}");
         }
+    }
+}
+
+/// A broadband velocity on the model's DOFs: five incommensurate sinusoids per DOF across the
+/// band (0.2–2.7 rad/s), amplitudes 0.1–1 m/s (rad/s for pitch: 0.01).
+fn broadband_velocity(t: f64) -> Vector4<f64> {
+    let mut v = Vector4::zeros();
+    for (dof, scale) in [(0, 0.3), (1, 1.0), (2, 0.01), (3, 0.8)] {
+        v[dof] = (0..5)
+            .map(|k| {
+                let w = 0.2 + 0.61 * k as f64 + 0.013 * dof as f64;
+                scale / (1.0 + k as f64) * (w * t + 1.7 * (k + dof) as f64).sin()
+            })
+            .sum::<f64>();
+    }
+    v
+}
+
+#[test]
+fn the_fast_state_space_memory_equals_the_dense_realization_to_rounding() {
+    // StateSpaceMemory steps the same discrete model as the previous realization
+    // (DenseStateSpaceMemory: dense (C P) x, Q s and C x each step) in another layout: one pass
+    // over the states, m_n = (C P) x_n reused for the force. The state updates are the same
+    // operations in the same order, so the states are the same numbers; the forces are the
+    // same sums added in another order, so they agree to rounding: ≤ 1e-12 of each DOF's largest
+    // |μ| over the run. On the prototype's fits (MDOF: 16 shared poles, order 64; SDOF) under a
+    // broadband velocity for 20 000 steps of 0.1 s, then through whole regular-wave runs.
+    let (case, _) = prototype();
+    for model_kind in [Model::Mdof, Model::Sdof] {
+        let model = prototype_model(&case, model_kind);
+        let dt = 0.1;
+        let mut fast = StateSpaceMemory::new(&model, dt).expect("memory");
+        let mut dense = DenseStateSpaceMemory::new(&model, dt).expect("memory");
+        assert_eq!(fast.order(), model.report.total_order);
+        assert_eq!(fast.instantaneous_damping(), dense.instantaneous_damping());
+        let steps = 20_000;
+        let mut v = broadband_velocity(0.0);
+        let mut largest = Vector4::<f64>::zeros();
+        let mut worst_difference = Vector4::<f64>::zeros();
+        for n in 1..=steps {
+            let next = broadband_velocity(n as f64 * dt);
+            let (h_fast, h_dense) = (fast.history_force(&v), dense.history_force(&v));
+            fast.advance(&v, &next);
+            dense.advance(&v, &next);
+            let (f_fast, f_dense) = (fast.force(&next), dense.force(&next));
+            for i in 0..4 {
+                largest[i] = largest[i].max(f_dense[i].abs()).max(h_dense[i].abs());
+                worst_difference[i] = worst_difference[i]
+                    .max((f_fast[i] - f_dense[i]).abs())
+                    .max((h_fast[i] - h_dense[i]).abs());
+            }
+            assert!(
+                fast.states().as_slice() == dense.states(),
+                "{model_kind:?}, step {n}: the states differ"
+            );
+            v = next;
+        }
+        for &dof in model_kind.dofs() {
+            let i = dof.index();
+            let relative = worst_difference[i] / largest[i];
+            eprintln!(
+                "{model_kind:?} {dof}: largest |μ| {:e}, relative difference {relative:e}",
+                largest[i]
+            );
+            assert!(
+                largest[i] > 0.0 && relative < 1e-12,
+                "{model_kind:?} {dof}: {relative:e}"
+            );
+        }
+
+        // Whole runs (ω = 0.9 rad/s, 200 steps per period, 30 periods): the motions see the
+        // forces' rounding through the dynamics only.
+        let omega = 0.9;
+        let system = sweep::system(&case, model_kind, omega).expect("system");
+        let inputs = TimeDomainInputs {
+            wave_amplitude_m: 0.5,
+            ..sweep::time_domain_inputs(&case)
+        };
+        let options = TimeDomainOptions {
+            time_step: TimeStep::StepsPerPeriod(200),
+            periods: 30,
+            averaging_periods: 5,
+            chamber_law: ChamberLaw::Linearized,
+            ..Default::default()
+        };
+        let plant = Plant::cummins(&system, &model);
+        let period = 2.0 * PI / omega;
+        let wave = RegularWave::new(&system, inputs.wave_amplitude_m, options.ramp_periods * period);
+        let dt = period / 200.0;
+        let initial = InitialState::default();
+        let mut memory = StateSpaceMemory::new(&model, dt).expect("memory");
+        let fast_run = time_domain::integrate(&plant, &mut memory, &wave, omega, &inputs, &options, &initial, false)
+            .expect("runs");
+        let mut memory = DenseStateSpaceMemory::new(&model, dt).expect("memory");
+        let dense_run = time_domain::integrate(&plant, &mut memory, &wave, omega, &inputs, &options, &initial, false)
+            .expect("runs");
+        let power = relative_difference(fast_run.mean_power_w, dense_run.mean_power_w);
+        let amplitude = (0..4)
+            .map(|i| (fast_run.displacement[i] - dense_run.displacement[i]).norm())
+            .fold(0.0, f64::max)
+            / dense_run.displacement.iter().map(|d| d.norm()).fold(0.0, f64::max);
+        eprintln!("{model_kind:?} run: P̄ {power:e}, amplitudes {amplitude:e}");
+        assert!(
+            power < 1e-12 && amplitude < 1e-12,
+            "{model_kind:?}: P̄ {power:e}, ξ̂ {amplitude:e}"
+        );
+    }
+}
+
+#[test]
+fn the_reported_power_error_is_what_a_state_space_run_shows_against_the_frequency_domain() {
+    // `radiation_power_error` solves the frequency domain with the fit's K̃ in place of the
+    // table's A, B. A state-space run in steady state is exactly that frequency domain at the
+    // warped frequency (linear PTO; `warped_fitted_system`), so its P̄ must differ from the
+    // table's frequency domain by the reported figure, up to the warp at 200 steps per period
+    // (ω' − ω ≈ 8e-5 ω, moving P̄ by ≲ 1e-3 where it is steep) and what is left of the start's
+    // transients (the run's own P̄ change over its last two windows). At the case's frequency
+    // where the report puts the largest difference, for both models of the prototype.
+    let (case, conductance) = prototype();
+    let amplitude = 0.5 * case.wave_height_m;
+    let inputs = TimeDomainInputs {
+        wave_amplitude_m: amplitude,
+        ..sweep::time_domain_inputs(&case)
+    };
+    for model_kind in [Model::Sdof, Model::Mdof] {
+        let model = prototype_model(&case, model_kind);
+        let error = owc_core::case::radiation_power_error(&case.settings, &case.hydrodynamics, model_kind, &model)
+            .expect("the frequency domain solves");
+        let at = error
+            .fit_against_table_at_case_frequencies
+            .expect("the case's frequencies solve");
+        assert!(error.fit_against_table.relative >= at.relative);
+        assert_eq!(error.skipped, 0);
+        let omega = at.omega_rad_s;
+        let system = sweep::system(&case, model_kind, omega).expect("system");
+        let fd = frequency::solve(
+            &system,
+            amplitude,
+            &linear(conductance),
+            AIR_DENSITY,
+            &FrequencyDomainOptions::default(),
+        )
+        .expect("fd");
+        let run = time_domain::simulate_with_memory(
+            &system,
+            &model,
+            RadiationKind::StateSpace,
+            &inputs,
+            &options(omega, 200, 1500.0, 150.0),
+            &InitialState::default(),
+            false,
+        )
+        .expect("runs");
+        // Relative to the table's P̄, as the report's.
+        let measured = (run.mean_power_w - fd.mean_power_w).abs() / fd.mean_power_w;
+        let transient = relative_difference(run.mean_power_w, run.previous_mean_power_w);
+        eprintln!(
+            "{model_kind:?} ω = {omega}: reported {:e}, run against the table's frequency domain {measured:e} (transient {transient:e})",
+            at.relative
+        );
+        assert!(
+            (measured - at.relative).abs() <= 1e-3 + 3.0 * transient,
+            "{model_kind:?} ω = {omega}: reported {:e}, measured {measured:e}",
+            at.relative
+        );
     }
 }

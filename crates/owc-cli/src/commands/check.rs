@@ -276,7 +276,9 @@ fn radiation(
     let mut first_error = None;
     for &model in &case.models {
         match RadiationModel::build(database, &origin, model.dofs(), &settings) {
-            Ok(radiation) => {
+            Ok(mut radiation) => {
+                radiation.report.power_error =
+                    owc_core::case::radiation_power_error(&case.settings, database, model, &radiation);
                 let report = radiation.report.to_string().replace('\n', "\n    ");
                 writeln!(stdout, "  radiation memory ({}): {report}", model.name())?;
                 rows.extend(radiation.kernel_rows(model));

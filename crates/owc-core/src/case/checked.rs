@@ -149,14 +149,8 @@ impl CheckedCase {
             check.isentropic_stroke(settings, &hydrodynamics)?;
         }
         let radiation_models = check.radiation_models(
-            settings.radiation,
+            settings,
             &hydrodynamics,
-            &settings.models,
-            settings
-                .time_domain
-                .as_ref()
-                .map(|o| (o, settings.omega_rad_s.as_slice())),
-            settings.irregular.as_ref().zip(settings.spectral.as_ref()),
             (self.work.time_steps, self.limits.maximum_time_steps),
         )?;
         Ok(Case {

@@ -42,6 +42,7 @@ pub use checks::MINIMUM_STEPS_PER_PERIOD;
 pub use file::*;
 pub use hydrodynamics_case::HydrodynamicsCase;
 pub use limits::{Limits, WorkEstimate};
+pub use radiation::radiation_power_error;
 pub use section_case::SectionCase;
 pub use settings::CaseSettings;
 pub use source::CoefficientSource;

@@ -1,17 +1,22 @@
 //! Stage 6's radiation models (docs/TIME_DOMAIN.md, "Radiation memory"): for
 //! `radiation = "state_space" | "convolution"`, the [`RadiationModel`] of every model of the case
 //! built once from its coefficients, the time steps of its runs checked against the model's poles
-//! and kernel, and the memory's cost counted towards `limits.maximum_time_steps`.
+//! and kernel, and the memory's cost counted towards `limits.maximum_time_steps`; and what the
+//! fit's error does to the case's mean power ([`radiation_power_error`]).
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
 
 use super::checks::Checker;
-use crate::assembly::Model;
+use super::CaseSettings;
+use crate::assembly::{CoupledSystem, Model};
 use crate::error::{Error, Number, Result};
+use crate::frequency;
 use crate::hydro::HydroDatabase;
-use crate::irregular_time_domain::{self, IrregularSettings, IrregularTimeStep};
-use crate::radiation::{RadiationModel, RadiationSettings};
-use crate::sea_state::SpectralSettings;
+use crate::irregular_time_domain::{self, IrregularTimeStep};
+use crate::radiation::{PowerError, PowerErrorPeak, RadiationModel, RadiationSettings};
 use crate::time_domain::irregular::components::{highest_component_rad_s, DEFAULT_ENERGY_FRACTION};
-use crate::time_domain::{self as td, memory, RadiationKind, TimeDomainOptions, TimeStep};
+use crate::time_domain::{self as td, memory, RadiationKind, TimeStep};
 
 /// Operations a time step of the memory-free model costs, as the limit on time steps counts
 /// them (≈ 800–950 instructions measured, docs/TIME_DOMAIN.md "The step"): the radiation
@@ -25,11 +30,8 @@ impl super::CheckedCase {
     /// `owc check` builds them to refuse what `owc run` would.
     pub fn radiation_models(&self, database: &HydroDatabase) -> Result<Vec<RadiationModel>> {
         Checker { path: &self.path }.radiation_models(
-            self.radiation,
+            &self.settings,
             database,
-            &self.models,
-            self.time_domain.as_ref().map(|o| (o, self.omega_rad_s.as_slice())),
-            self.irregular.as_ref().zip(self.spectral.as_ref()),
             (self.work.time_steps, self.limits.maximum_time_steps),
         )
     }
@@ -40,15 +42,20 @@ impl Checker<'_> {
     /// runs checked against its poles and kernel: refusals name `time_domain.radiation` (a table
     /// that cannot support a kernel) or the field that sets Δt. `(steps, limit)`: the time steps
     /// of every run and `limits.maximum_time_steps`, which the memory's cost counts towards.
+    /// Each model's report carries its [`radiation_power_error`].
     pub(crate) fn radiation_models(
         &self,
-        kind: RadiationKind,
+        settings: &CaseSettings,
         database: &HydroDatabase,
-        models: &[Model],
-        regular: Option<(&TimeDomainOptions, &[f64])>,
-        irregular: Option<(&IrregularSettings, &SpectralSettings)>,
         (steps, limit): (f64, f64),
     ) -> Result<Vec<RadiationModel>> {
+        let kind = settings.radiation;
+        let models = &settings.models;
+        let regular = settings
+            .time_domain
+            .as_ref()
+            .map(|o| (o, settings.omega_rad_s.as_slice()));
+        let irregular = settings.irregular.as_ref().zip(settings.spectral.as_ref());
         if kind == RadiationKind::Constant {
             return Ok(Vec::new());
         }
@@ -111,10 +118,13 @@ impl Checker<'_> {
                     )
                 })?;
             }
+            let mut radiation = radiation;
+            radiation.report.power_error = radiation_power_error(settings, database, model, &radiation);
             built.push(radiation);
         }
-        // The memory's cost per step: the block-diagonal state space about r (4 + 2n)
-        // multiply-adds (its 2×2 blocks, B_r ξ̇ and C_r x), the convolution L n² with
+        // The memory's cost per step: the block-diagonal state space about r (3 + n)
+        // multiply-adds (its 2×2 blocks, one input per state and (C P) x: memory::StateSpaceMemory
+        // forms one r×n product per step), the convolution L n² with
         // L = kernel length / Δt at the shortest Δt of the runs.
         let shortest = steps_of_runs.iter().map(|s| s.0).fold(f64::INFINITY, f64::min);
         let per_step: f64 = built
@@ -122,7 +132,7 @@ impl Checker<'_> {
             .map(|radiation| {
                 let n = radiation.dofs().len() as f64;
                 match kind {
-                    RadiationKind::StateSpace => radiation.report.total_order as f64 * (4.0 + 2.0 * n),
+                    RadiationKind::StateSpace => radiation.report.total_order as f64 * (3.0 + n),
                     RadiationKind::Convolution => (radiation.report.kernel_duration_s / shortest).ceil() * n * n,
                     RadiationKind::Constant => 0.0,
                 }
@@ -144,4 +154,120 @@ impl Checker<'_> {
         }
         Ok(built)
     }
+}
+
+/// What the radiation model `radiation` of `model` does to the mean power of the case's regular
+/// waves (its height H, its PTO; the orifice by its describing function): the frequency domain at
+/// every table frequency and every wave frequency of the case, with the table's A, B, with the
+/// kernel's K̃ and with the fit's K̃_fit (feedthrough included), each as A = A∞ + Im K̃/ω,
+/// B = Re K̃ on the model's DOFs ([`PowerError`]; docs/TIME_DOMAIN.md, "The fit's error in mean
+/// power"). `None` without regular waves (H = 0) or when no frequency could be solved.
+pub fn radiation_power_error(
+    settings: &CaseSettings,
+    database: &HydroDatabase,
+    model: Model,
+    radiation: &RadiationModel,
+) -> Option<PowerError> {
+    let amplitude_m = 0.5 * settings.wave_height_m;
+    if !(amplitude_m > 0.0 && amplitude_m.is_finite()) || radiation.dofs() != model.dofs() {
+        return None;
+    }
+    let solve = |system: &CoupledSystem| {
+        frequency::solve(
+            system,
+            amplitude_m,
+            &settings.device.power_take_off,
+            settings.environment.air_density_kg_m3,
+            &settings.frequency_domain,
+        )
+        .ok()
+        .map(|response| response.mean_power_w)
+        .filter(|p| p.is_finite())
+    };
+    let with_response = |system: &CoupledSystem, k: &DMatrix<Complex64>| {
+        let w = system.omega_rad_s;
+        let mut replaced = system.clone();
+        replaced.added_mass = &radiation.added_mass_infinite + k.map(|v| v.im / w);
+        replaced.radiation_damping = k.map(|v| v.re);
+        replaced
+    };
+    let (lo, hi) = database.frequency_range();
+    let case_frequencies: Vec<f64> = settings
+        .omega_rad_s
+        .iter()
+        .copied()
+        .filter(|w| (lo..=hi).contains(w))
+        .collect();
+    // (ω, from the case's frequencies, P̄ with the table, the kernel, the fit)
+    type Solved = (f64, bool, f64, f64, f64);
+    let mut solved: Vec<Solved> = Vec::new();
+    let mut skipped = 0;
+    let frequencies = database
+        .omega_rad_s
+        .iter()
+        .map(|&w| (w, false))
+        .chain(case_frequencies.iter().map(|&w| (w, true)));
+    for (w, of_case) in frequencies {
+        if w <= 0.0 {
+            skipped += 1;
+            continue;
+        }
+        let powers = database
+            .coefficients_at(w)
+            .ok()
+            .and_then(|c| {
+                CoupledSystem::assemble(
+                    &settings.device,
+                    &c,
+                    model,
+                    settings.environment.atmospheric_pressure_pa,
+                )
+            })
+            .and_then(|system| {
+                let table = solve(&system)?;
+                let kernel = solve(&with_response(&system, &radiation.kernel.frequency_response(w)))?;
+                let fit = solve(&with_response(&system, &radiation.fitted_response(w)))?;
+                Some((table, kernel, fit))
+            });
+        match powers {
+            Some((table, kernel, fit)) if table > 0.0 && kernel > 0.0 => solved.push((w, of_case, table, kernel, fit)),
+            _ => skipped += 1,
+        }
+    }
+    if solved.is_empty() {
+        return None;
+    }
+    let peak_table = solved.iter().map(|s| s.2).fold(0.0, f64::max);
+    let peak_kernel = solved.iter().map(|s| s.3).fold(0.0, f64::max);
+    // `of_peak`: the difference relative to the peak instead of to the frequency's own P̄.
+    let largest = |only_case: bool, value: &dyn Fn(&Solved) -> (f64, f64), peak: f64, of_peak: bool| {
+        solved
+            .iter()
+            .filter(|s| !only_case || s.1)
+            .map(|s| {
+                let (difference, reference) = value(s);
+                PowerErrorPeak {
+                    relative: difference.abs() / if of_peak { peak } else { reference },
+                    omega_rad_s: s.0,
+                    share_of_peak_power: reference / peak,
+                }
+            })
+            .fold(None, |worst: Option<PowerErrorPeak>, p| match worst {
+                Some(w) if w.relative >= p.relative => Some(w),
+                _ => Some(p),
+            })
+    };
+    let fit_table = |s: &Solved| (s.4 - s.2, s.2);
+    let kernel_table = |s: &Solved| (s.3 - s.2, s.2);
+    let fit_kernel = |s: &Solved| (s.4 - s.3, s.3);
+    Some(PowerError {
+        wave_height_m: settings.wave_height_m,
+        frequencies: solved.len(),
+        skipped,
+        fit_against_table: largest(false, &fit_table, peak_table, false)?,
+        fit_against_table_of_peak: largest(false, &fit_table, peak_table, true)?,
+        kernel_against_table: largest(false, &kernel_table, peak_table, false)?,
+        fit_against_kernel: largest(false, &fit_kernel, peak_kernel, false)?,
+        fit_against_table_at_case_frequencies: largest(true, &fit_table, peak_table, false),
+    })
 }

@@ -188,6 +188,53 @@ pub struct RadiationReport {
     /// Per DOF, max |K̃_ii(iω)| = |B_ii + iω (A_ii − A∞_ii)| over the table's frequencies, unit of
     /// B_ii: the scale errors of the memory's response are measured against.
     pub response_scale: Vec<f64>,
+    /// What the fit's error does to the mean power of the case's regular waves; it needs the
+    /// device, its PTO and the waves, so [`RadiationModel::build`] leaves it `None` and the case
+    /// fills it in (`case::radiation_power_error`).
+    pub power_error: Option<PowerError>,
+}
+
+/// The mean power P̄ = ½ G |p̂|² of regular waves (the case's height and PTO, the orifice by its
+/// describing function) in the frequency domain with three radiation models on the model's DOFs:
+/// the table's A(ω), B(ω) (what `owc run`'s frequency domain uses); the kernel's own
+/// K̃(iω) = B + iω (A − A∞) (causal: what the convolution reaches); and the fit's K̃_fit(iω) with
+/// its feedthrough (what the state space reaches in steady state as Δt → 0; at a finite Δt at
+/// the warped frequency, which the time step's rule bounds). Relative differences, maximum over
+/// the table's frequencies and the case's wave frequencies (docs/TIME_DOMAIN.md, "The fit's
+/// error in mean power").
+#[derive(Debug, Clone, PartialEq)]
+pub struct PowerError {
+    /// Regular-wave height H, m.
+    pub wave_height_m: f64,
+    /// Frequencies solved with all three models.
+    pub frequencies: usize,
+    /// Frequencies left out: a solve failed or the table's P̄ is 0 there.
+    pub skipped: usize,
+    /// max |P̄_fit − P̄_table| / P̄_table: the fit against the table, the figure the time domain's
+    /// state space is compared with.
+    pub fit_against_table: PowerErrorPeak,
+    /// max |P̄_fit − P̄_table| / max P̄_table: the same difference on the scale of the device's
+    /// best output (where a sea state's energy goes), with `relative` on that scale.
+    pub fit_against_table_of_peak: PowerErrorPeak,
+    /// max |P̄_kernel − P̄_table| / P̄_table: the table's own inconsistency (A and B a Hilbert
+    /// pair only to the Ogilvie residual), which no causal memory model removes.
+    pub kernel_against_table: PowerErrorPeak,
+    /// max |P̄_fit − P̄_kernel| / P̄_kernel: the fit's own share.
+    pub fit_against_kernel: PowerErrorPeak,
+    /// `fit_against_table` over the case's wave frequencies only (`None`: none was solved).
+    pub fit_against_table_at_case_frequencies: Option<PowerErrorPeak>,
+}
+
+/// A largest relative difference of P̄ and where it occurs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PowerErrorPeak {
+    /// |δP̄| / P̄, dimensionless.
+    pub relative: f64,
+    /// ω where it occurs, rad/s.
+    pub omega_rad_s: f64,
+    /// P̄ of the reference there over the largest reference P̄ of the frequencies solved,
+    /// dimensionless (how much that frequency matters to the device's output).
+    pub share_of_peak_power: f64,
 }
 
 /// The radiation model of one set of DOFs: what the time-domain plant uses.
@@ -483,6 +530,7 @@ impl RadiationModel {
             fit_error_target: settings.fit_error_target,
             time_step_error_target: settings.time_step_error_target,
             response_scale,
+            power_error: None,
         };
         Ok(RadiationModel {
             added_mass_infinite,
@@ -720,6 +768,52 @@ impl fmt::Display for RadiationReport {
             n3(self.passivity.minimum_eigenvalue_after),
             self.passivity.grid_points,
             n3(self.passivity.grid_top_rad_s)
+        )?;
+        if let Some(error) = &self.power_error {
+            write!(f, "\n  {error}")?;
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for PowerErrorPeak {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} % (at ω = {} rad/s, where P̄ is {} % of its peak)",
+            Number::significant(100.0 * self.relative, 3),
+            Number::significant(self.omega_rad_s, 4),
+            Number::significant(100.0 * self.share_of_peak_power, 3)
+        )
+    }
+}
+
+impl fmt::Display for PowerError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "mean power of regular waves (H = {} m, the case's PTO, frequency domain at {} frequencies{}): \
+             the fit's K̃ moves P̄ from the table's by ≤ {}",
+            Number::significant(self.wave_height_m, 4),
+            self.frequencies,
+            if self.skipped > 0 {
+                format!(", {} left out", self.skipped)
+            } else {
+                String::new()
+            },
+            self.fit_against_table
+        )?;
+        if let Some(peak) = &self.fit_against_table_at_case_frequencies {
+            write!(f, ", at the case's frequencies ≤ {peak}")?;
+        }
+        write!(
+            f,
+            ", anywhere ≤ {} % of the peak P̄ (at ω = {} rad/s); the table's own inconsistency alone (the kernel's K̃, \
+             what the convolution reaches) moves it by ≤ {}, the fit against the kernel's by ≤ {}",
+            Number::significant(100.0 * self.fit_against_table_of_peak.relative, 3),
+            Number::significant(self.fit_against_table_of_peak.omega_rad_s, 4),
+            self.kernel_against_table,
+            self.fit_against_kernel
         )
     }
 }

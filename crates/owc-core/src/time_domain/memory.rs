@@ -9,15 +9,27 @@
 //! rule (docs/TIME_DOMAIN.md, "Radiation memory: how it plugs in"), with h = Δt/2,
 //!     x_n+1 = P x_n + Q (ξ̇_n + ξ̇_n+1),   P = (I − hA)⁻¹(I + hA),   Q = h (I − hA)⁻¹ B,
 //!     μ_n+1 = (C P) x_n + (C Q) ξ̇_n + D_eff ξ̇_n+1,   D_eff = D + C Q.
-//! A is block diagonal (1×1 blocks for real poles, 2×2 for complex pairs), so P is too: a step
-//! costs O(r) for P x and O(r n) for the products with Q, C P and C (r states, n DOFs), never
-//! O(r²).
+//! A is block diagonal (1×1 blocks for real poles, 2×2 for complex pairs), so P is too, and each
+//! block of the shared-pole realization is driven by one DOF, so each row of Q has one entry: a
+//! step costs one pass over the states, x ← P x + q s_j and m = (C P) x in the same pass,
+//! ≈ r (3 + n) multiply-adds (r states, n DOFs), never O(r²); m serves both the next history
+//! force and the force C x = m + (C Q) s (`state_space.rs` gives the layout).
+//! [`DenseStateSpaceMemory`] keeps the previous realization (dense products with Q, C P and C,
+//! ≈ 3 r n) as the reference the tests compare with: the same states to the last bit, the forces
+//! to rounding.
 //!
 //! **Convolution** ([`KernelMemory`]): μ_n+1 = Δt [½K₀ ξ̇_n+1 + Σ K_k ξ̇_n+1−k + ½K_m ξ̇_n+1−m]
 //! with K sampled at the run's own Δt (`RadiationModel::kernel_at_time_step`); D_eff = ½Δt K₀
 //! in every step (μ₀ = 0: the integral over [0, 0] is empty; μ₁ = Δt [½K₀ ξ̇₁ + ½K₁ ξ̇₀]).
 
-use nalgebra::{Matrix2, Matrix4, Vector4};
+mod dense;
+mod discrete;
+mod state_space;
+
+use nalgebra::{Matrix4, Vector4};
+
+pub use dense::DenseStateSpaceMemory;
+pub use state_space::StateSpaceMemory;
 
 use super::plant::Memory;
 use super::RadiationKind;
@@ -179,231 +191,6 @@ fn check_step(time_step_s: f64) -> Result<()> {
             "time_step_s",
             format!("must be finite and > 0 s, got {}", Number(time_step_s)),
         ))
-    }
-}
-
-/// The state-space memory discretized by the trapezoidal rule at a fixed Δt (module docs).
-#[derive(Debug, Clone, PartialEq)]
-pub struct StateSpaceMemory {
-    /// Canonical index of each model DOF (n ≤ 4).
-    dofs: Vec<usize>,
-    /// States x (r).
-    state: Vec<f64>,
-    /// 1×1 blocks of P: (state index, p).
-    singles: Vec<(usize, f64)>,
-    /// 2×2 blocks of P: (first state index, [p00, p01, p10, p11]).
-    pairs: Vec<(usize, [f64; 4])>,
-    /// Q = h (I − hA)⁻¹ B, r×n row-major.
-    input: Vec<f64>,
-    /// C P, n×r row-major.
-    output_propagated: Vec<f64>,
-    /// C, n×r row-major.
-    output: Vec<f64>,
-    /// C Q on the model's DOFs, n×n row-major.
-    output_input: Vec<f64>,
-    /// D on the model's DOFs, n×n row-major.
-    feedthrough: Vec<f64>,
-    /// D_eff = D + C Q on the canonical DOFs.
-    instantaneous: Matrix4<f64>,
-}
-
-impl StateSpaceMemory {
-    /// Discretizes `model.state_space` at Δt = `time_step_s` (s), states at rest. `Err` when Δt is
-    /// not positive, or A is not block diagonal with 1×1 and 2×2 blocks, or a block of I − ½ΔtA is
-    /// singular (never for stable poles).
-    pub fn new(model: &RadiationModel, time_step_s: f64) -> Result<Self> {
-        check_step(time_step_s)?;
-        let dofs = canonical_indices(model)?;
-        let n = dofs.len();
-        let system = &model.state_space;
-        let r = system.order();
-        let h = 0.5 * time_step_s;
-        let structure = |rule: &str| Error::invalid("<memory>", "radiation state space A", rule.to_string());
-        if system.b.shape() != (r, n) || system.c.shape() != (n, r) || system.d.shape() != (n, n) {
-            return Err(structure("B, C, D must be r×n, n×r, n×n"));
-        }
-        // The blocks of A, checked to be all of it.
-        let mut blocks = Vec::new();
-        let mut k = 0;
-        while k < r {
-            let size = if k + 1 < r && (system.a[(k, k + 1)] != 0.0 || system.a[(k + 1, k)] != 0.0) {
-                2
-            } else {
-                1
-            };
-            blocks.push((k, size));
-            k += size;
-        }
-        let mut block_of = vec![0; r];
-        for (b, &(start, size)) in blocks.iter().enumerate() {
-            block_of[start..start + size].fill(b);
-        }
-        for i in 0..r {
-            for j in 0..r {
-                if block_of[i] != block_of[j] && system.a[(i, j)] != 0.0 {
-                    return Err(structure("must be block diagonal with 1×1 and 2×2 blocks"));
-                }
-            }
-        }
-        // P and (I − hA)⁻¹ per block; Q = h (I − hA)⁻¹ B.
-        let mut singles = Vec::new();
-        let mut pairs = Vec::new();
-        let mut input = vec![0.0; r * n];
-        let mut propagation = vec![[0.0; 4]; blocks.len()];
-        for (b, &(start, size)) in blocks.iter().enumerate() {
-            if size == 1 {
-                let a = system.a[(start, start)];
-                let denominator = 1.0 - h * a;
-                if denominator == 0.0 || !denominator.is_finite() {
-                    return Err(structure("I − ½Δt A must be invertible"));
-                }
-                let p = (1.0 + h * a) / denominator;
-                singles.push((start, p));
-                propagation[b] = [p, 0.0, 0.0, 0.0];
-                for j in 0..n {
-                    input[start * n + j] = h * system.b[(start, j)] / denominator;
-                }
-            } else {
-                let a = Matrix2::new(
-                    system.a[(start, start)],
-                    system.a[(start, start + 1)],
-                    system.a[(start + 1, start)],
-                    system.a[(start + 1, start + 1)],
-                );
-                let inverse = (Matrix2::identity() - a * h)
-                    .try_inverse()
-                    .ok_or_else(|| structure("I − ½Δt A must be invertible"))?;
-                let p = inverse * (Matrix2::identity() + a * h);
-                let entries = [p[(0, 0)], p[(0, 1)], p[(1, 0)], p[(1, 1)]];
-                pairs.push((start, entries));
-                propagation[b] = entries;
-                for j in 0..n {
-                    let (b0, b1) = (system.b[(start, j)], system.b[(start + 1, j)]);
-                    input[start * n + j] = h * (inverse[(0, 0)] * b0 + inverse[(0, 1)] * b1);
-                    input[(start + 1) * n + j] = h * (inverse[(1, 0)] * b0 + inverse[(1, 1)] * b1);
-                }
-            }
-        }
-        // C P: column block by column block.
-        let mut output_propagated = vec![0.0; n * r];
-        let output: Vec<f64> = (0..n).flat_map(|i| (0..r).map(move |k| system.c[(i, k)])).collect();
-        for (b, &(start, size)) in blocks.iter().enumerate() {
-            let p = propagation[b];
-            for i in 0..n {
-                if size == 1 {
-                    output_propagated[i * r + start] = output[i * r + start] * p[0];
-                } else {
-                    let (c0, c1) = (output[i * r + start], output[i * r + start + 1]);
-                    output_propagated[i * r + start] = c0 * p[0] + c1 * p[2];
-                    output_propagated[i * r + start + 1] = c0 * p[1] + c1 * p[3];
-                }
-            }
-        }
-        let mut output_input = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                output_input[i * n + j] = (0..r).map(|k| output[i * r + k] * input[k * n + j]).sum();
-            }
-        }
-        let feedthrough: Vec<f64> = (0..n).flat_map(|i| (0..n).map(move |j| system.d[(i, j)])).collect();
-        let mut instantaneous = Matrix4::zeros();
-        for i in 0..n {
-            for j in 0..n {
-                instantaneous[(dofs[i], dofs[j])] = feedthrough[i * n + j] + output_input[i * n + j];
-            }
-        }
-        if instantaneous.iter().any(|v| !v.is_finite()) {
-            return Err(structure("gives a non-finite discrete model"));
-        }
-        Ok(StateSpaceMemory {
-            dofs,
-            state: vec![0.0; r],
-            singles,
-            pairs,
-            input,
-            output_propagated,
-            output,
-            output_input,
-            feedthrough,
-            instantaneous,
-        })
-    }
-
-    /// Number of states r.
-    pub fn order(&self) -> usize {
-        self.state.len()
-    }
-
-    /// The states x (r), unit of the pair's K times m (or rad).
-    pub fn states(&self) -> &[f64] {
-        &self.state
-    }
-
-    /// The model DOFs' velocities out of the canonical four.
-    #[inline]
-    fn gather(&self, velocity: &Vector4<f64>) -> [f64; 4] {
-        let mut v = [0.0; 4];
-        for (slot, &dof) in v.iter_mut().zip(&self.dofs) {
-            *slot = velocity[dof];
-        }
-        v
-    }
-
-    /// Σ_k rows(matrix)·x + square·v on the model DOFs, scattered to the canonical four.
-    #[inline]
-    fn read(&self, states_matrix: &[f64], square: &[f64], v: &[f64; 4]) -> Vector4<f64> {
-        let (n, r) = (self.dofs.len(), self.state.len());
-        let mut out = Vector4::zeros();
-        for i in 0..n {
-            let row = &states_matrix[i * r..(i + 1) * r];
-            let mut sum: f64 = row.iter().zip(&self.state).map(|(c, x)| c * x).sum();
-            for j in 0..n {
-                sum += square[i * n + j] * v[j];
-            }
-            out[self.dofs[i]] = sum;
-        }
-        out
-    }
-}
-
-impl Memory for StateSpaceMemory {
-    const ACTIVE: bool = true;
-
-    fn instantaneous_damping(&self) -> Matrix4<f64> {
-        self.instantaneous
-    }
-
-    /// μ_known = (C P) x_n + (C Q) ξ̇_n.
-    fn history_force(&self, velocity: &Vector4<f64>) -> Vector4<f64> {
-        let v = self.gather(velocity);
-        self.read(&self.output_propagated, &self.output_input, &v)
-    }
-
-    /// x_n+1 = P x_n + Q (ξ̇_n + ξ̇_n+1).
-    fn advance(&mut self, velocity: &Vector4<f64>, new_velocity: &Vector4<f64>) {
-        let (v0, v1) = (self.gather(velocity), self.gather(new_velocity));
-        let n = self.dofs.len();
-        let mut sum = [0.0; 4];
-        for j in 0..n {
-            sum[j] = v0[j] + v1[j];
-        }
-        for &(k, p) in &self.singles {
-            self.state[k] *= p;
-        }
-        for &(k, p) in &self.pairs {
-            let (x0, x1) = (self.state[k], self.state[k + 1]);
-            self.state[k] = p[0] * x0 + p[1] * x1;
-            self.state[k + 1] = p[2] * x0 + p[3] * x1;
-        }
-        for (x, row) in self.state.iter_mut().zip(self.input.chunks_exact(n.max(1))) {
-            *x += row.iter().zip(&sum).map(|(q, v)| q * v).sum::<f64>();
-        }
-    }
-
-    /// μ = C x + D ξ̇.
-    fn force(&self, velocity: &Vector4<f64>) -> Vector4<f64> {
-        let v = self.gather(velocity);
-        self.read(&self.output, &self.feedthrough, &v)
     }
 }
 
