@@ -22,9 +22,10 @@
 //! their input DOF and each group padded with zero blocks to a multiple of four. The update is an
 //! element-wise loop per group (its s_j a scalar), which compiles to packed arithmetic; the
 //! output sums run over chunks of four blocks with four independent partial sums per output (no
-//! serial reduction chain; the lanes are added at the end), the chunk's n rows of C P stored
-//! together. Slices of known length, so no bounds checks in the loops; nothing allocated per
-//! step. The order of the additions differs from the dense products: the forces agree with
+//! serial reduction chain; the lanes are added at the end), C P stored per output DOF in chunks
+//! of four blocks. Everything is on the canonical four DOFs: gathering the model's DOFs into an
+//! array and reading it back as packed vectors stalls store forwarding (18 % of an SDOF run).
+//! Slices of known length, so no bounds checks in the loops; nothing allocated per step. The order of the additions differs from the dense products: the forces agree with
 //! [`super::DenseStateSpaceMemory`]'s to rounding (tests/time_domain_memory.rs).
 
 use nalgebra::{Matrix4, Vector4};
