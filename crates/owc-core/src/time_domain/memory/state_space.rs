@@ -20,7 +20,7 @@
 //! **Layout.** Structure of arrays: per block (a 1×1 block is a 2×2 one with a zero second
 //! state) its two states, P's four entries and q's two in flat vectors, the blocks grouped by
 //! their input DOF and each group padded with zero blocks to a multiple of four. The update is an
-//! element-wise loop per group (its s_j a scalar), which compiles to packed arithmetic; the
+//! element-wise loop per group (its s_j a scalar); the
 //! output sums run over chunks of four blocks with four independent partial sums per output (no
 //! serial reduction chain; the lanes are added at the end), C P stored per output DOF in chunks
 //! of four blocks. Everything is on the canonical four DOFs: gathering the model's DOFs into an
