@@ -170,3 +170,33 @@ def test_read_bemio_round_trips_owcs_own_file(tmp_path):
         owc_py.HydroDatabase.read_bemio(out, {"heave": 0}, symmetry_tolerance=0.10)
     with pytest.raises((ValueError, FileNotFoundError, OSError), match=r"missing\.h5"):
         owc_py.HydroDatabase.read_bemio(tmp_path / "missing.h5", WAMIT_MODES)
+
+
+def test_read_aqwa_equals_the_cli_conversion_of_the_same_file(tmp_path):
+    import shutil
+    import subprocess
+
+    from conftest import owc_command
+
+    fixture = FIXTURES / "aqwa" / "hull_lid.AH1"
+    shutil.copy(fixture, tmp_path / "hull_lid.AH1")
+    modes = {"surge": 1, "heave": 3, "pitch": 5, "piston": 9}
+    got = owc_py.HydroDatabase.read_aqwa(tmp_path / "hull_lid.AH1", modes)
+    assert got.dofs == ["surge", "heave", "pitch", "piston"]
+    np.testing.assert_array_equal(got.omega, [1.0, 2.0, 3.0])
+    assert "absolute" in got.notes["piston_mode"]
+    case = tmp_path / "hull.toml"
+    case.write_text(
+        "[environment]\nwater_depth_m = 5.0\nwater_density_kg_m3 = 1025.0\ngravity_m_s2 = 9.81\n"
+        '[hydrodynamics]\nformat = "aqwa"\nfiles = "hull_lid.AH1"\n'
+        "modes = { surge = 1, heave = 3, pitch = 5, piston = 9 }\n"
+    )
+    table = tmp_path / "hull.csv"
+    subprocess.run(owc_command() + ["convert", str(case), "--to", "owc", "--output", str(table)], check=True, capture_output=True)
+    assert_same_table(got, owc_py.HydroDatabase.read_table(table), relative=1e-15)
+    # The file's hydrostatics show an absolute piston (no hull–lid coupling): stating the lid
+    # relative to the hull contradicts them; a DOF map off the structure's X, Z, RY is refused.
+    with pytest.raises(ValueError, match=r"HydroDatabase\.read_aqwa: `piston_mode`"):
+        owc_py.HydroDatabase.read_aqwa(tmp_path / "hull_lid.AH1", modes, piston_mode="relative_to_hull", lid_centre_x=0.0)
+    with pytest.raises(ValueError, match=r"HydroDatabase\.read_aqwa: `modes\[\"surge\"\]`"):
+        owc_py.HydroDatabase.read_aqwa(tmp_path / "hull_lid.AH1", {"surge": 2, "heave": 3})

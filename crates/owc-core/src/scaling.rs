@@ -253,7 +253,7 @@ pub enum FileKind {
 }
 
 /// The sections of a case, in the order of docs/CASE_FORMAT.md (the order they are written).
-pub const SECTIONS: [&str; 17] = [
+pub const SECTIONS: [&str; 18] = [
     "case",
     "environment",
     "waves",
@@ -271,6 +271,7 @@ pub const SECTIONS: [&str; 17] = [
     "scatter",
     "limits",
     "validation",
+    "validity",
 ];
 
 /// The keys of one `[[body.catenary]]` line and their units.

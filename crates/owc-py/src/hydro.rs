@@ -684,6 +684,45 @@ impl HydroDatabase {
         )
     }
 
+    /// Reads an ANSYS AQWA `.AH1` hydrodynamic database (or the run's `.LIS` or stem: the `.AH1`
+    /// beside it) with the engine's reader, hygiene stage and checks, as `format = "aqwa"` in a
+    /// case (docs/HYDRO_FORMATS.md): `modes` numbers structure k's six DOFs 6k−5 … 6k (owc's
+    /// surge, heave, pitch one structure's X, Z, RY; a piston another structure's Z); AQWA's
+    /// phase lag after the crest at the COG and its coefficients about the COG are moved to
+    /// owc's e^{+iωt} about the origin. The other arguments as for `read_wamit`.
+    #[staticmethod]
+    #[pyo3(signature = (path, modes, *, reference_point=None, heading=None, hydrostatic_stiffness=None,
+        symmetry_tolerance=None, piston_mode=None, lid_centre_x=None, frequency_range=None,
+        irregular_frequencies=None, repair=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn read_aqwa(
+        path: &Bound<'_, PyAny>,
+        modes: &Bound<'_, PyAny>,
+        reference_point: Option<&Bound<'_, PyAny>>,
+        heading: Option<&Bound<'_, PyAny>>,
+        hydrostatic_stiffness: Option<&Bound<'_, PyAny>>,
+        symmetry_tolerance: Option<&Bound<'_, PyAny>>,
+        piston_mode: Option<&Bound<'_, PyAny>>,
+        lid_centre_x: Option<&Bound<'_, PyAny>>,
+        frequency_range: Option<&Bound<'_, PyAny>>,
+        irregular_frequencies: Option<&Bound<'_, PyAny>>,
+        repair: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        single_file(
+            "HydroDatabase.read_aqwa",
+            "aqwa",
+            (path, modes),
+            (reference_point, heading, hydrostatic_stiffness, symmetry_tolerance),
+            Cleaning {
+                piston_mode,
+                lid_centre_x,
+                frequency_range,
+                irregular_frequencies,
+                repair,
+            },
+        )
+    }
+
     /// What the hygiene stage changed when the database was read (docs/HYDRO_FORMATS.md,
     /// "Hygiene"): one line per frequency dropped or interpolated and per repair, in order; empty
     /// when nothing was changed (and for tables, arrays and cases, whose reports are elsewhere).

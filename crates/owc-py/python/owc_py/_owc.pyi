@@ -134,6 +134,23 @@ class HydroDatabase:
     ) -> HydroDatabase:
         """A BEMIO .h5 (writeBEMIOH5.m's layout); modes number the run's DOFs (WAMIT's: piston 7);
         reference_point (x, z) m the file's rotations are about (default (0, 0))."""
+    @staticmethod
+    def read_aqwa(
+        path: str | PathLike[str],
+        modes: dict[str, int],
+        *,
+        reference_point: Optional[Sequence[float]] = None,
+        heading: Optional[float] = None,
+        hydrostatic_stiffness: Optional[npt.ArrayLike] = None,
+        symmetry_tolerance: Optional[float] = 0.05,
+        piston_mode: Optional[str] = None,
+        lid_centre_x: Optional[float] = None,
+        frequency_range: Optional[Sequence[float]] = None,
+        irregular_frequencies: Optional[str] = None,
+        repair: Optional[str] = None,
+    ) -> HydroDatabase:
+        """An AQWA .AH1 (or the run's .LIS or stem); modes number structure k's DOFs 6k-5 … 6k;
+        AQWA's phase lag at the COG and its COG reference moved to owc's e^{+iωt} about the origin."""
     def write_wamit(
         self,
         stem: str | PathLike[str],

@@ -52,8 +52,8 @@ def to_dataset(result: dict, kind: str = "frequency_domain"):
     omegas = np.unique(result["omega_rad_s"])
     index = {(m, w): i for i, (m, w) in enumerate(zip(result["model"], result["omega_rad_s"]))}
 
-    def grid(values):
-        out = np.full((len(models), len(omegas)), np.nan)
+    def grid(values, fill=np.nan):
+        out = np.full((len(models), len(omegas)), fill, dtype=values.dtype if fill is not np.nan else float)
         for a, m in enumerate(models):
             for b, w in enumerate(omegas):
                 i = index.get((m, w))
@@ -74,7 +74,11 @@ def to_dataset(result: dict, kind: str = "frequency_domain"):
     for name, (unit, description) in table.items():
         if name in ("model", "omega_rad_s") or name in per_dof_columns:
             continue
-        data_vars[name] = (("model", "omega"), grid(np.asarray(result[name], dtype=float)), {"units": unit, "long_name": description})
+        if unit == "text":  # e.g. beyond_linear_range: strings, "" where there is no row
+            values = grid(np.asarray(result[name], dtype=object), fill="")
+        else:
+            values = grid(np.asarray(result[name], dtype=float))
+        data_vars[name] = (("model", "omega"), values, {"units": unit, "long_name": description})
     return xr.Dataset(
         data_vars,
         coords={
