@@ -392,3 +392,58 @@ fn public_capytaine_exports_read_when_present() {
         );
     }
 }
+
+/// The buoy of the Capytaine fixture is axisymmetric about the origin, its pitch about
+/// (0.05, −0.10) m: read with `heading_deg = 180` (the file's waves towards −x are owc's, x
+/// mirrored) it is the same body, so every coefficient about owc's origin equals the heading-0
+/// read (the mesh is mirror-symmetric: to its round-off). The rotation centre is mirrored with
+/// the axes: a given `reference_point_m` must be (−0.05, −0.10) then.
+#[test]
+fn a_capytaine_file_read_towards_minus_x_mirrors_its_rotation_centre() {
+    let path = common::workspace().join("tests/fixtures/bem/shifted/dataset.nc");
+    let read = |extra: &str| {
+        let section: owc_core::case::file::HydrodynamicsSection = toml::from_str(&format!(
+            "format = \"capytaine\"\nfiles = {:?}\nmodes = {{ surge = 1, heave = 2, pitch = 3, piston = 4 }}\n{extra}",
+            path.display().to_string()
+        ))
+        .expect("section");
+        owc_core::case::source::bem::read_checked_bem_source(
+            Path::new("case.toml"),
+            &section,
+            &owc_core::Environment::with_depth(f64::INFINITY),
+            0.2,
+        )
+        .map(|(_, database, _)| database)
+    };
+    let ahead = read("").expect("heading 0");
+    let behind = read("heading_deg = 180.0").expect("heading 180");
+    let scale = |m: &nalgebra::DMatrix<f64>| m.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    for k in 0..ahead.omega_rad_s.len() {
+        for (what, a, b) in [
+            ("A", &ahead.added_mass[k], &behind.added_mass[k]),
+            ("B", &ahead.radiation_damping[k], &behind.radiation_damping[k]),
+        ] {
+            let s = scale(a);
+            for (x, y) in a.iter().zip(b.iter()) {
+                assert!(
+                    (x - y).abs() <= 1e-6 * s,
+                    "{what} at ω = {}: {x} vs {y}",
+                    ahead.omega_rad_s[k]
+                );
+            }
+        }
+        let s = ahead.excitation[k].iter().map(|x| x.norm()).fold(0.0, f64::max);
+        for (x, y) in ahead.excitation[k].iter().zip(behind.excitation[k].iter()) {
+            assert!(
+                (x - y).norm() <= 1e-6 * s,
+                "X at ω = {}: {x} vs {y}",
+                ahead.omega_rad_s[k]
+            );
+        }
+    }
+    read("heading_deg = 180.0\nreference_point_m = [-0.05, -0.1]").expect("the mirrored centre agrees");
+    let e = read("heading_deg = 180.0\nreference_point_m = [0.05, -0.1]")
+        .expect_err("unmirrored")
+        .to_string();
+    assert!(e.contains("reference_point_m") && e.contains("rotation_center"), "{e}");
+}

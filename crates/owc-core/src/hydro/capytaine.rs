@@ -523,7 +523,13 @@ impl CapytaineRun {
             .map(String::as_str)
             .unwrap_or("?");
         let [x, z] = options.reference_point_m;
-        match (self.rotation_centre_m(mode), given) {
+        // The file's rotation_center is in its own axes; owc's x is the file's −x when its waves
+        // towards −x are owc's (heading 180°), as `reference_point_m` is given.
+        let mirrored = (super::modes::normalized_heading_deg(options.heading_deg) - 180.0).abs() < 1e-6;
+        let centre = self
+            .rotation_centre_m(mode)
+            .map(|[cx, cz]| if mirrored { [-cx, cz] } else { [cx, cz] });
+        match (centre, given) {
             (Some(c), true) if (c[0] - x).abs() > 1e-9 || (c[1] - z).abs() > 1e-9 => Err(Error::invalid(
                 origin,
                 "reference_point_m",
