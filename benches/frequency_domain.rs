@@ -187,6 +187,31 @@ fn benchmarks(c: &mut Criterion) {
         b.iter(|| sweep::frequency_domain_reference(black_box(&case)))
     });
 
+    // Issue 20's inner loop of fit and optimize: one frequency-domain evaluation of the README's
+    // default case (cases/bbdb_basin.toml: 37 periods × SDOF + MDOF, orifice, bounds and
+    // validity per row), on one thread (a one-thread rayon pool: the CPU clock is that thread's).
+    // Target: 1000 evaluations ≤ 1 s on one core, i.e. ≤ 1 ms each.
+    let basin =
+        Case::from_file(&PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("cases/bbdb_basin.toml"))
+            .expect("the README's default case loads");
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    let mut group = c.benchmark_group("case_evaluation");
+    group.sampling_mode(SamplingMode::Flat);
+    group.bench_function("bbdb_basin_frequency_domain_one_thread", |b| {
+        one_thread.install(|| b.iter(|| sweep::frequency_domain(black_box(&basin))))
+    });
+    if cpu_clock {
+        group.bench_function("bbdb_basin_frequency_domain_one_thread_cpu_time", |b| {
+            b.iter_custom(|iters| {
+                one_thread.install(|| cpu_timed(iters, || sweep::frequency_domain(black_box(&basin))))
+            })
+        });
+    }
+    group.finish();
+
     let dense = dense_case(1000);
     let mut group = c.benchmark_group("regular_wave_sweep_2000_points");
     // Equal iteration counts per sample: the thread's CPU clock advances by scheduler ticks, so
