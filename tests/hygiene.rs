@@ -461,3 +461,26 @@ fn wecsim_files_load_with_documented_options() {
         );
     }
 }
+
+/// A smooth steep rise at the band's start is no spike (the AQWA cylinder's A33 in 3 m of water
+/// rises towards ω → 0 like this and was flagged at its second and third frequency): its
+/// residuals against the lines through the neighbours share one sign, a spike's alternate. The
+/// same table with a real spike past the rise has exactly that spike found.
+#[test]
+fn a_steep_smooth_rise_is_no_spike_and_a_spike_beside_it_is_found() {
+    let mut database = smooth_database();
+    let omega = frequencies();
+    for (k, w) in omega.iter().enumerate() {
+        // A33 grows like 1/ω² towards the band's start: 1 + 2/ω² over 41..0.33 of its top.
+        database.added_mass[k][(1, 1)] += 60.0 * (1.0 + 0.02 / (w * w));
+    }
+    let accepted = load(&database, "").expect("a smooth rise is accepted");
+    assert!(accepted.hygiene.is_empty(), "{:?}", accepted.hygiene.lines());
+    let spike = index_of(3.5);
+    database.added_mass[spike][(1, 1)] *= 1.3;
+    let message = refused(&database, "");
+    assert!(
+        message.contains(&format!("ω = {} rad/s (1 frequency", significant(omega[spike]))),
+        "the spike alone: {message}"
+    );
+}

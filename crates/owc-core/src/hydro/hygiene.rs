@@ -586,9 +586,16 @@ fn spikes(omega: &[f64], series: &[f64], name: &str, defective: &[bool]) -> Vec<
             r > SPIKE_RELATIVE * largest && r > SPIKE_TO_LOCAL_RATIO * local_scatter(&residual, k)
         };
         // A spike at k raises its neighbours' residuals by half its own: only the peak counts.
+        // And it pulls them the other way (v_k + δ puts ≈ −δ/2 on the lines through k ± 1),
+        // where a smooth bend puts residuals of one sign on all three: a steep rise at the band's
+        // start (A33 of a body in shallow water) is no spike.
+        // (A neighbour already flagged was put on its line: its residual says nothing.)
+        let opposite =
+            |k: usize, j: usize| j == 0 || j + 1 == omega.len() || flagged[j] || residual[j] * residual[k] < 0.0;
         let new: Vec<usize> = (1..omega.len() - 1)
             .filter(|&k| !flagged[k] && stands_out(k))
             .filter(|&k| residual[k].abs() >= residual[k - 1].abs() && residual[k].abs() >= residual[k + 1].abs())
+            .filter(|&k| opposite(k, k - 1) && opposite(k, k + 1))
             .collect();
         if new.is_empty() {
             break;
