@@ -690,9 +690,16 @@ fn measured_points_are_marked_on_figure_13_only_when_the_case_has_them() {
     assert_eq!(triangles(&figure), 4);
     let svg = parse(&figure);
     assert!(
+        svg.texts.iter().any(|t| t == "basin"),
+        "the legend names the points shortly: {:?}",
+        svg.texts
+    );
+    // Their sources in the caption under the axes, one line each.
+    assert!(
         svg.texts
             .iter()
-            .any(|t| t == "basin (a test fixture, not a measurement; run 7, probe 2)"),
+            .any(|t| t == "▲ basin: a test fixture, not a measurement")
+            && svg.texts.iter().any(|t| t.trim() == "run 7, probe 2"),
         "{:?}",
         svg.texts
     );

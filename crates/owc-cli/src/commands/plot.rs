@@ -344,6 +344,7 @@ fn plan(inputs: &Inputs) -> Result<Plan, CliError> {
 fn lines(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Figure {
     Figure::Lines(LineFigure {
         title,
+        caption: Vec::new(),
         panels: vec![Panel {
             x_label: x_label.to_string(),
             y_label: y_label.to_string(),
@@ -435,6 +436,7 @@ fn coefficient_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError>
         );
         let figure = Figure::Lines(LineFigure {
             title,
+            caption: Vec::new(),
             panels: vec![
                 Panel {
                     x_label: x_label.to_string(),
@@ -584,8 +586,9 @@ fn read_validation(path: &Path, maximum_bytes: u64) -> Result<Table, CliError> {
     Ok(table)
 }
 
-/// The measured points of validation.csv, one series per label, its sources in the legend.
-fn measured_series(table: &Table, first_colour: usize) -> Result<Vec<Series>, CliError> {
+/// The measured points of validation.csv, one series per label (the legend's short text) with
+/// the caption line that cites its sources.
+fn measured_series(table: &Table, first_colour: usize) -> Result<Vec<(Series, Vec<String>)>, CliError> {
     let periods = table.required_numbers("period_s")?;
     let ratios = table.required_numbers("capture_width_ratio")?;
     let labels = table.text("label")?;
@@ -607,12 +610,26 @@ fn measured_series(table: &Table, first_colour: usize) -> Result<Vec<Series>, Cl
                     cited.push(sources[i]);
                 }
             }
-            Series::new(
-                format!("{name} ({})", cited.join("; ")),
-                rows.iter().map(|&i| (periods[i], Some(ratios[i]))).collect(),
-                first_colour + k,
-                Stroke::Points,
-                true,
+            (
+                Series::new(
+                    name.to_string(),
+                    rows.iter().map(|&i| (periods[i], Some(ratios[i]))).collect(),
+                    first_colour + k,
+                    Stroke::Points,
+                    true,
+                ),
+                // One caption line per source, so that none runs out of the figure.
+                cited
+                    .iter()
+                    .enumerate()
+                    .map(|(j, source)| {
+                        if j == 0 {
+                            format!("▲ {name}: {source}")
+                        } else {
+                            format!("    {source}")
+                        }
+                    })
+                    .collect::<Vec<String>>(),
             )
         })
         .collect())
@@ -631,19 +648,27 @@ fn capture_width_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError
     )?);
     // Rows beyond the linear range ([validity]): a ring over the model's own curve.
     curves.extend(beyond_linear_range_series(inputs)?);
+    let mut caption = Vec::new();
     if let (Some(table), false) = (&inputs.validation, curves.is_empty()) {
         // Colours after the models' (0, 1): black (6) first, the palette's most distinct.
-        curves.extend(measured_series(table, 6)?);
+        for (series, sources) in measured_series(table, 6)? {
+            curves.push(series);
+            caption.extend(sources);
+        }
+    }
+    let mut figure = lines(
+        "Seed Fig. 13: capture width ratio CWR = P̄/P_reg against wave period".into(),
+        "wave period T (s)",
+        "capture width ratio CWR (-)",
+        curves,
+    );
+    if let Figure::Lines(lines) = &mut figure {
+        lines.caption = caption;
     }
     add(
         plan,
         "fig13_capture_width_ratio.svg".into(),
-        lines(
-            "Seed Fig. 13: capture width ratio CWR = P̄/P_reg against wave period".into(),
-            "wave period T (s)",
-            "capture width ratio CWR (-)",
-            curves,
-        ),
+        figure,
         &format!("no {FREQUENCY_DOMAIN_FILE} or {TIME_DOMAIN_FILE}"),
     );
     if inputs.frequency.is_some() {
@@ -859,6 +884,7 @@ fn comparison_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
     }
     let figure = Figure::Lines(LineFigure {
         title: "Mean pneumatic power: time domain against frequency domain".into(),
+        caption: Vec::new(),
         panels: vec![
             Panel {
                 x_label: "wave period T (s)".into(),
@@ -933,6 +959,7 @@ fn time_series_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError>
             format!("{stem}.svg"),
             Figure::Lines(LineFigure {
                 title: format!("Time series: {}", describe_series(stem)),
+                caption: Vec::new(),
                 panels,
             }),
             &format!("no rows in {file}"),

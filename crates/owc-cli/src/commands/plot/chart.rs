@@ -80,6 +80,8 @@ pub struct LineFigure {
     pub title: String,
     /// The panels, top to bottom.
     pub panels: Vec<Panel>,
+    /// Caption lines under the panels (sources of measured data), none if empty.
+    pub caption: Vec<String>,
 }
 
 /// A heat map over a grid of bin centres: `values[row][column]` at (`x[column]`, `y[row]`).
@@ -139,7 +141,17 @@ fn draw_lines(root: &DrawingArea<SVGBackend<'_>, Shift>, figure: &LineFigure) ->
     let area = root
         .titled(&figure.title, ("sans-serif", 20))
         .map_err(|e| e.to_string())?;
-    let panels = area.split_evenly((figure.panels.len(), 1));
+    // The caption's strip at the bottom, 20 px a line: the sources of what the legend names
+    // shortly, so that no legend entry runs out of its box.
+    let strip = 20 * figure.caption.len() as i32;
+    let (_, height) = area.dim_in_pixel();
+    let (plots, caption) = area.split_vertically(height as i32 - strip);
+    for (k, line) in figure.caption.iter().enumerate() {
+        caption
+            .draw(&Text::new(line.as_str(), (60, 2 + 20 * k as i32), ("sans-serif", 13)))
+            .map_err(|e| e.to_string())?;
+    }
+    let panels = plots.split_evenly((figure.panels.len(), 1));
     for (panel, area) in figure.panels.iter().zip(panels.iter()) {
         draw_panel(area, panel)?;
     }
