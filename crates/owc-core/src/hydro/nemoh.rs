@@ -101,7 +101,8 @@ fn zone_heading_deg(title: &str) -> Option<f64> {
             .chars()
             .take_while(|c| c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E' | 'd' | 'D'))
             .collect();
-        parse_fortran_number(&token)
+        // A heading too large for f64 (`beta = 1e999`) is no heading: refused as missing.
+        parse_fortran_number(&token).filter(|v| v.is_finite())
     };
     if let Some(beta) = number_after("beta") {
         let radians = title.contains("rad") && !title.contains("deg");
@@ -392,4 +393,18 @@ pub fn parse_stiffness_matrix(text: &str, origin: &Path, n: usize) -> Result<DMa
         });
     }
     Ok(DMatrix::from_fn(n, n, |i, j| rows[i][j]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::zone_heading_deg;
+
+    #[test]
+    fn zone_titles_give_finite_headings_or_none() {
+        assert_eq!(zone_heading_deg("beta = 30.0 deg"), Some(30.0));
+        assert_eq!(zone_heading_deg("angle=0.0"), Some(0.0));
+        // Before: NaN° reached the messages ("its headings are NaN°").
+        assert_eq!(zone_heading_deg("beta = 1e999 deg"), None);
+        assert_eq!(zone_heading_deg("angle=1d400"), None);
+    }
 }
