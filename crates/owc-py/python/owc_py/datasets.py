@@ -53,7 +53,7 @@ def to_dataset(result: dict, kind: str = "frequency_domain"):
     index = {(m, w): i for i, (m, w) in enumerate(zip(result["model"], result["omega_rad_s"]))}
 
     def grid(values, fill=np.nan):
-        out = np.full((len(models), len(omegas)), fill, dtype=values.dtype if fill is not np.nan else float)
+        out = np.full((len(models), len(omegas)), fill, dtype=values.dtype)
         for a, m in enumerate(models):
             for b, w in enumerate(omegas):
                 i = index.get((m, w))
