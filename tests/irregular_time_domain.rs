@@ -243,3 +243,46 @@ fn the_constant_coefficient_model_is_the_default_bit_for_bit() {
         assert!(a == b, "{file} differs");
     }
 }
+
+/// The basin BBDB (the seed's device, cases/bbdb_basin.toml) in an irregular sea with state-space
+/// memory, as shipped: its kernel takes heave and piston damping as data to 12 rad/s only
+/// (`radiation_damping_top_rad_s`; the extended table's rows above are BEM noise) and `owc check`
+/// says so per DOF; the run's P̄ per model lies within 3 standard errors of the spectral solve's
+/// plus 10 % of it: what the memory model's K̃ may move P̄ from the table's (`owc check`: ≤ 8.5 %
+/// of the peak P̄ at any frequency for the piston, the table's own Kramers–Kronig inconsistency)
+/// and the orifice's Gaussian linearization in the spectral solve (docs/TIME_DOMAIN.md).
+#[test]
+fn the_basin_bbdb_runs_an_irregular_sea_with_radiation_memory() {
+    let case = workspace().join("cases/bbdb_basin_irregular.toml");
+    let check = owc(&["check", case.to_str().expect("utf-8")]);
+    assert_eq!(check.code, 0, "{}", check.stderr);
+    for dof in ["heave", "piston"] {
+        let line = check
+            .stdout
+            .lines()
+            .rfind(|l| l.trim_start().starts_with(&format!("B_{dof}:")))
+            .unwrap_or_else(|| panic!("no B_{dof} line in {}", check.stdout));
+        assert!(
+            line.contains("above 12 rad/s (the top of its data for the kernel)"),
+            "{line}"
+        );
+    }
+    assert!(check.stdout.contains("couplings above 12 rad/s"), "{}", check.stdout);
+    let out = run(&case);
+    let rows = read_csv(&out.path().join("irregular_time_domain.csv"));
+    for model in ["sdof", "mdof"] {
+        let mean = rows
+            .iter()
+            .find(|r| r["row"] == "mean" && r["model"] == model)
+            .unwrap_or_else(|| panic!("a mean row for {model}"));
+        let time_domain = number(mean, "mean_power_w");
+        let error = number(mean, "mean_power_standard_error_w");
+        let spectral = number(mean, "spectral_mean_power_w");
+        let bound = 3.0 * error + 0.10 * spectral;
+        eprintln!("basin {model}: TD {time_domain} ± {error} W, spectral {spectral} W");
+        assert!(
+            time_domain > 0.0 && (time_domain - spectral).abs() <= bound,
+            "{model}: TD {time_domain} ± {error} W against spectral {spectral} W (bound {bound} W)"
+        );
+    }
+}

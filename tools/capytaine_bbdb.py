@@ -54,8 +54,8 @@ with other jobs (about 8 s per frequency unloaded).  `--quick` (6 cm panels, 4 f
 seconds and only tests the script.  `--extend [--cache DIR]` continues the table above 9 rad/s
 (see `extend`); its rows are not in the shipped table.  The run of 2026-12-24 (`--panel-size 0.015`:
 5548 panels and a 945-panel lid over the whole waterplane, the chamber opening included; 12
-frequencies 9.5-20 rad/s, 3-4 min each; output kept as tools/bbdb_basin_extension.csv, the shipped
-table with the rows appended) gives a smooth surge (Haskind within 0.7-16 %, B 149 -> 20 N s/m) and
+frequencies 9.5-20 rad/s, 3-4 min each; output shipped as cases/bbdb_basin_extended_hydro.csv, the
+default table with the rows appended, used by cases/bbdb_basin_irregular.toml) gives a smooth surge (Haskind within 0.7-16 %, B 149 -> 20 N s/m) and
 pitch (within 8 % to 15 rad/s), but heave and piston damping that alternate from 10 rad/s on
 (Haskind 0.36-1.67, B_heave 5.1, 1.1, 1.0, 1.2, 0.24, -0.25, 0.20, 1.6, 0.92, -1.7, 3.2 N s/m at
 10-20 rad/s, where the physics says a few tenths and falling) and turn negative at 13 and 18 rad/s:

@@ -384,6 +384,8 @@ pub const RULES: &[(&str, Rule)] = &[
     // Radiation memory and irregular runs: times scale by λ^½; the components' count and the
     // steps per peak period do not (the band scales by λ^−½, the repeat period by λ^½).
     ("time_domain.radiation", Rule::Unchanged),
+    ("time_domain.radiation_damping_top_rad_s", Rule::Scaled(PER_SECOND)),
+    ("time_domain.radiation_maximum_tail_fraction", Rule::Unchanged),
     ("time_domain.seeds", Rule::Unchanged),
     ("time_domain.seed", Rule::Unchanged),
     ("time_domain.realizations", Rule::Unchanged),
@@ -615,6 +617,12 @@ fn multiply(value: &toml::Value, factor: f64, path: &str, origin: &Path) -> Resu
             .map(|item| multiply(item, factor, path, origin))
             .collect::<Result<Vec<_>>>()
             .map(toml::Value::Array),
+        // A table of numbers by name (`{ heave = 12.0 }`): each entry scaled alike.
+        toml::Value::Table(entries) => entries
+            .iter()
+            .map(|(key, item)| Ok((key.clone(), multiply(item, factor, path, origin)?)))
+            .collect::<Result<toml::Table>>()
+            .map(toml::Value::Table),
         _ => Err(wrong_kind(origin, path, "a number or a list of numbers")),
     }
 }

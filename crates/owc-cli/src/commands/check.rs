@@ -3,7 +3,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use owc_core::case::CoefficientSource;
-use owc_core::radiation::{RadiationModel, RadiationSettings};
+use owc_core::radiation::RadiationModel;
 
 use crate::files::{csv_text, OutputFiles};
 use crate::CliError;
@@ -272,11 +272,11 @@ fn radiation(
             if settings.randomize_frequencies { " (randomized frequencies)" } else { "" }
         )?;
     }
-    let settings = RadiationSettings::default();
+    let settings = &case.radiation_settings;
     let mut rows = Vec::new();
     let mut first_error = None;
     for &model in &case.models {
-        match RadiationModel::build(database, &origin, model.dofs(), &settings) {
+        match RadiationModel::build(database, &origin, model.dofs(), settings) {
             Ok(mut radiation) => {
                 radiation.report.power_error =
                     owc_core::case::radiation_power_error(&case.settings, database, model, &radiation);

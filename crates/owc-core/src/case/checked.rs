@@ -98,6 +98,7 @@ impl CheckedCase {
         let spectral = check.spectral(&file, &environment, band, &limits)?;
         let (radiation, irregular) =
             check.memory_and_irregular(&file, solve.time_domain.is_some(), spectral.as_ref(), band)?;
+        let radiation_settings = check.radiation_settings(&file, radiation, band)?;
         let validation = validation(&file, path)?;
         let validity = check.validity(file.validity.as_ref(), &device)?;
         let settings = CaseSettings {
@@ -116,6 +117,7 @@ impl CheckedCase {
             time_series_omega_rad_s: solve.time_series_omega_rad_s,
             spectral,
             radiation,
+            radiation_settings,
             irregular,
             catenary,
             validation,

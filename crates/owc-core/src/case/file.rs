@@ -452,6 +452,12 @@ pub struct TimeDomainSection {
     /// The radiation force: `constant` (default: A and B of the wave frequency), `state_space`
     /// or `convolution` (Cummins' equation with A∞ and the kernel K(t) of the table).
     pub radiation: Option<String>,
+    /// Per DOF (`{ heave = 12.0 }`), the highest frequency of the table whose B_ii the radiation
+    /// kernel takes as data, rad/s; above it B_ii continues by its fitted power law (default: the
+    /// table's top for every DOF).
+    pub radiation_damping_top_rad_s: Option<std::collections::BTreeMap<String, f64>>,
+    /// Largest share of ∫B_ii dω the continuation above a DOF's data may carry (default 0.05).
+    pub radiation_maximum_tail_fraction: Option<f64>,
     /// Irregular runs: the seeds of the random phases, one realization each (not with `seed`).
     pub seeds: Option<Vec<WholeNumber>>,
     /// Irregular runs: the first seed (default 1) of `realizations` consecutive ones.

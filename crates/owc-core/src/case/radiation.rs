@@ -14,7 +14,7 @@ use crate::error::{Error, Number, Result};
 use crate::frequency;
 use crate::hydro::HydroDatabase;
 use crate::irregular_time_domain::{self, IrregularTimeStep};
-use crate::radiation::{PowerError, PowerErrorPeak, RadiationModel, RadiationSettings};
+use crate::radiation::{PowerError, PowerErrorPeak, RadiationModel};
 use crate::time_domain::irregular::components::{highest_component_rad_s, DEFAULT_ENERGY_FRACTION};
 use crate::time_domain::{self as td, memory, RadiationKind, TimeStep};
 
@@ -95,7 +95,7 @@ impl Checker<'_> {
         }
         let mut built = Vec::with_capacity(models.len());
         for &model in models {
-            let radiation = RadiationModel::build(database, self.path, model.dofs(), &RadiationSettings::default())
+            let radiation = RadiationModel::build(database, self.path, model.dofs(), &settings.radiation_settings)
                 .map_err(|error| match error {
                     Error::Invalid { field, rule, .. } => self.invalid(
                         "time_domain.radiation",

@@ -54,6 +54,8 @@ pub struct CaseSettings {
     pub spectral: Option<SpectralSettings>,
     /// The radiation force of the time domain (`time_domain.radiation`).
     pub radiation: RadiationKind,
+    /// How the radiation kernels are built (`time_domain.radiation_damping_top_rad_s`).
+    pub radiation_settings: crate::radiation::RadiationSettings,
     /// The irregular runs of the time domain, when it is asked for and the case has sea states.
     pub irregular: Option<IrregularSettings>,
     /// The `[[body.catenary]]` lines and their linearization (already added to the body's

@@ -216,19 +216,29 @@ pub fn decayed_samples(
 /// minimizes Σ_k |ω_k (A(ω_k) − A∞ + S(ω_k)/ω_k)|², the error of K̃'s imaginary part (the
 /// reactive memory force per unit velocity), so that low frequencies, where A − A∞ is large and
 /// the extension below the band matters most, do not dominate. `sine[k]` = ∫K sin ω_k t dt.
+/// Entry (i, j) uses the frequencies up to the lower of the two DOFs' tops (`tops`, indices into
+/// `omega_rad_s`, as [`super::extension::extend`] takes them): where both B are data.
 pub fn added_mass_infinite_least_squares(
     omega_rad_s: &[f64],
     added_mass: &[DMatrix<f64>],
     sine: &[DMatrix<f64>],
+    tops: &[usize],
 ) -> DMatrix<f64> {
     let n = added_mass[0].nrows();
     let mut numerator = DMatrix::zeros(n, n);
-    let mut denominator = 0.0;
-    for ((&w, a), s) in omega_rad_s.iter().zip(added_mass).zip(sine) {
-        numerator += (a + s / w) * (w * w);
-        denominator += w * w;
+    let mut denominator = DMatrix::zeros(n, n);
+    for (k, ((&w, a), s)) in omega_rad_s.iter().zip(added_mass).zip(sine).enumerate() {
+        for i in 0..n {
+            for j in 0..n {
+                // Only where both DOFs' B are data.
+                if k <= tops[i].min(tops[j]) {
+                    numerator[(i, j)] += (a[(i, j)] + s[(i, j)] / w) * (w * w);
+                    denominator[(i, j)] += w * w;
+                }
+            }
+        }
     }
-    let estimate = numerator / denominator;
+    let estimate = numerator.component_div(&denominator);
     (&estimate + estimate.transpose()) * 0.5
 }
 
@@ -355,6 +365,7 @@ mod tests {
             damping,
             band_start: 0,
             band_end: 10,
+            data_end: vec![10],
         };
         let evaluator = KernelEvaluator::new(&extended);
         let mut weights = Vec::new();

@@ -93,6 +93,10 @@ pub struct RadiationSettings {
     /// Off-diagonal pairs with max |K̃_ij| below this fraction of √(max|K̃_ii| max|K̃_jj|) are
     /// held at zero (default 1e-3).
     pub negligible_coupling: f64,
+    /// Per DOF, the highest frequency (rad/s) up to which the table's B_ii is taken as data for the
+    /// kernel; above it B_ii continues by its power law fitted below that frequency
+    /// ([`extension::extend`]). DOFs not named (default: all) use the table's top.
+    pub damping_tops_rad_s: Vec<(Dof, f64)>,
 }
 
 impl Default for RadiationSettings {
@@ -112,6 +116,7 @@ impl Default for RadiationSettings {
             time_step_error_target: 1e-2,
             maximum_shared_order: 40,
             negligible_coupling: 1e-3,
+            damping_tops_rad_s: Vec::new(),
         }
     }
 }
@@ -171,6 +176,11 @@ pub struct RadiationReport {
     pub kernel_truncation: f64,
     /// Table band, rad/s.
     pub band_rad_s: (f64, f64),
+    /// When the DOFs' data end at different tops ([`RadiationSettings::damping_tops_rad_s`]): the
+    /// lowest top ω_c (rad/s), above which every coupling B_ij keeps its coherence
+    /// B_ij / √(B_ii B_jj) at ω_c, and how far that is from the table's own B_ij where both
+    /// DOFs' data go on: max |ΔB_ij| / √(B_ii B_jj) over those frequencies (0 when there are none).
+    pub coupling_continuation: Option<(f64, f64)>,
     /// Per pair (i ≤ j).
     pub pairs: Vec<PairReport>,
     /// Total number of states r.
@@ -237,6 +247,32 @@ pub struct PowerErrorPeak {
     pub share_of_peak_power: f64,
 }
 
+/// Each DOF's top (an index into `omega_rad_s`): the highest table frequency at or below its
+/// entry in `settings.damping_tops_rad_s`, the table's top for a DOF not named.
+fn damping_tops(omega_rad_s: &[f64], dofs: &[Dof], origin: &Path, settings: &RadiationSettings) -> Result<Vec<usize>> {
+    let last = omega_rad_s.len() - 1;
+    dofs.iter()
+        .map(|dof| match settings.damping_tops_rad_s.iter().find(|(d, _)| d == dof) {
+            None => Ok(last),
+            Some(&(_, top)) => {
+                if !(top.is_finite() && top >= omega_rad_s[0] && top <= omega_rad_s[last]) {
+                    return Err(Error::invalid(
+                        origin,
+                        format!("radiation_damping({dof}, {dof})"),
+                        format!(
+                            "the top of its data for the kernel, {} rad/s, must lie in the table's band {}–{} rad/s",
+                            Number(top),
+                            Number(omega_rad_s[0]),
+                            Number(omega_rad_s[last])
+                        ),
+                    ));
+                }
+                Ok(omega_rad_s.partition_point(|&w| w <= top) - 1)
+            }
+        })
+        .collect()
+}
+
 /// The radiation model of one set of DOFs: what the time-domain plant uses.
 #[derive(Debug, Clone)]
 pub struct RadiationModel {
@@ -288,7 +324,8 @@ impl RadiationModel {
         let added_mass: Vec<DMatrix<f64>> = database.added_mass.iter().map(pick).collect();
         let table_infinite = database.added_mass_infinite_frequency.as_ref().map(pick);
 
-        let tails = extension::tail_fits(omega, &damping, dofs, origin, settings)?;
+        let tops = damping_tops(omega, dofs, origin, settings)?;
+        let tails = extension::tail_fits(omega, &damping, dofs, &tops, origin, settings)?;
         let tail: Vec<f64> = tails.iter().map(|t| t.exponent).collect();
         let (w_min, w_max) = database.frequency_range();
         let time_step_s = std::f64::consts::PI / (settings.kernel_oversampling * w_max);
@@ -297,7 +334,7 @@ impl RadiationModel {
             LowFrequencyTreatment::PowerLaw(m) => vec![m; n],
             LowFrequencyTreatment::FittedPowerLaw => {
                 // The search runs on twice the length a kernel with B ∝ ω below the band needs.
-                let provisional = extension::extend(omega, &damping, &vec![1.0; n], &tail);
+                let provisional = extension::extend(omega, &damping, &vec![1.0; n], &tail, &tops);
                 let (provisional_samples, _) = kernel::decayed_samples(
                     &kernel::KernelEvaluator::new(&provisional),
                     time_step_s,
@@ -318,7 +355,7 @@ impl RadiationModel {
                 )
             }
         };
-        let extended = extension::extend(omega, &damping, &low, &tail);
+        let extended = extension::extend(omega, &damping, &low, &tail, &tops);
         let mut extensions = extension::describe(&extended, dofs, &low, &tails, origin, settings)?;
         let evaluator = kernel::KernelEvaluator::new(&extended);
         let (samples, truncation) = kernel::decayed_samples(
@@ -336,7 +373,7 @@ impl RadiationModel {
         let (added_mass_infinite, source) = match table_infinite {
             Some(a) => (a, AddedMassInfiniteSource::Table),
             None => (
-                kernel::added_mass_infinite_least_squares(omega, &added_mass, &sine),
+                kernel::added_mass_infinite_least_squares(omega, &added_mass, &sine, &tops),
                 AddedMassInfiniteSource::OgilvieLeastSquares,
             ),
         };
@@ -356,7 +393,8 @@ impl RadiationModel {
         let response_scale: Vec<f64> = (0..n).map(|i| peak(i, i)).collect();
         let (tail_errors, tail_worst_omega) = extension::tail_response_error(
             omega,
-            &damping[omega.len() - 1],
+            &damping,
+            &tops,
             &tails,
             &response_scale,
             source == AddedMassInfiniteSource::Table,
@@ -522,6 +560,7 @@ impl RadiationModel {
             kernel_duration_s: samples.time_s.last().copied().unwrap_or(0.0),
             kernel_truncation: truncation,
             band_rad_s: (w_min, w_max),
+            coupling_continuation: extension::coupling_continuation(omega, &damping, &extended, &tops),
             pairs,
             total_order: state_space.order(),
             maximum_pole_real_part_rad_s: poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max),
@@ -716,13 +755,28 @@ impl fmt::Display for RadiationReport {
             Number(self.band_rad_s.1)
         )?;
         for e in &self.extensions {
+            let top = e.tail_fit_band_rad_s.1;
             writeln!(
                 f,
-                "  B_{dof}: below the band ∝ ω^{} ({} % of ∫B dω); above it {}",
+                "  B_{dof}: below the band ∝ ω^{} ({} % of ∫B dω); above {} {}",
                 n3(e.low_frequency_exponent),
                 n3(100.0 * e.low_frequency_fraction),
+                if top < self.band_rad_s.1 {
+                    format!("{} rad/s (the top of its data for the kernel)", Number(top))
+                } else {
+                    "it".to_string()
+                },
                 TailDescription(e),
                 dof = e.dof
+            )?;
+        }
+        if let Some((common_top, error)) = self.coupling_continuation {
+            writeln!(
+                f,
+                "  couplings above {} rad/s (the lowest top of the DOFs' data) keep their coherence B_ij/√(B_ii B_jj) there; \
+                 against the table's B_ij where both DOFs' data go on: ≤ {} of √(B_ii B_jj)",
+                Number(common_top),
+                n3(error)
             )?;
         }
         writeln!(

@@ -7,10 +7,12 @@
 use super::Checker;
 use super::MINIMUM_STEPS_PER_PERIOD;
 use crate::case::file::{CaseFile, TimeDomainSection, WholeNumber};
+use crate::dof::Dof;
 use crate::error::{Number, Result};
 use crate::irregular_time_domain::{
     self, IrregularSettings, IrregularTimeStep, DEFAULT_STEPS_PER_PEAK_PERIOD, MINIMUM_DEFAULT_COMPONENTS,
 };
+use crate::radiation::RadiationSettings;
 use crate::sea_state::{SeaState, SpectralSettings};
 use crate::time_domain::irregular::components::discretized_band;
 use crate::time_domain::irregular::components::{
@@ -67,6 +69,74 @@ impl Checker<'_> {
             ));
         }
         Ok((radiation, Some(self.irregular(section, spectral, band)?)))
+    }
+
+    /// The settings of the radiation kernels: `time_domain.radiation_damping_top_rad_s`, each
+    /// entry an owc DOF with a top inside the coefficients' `band` (rad/s); only with radiation
+    /// memory (`radiation`).
+    pub(crate) fn radiation_settings(
+        &self,
+        file: &CaseFile,
+        radiation: RadiationKind,
+        band: (f64, f64),
+    ) -> Result<RadiationSettings> {
+        let mut settings = RadiationSettings::default();
+        let section = &file.time_domain;
+        if radiation == RadiationKind::Constant {
+            let given = [
+                (
+                    "radiation_damping_top_rad_s",
+                    section.radiation_damping_top_rad_s.is_some(),
+                ),
+                (
+                    "radiation_maximum_tail_fraction",
+                    section.radiation_maximum_tail_fraction.is_some(),
+                ),
+            ];
+            if let Some((field, _)) = given.iter().find(|(_, is_given)| *is_given) {
+                return Err(self.invalid(
+                    &format!("time_domain.{field}"),
+                    "belongs to the radiation kernel: set `radiation = \"state_space\"` or `\"convolution\"` (with `time_domain = true`)".into(),
+                ));
+            }
+        }
+        if let Some(fraction) = section.radiation_maximum_tail_fraction {
+            if !(fraction.is_finite() && fraction > 0.0 && fraction < 1.0) {
+                return Err(self.invalid(
+                    "time_domain.radiation_maximum_tail_fraction",
+                    format!("must be a fraction in (0, 1) of ∫B dω, got {}", Number(fraction)),
+                ));
+            }
+            settings.maximum_tail_fraction = fraction;
+        }
+        let Some(tops) = &section.radiation_damping_top_rad_s else {
+            return Ok(settings);
+        };
+        for (name, &top) in tops {
+            let field = format!(
+                "time_domain.radiation_damping_top_rad_s.{}",
+                name.chars().take(40).collect::<String>()
+            );
+            let dof = Dof::from_name(name).ok_or_else(|| {
+                self.invalid(
+                    &field,
+                    "is not an owc DOF; expected surge, heave, pitch or piston".into(),
+                )
+            })?;
+            if !(top.is_finite() && top > band.0 && top <= band.1) {
+                return Err(self.invalid(
+                    &field,
+                    format!(
+                        "must lie above the bottom and at or below the top of the coefficients' band {}–{} rad/s, got {}",
+                        Number(band.0),
+                        Number(band.1),
+                        Number(top)
+                    ),
+                ));
+            }
+            settings.damping_tops_rad_s.push((dof, top));
+        }
+        Ok(settings)
     }
 
     fn irregular(

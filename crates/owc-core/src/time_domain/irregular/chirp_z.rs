@@ -3,7 +3,9 @@
 //!
 //! With ω_k = ω_0 + kΔω (k = 0 … K−1), a block of L steps from step n_0 is, for m = 0 … L−1,
 //!
-//!     Σ_k c_k e^{iω_k (n_0 + m)Δt} = e^{iω_0 mΔt} Σ_k d_k w^{km},  d_k = c_k e^{iω_k n_0 Δt},  w = e^{iθ}, θ = ΔωΔt,
+//! ```text
+//! Σ_k c_k e^{iω_k (n_0 + m)Δt} = e^{iω_0 mΔt} Σ_k d_k w^{km},  d_k = c_k e^{iω_k n_0 Δt},  w = e^{iθ}, θ = ΔωΔt,
+//! ```
 //!
 //! for any θ (no grid condition ΔωΔt = 2π/M is needed). With km = (k² + m² − (m−k)²)/2 and the
 //! chirp χ_j = e^{iθj²/2}, Σ_k d_k w^{km} = χ_m Σ_k (d_k χ_k) χ̄_{m−k}: a linear convolution of
