@@ -259,6 +259,7 @@ fn check_figure(path: &Path, expected: &Expected, frequencies: usize) {
         svg.lines,
         expected.legend.len()
     );
+    check_legend_layout(path);
     let whole = if path.to_string_lossy().contains("time_series_") {
         svg.polylines.iter().filter(|&&n| n > 1000).count()
     } else {
@@ -995,7 +996,7 @@ fn a_power_matrix_with_too_many_bins_is_refused() {
 }
 
 /// Figure 13 rings every row whose `beyond_linear_range` is not empty, in its model's colour, with
-/// one legend entry per model and domain (the shipped BBDB's pitch resonance, frequency domain).
+/// one legend entry per model (the shipped BBDB's pitch resonance, frequency domain).
 #[test]
 fn figure_13_rings_the_rows_beyond_the_linear_range() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -1024,5 +1025,213 @@ fn figure_13_rings_the_rows_beyond_the_linear_range() {
     let svg = fs::read_to_string(figures.join("fig13_capture_width_ratio.svg")).expect("fig13");
     let large = svg.split("<circle").skip(1).filter(|c| c.contains("r=\"7\"")).count();
     assert_eq!(large, flagged + 1, "a ring per flagged row and one legend sample");
-    assert!(svg.contains("MDOF frequency domain: beyond the linear range"));
+    assert!(svg.contains("MDOF beyond the linear range"));
+}
+
+/// A box in the figure's pixels: left, top, right, bottom.
+type PixelBox = (f64, f64, f64, f64);
+
+/// One drawn element of a figure: its tag, stroke colour and the boxes it covers (one per line
+/// segment of a polyline, the whole of a marker).
+struct Drawn {
+    tag: String,
+    colour: String,
+    boxes: Vec<PixelBox>,
+}
+
+fn number(node: &roxmltree::Node, name: &str) -> f64 {
+    node.attribute(name)
+        .unwrap_or_else(|| panic!("<{}> without {name}", node.tag_name().name()))
+        .parse()
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+fn point_list(node: &roxmltree::Node) -> Vec<(f64, f64)> {
+    node.attribute("points")
+        .unwrap_or_default()
+        .split_whitespace()
+        .map(|pair| {
+            let (x, y) = pair.split_once(',').expect("x,y");
+            (x.parse().expect("x"), y.parse().expect("y"))
+        })
+        .collect()
+}
+
+fn bounding(points: &[(f64, f64)]) -> PixelBox {
+    points.iter().fold(
+        (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
+        |b, p| (b.0.min(p.0), b.1.min(p.1), b.2.max(p.0), b.3.max(p.1)),
+    )
+}
+
+/// Whether two boxes share more than an edge.
+fn overlap(a: PixelBox, b: PixelBox) -> bool {
+    a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+}
+
+fn inside(outer: PixelBox, inner: PixelBox) -> bool {
+    inner.0 >= outer.0 && inner.2 <= outer.2 && inner.1 >= outer.1 && inner.3 <= outer.3
+}
+
+/// The legend frames of a figure (framed in grey, `chart::LEGEND_FRAME`), the drawn data and
+/// legend samples (every element of stroke width 2, and the filled triangles), the texts with
+/// their anchor, and the figure's size.
+struct Layout {
+    width: f64,
+    legends: Vec<PixelBox>,
+    drawn: Vec<Drawn>,
+    texts: Vec<(String, f64, f64)>,
+}
+
+fn layout(path: &Path) -> Layout {
+    let text = fs::read_to_string(path).expect("svg");
+    let document = roxmltree::Document::parse(&text).expect("xml");
+    let root = document.root_element();
+    let mut layout = Layout {
+        width: number(&root, "width"),
+        legends: Vec::new(),
+        drawn: Vec::new(),
+        texts: Vec::new(),
+    };
+    for node in root.descendants().filter(|n| n.is_element()) {
+        let tag = node.tag_name().name();
+        let colour = node
+            .attribute("stroke")
+            .or(node.attribute("fill"))
+            .unwrap_or_default()
+            .to_string();
+        if tag == "rect" && node.attribute("stroke") == Some("#A0A0A0") {
+            let (x, y) = (number(&node, "x"), number(&node, "y"));
+            layout
+                .legends
+                .push((x, y, x + number(&node, "width"), y + number(&node, "height")));
+            continue;
+        }
+        if tag == "text" {
+            let content = node.text().unwrap_or_default().trim().to_string();
+            layout.texts.push((content, number(&node, "x"), number(&node, "y")));
+            continue;
+        }
+        if node.attribute("stroke-width") != Some("2") && tag != "polygon" {
+            continue;
+        }
+        let boxes = match tag {
+            "polyline" => {
+                let points = point_list(&node);
+                if points.len() == 1 {
+                    vec![bounding(&points)]
+                } else {
+                    points.windows(2).map(bounding).collect()
+                }
+            }
+            "line" => vec![bounding(&[
+                (number(&node, "x1"), number(&node, "y1")),
+                (number(&node, "x2"), number(&node, "y2")),
+            ])],
+            "circle" => {
+                let (x, y, r) = (number(&node, "cx"), number(&node, "cy"), number(&node, "r"));
+                vec![(x - r, y - r, x + r, y + r)]
+            }
+            "polygon" => vec![bounding(&point_list(&node))],
+            _ => continue,
+        };
+        layout.drawn.push(Drawn {
+            tag: tag.to_string(),
+            colour,
+            boxes,
+        });
+    }
+    layout
+}
+
+/// The layout rules of every line figure: each legend lies in the figure; no drawn datum (line
+/// segment or marker) reaches into a legend, whose every element is wholly inside (a sample) or
+/// wholly outside; each legend text has a sample on its row, left of it. Returns the samples of
+/// each legend row: (text, the tags of its sample's elements).
+fn check_legend_layout(path: &Path) -> Vec<(String, Vec<String>)> {
+    let layout = layout(path);
+    let name = path.display();
+    let mut rows = Vec::new();
+    for &legend in &layout.legends {
+        assert!(
+            legend.0 >= 0.0 && legend.2 <= layout.width,
+            "{name}: the legend {legend:?} runs out of the figure ({} px wide)",
+            layout.width
+        );
+        let mut samples = Vec::new();
+        for drawn in &layout.drawn {
+            let all_in = drawn.boxes.iter().all(|&b| inside(legend, b));
+            if all_in {
+                samples.push(drawn);
+                continue;
+            }
+            for &b in &drawn.boxes {
+                assert!(
+                    !overlap(legend, b),
+                    "{name}: a {} of colour {} at {b:?} reaches into the legend {legend:?}",
+                    drawn.tag,
+                    drawn.colour
+                );
+            }
+        }
+        for (text, x, y) in layout.texts.iter().filter(|(_, x, y)| inside(legend, (*x, *y, *x, *y))) {
+            let sample: Vec<String> = samples
+                .iter()
+                .filter(|d| {
+                    let b = bounding(
+                        &d.boxes
+                            .iter()
+                            .flat_map(|b| [(b.0, b.1), (b.2, b.3)])
+                            .collect::<Vec<_>>(),
+                    );
+                    b.2 < *x && (0.5 * (b.1 + b.3) - y).abs() <= 2.0
+                })
+                .map(|d| d.tag.clone())
+                .collect();
+            assert!(!sample.is_empty(), "{name}: the legend entry {text:?} has no sample");
+            rows.push((text.clone(), sample));
+        }
+    }
+    rows
+}
+
+/// The default case's Figure 13 (cases/bbdb_basin.toml: both models and domains, the passive
+/// bound, rings, measured points): a legend that hides no datum, each entry drawn as its series
+/// is — the frequency domain a line with a dot, the time domain dashes with a cross, a bound
+/// dashes alone, the rings a ring, the measured points a triangle.
+#[test]
+fn figure_13_of_the_default_case_has_a_legend_that_hides_nothing_with_every_sample() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = dir.path().join("run");
+    run_case(&common::workspace().join("cases/bbdb_basin.toml"), &run);
+    let result = owc(&["plot", path_str(&run)]);
+    assert_eq!(result.code, 0, "{}", result.stderr);
+    let figure = run.join("figures/fig13_capture_width_ratio.svg");
+    let rows = check_legend_layout(&figure);
+    assert_eq!(layout(&figure).legends.len(), 1);
+    let sample = |entry: &str| -> Vec<String> {
+        let mut tags = rows
+            .iter()
+            .find(|(text, _)| text == entry)
+            .unwrap_or_else(|| panic!("no legend entry {entry:?} in {rows:?}"))
+            .1
+            .clone();
+        tags.sort();
+        tags
+    };
+    assert_eq!(sample("SDOF frequency domain"), ["circle", "polyline"]);
+    assert_eq!(
+        sample("MDOF time domain"),
+        ["line", "line", "polyline", "polyline", "polyline"]
+    );
+    assert_eq!(sample("SDOF passive PTO bound"), ["polyline", "polyline", "polyline"]);
+    assert_eq!(sample("MDOF beyond the linear range"), ["circle"]);
+    assert_eq!(sample("seed §3.3 peaks"), ["polygon"]);
+    // The PTO and the rings are explained under the axes, not in the legend.
+    let texts = parse(&figure).texts;
+    assert!(texts.iter().any(|t| t.starts_with("PTO: orifice")), "{texts:?}");
+    assert!(
+        texts.iter().any(|t| t.starts_with("○ beyond the linear range")),
+        "{texts:?}"
+    );
 }

@@ -161,16 +161,17 @@ impl Response {
             .collect())
     }
 
-    /// The label of a model's curve: model, domain and the PTO inferred from the conductance.
-    fn label(&self, model: Model) -> Result<String, CliError> {
-        Ok(format!("{} {}{}", model.label(), self.domain.label(), self.pto(model)?))
+    /// The legend label of a model's curve: model and domain (the PTO goes in the caption,
+    /// [`pto_caption`], so that the legend stays short).
+    fn label(&self, model: Model) -> String {
+        format!("{} {}", model.label(), self.domain.label())
     }
 
     /// The PTO as far as the conductance column shows it: a linear turbine has one G at every
     /// frequency, an orifice's describing function G_eq varies with the flow (PHYSICS.md §4).
-    fn pto(&self, model: Model) -> Result<&'static str, CliError> {
+    fn pto(&self, model: Model) -> Result<Option<Pto>, CliError> {
         if !self.table.has("pto_conductance_m3_s_pa") {
-            return Ok("");
+            return Ok(None);
         }
         let values: Vec<f64> = self
             .points(model, "omega_rad_s", "pto_conductance_m3_s_pa")?
@@ -181,16 +182,74 @@ impl Response {
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
         Ok(if values.is_empty() {
-            ""
+            None
         } else if high == 0.0 {
-            ", closed chamber"
+            Some(Pto::Closed)
         } else if values.len() > 1 && (high - low) > 1e-6 * high {
-            ", orifice"
+            Some(Pto::Orifice)
         } else {
-            ", linear turbine"
+            Some(Pto::LinearTurbine)
         })
     }
 }
+
+/// The PTO as the conductance column shows it ([`Response::pto`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pto {
+    Closed,
+    Orifice,
+    LinearTurbine,
+}
+
+impl Pto {
+    fn name(self) -> &'static str {
+        match self {
+            Pto::Closed => "closed chamber",
+            Pto::Orifice => "orifice",
+            Pto::LinearTurbine => "linear turbine",
+        }
+    }
+
+    fn why(self) -> &'static str {
+        match self {
+            Pto::Closed => "pto_conductance_m3_s_pa is 0",
+            Pto::Orifice => "pto_conductance_m3_s_pa varies with the flow",
+            Pto::LinearTurbine => "one pto_conductance_m3_s_pa at every frequency",
+        }
+    }
+}
+
+/// The caption line that names the PTO of the curves of `models` (legend entries name only
+/// model and domain): "PTO: orifice (…)" when all agree, else one name per model; none when
+/// the files do not show it.
+fn pto_caption(inputs: &Inputs, models: &[Model]) -> Result<Option<String>, CliError> {
+    let mut found: Vec<(Model, Pto)> = Vec::new();
+    for response in inputs.responses() {
+        for &model in models.iter().filter(|&&m| response.has(m)) {
+            if let Some(pto) = response.pto(model)? {
+                if !found.contains(&(model, pto)) {
+                    found.push((model, pto));
+                }
+            }
+        }
+    }
+    let Some(&(_, first)) = found.first() else {
+        return Ok(None);
+    };
+    Ok(Some(if found.iter().all(|&(_, p)| p == first) {
+        format!("PTO: {} ({})", first.name(), first.why())
+    } else {
+        let each: Vec<String> = found
+            .iter()
+            .map(|(m, p)| format!("{} {}", m.label(), p.name()))
+            .collect();
+        format!("PTO (as pto_conductance_m3_s_pa shows it): {}", each.join(", "))
+    }))
+}
+
+/// The caption line that explains the rings of [`beyond_linear_range_series`].
+const RINGS_CAPTION: &str =
+    "○ beyond the linear range: pitch, relative stroke or heave past the case's [validity] limits (beyond_linear_range)";
 
 /// Refuses a cell that is not a number in any column but the `text` ones.
 fn check_cells(table: &Table, text: &[&str]) -> Result<(), CliError> {
@@ -342,9 +401,14 @@ fn plan(inputs: &Inputs) -> Result<Plan, CliError> {
 }
 
 fn lines(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Figure {
+    captioned(title, x_label, y_label, series, Vec::new())
+}
+
+/// A one-panel figure with caption lines under the axes.
+fn captioned(title: String, x_label: &str, y_label: &str, series: Vec<Series>, caption: Vec<String>) -> Figure {
     Figure::Lines(LineFigure {
         title,
-        caption: Vec::new(),
+        caption,
         panels: vec![Panel {
             x_label: x_label.to_string(),
             y_label: y_label.to_string(),
@@ -425,7 +489,7 @@ fn coefficient_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError>
         }
         // P* has a unit (m·s², PHYSICS.md §7): its own panel, not the dimensionless axis.
         let power = vec![series(
-            format!("P* = P̄/(ρgl³ω³), {}", source.label(Model::Sdof)?),
+            "P* = P̄/(ρgl³ω³)".to_string(),
             source.points(Model::Sdof, x, "power_coefficient_m_s2")?,
             3,
             Stroke::Solid,
@@ -436,7 +500,7 @@ fn coefficient_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError>
         );
         let figure = Figure::Lines(LineFigure {
             title,
-            caption: Vec::new(),
+            caption: pto_caption(inputs, &[Model::Sdof])?.into_iter().collect(),
             panels: vec![
                 Panel {
                     x_label: x_label.to_string(),
@@ -499,7 +563,7 @@ fn coefficient_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError>
     for (offset, (x, x_label, suffix)) in AGAINST.iter().enumerate() {
         let number = 11 + offset;
         let curves = vec![series(
-            source.label(Model::Mdof)?,
+            source.label(Model::Mdof),
             source.points(Model::Mdof, x, "power_coefficient_m_s2")?,
             0,
             Stroke::Solid,
@@ -511,7 +575,13 @@ fn coefficient_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError>
         add(
             plan,
             format!("fig{number:02}_mdof_power_coefficient_{suffix}.svg"),
-            lines(title, x_label, "P* = P̄/(ρgl³ω³) (m·s²)", curves),
+            captioned(
+                title,
+                x_label,
+                "P* = P̄/(ρgl³ω³) (m·s²)",
+                curves,
+                pto_caption(inputs, &[Model::Mdof])?.into_iter().collect(),
+            ),
             &format!("no mdof rows in {file}"),
         );
     }
@@ -541,7 +611,7 @@ fn per_model(
         for (colour, model) in Model::ALL.into_iter().enumerate() {
             if response.has(model) {
                 curves.push(series(
-                    response.label(model)?,
+                    response.label(model),
                     value(response, model)?,
                     colour,
                     response.domain.stroke(),
@@ -638,33 +708,30 @@ fn measured_series(table: &Table, first_colour: usize) -> Result<Vec<(Series, Ve
 /// Seed Figure 13: capture width ratio against the wave period, both models, both domains, and
 /// the measured points of validation.csv when the run has them.
 fn capture_width_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
-    let mut curves = per_model(inputs, "capture_width_ratio", |r, m| {
+    // Rows beyond the linear range ([validity]): a ring over the model's own curve.
+    let ringed = Ringed::new(inputs, "capture_width_ratio", |r, m| {
         r.points(m, "period_s", "capture_width_ratio")
     })?;
+    let any = !ringed.curves.is_empty();
     // What a real conductance could reach (docs/BOUNDS.md), dashed, without markers.
-    curves.extend(bound_series(
+    let (mut curves, mut caption) = ringed.with(bound_series(
         inputs,
         &[("bound_passive_pto_capture_width_ratio", "passive PTO bound")],
     )?);
-    // Rows beyond the linear range ([validity]): a ring over the model's own curve.
-    curves.extend(beyond_linear_range_series(inputs)?);
-    let mut caption = Vec::new();
-    if let (Some(table), false) = (&inputs.validation, curves.is_empty()) {
+    if let (Some(table), true) = (&inputs.validation, any) {
         // Colours after the models' (0, 1): black (6) first, the palette's most distinct.
         for (series, sources) in measured_series(table, 6)? {
             curves.push(series);
             caption.extend(sources);
         }
     }
-    let mut figure = lines(
+    let figure = captioned(
         "Seed Fig. 13: capture width ratio CWR = P̄/P_reg against wave period".into(),
         "wave period T (s)",
         "capture width ratio CWR (-)",
         curves,
+        caption,
     );
-    if let Figure::Lines(lines) = &mut figure {
-        lines.caption = caption;
-    }
     add(
         plan,
         "fig13_capture_width_ratio.svg".into(),
@@ -677,31 +744,42 @@ fn capture_width_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError
     Ok(())
 }
 
-/// Rings on Figure 13 at the rows whose `beyond_linear_range` is not empty (pitch, stroke or
-/// heave beyond `[validity]`'s limits), per model and domain, in the model's colour; none for a
-/// file from before the column existed or with every row in range.
-fn beyond_linear_range_series(inputs: &Inputs) -> Result<Vec<Series>, CliError> {
+/// Rings at the rows whose `beyond_linear_range` is not empty (pitch, stroke or heave beyond
+/// `[validity]`'s limits), per model and domain, in the model's colour, over the curve `value`
+/// draws (the same function as the curve's, so each ring sits on its point); one legend entry
+/// per model (its time-domain rings share it). None for a file from before the column existed
+/// or with every row in range.
+fn beyond_linear_range_series(
+    inputs: &Inputs,
+    value: impl Fn(&Response, Model) -> Result<Vec<(f64, Option<f64>)>, CliError>,
+) -> Result<Vec<Series>, CliError> {
     let mut rings = Vec::new();
+    let mut labelled: Vec<Model> = Vec::new();
     for response in inputs.responses() {
         if !response.table.has("beyond_linear_range") {
             continue;
         }
         let flags = response.table.text("beyond_linear_range")?;
-        let periods = response.table.required_numbers("period_s")?;
-        let ratios = response.table.numbers("capture_width_ratio")?;
         for (m, model) in Model::ALL.into_iter().enumerate() {
-            let points: Vec<(f64, Option<f64>)> = (0..flags.len())
-                .filter(|&i| response.models[i] == model && !flags[i].is_empty())
-                .map(|i| (periods[i], ratios[i]))
+            if !response.has(model) {
+                continue;
+            }
+            let model_flags = (0..flags.len())
+                .filter(|&i| response.models[i] == model)
+                .map(|i| !flags[i].is_empty());
+            let points: Vec<(f64, Option<f64>)> = model_flags
+                .zip(value(response, model)?)
+                .filter(|(flagged, (_, y))| *flagged && y.is_some())
+                .map(|(_, p)| p)
                 .collect();
             if !points.is_empty() {
-                rings.push(Series::new(
-                    format!("{} {}: beyond the linear range", model.label(), response.domain.label()),
-                    points,
-                    m,
-                    Stroke::Rings,
-                    true,
-                ));
+                let label = if labelled.contains(&model) {
+                    String::new()
+                } else {
+                    labelled.push(model);
+                    format!("{} beyond the linear range", model.label())
+                };
+                rings.push(Series::new(label, points, m, Stroke::Rings, true));
             }
         }
     }
@@ -711,32 +789,66 @@ fn beyond_linear_range_series(inputs: &Inputs) -> Result<Vec<Series>, CliError> 
 /// The case's capture width ratio beside its three bounds (docs/BOUNDS.md), from the frequency
 /// domain.
 fn bounds_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
+    let ringed = Ringed::new(inputs, "capture_width_ratio", |r, m| {
+        r.points(m, "period_s", "capture_width_ratio")
+    })?;
+    let bounds = bound_series(
+        inputs,
+        &[
+            ("bound_passive_pto_capture_width_ratio", "passive PTO bound"),
+            ("bound_reactive_pto_capture_width_ratio", "reactive PTO bound"),
+            ("bound_all_modes_capture_width_ratio", "all-modes bound"),
+        ],
+    )?;
+    let (curves, caption) = ringed.with(bounds);
     add(
         plan,
         "bounds_capture_width_ratio.svg".into(),
-        lines(
+        captioned(
             "Capture width ratio against its bounds: the case's PTO, the best real and complex conductance, all modes"
                 .into(),
             "wave period T (s)",
             "capture width ratio (-)",
-            {
-                let mut all = per_model(inputs, "capture_width_ratio", |r, m| {
-                    r.points(m, "period_s", "capture_width_ratio")
-                })?;
-                all.extend(bound_series(
-                    inputs,
-                    &[
-                        ("bound_passive_pto_capture_width_ratio", "passive PTO bound"),
-                        ("bound_reactive_pto_capture_width_ratio", "reactive PTO bound"),
-                        ("bound_all_modes_capture_width_ratio", "all-modes bound"),
-                    ],
-                )?);
-                all
-            },
+            curves,
+            caption,
         ),
         &format!("no {FREQUENCY_DOMAIN_FILE} with bound columns"),
     );
     Ok(())
+}
+
+/// The curves of one column per model and domain ([`per_model`]), the rings of their rows beyond
+/// the linear range ([`beyond_linear_range_series`]) and the caption that names the PTO and
+/// explains the rings.
+struct Ringed {
+    curves: Vec<Series>,
+    rings: Vec<Series>,
+    caption: Vec<String>,
+}
+
+impl Ringed {
+    fn new(
+        inputs: &Inputs,
+        column: &str,
+        value: impl Fn(&Response, Model) -> Result<Vec<(f64, Option<f64>)>, CliError>,
+    ) -> Result<Ringed, CliError> {
+        let curves = per_model(inputs, column, &value)?;
+        let rings = beyond_linear_range_series(inputs, &value)?;
+        let mut caption: Vec<String> = pto_caption(inputs, &Model::ALL)?.into_iter().collect();
+        if !rings.is_empty() {
+            caption.push(RINGS_CAPTION.into());
+        }
+        Ok(Ringed { curves, rings, caption })
+    }
+
+    /// Every series in drawing order (the curves, then `more`, then the rings on top) and the
+    /// caption.
+    fn with(self, more: Vec<Series>) -> (Vec<Series>, Vec<String>) {
+        let mut all = self.curves;
+        all.extend(more);
+        all.extend(self.rings);
+        (all, self.caption)
+    }
 }
 
 /// Dashed curves without markers of bound columns (docs/BOUNDS.md) of the frequency-domain file,
@@ -782,7 +894,7 @@ fn response_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
         ),
     ];
     for (name, column, y_label) in raos {
-        let curves = per_model(inputs, column, |r, m| {
+        let ringed = Ringed::new(inputs, column, |r, m| {
             let amplitude = r.points(m, "period_s", column)?;
             let height = r.points(m, "period_s", "wave_height_m")?;
             let rao: Vec<(f64, Option<f64>)> = amplitude
@@ -808,30 +920,34 @@ fn response_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
             }
             Ok(rao)
         })?;
+        let (curves, caption) = ringed.with(Vec::new());
         let what = name.replace('_', " ");
         add(
             plan,
             format!("rao_{name}.svg"),
-            lines(
+            captioned(
                 format!("Response amplitude operator of {what} against wave period"),
                 "wave period T (s)",
                 y_label,
                 curves,
+                caption,
             ),
             &format!("{missing}, or no model moves {what}"),
         );
     }
-    let curves = per_model(inputs, "chamber_pressure_amplitude_pa", |r, m| {
+    let (curves, caption) = Ringed::new(inputs, "chamber_pressure_amplitude_pa", |r, m| {
         r.points(m, "period_s", "chamber_pressure_amplitude_pa")
-    })?;
+    })?
+    .with(Vec::new());
     add(
         plan,
         "chamber_pressure.svg".into(),
-        lines(
+        captioned(
             "Chamber pressure amplitude against wave period (time domain: first harmonic)".into(),
             "wave period T (s)",
             "chamber pressure amplitude |p̂| (Pa)",
             curves,
+            caption,
         ),
         &missing,
     );

@@ -3,6 +3,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::CliError;
 
@@ -101,7 +102,7 @@ pub struct HeatMap {
     pub values: Vec<Vec<Option<f64>>>,
 }
 
-/// The palette of the curves (colour-blind-safe Okabe–Ito order).
+/// The palette of the curves (colour-blind-safe Okabe–Ito order, its yellow replaced).
 const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
@@ -110,7 +111,8 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(230, 159, 0),
     RGBColor(86, 180, 233),
     RGBColor(0, 0, 0),
-    RGBColor(240, 228, 66),
+    // Okabe–Ito's yellow (240, 228, 66) does not read on white: a dark wine instead.
+    RGBColor(136, 34, 85),
 ];
 
 fn draw_error(figure: &str) -> impl Fn(String) -> CliError + '_ {
@@ -139,16 +141,26 @@ pub fn render_lines(name: &str, figure: &LineFigure) -> Result<String, CliError>
 fn draw_lines(root: &DrawingArea<SVGBackend<'_>, Shift>, figure: &LineFigure) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let area = root
-        .titled(&figure.title, ("sans-serif", 20))
+        .titled(&figure.title, ("sans-serif", title_size(root, &figure.title)?))
         .map_err(|e| e.to_string())?;
     // The caption's strip at the bottom, 20 px a line: the sources of what the legend names
-    // shortly, so that no legend entry runs out of its box.
-    let strip = 20 * figure.caption.len() as i32;
-    let (_, height) = area.dim_in_pixel();
+    // shortly, so that no legend entry runs out of its box; a line wider than the figure is
+    // wrapped at spaces, so that none runs out of it either.
+    let (width, height) = area.dim_in_pixel();
+    let lines = wrap_caption(&area, &figure.caption, width as i32 - 2 * CAPTION_LEFT)?;
+    let strip = 20 * lines.len() as i32;
     let (plots, caption) = area.split_vertically(height as i32 - strip);
-    for (k, line) in figure.caption.iter().enumerate() {
+    for (k, line) in lines.iter().enumerate() {
+        // SVG collapses leading spaces: an indented line (a continuation, a further source) is
+        // moved right instead.
+        let text = line.trim_start();
+        let indent = 4 * (line.len() - text.len()) as i32;
         caption
-            .draw(&Text::new(line.as_str(), (60, 2 + 20 * k as i32), ("sans-serif", 13)))
+            .draw(&Text::new(
+                text,
+                (CAPTION_LEFT + indent, 2 + 20 * k as i32),
+                caption_font(),
+            ))
             .map_err(|e| e.to_string())?;
     }
     let panels = plots.split_evenly((figure.panels.len(), 1));
@@ -156,6 +168,65 @@ fn draw_lines(root: &DrawingArea<SVGBackend<'_>, Shift>, figure: &LineFigure) ->
         draw_panel(area, panel)?;
     }
     Ok(())
+}
+
+/// Where caption lines start, and the margin they keep on the right, px.
+const CAPTION_LEFT: i32 = 60;
+
+fn caption_font() -> TextStyle<'static> {
+    ("sans-serif", 13).into_font().into()
+}
+
+/// The font size of a title: 20, or less (down to 13) if the title would run out of the figure.
+fn title_size(area: &DrawingArea<SVGBackend<'_>, Shift>, title: &str) -> Result<f64, String> {
+    let available = f64::from(area.dim_in_pixel().0) - 24.0;
+    let (width, _) = area
+        .estimate_text_size(title, &("sans-serif", 20).into_font().into())
+        .map_err(|e| e.to_string())?;
+    let width = f64::from(width) * TEXT_WIDTH_SLACK;
+    Ok(if width > available {
+        (20.0 * available / width).floor().max(13.0)
+    } else {
+        20.0
+    })
+}
+
+/// Text widths are estimated with plotters' approximate metrics; viewers' sans-serif fonts
+/// (DejaVu Sans, the widest common one) run up to this much wider.
+const TEXT_WIDTH_SLACK: f64 = 1.08;
+
+/// The caption's lines, each wrapped at spaces to `width` px (a continuation indented).
+fn wrap_caption(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    caption: &[String],
+    width: i32,
+) -> Result<Vec<String>, String> {
+    let font = caption_font();
+    let fits = |text: &str| -> Result<bool, String> {
+        let (w, _) = area.estimate_text_size(text, &font).map_err(|e| e.to_string())?;
+        Ok(f64::from(w) * TEXT_WIDTH_SLACK <= f64::from(width))
+    };
+    let mut lines = Vec::new();
+    for line in caption {
+        let body = line.trim_start();
+        let indent = &line[..line.len() - body.len()];
+        let mut current = indent.to_string();
+        for word in body.split(' ') {
+            let candidate = if current.trim().is_empty() {
+                format!("{current}{word}")
+            } else {
+                format!("{current} {word}")
+            };
+            if current.trim().is_empty() || fits(&candidate)? {
+                current = candidate;
+            } else {
+                lines.push(std::mem::take(&mut current));
+                current = format!("{indent}    {word}");
+            }
+        }
+        lines.push(current);
+    }
+    Ok(lines)
 }
 
 /// How an axis writes its ticks: plainly, or in exponent form when the values are so small or
@@ -237,12 +308,39 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
         panel.series.iter().flat_map(|s| s.points.iter().filter_map(|p| p.1)),
         "y",
     )?;
-    let mut chart = ChartBuilder::on(area)
-        .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(84)
-        .build_cartesian_2d(x_range.clone(), y_range.clone())
-        .map_err(|e| e.to_string())?;
+    let build = |right_margin: i32| {
+        ChartBuilder::on(area)
+            .margin(12)
+            .margin_right(right_margin)
+            .x_label_area_size(44)
+            .y_label_area_size(84)
+            .build_cartesian_2d(x_range.clone(), y_range.clone())
+            .map_err(|e| e.to_string())
+    };
+    let entries = legend_entries(panel);
+    let size = legend_size(area, &entries)?;
+    let mut chart = build(12)?;
+    let placement = place_legend(
+        plot_box(&chart),
+        size,
+        &data_shapes(panel, |p| chart.backend_coord(p)),
+        area.dim_in_pixel().0 as i32,
+    );
+    let legend = match placement {
+        Placement::Inside(legend) => Some(legend),
+        Placement::Outside => {
+            // Every corner hides data: narrow the axes and put the legend on their right.
+            chart = build(12 + size.0 + LEGEND_GAP)?;
+            let plot = plot_box(&chart);
+            Some(PixelBox {
+                left: plot.right + LEGEND_GAP,
+                top: plot.top,
+                right: plot.right + LEGEND_GAP + size.0,
+                bottom: plot.top + size.1,
+            })
+        }
+        Placement::None => None,
+    };
     let (x_ticks, y_ticks) = (TickFormat::for_range(&x_range), TickFormat::for_range(&y_range));
     let x_format = |v: &f64| x_ticks.format(*v);
     let y_format = |v: &f64| y_ticks.format(*v);
@@ -258,92 +356,314 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
         .draw()
         .map_err(|e| e.to_string())?;
     for series in panel.series.iter().filter(|s| s.has_values()) {
-        let colour = PALETTE[series.colour % PALETTE.len()];
-        let style = ShapeStyle::from(colour).stroke_width(2);
-        let mut labelled = false;
+        let style = series_style(series);
         for segment in segments(&series.points) {
-            let annotation = match series.stroke {
+            match series.stroke {
                 Stroke::Solid => {
-                    let size = if series.markers { 3 } else { 0 };
+                    let size = if series.markers { SOLID_MARKER } else { 0 };
                     chart
                         .draw_series(LineSeries::new(segment.clone(), style).point_size(size))
-                        .map_err(|e| e.to_string())?
+                        .map_err(|e| e.to_string())?;
                 }
-                Stroke::Points => chart
-                    .draw_series(segment.iter().map(|&p| TriangleMarker::new(p, 6, style.filled())))
-                    .map_err(|e| e.to_string())?,
-                Stroke::Rings => chart
-                    .draw_series(segment.iter().map(|&p| Circle::new(p, 7, style)))
-                    .map_err(|e| e.to_string())?,
+                Stroke::Points => {
+                    chart
+                        .draw_series(
+                            segment
+                                .iter()
+                                .map(|&p| TriangleMarker::new(p, TRIANGLE, style.filled())),
+                        )
+                        .map_err(|e| e.to_string())?;
+                }
+                Stroke::Rings => {
+                    chart
+                        .draw_series(segment.iter().map(|&p| Circle::new(p, RING, style)))
+                        .map_err(|e| e.to_string())?;
+                }
                 Stroke::Dashed => {
                     if series.markers {
                         chart
-                            .draw_series(segment.iter().map(|&p| Cross::new(p, 4, style)))
+                            .draw_series(segment.iter().map(|&p| Cross::new(p, CROSS, style)))
                             .map_err(|e| e.to_string())?;
                     }
                     chart
                         .draw_series(DashedLineSeries::new(segment.clone(), 8, 5, style))
-                        .map_err(|e| e.to_string())?
+                        .map_err(|e| e.to_string())?;
                 }
-            };
-            if !labelled {
-                labelled = true;
-                let stroke = series.stroke;
-                annotation.label(series.label.as_str()).legend(move |(x, y)| {
-                    let points = vec![(x, y), (x + 24, y)];
-                    match stroke {
-                        Stroke::Solid => PathElement::new(points, style).into_dyn(),
-                        Stroke::Dashed => PathElement::new(vec![(x, y), (x + 9, y)], style).into_dyn(),
-                        Stroke::Points => TriangleMarker::new((x + 12, y), 6, style.filled()).into_dyn(),
-                        Stroke::Rings => Circle::new((x + 12, y), 7, style).into_dyn(),
-                    }
-                });
             }
         }
     }
-    chart
-        .configure_series_labels()
-        .position(legend_position(panel, &x_range, &y_range))
-        .label_font(("sans-serif", 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .draw()
-        .map_err(|e| e.to_string())?;
+    if let Some(legend) = legend {
+        draw_legend(area, legend, &entries)?;
+    }
     Ok(())
 }
 
-/// The corner of the axes where the legend hides the fewest points: the legend box covers
-/// about 40 % of the width and 30 % of the height.
-fn legend_position(panel: &Panel, x: &std::ops::Range<f64>, y: &std::ops::Range<f64>) -> SeriesLabelPosition {
-    let corners = [
-        (SeriesLabelPosition::UpperRight, true, true),
-        (SeriesLabelPosition::UpperLeft, false, true),
-        (SeriesLabelPosition::LowerRight, true, false),
-        (SeriesLabelPosition::LowerLeft, false, false),
-    ];
-    let points: Vec<(f64, f64)> = panel
+/// Marker sizes (radius, px): the dots of solid lines, the crosses of dashed ones, measured
+/// triangles, rings of rows beyond the linear range.
+const SOLID_MARKER: u32 = 3;
+const CROSS: u32 = 4;
+const TRIANGLE: u32 = 6;
+const RING: u32 = 7;
+
+/// The legend's geometry, px: a row per entry, the sample's width, the gaps around it, the
+/// distance kept from the axes and from any drawn datum.
+const LEGEND_ROW: i32 = 20;
+const LEGEND_SAMPLE: i32 = 30;
+const LEGEND_PADDING: i32 = 8;
+const LEGEND_GAP: i32 = 12;
+const LEGEND_CLEARANCE: i32 = 3;
+
+/// The colour of the legend's frame (tests find the legend by it).
+pub const LEGEND_FRAME: RGBColor = RGBColor(160, 160, 160);
+
+fn series_style(series: &Series) -> ShapeStyle {
+    ShapeStyle::from(PALETTE[series.colour % PALETTE.len()]).stroke_width(2)
+}
+
+/// One row of a legend: what its sample draws and its text.
+#[derive(Debug, Clone)]
+struct LegendEntry {
+    label: String,
+    style: ShapeStyle,
+    stroke: Stroke,
+    markers: bool,
+}
+
+/// The legend rows of a panel: one per series with values and a label (a series with an empty
+/// label shares the entry of the one before it).
+fn legend_entries(panel: &Panel) -> Vec<LegendEntry> {
+    panel
         .series
         .iter()
-        .flat_map(|s| {
-            s.points.iter().filter_map(|&(px, py)| {
-                py.map(|py| ((px - x.start) / (x.end - x.start), (py - y.start) / (y.end - y.start)))
-            })
+        .filter(|s| s.has_values() && !s.label.is_empty())
+        .map(|s| LegendEntry {
+            label: s.label.clone(),
+            style: series_style(s),
+            stroke: s.stroke,
+            markers: s.markers,
         })
-        .collect();
-    let hidden = |right: bool, upper: bool| {
-        points
-            .iter()
-            .filter(|&&(u, v)| (if right { u > 0.6 } else { u < 0.4 }) && (if upper { v > 0.7 } else { v < 0.3 }))
-            .count()
-    };
-    let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
-    for (position, right, upper) in corners {
-        let count = hidden(right, upper);
-        if count < best.1 {
-            best = (position, count);
+        .collect()
+}
+
+fn legend_font() -> TextStyle<'static> {
+    ("sans-serif", 14).into_font().into()
+}
+
+/// The legend's width and height, px (0 × 0 without entries).
+fn legend_size(area: &DrawingArea<SVGBackend<'_>, Shift>, entries: &[LegendEntry]) -> Result<(i32, i32), String> {
+    if entries.is_empty() {
+        return Ok((0, 0));
+    }
+    let mut text = 0;
+    for entry in entries {
+        let (w, _) = area
+            .estimate_text_size(&entry.label, &legend_font())
+            .map_err(|e| e.to_string())?;
+        text = text.max((f64::from(w) * TEXT_WIDTH_SLACK).ceil() as i32);
+    }
+    Ok((
+        2 * LEGEND_PADDING + LEGEND_SAMPLE + LEGEND_PADDING + text,
+        2 * LEGEND_PADDING + LEGEND_ROW * entries.len() as i32 - 4,
+    ))
+}
+
+/// A rectangle in the figure's pixels (y down).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct PixelBox {
+    left: i32,
+    top: i32,
+    right: i32,
+    bottom: i32,
+}
+
+impl PixelBox {
+    /// Whether two boxes share more than an edge.
+    fn overlaps(&self, other: &PixelBox) -> bool {
+        self.left < other.right && other.left < self.right && self.top < other.bottom && other.top < self.bottom
+    }
+
+    fn inflated(&self, by: i32) -> PixelBox {
+        PixelBox {
+            left: self.left - by,
+            top: self.top - by,
+            right: self.right + by,
+            bottom: self.bottom + by,
         }
     }
-    best.0
+
+    fn contains(&self, other: &PixelBox) -> bool {
+        other.left >= self.left && other.right <= self.right && other.top >= self.top && other.bottom <= self.bottom
+    }
+
+    /// The bounding box of a line segment.
+    fn of_segment(a: (i32, i32), b: (i32, i32)) -> PixelBox {
+        PixelBox {
+            left: a.0.min(b.0),
+            top: a.1.min(b.1),
+            right: a.0.max(b.0),
+            bottom: a.1.max(b.1),
+        }
+    }
+
+    /// The box of a marker of `radius` around `centre`.
+    fn of_marker(centre: (i32, i32), radius: u32) -> PixelBox {
+        PixelBox::of_segment(centre, centre).inflated(radius as i32)
+    }
+}
+
+/// The plotting area of a chart (inside the axes), in the figure's pixels.
+fn plot_box<X: Ranged, Y: Ranged>(chart: &ChartContext<'_, SVGBackend<'_>, Cartesian2d<X, Y>>) -> PixelBox {
+    let (x, y) = chart.plotting_area().get_pixel_range();
+    PixelBox {
+        left: x.start,
+        top: y.start,
+        right: x.end,
+        bottom: y.end,
+    }
+}
+
+/// The bounding box of every drawn datum of a panel: each line segment between consecutive
+/// points, and each marker. `to_pixel` maps data to the figure's pixels.
+fn data_shapes(panel: &Panel, to_pixel: impl Fn(&(f64, f64)) -> (i32, i32)) -> Vec<PixelBox> {
+    let mut shapes = Vec::new();
+    for series in panel.series.iter().filter(|s| s.has_values()) {
+        for segment in segments(&series.points) {
+            let pixels: Vec<(i32, i32)> = segment.iter().map(&to_pixel).collect();
+            if matches!(series.stroke, Stroke::Solid | Stroke::Dashed) {
+                shapes.extend(pixels.windows(2).map(|w| PixelBox::of_segment(w[0], w[1])));
+                if pixels.len() == 1 {
+                    shapes.push(PixelBox::of_marker(pixels[0], SOLID_MARKER));
+                }
+            }
+            let marker = match series.stroke {
+                Stroke::Solid if series.markers => Some(SOLID_MARKER),
+                Stroke::Dashed if series.markers => Some(CROSS),
+                Stroke::Points => Some(TRIANGLE),
+                Stroke::Rings => Some(RING),
+                _ => None,
+            };
+            if let Some(radius) = marker {
+                shapes.extend(pixels.iter().map(|&p| PixelBox::of_marker(p, radius)));
+            }
+        }
+    }
+    shapes
+}
+
+/// Where a panel's legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Placement {
+    /// Inside the axes, in this box, which hides no datum.
+    Inside(PixelBox),
+    /// Right of the axes (every place inside hides a datum).
+    Outside,
+    /// No legend (no entry).
+    None,
+}
+
+/// The legend's place: the first of the axes' upper right, upper left, lower right, lower left
+/// corners, upper and lower centre, right and left middle, then of a grid over the axes, whose box (kept [`LEGEND_CLEARANCE`] px from every datum)
+/// hides no line segment or marker; else right of the axes when the legend is narrower than a
+/// third of the figure; else the place that hides the fewest.
+fn place_legend(plot: PixelBox, size: (i32, i32), shapes: &[PixelBox], figure_width: i32) -> Placement {
+    let (w, h) = size;
+    if w == 0 {
+        return Placement::None;
+    }
+    let inset = 8;
+    let (left, right) = (plot.left + inset, plot.right - inset - w);
+    let (top, bottom) = (plot.top + inset, plot.bottom - inset - h);
+    let (centre, middle) = ((plot.left + plot.right - w) / 2, (plot.top + plot.bottom - h) / 2);
+    let candidates = [
+        (right, top),
+        (left, top),
+        (right, bottom),
+        (left, bottom),
+        (centre, top),
+        (centre, bottom),
+        (right, middle),
+        (left, middle),
+    ]
+    .into_iter()
+    // Then any free place on a grid of eighths of the room the legend has, row by row from the
+    // top: the space between two curves.
+    .chain((0..=8).flat_map(|j| (0..=8).map(move |i| (left + (right - left) * i / 8, top + (bottom - top) * j / 8))))
+    .map(|(x, y)| PixelBox {
+        left: x,
+        top: y,
+        right: x + w,
+        bottom: y + h,
+    });
+    let hidden = |b: &PixelBox| {
+        let b = b.inflated(LEGEND_CLEARANCE);
+        shapes.iter().filter(|s| s.overlaps(&b)).count()
+    };
+    let fitting: Vec<PixelBox> = candidates.filter(|b| plot.contains(b)).collect();
+    if let Some(free) = fitting.iter().find(|b| hidden(b) == 0) {
+        return Placement::Inside(*free);
+    }
+    if 3 * w < figure_width || fitting.is_empty() {
+        return Placement::Outside;
+    }
+    let mut best = fitting[0];
+    for b in &fitting[1..] {
+        if hidden(b) < hidden(&best) {
+            best = *b;
+        }
+    }
+    Placement::Inside(best)
+}
+
+/// Draws the legend in `legend` (figure pixels): a framed white box, a row per entry with its
+/// sample (line, dashes, marker, as the series is drawn) and its text.
+fn draw_legend(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    legend: PixelBox,
+    entries: &[LegendEntry],
+) -> Result<(), String> {
+    let (dx, dy) = area.get_base_pixel();
+    let at = |x: i32, y: i32| (x - dx, y - dy);
+    let corners = [at(legend.left, legend.top), at(legend.right, legend.bottom)];
+    let fail = |e: DrawingAreaErrorKind<_>| e.to_string();
+    area.draw(&Rectangle::new(corners, WHITE.filled())).map_err(fail)?;
+    area.draw(&Rectangle::new(corners, ShapeStyle::from(LEGEND_FRAME).stroke_width(1)))
+        .map_err(fail)?;
+    for (k, entry) in entries.iter().enumerate() {
+        let y = legend.top + LEGEND_PADDING + LEGEND_ROW * k as i32 + (LEGEND_ROW - 4) / 2;
+        let x = legend.left + LEGEND_PADDING;
+        let centre = at(x + LEGEND_SAMPLE / 2, y);
+        let style = entry.style;
+        match entry.stroke {
+            Stroke::Solid => {
+                area.draw(&PathElement::new(vec![at(x, y), at(x + LEGEND_SAMPLE, y)], style))
+                    .map_err(fail)?;
+                if entry.markers {
+                    area.draw(&Circle::new(centre, SOLID_MARKER, style)).map_err(fail)?;
+                }
+            }
+            Stroke::Dashed => {
+                for start in [0, 11, 22] {
+                    area.draw(&PathElement::new(vec![at(x + start, y), at(x + start + 8, y)], style))
+                        .map_err(fail)?;
+                }
+                if entry.markers {
+                    area.draw(&Cross::new(centre, CROSS, style)).map_err(fail)?;
+                }
+            }
+            Stroke::Points => area
+                .draw(&TriangleMarker::new(centre, TRIANGLE, style.filled()))
+                .map_err(fail)?,
+            Stroke::Rings => area.draw(&Circle::new(centre, RING, style)).map_err(fail)?,
+        }
+        let font = legend_font().pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw(&Text::new(
+            entry.label.as_str(),
+            at(x + LEGEND_SAMPLE + LEGEND_PADDING, y),
+            font,
+        ))
+        .map_err(fail)?;
+    }
+    Ok(())
 }
 
 /// The runs of consecutive points that have an ordinate: a gap splits the line.
@@ -632,6 +952,45 @@ mod tests {
         assert_eq!(plain.format(0.05), "0.05");
         assert_eq!(plain.format(-0.0), "0");
         assert_eq!(plain.format(100.0), "100");
+    }
+
+    #[test]
+    fn the_legend_takes_the_first_free_place_else_goes_right_of_the_axes() {
+        let plot = PixelBox {
+            left: 100,
+            top: 50,
+            right: 900,
+            bottom: 550,
+        };
+        let size = (200, 100);
+        let across = |y: i32| -> Vec<PixelBox> {
+            (0..80)
+                .map(|i| PixelBox::of_segment((100 + 10 * i, y), (110 + 10 * i, y)))
+                .collect()
+        };
+        // Data along the top: the lower right corner, 8 px inside the axes.
+        match place_legend(plot, size, &across(60), 960) {
+            Placement::Inside(b) => assert_eq!((b.left, b.top, b.right, b.bottom), (692, 442, 892, 542)),
+            other => panic!("{other:?}"),
+        }
+        // A marker in the lower right too: the lower left.
+        let mut shapes = across(60);
+        shapes.push(PixelBox::of_marker((800, 500), RING));
+        assert!(
+            matches!(place_legend(plot, size, &shapes, 960), Placement::Inside(b) if b.left == 108 && b.bottom == 542)
+        );
+        // Lines along the top and the bottom: a free place between them.
+        let both: Vec<PixelBox> = [60, 540].into_iter().flat_map(across).collect();
+        assert!(matches!(place_legend(plot, size, &both, 960), Placement::Inside(b) if b.top > 60 && b.bottom < 540));
+        // Lines 50 px apart cover every place inside.
+        let everywhere: Vec<PixelBox> = (60..=540).step_by(50).flat_map(across).collect();
+        assert_eq!(place_legend(plot, size, &everywhere, 960), Placement::Outside);
+        // … unless the legend is too wide to go beside the axes: then the place hiding fewest.
+        assert!(matches!(
+            place_legend(plot, (400, 100), &everywhere, 960),
+            Placement::Inside(_)
+        ));
+        assert_eq!(place_legend(plot, (0, 0), &everywhere, 960), Placement::None);
     }
 
     #[test]
