@@ -20,7 +20,7 @@ use crate::CliError;
 pub mod chart;
 pub mod table;
 
-use chart::{HeatMap, LineFigure, Panel, Series, Stroke};
+use chart::{HeatMap, LineFigure, LogAxes, Panel, Series, Stroke};
 use table::{Model, Table};
 
 use owc_core::validation::VALIDATION_FILE;
@@ -404,12 +404,23 @@ fn lines(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Fi
     captioned(title, x_label, y_label, series, Vec::new())
 }
 
+/// The axes of a figure that may be logarithmic (chart::LogAxes: they are when their values span
+/// widely): a wave-period axis (the orifice case's table spans 0.63–12.6 s, its resonances within
+/// 1–3 s) and P*, which falls by decades away from its peak.
+fn log_axes(x_label: &str, y_label: &str) -> LogAxes {
+    LogAxes {
+        x: x_label.starts_with("wave period"),
+        y: y_label.starts_with("P*"),
+    }
+}
+
 /// A one-panel figure with caption lines under the axes.
 fn captioned(title: String, x_label: &str, y_label: &str, series: Vec<Series>, caption: Vec<String>) -> Figure {
     Figure::Lines(LineFigure {
         title,
         caption,
         panels: vec![Panel {
+            log: log_axes(x_label, y_label),
             x_label: x_label.to_string(),
             y_label: y_label.to_string(),
             series,
@@ -503,11 +514,13 @@ fn coefficient_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError>
             caption: pto_caption(inputs, &[Model::Sdof])?.into_iter().collect(),
             panels: vec![
                 Panel {
+                    log: LogAxes::default(),
                     x_label: x_label.to_string(),
                     y_label: "m*, c*, |Z*| (-)".into(),
                     series: curves,
                 },
                 Panel {
+                    log: LogAxes { x: false, y: true },
                     x_label: x_label.to_string(),
                     y_label: "P* (m·s²)".into(),
                     series: power,
@@ -1003,11 +1016,13 @@ fn comparison_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
         caption: Vec::new(),
         panels: vec![
             Panel {
+                log: LogAxes { x: true, y: false },
                 x_label: "wave period T (s)".into(),
                 y_label: "mean pneumatic power P̄ (W)".into(),
                 series: power,
             },
             Panel {
+                log: LogAxes { x: true, y: false },
                 x_label: "wave period T (s)".into(),
                 y_label: "(P̄_td − P̄_fd)/P̄_td (-)".into(),
                 series: difference,
@@ -1048,23 +1063,27 @@ fn time_series_figures(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError>
             .filter(moving)
             .collect();
         let mut panels = vec![Panel {
+            log: LogAxes::default(),
             x_label: "time t (s)".into(),
             y_label: "displacement (m)".into(),
             series: translations,
         }];
         if !pitch.is_empty() {
             panels.push(Panel {
+                log: LogAxes::default(),
                 x_label: "time t (s)".into(),
                 y_label: "pitch (rad)".into(),
                 series: pitch,
             });
         }
         panels.push(Panel {
+            log: LogAxes::default(),
             x_label: "time t (s)".into(),
             y_label: "chamber pressure p (Pa)".into(),
             series: vec![curve("chamber_pressure_pa", "p", 4)?],
         });
         panels.push(Panel {
+            log: LogAxes::default(),
             x_label: "time t (s)".into(),
             y_label: "pneumatic power p Q (W)".into(),
             series: vec![curve("pneumatic_power_w", "p Q", 5)?],

@@ -1,6 +1,8 @@
 //! Drawing: line charts (one or more stacked panels) and heat maps, rendered to SVG text with
 //! plotters.
 
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -72,6 +74,59 @@ pub struct Panel {
     pub y_label: String,
     /// The curves.
     pub series: Vec<Series>,
+    /// Which axes may be logarithmic (they are when their values span widely).
+    pub log: LogAxes,
+}
+
+/// Which axes of a panel are drawn logarithmic when their values span widely: x when every
+/// abscissa is > 0 and the largest is [`LOG_X_RATIO`] times the smallest, y when the positive
+/// ordinates span [`LOG_Y_RATIO`] (an ordinate ≤ 0 is then a gap).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LogAxes {
+    /// The abscissa may be logarithmic.
+    pub x: bool,
+    /// The ordinate may be logarithmic.
+    pub y: bool,
+}
+
+/// The span (largest over smallest) beyond which an abscissa that may be is logarithmic.
+pub const LOG_X_RATIO: f64 = 8.0;
+/// The span beyond which an ordinate that may be is logarithmic: three decades.
+pub const LOG_Y_RATIO: f64 = 1e3;
+
+/// A panel as drawn: on a logarithmic axis each value is replaced by its log10 (an ordinate ≤ 0
+/// by a gap), with which axes are logarithmic.
+fn scaled(panel: &Panel) -> (Panel, Scales) {
+    let points = || panel.series.iter().flat_map(|s| s.points.iter());
+    let span = |v: &[f64]| {
+        let (low, high) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
+        (v.len() >= 2 && low > 0.0).then(|| high / low)
+    };
+    let xs: Vec<f64> = points().filter(|p| p.1.is_some()).map(|p| p.0).collect();
+    let x = panel.log.x && xs.iter().all(|&x| x > 0.0) && span(&xs).is_some_and(|r| r >= LOG_X_RATIO);
+    let ys: Vec<f64> = points().filter_map(|p| p.1).filter(|&y| y > 0.0).collect();
+    let y = panel.log.y && span(&ys).is_some_and(|r| r >= LOG_Y_RATIO);
+    let mut drawn = panel.clone();
+    for series in &mut drawn.series {
+        for point in &mut series.points {
+            if x {
+                point.0 = point.0.log10();
+            }
+            if y {
+                point.1 = point.1.filter(|&v| v > 0.0).map(f64::log10);
+            }
+        }
+    }
+    (drawn, Scales { x, y })
+}
+
+/// Which axes of a drawn panel are logarithmic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Scales {
+    x: bool,
+    y: bool,
 }
 
 /// A figure of one or more panels stacked vertically, sharing the title.
@@ -164,8 +219,15 @@ fn draw_lines(root: &DrawingArea<SVGBackend<'_>, Shift>, figure: &LineFigure) ->
             .map_err(|e| e.to_string())?;
     }
     let panels = plots.split_evenly((figure.panels.len(), 1));
-    for (panel, area) in figure.panels.iter().zip(panels.iter()) {
-        draw_panel(area, panel)?;
+    // Stacked panels share their width: if one's legend goes right of its axes, all make room,
+    // so that their time or period axes stay aligned.
+    let drawn: Vec<(Panel, Scales)> = figure.panels.iter().map(scaled).collect();
+    let mut right_margin = MARGIN;
+    for ((panel, scales), area) in drawn.iter().zip(panels.iter()) {
+        right_margin = right_margin.max(panel_layout(area, panel, *scales, MARGIN)?.right_margin);
+    }
+    for ((panel, scales), area) in drawn.iter().zip(panels.iter()) {
+        draw_panel(area, panel, *scales, right_margin)?;
     }
     Ok(())
 }
@@ -235,9 +297,19 @@ fn wrap_caption(
 enum TickFormat {
     Plain,
     Exponent,
+    /// A logarithmic axis: the tick at v is 10^v.
+    Decades,
 }
 
 impl TickFormat {
+    fn for_axis(range: &std::ops::Range<f64>, log: bool) -> TickFormat {
+        if log {
+            TickFormat::Decades
+        } else {
+            TickFormat::for_range(range)
+        }
+    }
+
     fn for_range(range: &std::ops::Range<f64>) -> TickFormat {
         let scale = range.start.abs().max(range.end.abs());
         if scale > 0.0 && !(1e-2..1e5).contains(&scale) {
@@ -249,6 +321,15 @@ impl TickFormat {
 
     fn format(self, value: f64) -> String {
         match self {
+            TickFormat::Decades => {
+                // Three significant digits of 10^v: 0.002, 50, 2e-5.
+                let t: f64 = format!("{:.2e}", 10f64.powf(value)).parse().unwrap_or(f64::NAN);
+                if (1e-3..1e5).contains(&t) {
+                    format!("{t}")
+                } else {
+                    format!("{t:e}")
+                }
+            }
             TickFormat::Exponent if value == 0.0 => "0".into(),
             TickFormat::Exponent => format!("{value:.2e}"),
             // Four significant digits of the axis' scale, trailing zeros dropped.
@@ -263,6 +344,88 @@ impl TickFormat {
             }
         }
     }
+}
+
+/// The coordinate of an axis: its range with the ticks of [`ticks`] (plotters' `WithKeyPoints`
+/// would do, but loses the default formatting the mesh needs).
+struct Axis {
+    inner: RangedCoordf64,
+    bold: Vec<f64>,
+    light: Vec<f64>,
+}
+
+impl Ranged for Axis {
+    type ValueType = f64;
+    type FormatOption = DefaultFormatting;
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.light.clone()
+        } else {
+            self.bold.clone()
+        }
+    }
+}
+
+fn axis(range: &std::ops::Range<f64>, log: bool) -> Axis {
+    let (bold, light) = ticks(range, log);
+    Axis {
+        inner: range.clone().into(),
+        bold,
+        light,
+    }
+}
+
+/// The labelled and the light ticks of an axis. Linear: multiples of the first of 1, 2, 5 × 10^k
+/// that is at least a tenth of the range (4 to 10 labels), light lines at a fifth of that. On a
+/// logarithmic axis (`range` in log10): every decade (or every k-th, for more than 8) labelled,
+/// and 2 and 5 times it too over fewer than 3 decades; light lines at 2–9 times each decade.
+fn ticks(range: &std::ops::Range<f64>, log: bool) -> (Vec<f64>, Vec<f64>) {
+    let (start, end) = (range.start, range.end);
+    let multiples = |step: f64| -> Vec<f64> {
+        if !(step > 0.0 && step.is_finite()) {
+            return vec![start, end];
+        }
+        let (first, last) = ((start / step).ceil() as i64, (end / step).floor() as i64);
+        (first..=last).map(|k| k as f64 * step).collect()
+    };
+    if !log {
+        let raw = (0.5 * end - 0.5 * start) / 5.0;
+        let magnitude = 10f64.powf(raw.log10().floor());
+        let step = [1.0, 2.0, 5.0, 10.0]
+            .into_iter()
+            .map(|m| m * magnitude)
+            .find(|&s| s >= raw)
+            .unwrap_or(10.0 * magnitude);
+        return (multiples(step), multiples(step / 5.0));
+    }
+    let decades = (end - start).max(0.0);
+    let every = (decades / 8.0).ceil().max(1.0);
+    let (low, high) = (start.floor() as i64, end.ceil() as i64);
+    let inside = |v: &f64| (start..=end).contains(v);
+    let mantissas: &[f64] = if decades < 3.0 { &[1.0, 2.0, 5.0] } else { &[1.0] };
+    let bold: Vec<f64> = (low..=high)
+        .filter(|d| (*d as f64 / every).fract() == 0.0)
+        .flat_map(|d| mantissas.iter().map(move |m| d as f64 + m.log10()))
+        .filter(inside)
+        .collect();
+    let light: Vec<f64> = if every > 1.0 {
+        (low..=high).map(|d| d as f64).filter(inside).collect()
+    } else {
+        (low..=high)
+            .flat_map(|d| (1..10).map(move |m| d as f64 + f64::from(m).log10()))
+            .filter(inside)
+            .collect()
+    };
+    (bold, light)
 }
 
 /// The range of `values` with a 5 % margin; a single value gets a range around it. Computed on
@@ -296,7 +459,27 @@ fn axis_range(values: impl Iterator<Item = f64>, axis: &str) -> Result<std::ops:
     padded_range(values).ok_or_else(|| format!("the {axis} axis has no finite range"))
 }
 
-fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Result<(), String> {
+/// The margin around a chart's axes, px (on the right, more where the legend goes there).
+const MARGIN: i32 = 12;
+
+/// A panel's chart and legend: its axes with `right_margin` px on their right, the legend's box
+/// ([`place_legend`]; if it goes right of the axes and the margin is too narrow, the margin is
+/// widened) and the margin used.
+struct PanelLayout<'a, 'b> {
+    chart: ChartContext<'a, SVGBackend<'b>, Cartesian2d<Axis, Axis>>,
+    legend: Option<PixelBox>,
+    right_margin: i32,
+    x_range: std::ops::Range<f64>,
+    y_range: std::ops::Range<f64>,
+    entries: Vec<LegendEntry>,
+}
+
+fn panel_layout<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    panel: &Panel,
+    scales: Scales,
+    right_margin: i32,
+) -> Result<PanelLayout<'a, 'b>, String> {
     let x_range = axis_range(
         panel
             .series
@@ -310,16 +493,17 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
     )?;
     let build = |right_margin: i32| {
         ChartBuilder::on(area)
-            .margin(12)
+            .margin(MARGIN)
             .margin_right(right_margin)
             .x_label_area_size(44)
             .y_label_area_size(84)
-            .build_cartesian_2d(x_range.clone(), y_range.clone())
+            .build_cartesian_2d(axis(&x_range, scales.x), axis(&y_range, scales.y))
             .map_err(|e| e.to_string())
     };
     let entries = legend_entries(panel);
     let size = legend_size(area, &entries)?;
-    let mut chart = build(12)?;
+    let mut chart = build(right_margin)?;
+    let mut right_margin = right_margin;
     let placement = place_legend(
         plot_box(&chart),
         size,
@@ -329,8 +513,11 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
     let legend = match placement {
         Placement::Inside(legend) => Some(legend),
         Placement::Outside => {
-            // Every corner hides data: narrow the axes and put the legend on their right.
-            chart = build(12 + size.0 + LEGEND_GAP)?;
+            // Every place inside hides data: the legend goes on the axes' right.
+            if right_margin < MARGIN + size.0 + LEGEND_GAP {
+                right_margin = MARGIN + size.0 + LEGEND_GAP;
+                chart = build(right_margin)?;
+            }
             let plot = plot_box(&chart);
             Some(PixelBox {
                 left: plot.right + LEGEND_GAP,
@@ -341,7 +528,34 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
         }
         Placement::None => None,
     };
-    let (x_ticks, y_ticks) = (TickFormat::for_range(&x_range), TickFormat::for_range(&y_range));
+    Ok(PanelLayout {
+        chart,
+        legend,
+        right_margin,
+        x_range,
+        y_range,
+        entries,
+    })
+}
+
+fn draw_panel(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    panel: &Panel,
+    scales: Scales,
+    right_margin: i32,
+) -> Result<(), String> {
+    let PanelLayout {
+        mut chart,
+        legend,
+        x_range,
+        y_range,
+        entries,
+        ..
+    } = panel_layout(area, panel, scales, right_margin)?;
+    let (x_ticks, y_ticks) = (
+        TickFormat::for_axis(&x_range, scales.x),
+        TickFormat::for_axis(&y_range, scales.y),
+    );
     let x_format = |v: &f64| x_ticks.format(*v);
     let y_format = |v: &f64| y_ticks.format(*v);
     chart
@@ -991,6 +1205,29 @@ mod tests {
             Placement::Inside(_)
         ));
         assert_eq!(place_legend(plot, (0, 0), &everywhere, 960), Placement::None);
+    }
+
+    #[test]
+    fn ticks_are_round_numbers_and_decades_on_a_logarithmic_axis() {
+        // A tenth of 2.0 is 0.2; of 2.4, 0.24: the next round step, 0.5.
+        let (bold, light) = ticks(&(-0.1..1.9), false);
+        let rounded: Vec<f64> = bold.iter().map(|v| (v * 1e9).round() / 1e9).collect();
+        assert_eq!(rounded, [0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6, 1.8]);
+        assert_eq!(light.len(), 50, "every 0.04 from -0.08 to 1.88");
+        assert_eq!(ticks(&(-0.1..2.3), false).0.len(), 5);
+        // A period axis of 0.63–12.6 s in log10: 1, 2, 5 and 10 s labelled.
+        let range = 0.63f64.log10()..12.6f64.log10();
+        let (bold, light) = ticks(&range, true);
+        let labels: Vec<String> = bold.iter().map(|&v| TickFormat::Decades.format(v)).collect();
+        assert_eq!(labels, ["1", "2", "5", "10"]);
+        assert!(light.len() >= 9 && light.iter().all(|v| range.contains(v)));
+        // Eight decades: every decade labelled, in exponent form below 1e-3.
+        let (bold, _) = ticks(&(-8.5..-2.5), true);
+        let labels: Vec<String> = bold.iter().map(|&v| TickFormat::Decades.format(v)).collect();
+        assert_eq!(labels, ["1e-8", "1e-7", "1e-6", "1e-5", "1e-4", "0.001"]);
+        // A huge range stays a handful of ticks.
+        assert!(ticks(&(-1e300..1e300), false).0.len() <= 11);
+        assert!(ticks(&(-300.0..300.0), true).0.len() <= 9);
     }
 
     #[test]
