@@ -1234,4 +1234,14 @@ fn figure_13_of_the_default_case_has_a_legend_that_hides_nothing_with_every_samp
         texts.iter().any(|t| t.starts_with("○ beyond the linear range")),
         "{texts:?}"
     );
+    // The fixed hull's only mode is its chamber: its all-modes bound is its reactive PTO bound,
+    // drawn over it, which the caption says.
+    let bounds = parse(&run.join("figures/bounds_capture_width_ratio.svg")).texts;
+    assert!(
+        bounds
+            .iter()
+            .any(|t| t == "SDOF reactive PTO bound equals SDOF all-modes bound at every period: drawn under it"),
+        "{bounds:?}"
+    );
+    check_legend_layout(&run.join("figures/bounds_capture_width_ratio.svg"));
 }

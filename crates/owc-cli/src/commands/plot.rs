@@ -813,7 +813,9 @@ fn bounds_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
             ("bound_all_modes_capture_width_ratio", "all-modes bound"),
         ],
     )?;
-    let (curves, caption) = ringed.with(bounds);
+    let hidden = coinciding(&bounds);
+    let (curves, mut caption) = ringed.with(bounds);
+    caption.extend(hidden);
     add(
         plan,
         "bounds_capture_width_ratio.svg".into(),
@@ -828,6 +830,33 @@ fn bounds_figure(inputs: &Inputs, plan: &mut Plan) -> Result<(), CliError> {
         &format!("no {FREQUENCY_DOMAIN_FILE} with bound columns"),
     );
     Ok(())
+}
+
+/// A caption line for each curve that lies on an earlier one at every point (within 1e-9 of the
+/// larger magnitude), so hidden under the later: a fixed hull's all-modes bound is its reactive
+/// PTO bound (the chamber is its only mode, docs/BOUNDS.md).
+fn coinciding(curves: &[Series]) -> Vec<String> {
+    let same = |a: &Series, b: &Series| {
+        a.points.len() == b.points.len()
+            && a.points.iter().zip(&b.points).all(|(p, q)| {
+                p.0 == q.0
+                    && match (p.1, q.1) {
+                        (Some(u), Some(v)) => (u - v).abs() <= 1e-9 * u.abs().max(v.abs()),
+                        (None, None) => true,
+                        _ => false,
+                    }
+            })
+    };
+    let mut lines = Vec::new();
+    for (j, later) in curves.iter().enumerate() {
+        if let Some(earlier) = curves[..j].iter().find(|c| c.has_values() && same(c, later)) {
+            lines.push(format!(
+                "{} equals {} at every period: drawn under it",
+                earlier.label, later.label
+            ));
+        }
+    }
+    lines
 }
 
 /// The curves of one column per model and domain ([`per_model`]), the rings of their rows beyond
