@@ -1,5 +1,10 @@
 //! Drawing: line charts (one or more stacked panels) and heat maps, rendered to SVG text with
 //! plotters.
+//!
+//! A line panel is laid out before it is drawn: its axes may become logarithmic ([`LogAxes`]),
+//! their ticks are computed here (`ticks`), and its legend, drawn by this module with a sample
+//! of each series, is placed where its box meets no drawn line segment or marker, or right of
+//! the axes (`place_legend`; docs/PLOTS.md, "Conventions").
 
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::coord::types::RangedCoordf64;
@@ -32,7 +37,8 @@ pub enum Stroke {
 /// zero), its colour index and stroke.
 #[derive(Debug, Clone)]
 pub struct Series {
-    /// The legend text.
+    /// The legend text; empty for a series that shares the entry of the one before it (the
+    /// time-domain rings of a model share its frequency-domain rings' entry).
     pub label: String,
     /// (x, y) points in the order drawn.
     pub points: Vec<(f64, Option<f64>)>,
