@@ -151,6 +151,7 @@ pub fn device(power_take_off: PowerTakeOff, compressible: bool) -> Device {
             pressure_force_vector_m2: Chamber::default_pressure_force_vector(area, 0.02),
         },
         power_take_off,
+        drag: owc_core::drag::QuadraticDrag::default(),
     }
 }
 

@@ -110,4 +110,6 @@ pub struct Device {
     pub chamber: Chamber,
     /// The turbine or orifice.
     pub power_take_off: PowerTakeOff,
+    /// The quadratic drags of the water column and the hull (all zero: none), SI.
+    pub drag: crate::drag::QuadraticDrag,
 }

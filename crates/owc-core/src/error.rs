@@ -55,6 +55,17 @@ pub enum Error {
         /// |G − G_eq| / G at the last iterate.
         relative_residual: f64,
     },
+    /// The equivalent linear damping of the quadratic drags (describing function or Gaussian
+    /// linearization) did not reach its fixed point.
+    #[error("quadratic drag linearization did not converge at ω = {} rad/s after {iterations} iterations (largest |ln(b/b_eq)| {})", Number::significant(*omega_rad_s, 6), Number::significant(*relative_residual, 3))]
+    DragLinearizationNotConverged {
+        /// Wave frequency, rad/s (NaN for a sea state).
+        omega_rad_s: f64,
+        /// Iterations made.
+        iterations: usize,
+        /// Largest |ln(b / b_eq)| over the channels at the last iterate.
+        relative_residual: f64,
+    },
     /// Newton's method did not converge on a time step.
     #[error("Newton did not converge at t = {} s after {iterations} iterations (scaled correction {})", Number::significant(*time_s, 6), Number::significant(*scaled_correction, 3))]
     NewtonNotConverged {

@@ -25,6 +25,7 @@ use num_complex::Complex64;
 
 use crate::assembly::{CoupledSystem, FixedSystem};
 use crate::device::PowerTakeOff;
+use crate::drag::{self, DragLinearization, QuadraticDrag};
 use crate::error::{Error, Result};
 
 /// Options of the frequency-domain solver.
@@ -88,6 +89,76 @@ pub fn solve(
             solve_orifice(system, wave_amplitude_m, loss, options)
         }
     }
+}
+
+/// [`solve`] with the device's quadratic drags linearized by the describing function
+/// (crate::drag; docs/TIME_DOMAIN.md, "Quadratic drag in every domain"): the water column's on
+/// the stroke u = −f_p·ξ̇/S_w (`free_surface_area_m2` = S_w, m²) and the hull's on surge, heave and
+/// pitch, each a damping (8/(3π)) c |û| d dᵀ added to B_add. The dampings are a fixed point
+/// ([`drag::linearization_fixed_point`], to the describing-function tolerance); each of its
+/// iterations is one [`solve`] (with the orifice's own fixed point found anew), so the two fixed
+/// points are iterated together and the answer satisfies both. With no drag on this is [`solve`]
+/// exactly. The response's `describing_function_iterations` counts every linear solve.
+pub fn solve_with_drag(
+    system: &CoupledSystem,
+    drag: &QuadraticDrag,
+    free_surface_area_m2: f64,
+    wave_amplitude_m: f64,
+    power_take_off: &PowerTakeOff,
+    air_density_kg_m3: f64,
+    options: &FrequencyDomainOptions,
+) -> Result<(FrequencyResponse, DragLinearization)> {
+    let undamped = solve(system, wave_amplitude_m, power_take_off, air_density_kg_m3, options);
+    if !drag.is_on() {
+        return Ok((undamped?, DragLinearization::default()));
+    }
+    let w = system.omega_rad_s;
+    let channels = drag.channels(
+        system.model.dofs(),
+        system.pressure_force.as_slice(),
+        free_surface_area_m2,
+    );
+    let velocities = |response: &FrequencyResponse| -> [f64; 4] {
+        std::array::from_fn(|k| w * channels[k].project(response.displacement.iter().copied()).norm())
+    };
+    // The response without drag starts the iteration; where it has none (a singular undamped
+    // system), the wave's particle velocity ω a is the scale.
+    let mut solves = 1;
+    let start = match &undamped {
+        Ok(response) if velocities(response).iter().all(|v| v.is_finite()) => velocities(response),
+        _ => [w * wave_amplitude_m; 4],
+    };
+    let mut last: Option<FrequencyResponse> = None;
+    let linearization = drag::linearization_fixed_point(
+        &channels,
+        drag::HARMONIC_DRAG_FACTOR,
+        start,
+        |dampings| {
+            let mut linearized = system.clone();
+            linearized.additional_damping += drag::damping_matrix(&channels, dampings);
+            let response = solve(
+                &linearized,
+                wave_amplitude_m,
+                power_take_off,
+                air_density_kg_m3,
+                options,
+            )?;
+            solves += response.describing_function_iterations;
+            let v = velocities(&response);
+            last = Some(response);
+            Ok(v)
+        },
+        options.describing_function_tolerance,
+        options.maximum_describing_function_iterations,
+        w,
+    )?;
+    let mut response = last.ok_or(Error::DragLinearizationNotConverged {
+        omega_rad_s: w,
+        iterations: 0,
+        relative_residual: f64::INFINITY,
+    })?;
+    response.describing_function_iterations = solves;
+    Ok((response, linearization))
 }
 
 fn response(

@@ -71,6 +71,8 @@ pub mod case;
 pub mod device;
 /// Degrees of freedom and their canonical order.
 pub mod dof;
+/// Quadratic drag losses: channels, describing function and Gaussian linearization.
+pub mod drag;
 /// Physical constants and the fluid environment.
 pub mod environment;
 /// The engine's error type.

@@ -58,6 +58,10 @@ pub struct ResponseRow {
     /// Evaluations of the describing-function residual plus the final response (1 for a linear
     /// turbine, 0 in the time domain).
     pub describing_function_iterations: usize,
+    /// Equivalent linear damping of the quadratic drags by the describing function
+    /// (crate::drag): water column on the stroke (N·s/m), surge (N·s/m), heave (N·s/m), pitch
+    /// (N·m·s/rad); zero where a drag is off, and in the time domain (which applies them exactly).
+    pub drag_damping: [f64; 4],
     /// What only a time-domain run reports.
     pub time_domain: Option<TimeDomainSummary>,
 }
@@ -149,6 +153,7 @@ impl ResponseRow {
             water_density_kg_m3,
             gravity_m_s2,
             describing_function_iterations: response.describing_function_iterations,
+            drag_damping: [0.0; 4],
             time_domain: None,
         }
     }
@@ -565,6 +570,30 @@ pub fn frequency_domain_columns() -> Vec<Column<ResponseRow>> {
             unit: "-",
             description: "evaluations of the orifice describing-function residual until G is within the case's tolerance of G_eq (Newton's method from a closed-form start: 1–4 evaluations; bracket and Brent, 5–8, at a frequency where the motion block Z alone is singular), plus 1 for the final response (1 for a linear turbine, 0 in the time domain)",
             value: |r: &ResponseRow| Cell::Count(r.describing_function_iterations),
+        },
+        Column {
+            name: "water_column_drag_damping_n_s_m",
+            unit: "N·s/m",
+            description: "equivalent linear damping (8/(3π)) c_w |û| of the water column's quadratic drag on the stroke u (describing function; 0 without drag and in the time domain, which applies the drag exactly)",
+            value: |r: &ResponseRow| Cell::Number(r.drag_damping[0]),
+        },
+        Column {
+            name: "surge_drag_damping_n_s_m",
+            unit: "N·s/m",
+            description: "equivalent linear damping (8/(3π)) c_1 |ξ̇̂1| of the hull's quadratic surge drag (0 without it, where surge is fixed, and in the time domain)",
+            value: |r: &ResponseRow| Cell::Number(r.drag_damping[1]),
+        },
+        Column {
+            name: "heave_drag_damping_n_s_m",
+            unit: "N·s/m",
+            description: "equivalent linear damping (8/(3π)) c_3 |ξ̇̂3| of the hull's quadratic heave drag (0 without it, where heave is fixed, and in the time domain)",
+            value: |r: &ResponseRow| Cell::Number(r.drag_damping[2]),
+        },
+        Column {
+            name: "pitch_drag_damping_n_m_s_rad",
+            unit: "N·m·s/rad",
+            description: "equivalent linear damping (8/(3π)) c_5 |ξ̇̂5| of the hull's quadratic pitch drag (0 without it, where pitch is fixed, and in the time domain)",
+            value: |r: &ResponseRow| Cell::Number(r.drag_damping[3]),
         },
     ]);
     columns

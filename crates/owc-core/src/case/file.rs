@@ -344,6 +344,18 @@ pub struct BodySection {
     /// Additional linear damping 3×3 on (surge, heave, pitch), SI (N·s/m, N·s/rad, N·m·s/m,
     /// N·m·s/rad; default zero): viscous and other losses beyond radiation, in every domain.
     pub additional_damping: Option<Vec<Vec<f64>>>,
+    /// Quadratic (Morison) drag coefficient C_D of surge, dimensionless (default 0: off): force
+    /// −½ ρ C_D A |ξ̇1| ξ̇1 on the area `surge_drag_area_m2`, in every domain.
+    pub surge_drag_coefficient: Option<f64>,
+    /// Reference area A of the surge drag (the hull's projected area normal to x), m².
+    pub surge_drag_area_m2: Option<f64>,
+    /// Quadratic (Morison) drag coefficient C_D of heave, dimensionless (default 0: off): force
+    /// −½ ρ C_D A |ξ̇3| ξ̇3 on the area `heave_drag_area_m2`, in every domain.
+    pub heave_drag_coefficient: Option<f64>,
+    /// Reference area A of the heave drag (the hull's projected area normal to z), m².
+    pub heave_drag_area_m2: Option<f64>,
+    /// Quadratic pitch drag c_5, N·m·s²/rad² (kg·m²; default 0: off): moment −c_5 |ξ̇5| ξ̇5.
+    pub pitch_drag_coefficient_n_m_s2: Option<f64>,
 }
 
 /// `[[body.catenary]]`: one quasi-static catenary line in the x–z plane.
@@ -443,7 +455,8 @@ pub struct TimeDomainSection {
     pub newton_tolerance: Option<f64>,
     /// Newton iteration cap per step (default 30).
     pub maximum_newton_iterations: Option<WholeNumber>,
-    /// Quadratic drag coefficient of the water column on S_w (default 0: off).
+    /// Quadratic drag coefficient C_D of the water column relative to the hull on S_w (force
+    /// ½ ρ C_D S_w |u| u on the stroke u), dimensionless (default 0: off); in every domain.
     pub water_column_drag_coefficient: Option<f64>,
     /// Periods whose time series are written, s (each one of the case's).
     pub time_series_periods_s: Option<Vec<f64>>,

@@ -80,6 +80,9 @@ pub(crate) fn in_run(case: &Case, run: impl FnOnce() -> String, error: Error) ->
         Error::DescribingFunctionNotConverged { .. } => {
             "`solve.describing_function_tolerance`, `solve.maximum_describing_function_iterations`, then the orifice (`pto.discharge_coefficient`, `pto.area_m2`)"
         }
+        Error::DragLinearizationNotConverged { .. } => {
+            "`solve.describing_function_tolerance`, `solve.maximum_describing_function_iterations`, then the drags (`time_domain.water_column_drag_coefficient`, `body.surge_drag_coefficient`, `body.heave_drag_coefficient`, `body.pitch_drag_coefficient_n_m_s2`)"
+        }
         _ => return error,
     };
     Error::SolveFailed {
@@ -141,6 +144,11 @@ pub fn frequency_domain(case: &Case) -> Result<Vec<ResponseRow>> {
     let mut rows = Vec::with_capacity(case.models.len() * case.omega_rad_s.len());
     for &model in &case.models {
         let p_atm = env.atmospheric_pressure_pa;
+        if case.device.drag.is_on() {
+            // The drags' fixed point solves a re-damped system per iteration: the general path.
+            solve_model_reference(case, model, &mut rows)?;
+            continue;
+        }
         match model {
             Model::Sdof => match ModelTemplate::<1>::new(&case.device, &case.hydrodynamics, model, p_atm) {
                 Some(template) => solve_model(case, &template, &contexts, &mut rows)?,
@@ -178,14 +186,18 @@ fn solve_model_reference(case: &Case, model: Model, rows: &mut Vec<ResponseRow>)
 }
 
 fn solve_reference(case: &Case, system: &CoupledSystem, context: &RowContext) -> Result<ResponseRow> {
-    let response = frequency::solve(
+    let (response, drag) = frequency::solve_with_drag(
         system,
+        &case.device.drag,
+        case.device.chamber.free_surface_area_m2,
         case.wave_height_m / 2.0,
         &case.device.power_take_off,
         case.environment.air_density_kg_m3,
         &case.frequency_domain,
     )?;
-    Ok(ResponseRow::new(system, &response, context))
+    let mut row = ResponseRow::new(system, &response, context);
+    row.drag_damping = drag.dampings;
+    Ok(row)
 }
 
 fn solve_model<const N: usize>(
@@ -253,6 +265,7 @@ fn fixed_row<const N: usize>(
         water_density_kg_m3: context.water_density_kg_m3,
         gravity_m_s2: context.gravity_m_s2,
         describing_function_iterations: response.describing_function_iterations,
+        drag_damping: [0.0; 4],
         time_domain: None,
     }
 }

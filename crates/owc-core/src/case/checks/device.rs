@@ -9,6 +9,7 @@ use crate::case::file::{BodySection, CaseFile, ChamberSection, PtoSection};
 use crate::case::source::CoefficientSource;
 use crate::device::{Body, Chamber, Device, PowerTakeOff};
 use crate::dof::Dof;
+use crate::drag::QuadraticDrag;
 use crate::environment::{self, Environment};
 use crate::error::{Number, Result};
 use crate::mooring::{self, CatenaryLine, CatenaryMooring, MooringError};
@@ -62,12 +63,63 @@ impl Checker<'_> {
         let chamber = self.chamber(file.chamber.as_ref(), env, piston_stiffness)?;
         let power_take_off = self.power_take_off(file.pto.as_ref())?;
         self.conductance_range(&power_take_off, &chamber, env, omega_rad_s)?;
+        let water_column_drag_coefficient = file.time_domain.water_column_drag_coefficient.unwrap_or(0.0);
+        let drag = self.quadratic_drag(body_section, water_column_drag_coefficient, &chamber, env)?;
         let device = Device {
             body,
             chamber,
             power_take_off,
+            drag,
         };
         Ok((device, catenary))
+    }
+
+    /// The quadratic drags: the water column's C_D (`time_domain.water_column_drag_coefficient`)
+    /// on S_w, the hull's Morison C_D on their reference areas for surge and heave, and the pitch
+    /// coefficient as given. Each ≥ 0 and finite; a surge or heave C_D > 0 needs its area > 0.
+    fn quadratic_drag(
+        &self,
+        body: &BodySection,
+        water_column_drag_coefficient: f64,
+        chamber: &Chamber,
+        env: &Environment,
+    ) -> Result<QuadraticDrag> {
+        let rho = env.water_density_kg_m3;
+        let water_column = self.non_negative(
+            "time_domain.water_column_drag_coefficient",
+            water_column_drag_coefficient,
+            "(dimensionless)",
+        )?;
+        let morison = |name: &str, coefficient: Option<f64>, area: Option<f64>| -> Result<f64> {
+            let coefficient_field = format!("body.{name}_drag_coefficient");
+            let area_field = format!("body.{name}_drag_area_m2");
+            let c_d = self.non_negative(&coefficient_field, coefficient.unwrap_or(0.0), "(dimensionless)")?;
+            let area = match area {
+                Some(a) => self.non_negative(&area_field, a, "m²")?,
+                None => 0.0,
+            };
+            if c_d > 0.0 && area == 0.0 {
+                return Err(self.invalid(
+                    &area_field,
+                    format!(
+                        "is needed (finite and > 0 m²) with `{coefficient_field}` = {}: the drag force is ½ ρ C_D A |v| v on this reference area",
+                        Number(c_d)
+                    ),
+                ));
+            }
+            Ok(0.5 * rho * c_d * area)
+        };
+        let surge = morison("surge", body.surge_drag_coefficient, body.surge_drag_area_m2)?;
+        let heave = morison("heave", body.heave_drag_coefficient, body.heave_drag_area_m2)?;
+        let pitch = self.non_negative(
+            "body.pitch_drag_coefficient_n_m_s2",
+            body.pitch_drag_coefficient_n_m_s2.unwrap_or(0.0),
+            "N·m·s²/rad²",
+        )?;
+        Ok(QuadraticDrag {
+            water_column_kg_m: 0.5 * rho * water_column * chamber.free_surface_area_m2,
+            hull: [surge, heave, pitch],
+        })
     }
 
     /// The hull. Its centre of gravity must lie above the seabed, and inside the section's
