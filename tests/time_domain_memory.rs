@@ -19,7 +19,7 @@ use owc_core::time_domain::irregular::{
     discretize, integrate_irregular, DiscretizationSettings, IrregularOptions, IrregularWave,
 };
 use owc_core::time_domain::memory::{check_time_step, DenseStateSpaceMemory, KernelMemory, StateSpaceMemory};
-use owc_core::time_domain::plant::{Memory, Plant, WaterColumnDrag};
+use owc_core::time_domain::plant::{HullDrag, Memory, Plant, WaterColumnDrag};
 use owc_core::time_domain::step::{CorrectionScales, NewmarkStep, NewtonSettings};
 use owc_core::time_domain::{
     self, chamber, ChamberLaw, InitialState, RadiationKind, TimeDomainInputs, TimeDomainOptions, TimeStep,
@@ -86,6 +86,7 @@ impl AnalyticPiston {
             water_density_kg_m3: 1025.0,
             gravity_m_s2: 9.81,
             free_surface_area_m2: self.area_m2,
+            hull_drag: [0.0; 3],
         }
     }
 }
@@ -411,7 +412,8 @@ fn energy_terms<M: Memory>(
             pneumatic: 1.0,
         },
     };
-    let step = NewmarkStep::new(plant, memory, drag, pneumatic, chamber, dt, newton).expect("factors");
+    let step =
+        NewmarkStep::new(plant, memory, drag, HullDrag::default(), pneumatic, chamber, dt, newton).expect("factors");
     let mut state = step.state(Vector4::zeros(), Vector4::zeros(), Vector4::zeros(), 0.0);
     let power = |force: &Vector4<f64>, mu: &Vector4<f64>, s: &owc_core::time_domain::step::State| {
         [

@@ -92,6 +92,7 @@ pub fn inputs(power_take_off: PowerTakeOff) -> TimeDomainInputs {
         water_density_kg_m3: 1025.0,
         gravity_m_s2: 9.81,
         free_surface_area_m2: FREE_SURFACE_AREA_M2,
+        hull_drag: [0.0; 3],
     }
 }
 

@@ -957,6 +957,36 @@ pub fn sea_state_columns() -> Vec<Column<SeaStateRow>> {
             description: "evaluations of σ_Q(G) by the orifice's fixed-point iteration (0 for a linear turbine)",
             value: |r: &SeaStateRow| Cell::Count(r.response.iterations),
         },
+        Column {
+            name: "water_column_drag_damping_n_s_m",
+            unit: "N·s/m",
+            description: "equivalent linear damping √(8/π) c_w σ_u̇ of the water column's quadratic drag on the stroke velocity (Gaussian linearization; 0 without drag)",
+            value: |r: &SeaStateRow| Cell::Number(r.response.drag_damping[0]),
+        },
+        Column {
+            name: "surge_drag_damping_n_s_m",
+            unit: "N·s/m",
+            description: "equivalent linear damping √(8/π) c_1 σ of the hull's quadratic surge drag (0 without it or where surge is fixed)",
+            value: |r: &SeaStateRow| Cell::Number(r.response.drag_damping[1]),
+        },
+        Column {
+            name: "heave_drag_damping_n_s_m",
+            unit: "N·s/m",
+            description: "equivalent linear damping √(8/π) c_3 σ of the hull's quadratic heave drag (0 without it or where heave is fixed)",
+            value: |r: &SeaStateRow| Cell::Number(r.response.drag_damping[2]),
+        },
+        Column {
+            name: "pitch_drag_damping_n_m_s_rad",
+            unit: "N·m·s/rad",
+            description: "equivalent linear damping √(8/π) c_5 σ of the hull's quadratic pitch drag (0 without it or where pitch is fixed)",
+            value: |r: &SeaStateRow| Cell::Number(r.response.drag_damping[3]),
+        },
+        Column {
+            name: "drag_iterations",
+            unit: "-",
+            description: "iterations of the drags' Gaussian fixed point, each an orifice fixed point over the spectrum (0 without drag)",
+            value: |r: &SeaStateRow| Cell::Count(r.response.drag_iterations),
+        },
     ]);
     columns.extend(all_bound_columns!(
         SeaStateRow,

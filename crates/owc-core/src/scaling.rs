@@ -347,6 +347,17 @@ pub const RULES: &[(&str, Rule)] = &[
     ("body.additional_damping", Rule::BodyDamping),
     ("body.catenary", Rule::CatenaryLines),
     ("body.allow_unbalanced_mass", Rule::Unchanged),
+    // Morison C_D is dimensionless (at equal Reynolds-independent C_D, as Froude scaling
+    // assumes); its reference area scales by λ²; the pitch coefficient is N·m·s²/rad² = kg·m²:
+    // a moment λ⁴ over an angular velocity squared λ^−1, λ⁵.
+    ("body.surge_drag_coefficient", Rule::Unchanged),
+    ("body.surge_drag_area_m2", Rule::Scaled(Unit::new(0.0, 2.0, 0.0))),
+    ("body.heave_drag_coefficient", Rule::Unchanged),
+    ("body.heave_drag_area_m2", Rule::Scaled(Unit::new(0.0, 2.0, 0.0))),
+    (
+        "body.pitch_drag_coefficient_n_m_s2",
+        Rule::Scaled(Unit::new(1.0, 2.0, 0.0)),
+    ),
     ("validity.maximum_pitch_rad", Rule::Unchanged),
     ("validity.maximum_relative_stroke_m", Rule::Scaled(METRE)),
     ("validity.maximum_heave_m", Rule::Scaled(METRE)),

@@ -20,6 +20,7 @@ use num_complex::Complex64;
 
 use crate::assembly::CoupledSystem;
 use crate::device::PowerTakeOff;
+use crate::drag::{self, DragChannel};
 use crate::error::{Error, Result};
 use crate::spectrum::Spectrum;
 
@@ -110,6 +111,92 @@ pub struct SpectralResponse {
     pub pressure_std_pa: f64,
     /// Standard deviation of the volume flux through the PTO, m³/s.
     pub flux_std_m3_s: f64,
+    /// Equivalent linear damping √(8/π) c σ_u of the quadratic drags by the Gaussian
+    /// linearization (crate::drag): water column on the stroke (N·s/m), surge (N·s/m), heave
+    /// (N·s/m), pitch (N·m·s/rad); zero where a drag is off.
+    pub drag_damping: [f64; 4],
+    /// Iterations of the drags' fixed point (each one orifice fixed point over the spectrum);
+    /// 0 without drag.
+    pub drag_iterations: usize,
+}
+
+/// [`solve`] with the device's quadratic drags by the Gaussian linearization (crate::drag): each
+/// channel's damping √(8/π) c σ_u d dᵀ (σ_u the standard deviation of its velocity over the
+/// spectrum, Σ_k w_k ω_k² |d·ξ̂_k/a|²) is added to B_add of every quadrature node's system
+/// (`systems`, the nodes of `weights`), the bases are factored anew and the orifice's own
+/// Gaussian fixed point is found again, until the dampings are a fixed point to `tolerance`
+/// ([`drag::linearization_fixed_point`]). With no channel on this is [`solve`] on the bases of
+/// `systems`.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_with_drag(
+    systems: &[CoupledSystem],
+    channels: &[DragChannel; 4],
+    weights: &[f64],
+    power_take_off: &PowerTakeOff,
+    air_density_kg_m3: f64,
+    free_surface_area_m2: f64,
+    tolerance: f64,
+    maximum_iterations: usize,
+) -> Result<SpectralResponse> {
+    let respond = |dampings: &[f64; 4]| -> Result<(SpectralResponse, [f64; 4])> {
+        let bases: Vec<ResponseBasis> = systems
+            .iter()
+            .map(|system| {
+                let mut linearized = system.clone();
+                linearized.additional_damping += drag::damping_matrix(channels, dampings);
+                ResponseBasis::new(&linearized)
+            })
+            .collect::<Result<_>>()?;
+        let response = solve(
+            &bases,
+            weights,
+            power_take_off,
+            air_density_kg_m3,
+            free_surface_area_m2,
+            tolerance,
+            maximum_iterations,
+        )?;
+        let g = response.conductance_m3_s_pa;
+        let mut variance = [0.0f64; 4];
+        for (basis, &w) in bases.iter().zip(weights) {
+            let x = if g.is_infinite() {
+                basis.excitation_response.clone()
+            } else {
+                basis.displacement_per_amplitude(g)
+            };
+            let omega2 = basis.omega_rad_s * basis.omega_rad_s;
+            for (k, channel) in channels.iter().enumerate() {
+                variance[k] += w * omega2 * channel.project(x.iter().copied()).norm_sqr();
+            }
+        }
+        Ok((response, variance.map(f64::sqrt)))
+    };
+    let (undamped, start) = respond(&[0.0; 4])?;
+    if !channels.iter().any(DragChannel::is_on) {
+        return Ok(undamped);
+    }
+    let mut last: Option<SpectralResponse> = None;
+    let linearization = drag::linearization_fixed_point(
+        channels,
+        drag::GAUSSIAN_DRAG_FACTOR,
+        start,
+        |dampings| {
+            let (response, sigma) = respond(dampings)?;
+            last = Some(response);
+            Ok(sigma)
+        },
+        tolerance,
+        maximum_iterations,
+        f64::NAN,
+    )?;
+    let mut response = last.ok_or(Error::DragLinearizationNotConverged {
+        omega_rad_s: f64::NAN,
+        iterations: 0,
+        relative_residual: f64::INFINITY,
+    })?;
+    response.drag_damping = linearization.dampings;
+    response.drag_iterations = linearization.iterations;
+    Ok(response)
 }
 
 /// Solves one model in one sea state. `bases` are the responses at the quadrature frequencies
@@ -315,6 +402,8 @@ fn statistics(
         stroke_std_m: stroke.sqrt(),
         pressure_std_pa: pressure.sqrt(),
         flux_std_m3_s: flux_std,
+        drag_damping: [0.0; 4],
+        drag_iterations: 0,
     }
 }
 

@@ -283,6 +283,7 @@ pub fn time_domain_inputs(case: &Case) -> TimeDomainInputs {
         water_density_kg_m3: env.water_density_kg_m3,
         gravity_m_s2: env.gravity_m_s2,
         free_surface_area_m2: case.device.chamber.free_surface_area_m2,
+        hull_drag: case.device.drag.hull,
     }
 }
 
@@ -367,8 +368,10 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
         .iter()
         .chain(settings.power_matrix.iter().flat_map(|m| m.bins.iter()))
         .collect();
-    // Per model and quadrature node: the response basis and the power bounds.
-    let nodes: Vec<Vec<(ResponseBasis, UnitPowerBounds)>> = case
+    // Per model and quadrature node: the response basis and the power bounds (and, with drag,
+    // the system, which each sea state re-damps).
+    let with_drag = case.device.drag.is_on();
+    let nodes: Vec<Vec<(ResponseBasis, UnitPowerBounds, Option<CoupledSystem>)>> = case
         .models
         .iter()
         .map(|&model| {
@@ -379,17 +382,35 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
                     let system = system(case, model, omega)?;
                     let basis = ResponseBasis::new(&system)
                         .map_err(|e| in_run(case, || run_at(model, omega, "sea states' quadrature"), e))?;
-                    Ok((basis, UnitPowerBounds::of(&system)))
+                    let bounds = UnitPowerBounds::of(&system);
+                    Ok((basis, bounds, with_drag.then_some(system)))
                 })
                 .collect::<Result<_>>()
         })
         .collect::<Result<_>>()?;
-    let (bases, bounds): (Vec<Vec<ResponseBasis>>, Vec<Vec<UnitPowerBounds>>) =
-        nodes.into_iter().map(|model| model.into_iter().unzip()).unzip();
+    let mut bases = Vec::with_capacity(nodes.len());
+    let mut bounds = Vec::with_capacity(nodes.len());
+    let mut systems = Vec::with_capacity(nodes.len());
+    for model in nodes {
+        let (mut b, mut u, mut s) = (Vec::new(), Vec::new(), Vec::new());
+        for (basis, bound, system) in model {
+            b.push(basis);
+            u.push(bound);
+            s.extend(system);
+        }
+        bases.push(b);
+        bounds.push(u);
+        systems.push(s);
+    }
+    let quadrature = Quadrature {
+        bases: &bases,
+        bounds: &bounds,
+        systems: &systems,
+    };
     // Per sea state, the row of each model.
     let rows: Vec<Vec<SeaStateRow>> = (0..states.len())
         .into_par_iter()
-        .map(|index| sea_state_rows(case, settings, states[index], index, &bases, &bounds))
+        .map(|index| sea_state_rows(case, settings, states[index], index, &quadrature))
         .collect::<Result<_>>()?;
     let count = settings.sea_states.len();
     let mut results = SpectralResults::default();
@@ -409,16 +430,24 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
     Ok(results)
 }
 
+/// Per model (outer) and quadrature node (inner): what every sea state's solve shares.
+struct Quadrature<'a> {
+    bases: &'a [Vec<ResponseBasis>],
+    bounds: &'a [Vec<UnitPowerBounds>],
+    /// The nodes' systems with drag on (each sea state re-damps them); empty without.
+    systems: &'a [Vec<CoupledSystem>],
+}
+
 /// The rows of one sea state (the `index`-th of the case: the `[sea_state]`, then the bins),
-/// one per model with its response `bases` at the quadrature nodes.
+/// one per model with its response bases at the quadrature nodes.
 fn sea_state_rows(
     case: &Case,
     settings: &sea_state::SpectralSettings,
     state: &SeaState,
     index: usize,
-    bases: &[Vec<ResponseBasis>],
-    bounds: &[Vec<UnitPowerBounds>],
+    quadrature: &Quadrature,
 ) -> Result<Vec<SeaStateRow>> {
+    let Quadrature { bases, bounds, systems } = *quadrature;
     let env = &case.environment;
     let weights = sea_state::spectral_weights(&state.spectrum, &settings.quadrature);
     let energy = BandEnergy::new(&state.spectrum, &settings.quadrature, &weights);
@@ -437,16 +466,33 @@ fn sea_state_rows(
         .iter()
         .zip(bases)
         .zip(bounds)
-        .map(|((&model, bases), bounds)| {
-            let response = sea_state::solve(
-                bases,
-                &weights,
-                &case.device.power_take_off,
-                env.air_density_kg_m3,
-                case.device.chamber.free_surface_area_m2,
-                case.frequency_domain.describing_function_tolerance,
-                case.frequency_domain.maximum_describing_function_iterations,
-            )
+        .enumerate()
+        .map(|(m, ((&model, bases), bounds))| {
+            let area = case.device.chamber.free_surface_area_m2;
+            let tolerance = case.frequency_domain.describing_function_tolerance;
+            let maximum = case.frequency_domain.maximum_describing_function_iterations;
+            let pto = &case.device.power_take_off;
+            let model_systems = systems.get(m).filter(|s| !s.is_empty());
+            let response = match model_systems {
+                None => sea_state::solve(bases, &weights, pto, env.air_density_kg_m3, area, tolerance, maximum),
+                Some(systems) => {
+                    let channels = case.device.drag.channels(
+                        model.dofs(),
+                        systems[0].pressure_force.as_slice(),
+                        area,
+                    );
+                    sea_state::solve_with_drag(
+                        systems,
+                        &channels,
+                        &weights,
+                        pto,
+                        env.air_density_kg_m3,
+                        area,
+                        tolerance,
+                        maximum,
+                    )
+                }
+            }
             .map_err(|e| {
                 in_run(
                     case,

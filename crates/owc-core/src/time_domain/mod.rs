@@ -36,6 +36,7 @@ use crate::error::{Error, Result};
 use crate::radiation::RadiationModel;
 use excitation::{Excitation, ExcitationScales, RegularWave};
 use memory::{KernelMemory, StateSpaceMemory};
+use plant::HullDrag;
 use plant::{Memory, NoMemory, Plant, WaterColumnDrag};
 use recorder::{Recorder, StepPowers, Windows};
 use step::{CorrectionScales, NewmarkStep, NewtonSettings, State};
@@ -121,6 +122,9 @@ pub struct TimeDomainInputs {
     pub gravity_m_s2: f64,
     /// Inner free-surface area S_w, m².
     pub free_surface_area_m2: f64,
+    /// Quadratic drag coefficients of the hull on its own velocities, force −c |ξ̇| ξ̇
+    /// (crate::drag): surge kg/m, heave kg/m, pitch kg·m² (N·m·s²/rad²); zeros: none.
+    pub hull_drag: [f64; 3],
 }
 
 /// Initial state (canonical DOF order; fixed DOFs must be zero).
@@ -345,7 +349,7 @@ pub fn integrate<E: Excitation, M: Memory>(
             StepPowers {
                 excitation_w: force.dot(v),
                 radiation_w,
-                drag_w: drag.power_w(drag.stroke_m_s(plant.pressure_force.dot(v))),
+                drag_w: drag.power_w(drag.stroke_m_s(plant.pressure_force.dot(v))) + step.hull_drag().power_w(v),
             }
         });
     }
@@ -406,11 +410,13 @@ pub(crate) fn start_run<E: Excitation, M: Memory>(
         scales: correction_scales,
     };
     let singular = || Error::SingularSystem { omega_rad_s: omega };
-    let step = NewmarkStep::new(plant, memory, drag, pneumatic, chamber, dt, newton).ok_or_else(singular)?;
+    let hull_drag = HullDrag::new(inputs.hull_drag);
+    let step = NewmarkStep::new(plant, memory, drag, hull_drag, pneumatic, chamber, dt, newton).ok_or_else(singular)?;
     let displacement = Vector4::from(initial.displacement);
     let velocity = Vector4::from(initial.velocity);
     let mut state = step.state(displacement, velocity, Vector4::zeros(), initial.pressure_pa);
     state.acceleration =
-        NewmarkStep::initial_acceleration(plant, memory, &drag, &excitation.force(0.0), &state).ok_or_else(singular)?;
+        NewmarkStep::initial_acceleration(plant, memory, &drag, &hull_drag, &excitation.force(0.0), &state)
+            .ok_or_else(singular)?;
     Ok((step, drag, state))
 }

@@ -118,6 +118,46 @@ impl WaterColumnDrag {
     }
 }
 
+/// Quadratic drag of the hull on its own velocities (crate::drag): a force −c_j |ξ̇_j| ξ̇_j on
+/// surge, heave and pitch (the piston has none). Unlike the water column's it is not along f_p,
+/// so the step iterates on it (step.rs); a DOF the model holds fixed never moves and feels none.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HullDrag {
+    /// c on (surge, heave, pitch, piston): kg/m, kg/m, kg·m², 0.
+    pub coefficients: Vector4<f64>,
+}
+
+impl HullDrag {
+    /// The drag of coefficients c (surge kg/m, heave kg/m, pitch kg·m²).
+    pub fn new(coefficients: [f64; 3]) -> HullDrag {
+        HullDrag {
+            coefficients: Vector4::new(coefficients[0], coefficients[1], coefficients[2], 0.0),
+        }
+    }
+
+    /// Whether any DOF has drag.
+    pub fn is_on(&self) -> bool {
+        self.coefficients.iter().any(|&c| c != 0.0)
+    }
+
+    /// The generalized drag force c_j |ξ̇_j| ξ̇_j (it acts as its negative), N and N·m.
+    pub fn force(&self, velocity: &Vector4<f64>) -> Vector4<f64> {
+        Vector4::from_fn(|j, _| self.coefficients[j] * velocity[j].abs() * velocity[j])
+    }
+
+    /// The diagonal of the force's Jacobian, 2 c_j |ξ̇_j|, N·s/m and N·m·s/rad.
+    pub fn jacobian_diagonal(&self, velocity: &Vector4<f64>) -> Vector4<f64> {
+        Vector4::from_fn(|j, _| 2.0 * self.coefficients[j] * velocity[j].abs())
+    }
+
+    /// Dissipated power Σ c_j |ξ̇_j|³, W.
+    pub fn power_w(&self, velocity: &Vector4<f64>) -> f64 {
+        (0..4)
+            .map(|j| self.coefficients[j] * velocity[j].abs() * velocity[j] * velocity[j])
+            .sum()
+    }
+}
+
 /// Radiation memory states integrated with the motions: the hook through which Cummins'
 /// equation (PHYSICS §6) enters the step. A state-space model ẋ_r = A_r x_r + B_r ξ̇,
 /// μ = C_r x_r + D_r ξ̇ (F_rad = −A∞ ξ̈ − μ, the plant's inertia then holding M + A∞ and its

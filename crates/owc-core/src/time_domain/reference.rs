@@ -176,14 +176,22 @@ pub fn simulate(
     // Drag on the stroke u = −f_p·ξ̇ / S_w: generalized force −c|u|u ∂u/∂ξ̇ = c|u|u f_p/S_w.
     let drag = 0.5 * inputs.water_density_kg_m3 * options.water_column_drag_coefficient * inputs.free_surface_area_m2;
     let stroke_direction = -plant.pressure_force / inputs.free_surface_area_m2;
+    // Hull drag −c_j|ξ̇_j|ξ̇_j on surge, heave, pitch: a diagonal Jacobian 2c_j|ξ̇_j|.
+    let hull = inputs.hull_drag;
     let drag_force = |v: &Vector4<f64>| -> (Vector4<f64>, Matrix4<f64>, f64) {
-        if drag == 0.0 {
-            return (Vector4::zeros(), Matrix4::zeros(), 0.0);
+        let (mut force, mut jacobian, mut power) = (Vector4::zeros(), Matrix4::zeros(), 0.0);
+        if drag != 0.0 {
+            let u = stroke_direction.dot(v);
+            force = stroke_direction * (drag * u.abs() * u);
+            jacobian = stroke_direction * stroke_direction.transpose() * (2.0 * drag * u.abs());
+            power = drag * u.abs() * u * u;
         }
-        let u = stroke_direction.dot(v);
-        let force = stroke_direction * (drag * u.abs() * u);
-        let jacobian = stroke_direction * stroke_direction.transpose() * (2.0 * drag * u.abs());
-        (force, jacobian, drag * u.abs() * u * u)
+        for (j, &c) in hull.iter().enumerate() {
+            force[j] += c * v[j].abs() * v[j];
+            jacobian[(j, j)] += 2.0 * c * v[j].abs();
+            power += c * v[j].abs() * v[j] * v[j];
+        }
+        (force, jacobian, power)
     };
     let ramp = |t: f64| -> f64 {
         if t >= ramp_time || ramp_time <= 0.0 {

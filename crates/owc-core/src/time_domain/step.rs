@@ -14,7 +14,7 @@
 use nalgebra::{Matrix4, Vector4};
 
 use super::chamber::{Chamber, Pneumatic};
-use super::plant::{Memory, Plant, WaterColumnDrag};
+use super::plant::{HullDrag, Memory, Plant, WaterColumnDrag};
 use super::{NEWMARK_BETA, NEWMARK_GAMMA};
 use crate::error::{Error, Result};
 
@@ -70,6 +70,8 @@ pub struct NewmarkStep {
     damping: Matrix4<f64>,
     stiffness: Matrix4<f64>,
     pressure_force: Vector4<f64>,
+    /// S = M + A + γΔt B + βΔt² C.
+    effective: Matrix4<f64>,
     /// S⁻¹.
     effective_inverse: Matrix4<f64>,
     /// w = S⁻¹ f_p: ξ̈ per unit pressure.
@@ -81,6 +83,7 @@ pub struct NewmarkStep {
     drag: WaterColumnDrag,
     /// k = γΔt φ c / S_w² of the stroke equation k|u|u + u = r, s/m.
     drag_stroke_coefficient: f64,
+    hull_drag: HullDrag,
     pneumatic: Pneumatic,
     chamber: Chamber,
     newton: NewtonSettings,
@@ -113,10 +116,12 @@ struct PressureEquation<'a> {
 
 impl NewmarkStep {
     /// Factors the step of `plant` with memory `memory` for the time step `dt` (s).
+    #[allow(clippy::too_many_arguments)]
     pub fn new<M: Memory>(
         plant: &Plant,
         memory: &M,
         drag: WaterColumnDrag,
+        hull_drag: HullDrag,
         pneumatic: Pneumatic,
         chamber: Chamber,
         dt: f64,
@@ -141,12 +146,14 @@ impl NewmarkStep {
             damping,
             stiffness: plant.stiffness,
             pressure_force: plant.pressure_force,
+            effective,
             effective_inverse,
             pressure_response,
             pressure_response_max: pressure_response.amax(),
             pressure_coupling,
             drag,
             drag_stroke_coefficient: gamma_dt * pressure_coupling * drag.coefficient_kg_m / (area * area),
+            hull_drag,
             pneumatic,
             chamber,
             newton,
@@ -164,6 +171,7 @@ impl NewmarkStep {
         plant: &Plant,
         memory: &M,
         drag: &WaterColumnDrag,
+        hull_drag: &HullDrag,
         force: &Vector4<f64>,
         state: &State,
     ) -> Option<Vector4<f64>> {
@@ -171,7 +179,8 @@ impl NewmarkStep {
         let effective_pressure = state.pressure_pa + drag.equivalent_pressure_pa(stroke);
         let mut right = force + plant.pressure_force * effective_pressure
             - plant.damping * state.velocity
-            - plant.stiffness * state.displacement;
+            - plant.stiffness * state.displacement
+            - hull_drag.force(&state.velocity);
         if M::ACTIVE {
             right -= memory.force(&state.velocity);
         }
@@ -233,8 +242,23 @@ impl NewmarkStep {
         (p + self.drag.equivalent_pressure_pa(u), 1.0 / (1.0 + 2.0 * k * u.abs()))
     }
 
+    /// The hull drag of the step.
+    pub fn hull_drag(&self) -> &HullDrag {
+        &self.hull_drag
+    }
+
     /// Advances `state` from t_n to t_n+1 = `time_s` under the force F(t_n+1); returns the
-    /// number of iterations of the scalar pressure equation.
+    /// number of iterations of the scalar pressure equation (summed over the hull-drag Newton
+    /// iterations when the hull has drag).
+    ///
+    /// With hull drag the motion equation holds −c|ξ̇|ξ̇ on the hull's own velocities, which is
+    /// not along f_p: it is linearized about the current iterate v₀ of ξ̇_n+1,
+    /// c|v|v ≈ c|v₀|v₀ + J (v − v₀), J = diag(2c|v₀|), and with v = v* + γΔt ξ̈ the step's matrix
+    /// becomes S + γΔt J (a 4×4 inverse per iteration) and its known force gains
+    /// −c|v₀|v₀ − J (v* − v₀). Each iteration solves the scalar pressure equation exactly, so this
+    /// is Newton's method on the hull velocities; it stops when the scaled correction of the
+    /// dragged DOFs' accelerations is below the tolerance (one more iteration above √ε, as the
+    /// pressure equation does).
     pub fn advance<M: Memory>(
         &self,
         state: &mut State,
@@ -250,6 +274,93 @@ impl NewmarkStep {
         if M::ACTIVE {
             right -= memory.history_force(&state.velocity);
         }
+        let solved = if self.hull_drag.is_on() {
+            self.solve_with_hull_drag(state, &x_known, &v_known, &right, time_s)?
+        } else {
+            self.solve_known(state, &x_known, &v_known, &right, time_s)?
+        };
+        if M::ACTIVE {
+            memory.advance(&state.velocity, &solved.velocity);
+        }
+        let s1 = state.previous_unknowns[0];
+        state.displacement = solved.displacement;
+        state.velocity = solved.velocity;
+        state.acceleration = solved.acceleration;
+        state.previous_unknowns = [state.unknown, s1];
+        state.unknown = solved.unknown;
+        state.pressure_pa = solved.pressure_pa;
+        state.volume_flux_m3_s = solved.volume_flux_m3_s;
+        state.pressure_rate_pa_s = solved.pressure_rate_pa_s;
+        Ok(solved.iterations)
+    }
+
+    /// Newton's method on the hull drag (see [`NewmarkStep::advance`]).
+    fn solve_with_hull_drag(
+        &self,
+        state: &State,
+        x_known: &Vector4<f64>,
+        v_known: &Vector4<f64>,
+        right: &Vector4<f64>,
+        time_s: f64,
+    ) -> Result<Solved> {
+        let settings = &self.newton;
+        // Start from ξ̈_n+1 = ξ̈_n: v₀ = v* + γΔt ξ̈_n.
+        let mut v0 = v_known + state.acceleration * self.gamma_dt;
+        let mut iterations = 0;
+        let mut polished = false;
+        let dragged = self.hull_drag.coefficients.map(|c| if c != 0.0 { 1.0 } else { 0.0 });
+        for _ in 0..settings.maximum_iterations {
+            let jacobian = self.hull_drag.jacobian_diagonal(&v0);
+            let linearized = self
+                .linearized(&jacobian)
+                .ok_or(Error::SingularSystem { omega_rad_s: f64::NAN })?;
+            let known = right - self.hull_drag.force(&v0) - jacobian.component_mul(&(v_known - v0));
+            let solved = linearized.solve_known(state, x_known, v_known, &known, time_s)?;
+            iterations += solved.iterations;
+            let correction = (solved.velocity - v0).component_mul(&dragged).amax() / self.gamma_dt;
+            let scaled = correction / (solved.acceleration.amax() + settings.scales.acceleration);
+            v0 = solved.velocity;
+            if scaled < settings.tolerance {
+                if scaled <= POLISH_BELOW || polished {
+                    return Ok(Solved { iterations, ..solved });
+                }
+                polished = true;
+            }
+        }
+        Err(not_converged(time_s, settings.maximum_iterations, f64::INFINITY))
+    }
+
+    /// The step with the hull drag's Jacobian diag(J) added to the damping: S + γΔt J factored.
+    fn linearized(&self, jacobian: &Vector4<f64>) -> Option<NewmarkStep> {
+        let mut effective = self.effective;
+        for i in 0..4 {
+            effective[(i, i)] += self.gamma_dt * jacobian[i];
+        }
+        let effective_inverse = effective.lu().try_inverse()?;
+        let pressure_response = effective_inverse * self.pressure_force;
+        let pressure_coupling = self.pressure_force.dot(&pressure_response);
+        let area = self.drag.free_surface_area_m2;
+        Some(NewmarkStep {
+            effective,
+            effective_inverse,
+            pressure_response,
+            pressure_response_max: pressure_response.amax(),
+            pressure_coupling,
+            drag_stroke_coefficient: self.gamma_dt * pressure_coupling * self.drag.coefficient_kg_m / (area * area),
+            ..self.clone()
+        })
+    }
+
+    /// The step's state at t_n+1 for the known part `right` = F − B v* − C x* (− μ*, − the hull
+    /// drag's linearization) of S ξ̈_n+1 = right + f_p p_e.
+    fn solve_known(
+        &self,
+        state: &State,
+        x_known: &Vector4<f64>,
+        v_known: &Vector4<f64>,
+        right: &Vector4<f64>,
+        time_s: f64,
+    ) -> Result<Solved> {
         let acceleration_known = self.effective_inverse * right;
         let fp = &self.pressure_force;
         let equation = PressureEquation {
@@ -270,20 +381,30 @@ impl NewmarkStep {
         let (p, _, flux, _) = self.pneumatic.pressure_and_flux(unknown);
         let (effective_pressure, _) = self.effective_pressure(equation.volume_rate_known, p);
         let acceleration = acceleration_known + self.pressure_response * effective_pressure;
-        let velocity = v_known + acceleration * self.gamma_dt;
-        if M::ACTIVE {
-            memory.advance(&state.velocity, &velocity);
-        }
-        state.displacement = x_known + acceleration * self.beta_dt2;
-        state.velocity = velocity;
-        state.acceleration = acceleration;
-        state.previous_unknowns = [state.unknown, s1];
-        state.unknown = unknown;
-        state.pressure_pa = p;
-        state.volume_flux_m3_s = flux;
-        state.pressure_rate_pa_s = solution.pressure_rate;
-        Ok(solution.iterations)
+        Ok(Solved {
+            displacement: x_known + acceleration * self.beta_dt2,
+            velocity: v_known + acceleration * self.gamma_dt,
+            acceleration,
+            unknown,
+            pressure_pa: p,
+            volume_flux_m3_s: flux,
+            pressure_rate_pa_s: solution.pressure_rate,
+            iterations: solution.iterations,
+        })
     }
+}
+
+/// The state at t_n+1 a step found, before it is committed.
+#[derive(Debug, Clone, Copy)]
+struct Solved {
+    displacement: Vector4<f64>,
+    velocity: Vector4<f64>,
+    acceleration: Vector4<f64>,
+    unknown: f64,
+    pressure_pa: f64,
+    volume_flux_m3_s: f64,
+    pressure_rate_pa_s: f64,
+    iterations: usize,
 }
 
 impl PressureEquation<'_> {
@@ -497,7 +618,17 @@ mod tests {
             },
         };
         let chamber = Chamber::new(law, plant.compliance_m3_pa, VOLUME, 1.4, ATMOSPHERIC);
-        NewmarkStep::new(plant, &NoMemory, drag, Pneumatic::new(pto, 1.225), chamber, dt, newton).expect("regular")
+        NewmarkStep::new(
+            plant,
+            &NoMemory,
+            drag,
+            HullDrag::default(),
+            Pneumatic::new(pto, 1.225),
+            chamber,
+            dt,
+            newton,
+        )
+        .expect("regular")
     }
 
     const PTOS: [PowerTakeOff; 2] = [

@@ -50,7 +50,7 @@ pub struct IrregularEnergy {
     /// Radiated energy Σ Δt ξ̇̄ᵀ(B ξ̇̄ + μ̄), J (μ from the memory; with memory it includes what
     /// the memory states store).
     pub radiated_energy_j: f64,
-    /// Energy dissipated by the water-column drag Σ Δt (c|u|u)‾ ū, J.
+    /// Energy dissipated by the quadratic drags (water column Σ Δt (c|u|u)‾ ū and hull), J.
     pub drag_energy_j: f64,
     /// Change of ½ξ̇ᵀ(M + A)ξ̇ + ½ξᵀCξ + ½C_a p² over the record, J.
     pub stored_energy_change_j: f64,
@@ -207,7 +207,7 @@ pub fn integrate_irregular<E: Excitation, M: Memory>(
         dt,
         initial,
     )?;
-    let mut recorder = IrregularRecorder::new(plant, drag, dt, total_steps, record_start, record)?;
+    let mut recorder = IrregularRecorder::new(plant, drag, *step.hull_drag(), dt, total_steps, record_start, record)?;
     let elevation = excitation.elevation_m(0.0);
     recorder.keep(0.0, elevation, &state);
     let memory_force = |memory: &M, state: &super::step::State| {

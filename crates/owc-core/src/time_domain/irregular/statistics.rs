@@ -21,7 +21,7 @@
 
 use nalgebra::Vector4;
 
-use super::super::plant::{Plant, WaterColumnDrag};
+use super::super::plant::{HullDrag, Plant, WaterColumnDrag};
 use super::super::recorder::Trace;
 use super::super::step::State;
 use super::super::Sample;
@@ -70,6 +70,7 @@ struct Previous {
     flux_m3_s: f64,
     stroke_m_s: f64,
     drag_force_n: f64,
+    hull_drag_force: Vector4<f64>,
 }
 
 /// The stored energy of a state: ½ξ̇ᵀMξ̇ + ½ξᵀCξ + ½C_a p², J.
@@ -85,6 +86,7 @@ fn stored_energy_j(plant: &Plant, state: &State) -> f64 {
 pub struct IrregularRecorder<'a> {
     plant: &'a Plant,
     drag: WaterColumnDrag,
+    hull_drag: HullDrag,
     dt: f64,
     /// The last step of the transient: the record is steps record_start + 1 ..= total_steps.
     record_start: usize,
@@ -118,6 +120,7 @@ impl<'a> IrregularRecorder<'a> {
     pub fn new(
         plant: &'a Plant,
         drag: WaterColumnDrag,
+        hull_drag: HullDrag,
         dt: f64,
         total_steps: usize,
         record_start: usize,
@@ -126,6 +129,7 @@ impl<'a> IrregularRecorder<'a> {
         Ok(IrregularRecorder {
             plant,
             drag,
+            hull_drag,
             dt,
             record_start,
             record_steps: total_steps - record_start,
@@ -178,6 +182,7 @@ impl<'a> IrregularRecorder<'a> {
             flux_m3_s: state.volume_flux_m3_s,
             stroke_m_s: stroke,
             drag_force_n: self.drag.equivalent_pressure_pa(stroke) * self.drag.free_surface_area_m2,
+            hull_drag_force: self.hull_drag.force(&state.velocity),
         };
         if let Some(previous) = self.previous {
             let dt = self.dt;
@@ -191,6 +196,9 @@ impl<'a> IrregularRecorder<'a> {
                 dt * 0.25 * (previous.pressure_pa + current.pressure_pa) * (previous.flux_m3_s + current.flux_m3_s);
             e.drag_energy_j +=
                 dt * 0.25 * (previous.drag_force_n + current.drag_force_n) * (previous.stroke_m_s + current.stroke_m_s);
+            if self.hull_drag.is_on() {
+                e.drag_energy_j += dt * ((previous.hull_drag_force + current.hull_drag_force) * 0.5).dot(&v);
+            }
         } else {
             self.initial_stored_j = stored_energy_j(self.plant, state);
         }
