@@ -494,7 +494,7 @@ pub fn irregular_time_domain_columns() -> Vec<Column<IrregularRow>> {
         Column {
             name: "drag_energy_j",
             unit: "J",
-            description: "energy dissipated by the water-column drag over the record",
+            description: "energy dissipated by the quadratic drags (water column and hull) over the record",
             value: |r: &IrregularRow| Cell::Number(r.energy.drag_energy_j),
         },
         Column {
