@@ -248,12 +248,16 @@ fn the_time_domain_hull_drag_matches_the_reference_newton() {
 
 #[test]
 fn hull_drag_in_the_frequency_domain_agrees_with_the_time_domain() {
-    // Heave drag on the MDOF basin model (orifice, constant coefficients): the frequency
+    // Heave drag and the water column's on the MDOF basin model (orifice, constant coefficients;
+    // the column's drag acts on the stroke, coupling heave, pitch and piston): the frequency
     // domain's describing function against the time domain's first harmonic of heave. The
     // coupled hull filters the drag's third harmonic less well than the SDOF column, and the
     // orifice is a second describing function; the bound 5 % is the sum of both methods'
     // harmonic errors at these amplitudes (each ≈ ε of the column test, ≤ 2.5 %).
-    let case = basin_with_drag("heave_drag_coefficient = 2.0\nheave_drag_area_m2 = 0.2", "");
+    let case = basin_with_drag(
+        "heave_drag_coefficient = 2.0\nheave_drag_area_m2 = 0.2",
+        "water_column_drag_coefficient = 2.0",
+    );
     let inputs = sweep::time_domain_inputs(&case);
     let options = TimeDomainOptions {
         periods: 40,
@@ -271,11 +275,19 @@ fn hull_drag_in_the_frequency_domain_agrees_with_the_time_domain() {
             &case.frequency_domain,
         )
         .expect("converges");
-        assert!(linearization.dampings[2] > 0.0 && linearization.dampings[0] == 0.0);
+        assert!(linearization.dampings[2] > 0.0 && linearization.dampings[0] > 0.0);
         let td = time_domain::simulate(&system, &inputs, &options, &InitialState::default(), false).expect("runs");
         let (f, t) = (fd.displacement[1].norm(), td.displacement[1].norm());
-        eprintln!("ω {omega}: heave FD {f:.5e} m, TD {t:.5e} m");
+        let fp = &system.pressure_force;
+        let area = case.device.chamber.free_surface_area_m2;
+        let fd_stroke = (0..4).map(|i| fd.displacement[i] * fp[i]).sum::<Complex64>().norm() / area;
+        let td_stroke = (0..4).map(|i| td.displacement[i] * fp[i]).sum::<Complex64>().norm() / area;
+        eprintln!("ω {omega}: heave FD {f:.5e} m, TD {t:.5e} m; stroke FD {fd_stroke:.5e} m, TD {td_stroke:.5e} m");
         assert!((t / f - 1.0).abs() < 0.05, "ω {omega}: heave TD {t} vs FD {f}");
+        assert!(
+            (td_stroke / fd_stroke - 1.0).abs() < 0.05,
+            "ω {omega}: stroke TD {td_stroke} vs FD {fd_stroke}"
+        );
     }
 }
 
