@@ -106,6 +106,7 @@ fn the_describing_function_reaches_the_closed_form_of_a_quadratic_damper() {
     // |ln(b/b_eq)| ≤ tol = 1e-10, and |ξ̂| moves by at most |Δ ln b| (d ln|ξ̂| / d ln b ∈ [−1, 0]),
     // so the amplitude agrees with the closed form to 1e-10 (plus the open turbine's 1e-13).
     let options = FrequencyDomainOptions::default();
+    let mut most = 0;
     for omega in [2.0, 3.5, 4.0, 4.5, 8.0] {
         for c in [2.0, 200.0, 2e4] {
             let drag = QuadraticDrag {
@@ -128,8 +129,19 @@ fn the_describing_function_reaches_the_closed_form_of_a_quadratic_damper() {
                 "{linearization:?} vs {b}"
             );
             assert!(linearization.iterations <= 30, "{linearization:?}");
+            most = most.max(linearization.iterations);
         }
     }
+    eprintln!("at most {most} fixed-point iterations");
+    // A fixed point that cannot be reached in the iterations allowed is an error, not a panic.
+    let capped = FrequencyDomainOptions {
+        maximum_describing_function_iterations: 1,
+        ..options
+    };
+    assert!(matches!(
+        frequency::solve_with_drag(&column(4.0), &column_drag(), AREA, 1.0, &OPEN, 1.225, &capped),
+        Err(Error::DragLinearizationNotConverged { iterations: 1, .. })
+    ));
 }
 
 #[test]
@@ -276,6 +288,7 @@ fn hull_drag_in_the_frequency_domain_agrees_with_the_time_domain() {
         )
         .expect("converges");
         assert!(linearization.dampings[2] > 0.0 && linearization.dampings[0] > 0.0);
+        eprintln!("ω {omega}: {} drag fixed-point iterations", linearization.iterations);
         let td = time_domain::simulate(&system, &inputs, &options, &InitialState::default(), false).expect("runs");
         let (f, t) = (fd.displacement[1].norm(), td.displacement[1].norm());
         let fp = &system.pressure_force;
