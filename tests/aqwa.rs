@@ -21,6 +21,7 @@ use num_complex::Complex64;
 use owc_core::case::file::HydrodynamicsSection;
 use owc_core::case::source::bem::read_checked_bem_source;
 use owc_core::hydro::aqwa::{parse_aqwa, read_aqwa};
+use owc_core::hydro::aqwa_lis::read_aqwa_listing;
 use owc_core::hydro::modes::{ImportOptions, ModeMap, PistonMode};
 use owc_core::hydro::table::read_table;
 use owc_core::waves::wavenumber;
@@ -758,4 +759,210 @@ fn wecsim_cylinder_listing_labels_the_forces_owc_reads() {
             assert!((x / x.norm() - lag).norm() < 1.8e-4, "arg X{} at {f}", dof + 1);
         }
     }
+}
+
+/// The cylinder's listing read by `hydro::aqwa_lis` against its database: ω to the listing's
+/// five decimals, A, B, C and A∞ equal (both print five significant digits), the COG to the
+/// database's three decimals, the excitation to the listing's three significant digits (or four
+/// decimals) and 0.01° (two roundings of 0.005°).
+#[test]
+fn wecsim_cylinder_listing_reads_as_its_database() {
+    let Some(dir) = wecsim_aqwa() else { return };
+    let database = read_aqwa(&dir.join("Cylinder/cylinder.AH1")).unwrap();
+    let listing = read_aqwa_listing(&dir.join("Cylinder/cylinder.LIS")).unwrap();
+    let (d, l) = (&database.table, &listing.table);
+    assert_eq!(d.modes, l.modes);
+    assert_eq!(d.omega_rad_s.len(), l.omega_rad_s.len());
+    for (a, b) in d.omega_rad_s.iter().zip(&l.omega_rad_s) {
+        assert!((a - b).abs() <= 0.5e-5 + 0.5e-7, "ω {a} vs {b}");
+    }
+    for (a, b) in database.centres_of_gravity_m[0]
+        .iter()
+        .zip(&listing.centres_of_gravity_m[0])
+    {
+        assert!((a - b).abs() <= 0.5e-3 + 0.5e-4, "COG {a} vs {b}");
+    }
+    assert_eq!(d.hydrostatic_stiffness, l.hydrostatic_stiffness);
+    assert_eq!(d.added_mass, l.added_mass);
+    assert_eq!(d.radiation_damping, l.radiation_damping);
+    assert_eq!(d.added_mass_infinite_frequency, l.added_mass_infinite_frequency);
+    assert_eq!(d.metadata.water_depth_m, l.metadata.water_depth_m);
+    assert_eq!(d.metadata.water_density_kg_m3, l.metadata.water_density_kg_m3);
+    assert_eq!(d.metadata.gravity_m_s2, l.metadata.gravity_m_s2);
+    assert_eq!(d.excitation.len(), l.excitation.len());
+    let mut worst_relative: f64 = 0.0;
+    let phase = 2.0 * 0.005f64.to_radians();
+    for (hd, hl) in d.excitation.iter().zip(&l.excitation) {
+        assert_eq!(hd.heading_deg, hl.heading_deg);
+        for (rd, rl) in hd.values.iter().zip(&hl.values) {
+            for (xd, xl) in rd.iter().zip(rl) {
+                let (xd, xl) = (xd.unwrap(), xl.unwrap());
+                // Half a unit of the listing's third digit (or fourth decimal), the database's
+                // fifth digit, and both phases' 0.005°.
+                let tolerance = (0.005 * xd.norm()).max(5e-5) + 5e-5 * xd.norm() + phase * xd.norm();
+                assert!((xd - xl).norm() <= tolerance, "{xd} vs {xl} at {}°", hd.heading_deg);
+                if xd.norm() > 1.0 {
+                    worst_relative = worst_relative.max((xd - xl).norm() / xd.norm());
+                }
+            }
+        }
+    }
+    println!(
+        "cylinder.LIS vs cylinder.AH1: A, B, C, A∞ equal; X within {:.3} % where |X| > 1 N/m",
+        100.0 * worst_relative
+    );
+}
+
+fn listing_fixture() -> PathBuf {
+    common::workspace().join("tests/fixtures/bem/aqwa/hull_lid.LIS")
+}
+
+/// The listing fixture (tools/bem_format_fixtures.py `--aqwa-listing`: the database fixture's
+/// numbers in the listing's layout, every one exact at the listing's precision) reads to the
+/// database fixture's run exactly: its two structures, their coupling blocks (`ADDED MASS FOR
+/// FORCE ON STR#1 DUE TO MOTION OF STR#2`), A∞ from the ω = 100 rad/s page, the forces of a
+/// heading that runs on to the next page, the same phase and COG conversion.
+#[test]
+fn the_listing_fixture_reads_exactly_as_the_database_fixture() {
+    let database = read_aqwa(&fixture()).unwrap();
+    let listing = read_aqwa_listing(&listing_fixture()).unwrap();
+    let (d, l) = (&database.table, &listing.table);
+    assert_eq!(listing.centres_of_gravity_m, database.centres_of_gravity_m);
+    assert_eq!(l.modes, d.modes);
+    assert_eq!(l.omega_rad_s, d.omega_rad_s);
+    assert_eq!(l.hydrostatic_stiffness, d.hydrostatic_stiffness);
+    assert_eq!(l.added_mass, d.added_mass);
+    assert_eq!(l.radiation_damping, d.radiation_damping);
+    assert_eq!(l.added_mass_infinite_frequency, d.added_mass_infinite_frequency);
+    assert_eq!(l.excitation, d.excitation);
+    assert_eq!(l.metadata.water_depth_m, d.metadata.water_depth_m);
+    assert_eq!(l.metadata.water_density_kg_m3, d.metadata.water_density_kg_m3);
+    assert_eq!(l.metadata.gravity_m_s2, d.metadata.gravity_m_s2);
+    let note = |key: &str| l.metadata.notes.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
+    assert!(note("aqwa_listing").unwrap().contains("three significant digits"));
+    assert!(note("source").unwrap().ends_with("hull_lid.LIS"));
+    assert!(note("added_mass_infinite_frequency").unwrap().contains("100 rad/s"));
+    // Through `[hydrodynamics]`: the listing when asked for, the database by default.
+    let case = |extra: &str| {
+        read_checked_bem_source(
+            Path::new("case.toml"),
+            &section(
+                &listing_fixture(),
+                &format!("modes = {{ surge = 1, heave = 3, pitch = 5, piston = 9 }}\n{extra}"),
+            ),
+            &environment(DEPTH, RHO, G),
+            0.05,
+        )
+        .map(|(origin, database, _)| (origin, database))
+    };
+    let (origin, from_listing) = case("aqwa_tables = \"listing\"").unwrap();
+    assert!(origin.ends_with("hull_lid.LIS"), "{}", origin.display());
+    let (origin, from_database) = case("").unwrap();
+    assert!(origin.ends_with("hull_lid.AH1"), "{}", origin.display());
+    let direct = read_fixture("modes = { surge = 1, heave = 3, pitch = 5, piston = 9 }").unwrap();
+    for database in [&from_listing, &from_database] {
+        assert_eq!(database.dofs, direct.dofs);
+        assert_eq!(database.added_mass, direct.added_mass);
+        assert_eq!(database.radiation_damping, direct.radiation_damping);
+        assert_eq!(database.excitation, direct.excitation);
+        assert_eq!(database.hydrostatic_stiffness, direct.hydrostatic_stiffness);
+    }
+    let e = case("aqwa_tables = \"report\"").unwrap_err().to_string();
+    assert!(
+        e.contains("hydrodynamics.aqwa_tables") && e.contains("`database`"),
+        "{e}"
+    );
+}
+
+/// A bad listing is refused naming the file, the line and the rule.
+#[test]
+fn bad_listings_are_refused_naming_file_line_and_rule() {
+    let text = std::fs::read_to_string(listing_fixture()).unwrap();
+    let origin = Path::new("bad.LIS");
+    let line_containing = |needle: &str| text.lines().position(|l| l.contains(needle)).unwrap() + 1;
+    let stiffness_z = line_containing("            Z        0.0000E+00    0.0000E+00    8.0000E+03");
+    let force = line_containing("    3.14   2.000   ");
+    let frequency = line_containing("WAVE FREQUENCY =  2.0000");
+    let line = |n: usize| text.lines().nth(n - 1).unwrap().to_string();
+    let cases = [
+        (
+            with_line(
+                &text,
+                stiffness_z,
+                &line(stiffness_z).replace("8.0000E+03", "8.0000E+0x"),
+            ),
+            format!("line {stiffness_z}: STIFFNESS"),
+        ),
+        (
+            with_line(
+                &text,
+                stiffness_z,
+                &line(stiffness_z).replace("    0.0000E+00    8.0000E+03", "    8.0000E+03"),
+            ),
+            format!("line {stiffness_z}: expected the Z row of the STIFFNESS matrix"),
+        ),
+        (
+            with_line(&text, force, line(force).trim_end().rsplit_once(" ").unwrap().0),
+            format!("line {force}: 13 numbers on a row"),
+        ),
+        (
+            with_line(&text, force, &line(force).replace("3.14   2.000", "3.14   2.500")),
+            format!("line {force}: row for ω = 2.5 rad/s where frequency 2 (2 rad/s) was due"),
+        ),
+        (
+            with_line(&text, frequency, &line(frequency).replace("2.0000", "2.1000")),
+            format!("line {frequency}: wave frequency 2.1 rad/s is none of the frequency table's"),
+        ),
+        (
+            text.replace("DENSITY  OF  WATER", "DENSITY"),
+            "no `DENSITY OF WATER".to_string(),
+        ),
+        (
+            text.replace("STIFFNESS MATRIX", "STIFFNESS"),
+            "no STIFFNESS MATRIX for structure 1".to_string(),
+        ),
+        (
+            text.replace(
+                "ADDED MASS FOR FORCE ON STR#1 DUE TO MOTION OF STR#2",
+                "ADDED MASS FOR FORCE ON STR#1 DUE TO MOTION OF STR#9",
+            ),
+            "structure 9".to_string(),
+        ),
+    ];
+    for (edited, want) in cases {
+        let e = owc_core::hydro::aqwa_lis::parse_aqwa_listing(&edited, origin)
+            .err()
+            .unwrap_or_else(|| panic!("accepted, wanted `{want}`"))
+            .to_string();
+        assert!(e.starts_with("bad.LIS") && e.contains(&want), "want `{want}`, got: {e}");
+    }
+}
+
+/// The CLI reads a listing alone (no `.AH1` beside it) and exits 2 on a bad one.
+#[test]
+fn the_cli_reads_a_listing_without_its_database_and_exits_2_on_a_bad_one() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(listing_fixture(), dir.path().join("hull_lid.LIS")).unwrap();
+    let case = case_file(
+        dir.path(),
+        "hull_lid.LIS",
+        "modes = { surge = 1, heave = 3, pitch = 5, piston = 9 }",
+    );
+    let out = common::owc(&["check", "--hydrodynamics-only", case.to_str().unwrap()]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.stdout.contains("hull_lid.LIS"), "{}", out.stdout);
+    let text = std::fs::read_to_string(listing_fixture()).unwrap();
+    std::fs::write(
+        dir.path().join("bad.LIS"),
+        text.replace("    3.14   2.000   ", "    3.14   2.700   "),
+    )
+    .unwrap();
+    let case = case_file(dir.path(), "bad.LIS", "modes = { heave = 3 }");
+    let out = common::owc(&["check", "--hydrodynamics-only", case.to_str().unwrap()]);
+    assert_eq!(out.code, 2, "{}", out.stdout);
+    assert!(
+        out.stderr.contains("bad.LIS: line ") && out.stderr.contains("row for ω = 2.7 rad/s"),
+        "{}",
+        out.stderr
+    );
 }

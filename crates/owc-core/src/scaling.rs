@@ -320,6 +320,7 @@ pub const RULES: &[(&str, Rule)] = &[
     ("hydrodynamics.rotational_modes", Rule::Unchanged),
     ("hydrodynamics.hydrostatic_stiffness", Rule::Unchanged),
     ("hydrodynamics.piston_mode", Rule::Unchanged),
+    ("hydrodynamics.aqwa_tables", Rule::Unchanged),
     ("hydrodynamics.hydrostatics_gravity", Rule::Unchanged),
     ("hydrodynamics.hydrostatics_mass_kg", Rule::Scaled(KILOGRAM)),
     ("hydrodynamics.hydrostatics_centre_of_gravity_z_m", Rule::Scaled(METRE)),

@@ -54,6 +54,7 @@ fn bem_section(
         table: None,
         format: Some(format.to_string()),
         files: Some(files.to_string_lossy().into_owned()),
+        aqwa_tables: None,
         modes: Some(argument("modes").extract(modes)?),
         reference_point_m: argument("reference_point").optional(reference_point)?,
         heading_deg: argument("heading").optional(heading)?,
@@ -685,7 +686,7 @@ impl HydroDatabase {
     }
 
     /// Reads an ANSYS AQWA `.AH1` hydrodynamic database (or the run's `.LIS` or stem: the `.AH1`
-    /// beside it) with the engine's reader, hygiene stage and checks, as `format = "aqwa"` in a
+    /// beside it, else the listing `.LIS` itself, to its printed digits) with the engine's reader, hygiene stage and checks, as `format = "aqwa"` in a
     /// case (docs/HYDRO_FORMATS.md): `modes` numbers structure k's six DOFs 6k−5 … 6k (owc's
     /// surge, heave, pitch one structure's X, Z, RY; a piston another structure's Z); AQWA's
     /// phase lag after the crest at the COG and its coefficients about the COG are moved to

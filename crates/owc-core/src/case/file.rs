@@ -226,8 +226,11 @@ pub struct HydrodynamicsSection {
     pub format: Option<String>,
     /// BEM output, relative to the case file: a WAMIT stem (`runs/buoy` for `buoy.1`, `.3` or
     /// `.2`, `.hst`, `.out`), a Nemoh run directory, a Capytaine `.nc`, a BEMIO `.h5` or an AQWA
-    /// `.AH1` file (or the run's `.LIS` or stem: the `.AH1` beside it is read).
+    /// `.AH1` file (or the run's `.LIS` or stem: the `.AH1` beside it is read, else the `.LIS`).
     pub files: Option<String>,
+    /// With `format = "aqwa"`: which file of the run is read, `database` (the `.AH1`) or
+    /// `listing` (the `.LIS`). Default: the `.AH1` where it exists, else the `.LIS`.
+    pub aqwa_tables: Option<String>,
     /// Which mode of the files each owc DOF is: `{ surge = 1, heave = 3, pitch = 5, piston = 7 }`.
     pub modes: Option<std::collections::BTreeMap<String, WholeNumber>>,
     /// The point the files' rotations are about, [x, z] in owc's axes, m (default [0, 0]).

@@ -32,9 +32,17 @@ pub fn case_input_files(file: &CaseFile, path: &Path) -> Vec<PathBuf> {
                 files.extend([nemoh.radiation, nemoh.excitation]);
                 files.extend(nemoh.hydrostatics);
             }
-            // One file: Capytaine's NetCDF, BEMIO's .h5, AQWA's .AH1 (also for its .LIS or stem).
+            // One file: Capytaine's NetCDF, BEMIO's .h5, AQWA's .AH1 or .LIS (the one read).
             Some("capytaine" | "bemio") => files.push(location),
-            Some("aqwa") => files.push(crate::hydro::aqwa::database_file(&location)),
+            Some("aqwa") => {
+                use crate::hydro::aqwa::{run_file, AqwaTables};
+                let tables = match hydro.aqwa_tables.as_deref() {
+                    Some("listing") => Some(AqwaTables::Listing),
+                    Some("database") => Some(AqwaTables::Database),
+                    _ => None,
+                };
+                files.push(run_file(&location, tables));
+            }
             _ => {
                 let wamit = WamitFiles::from_stem(&location);
                 let haskind = wamit.radiation.with_extension("2");

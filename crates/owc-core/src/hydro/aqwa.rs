@@ -96,6 +96,80 @@ pub fn database_file(path: &Path) -> std::path::PathBuf {
     path.to_path_buf()
 }
 
+/// Which of a run's two files `format = "aqwa"` reads (`hydrodynamics.aqwa_tables`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AqwaTables {
+    /// The database `NAME.AH1` (five significant digits throughout).
+    Database,
+    /// The listing `NAME.LIS` ([`super::aqwa_lis`]; forces to three significant digits).
+    Listing,
+}
+
+impl AqwaTables {
+    /// The name in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            AqwaTables::Database => "database",
+            AqwaTables::Listing => "listing",
+        }
+    }
+}
+
+/// The listing `files` names: the path itself when it is a `.LIS`, else `NAME.LIS` beside it
+/// (`NAME.lis` where only that exists).
+pub fn listing_file(path: &Path) -> std::path::PathBuf {
+    let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if extension.as_deref() == Some("lis") {
+        return path.to_path_buf();
+    }
+    let upper = path.with_extension("LIS");
+    let lower = path.with_extension("lis");
+    if !upper.exists() && lower.exists() {
+        return lower;
+    }
+    upper
+}
+
+/// The file a case reads for `files = path`: with `tables` stated, that file of the run; else
+/// the database ([`database_file`]) when it exists, else the listing beside a `.LIS` or a stem
+/// when that exists (a named `.AH1` is always the database).
+pub fn run_file(path: &Path, tables: Option<AqwaTables>) -> std::path::PathBuf {
+    match tables {
+        Some(AqwaTables::Database) => database_file(path),
+        Some(AqwaTables::Listing) => listing_file(path),
+        None => {
+            let database = database_file(path);
+            let named_database = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| e.eq_ignore_ascii_case("ah1"));
+            let listing = listing_file(path);
+            if !named_database && !database.exists() && listing.exists() {
+                listing
+            } else {
+                database
+            }
+        }
+    }
+}
+
+/// Whether a file is a listing (`.LIS`, any case).
+pub fn is_listing(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("lis"))
+}
+
+/// Reads the run from `file` as [`run_file`] chose it: a `.LIS` with the listing reader
+/// ([`super::aqwa_lis`]), anything else as an `.AH1`.
+pub fn read_run(file: &Path) -> Result<AqwaRun> {
+    if is_listing(file) {
+        super::aqwa_lis::read_aqwa_listing(file)
+    } else {
+        read_aqwa(file)
+    }
+}
+
 /// Reads an `.AH1` file (see the module documentation).
 pub fn read_aqwa(path: &Path) -> Result<AqwaRun> {
     let bytes = std::fs::read(path).map_err(|source| Error::Read {
@@ -107,7 +181,7 @@ pub fn read_aqwa(path: &Path) -> Result<AqwaRun> {
 }
 
 /// A 6×6 block of a section (row-major) and the line its record starts on, if the file has it.
-type Block = Option<(usize, Vec<f64>)>;
+pub(super) type Block = Option<(usize, Vec<f64>)>;
 
 /// A token of the file and the line it is on.
 type Token<'a> = (usize, &'a str);
@@ -127,10 +201,10 @@ pub fn parse_aqwa(text: &str, origin: &Path) -> Result<AqwaRun> {
     let header = parse_header(&header, origin)?;
     let ns = header.structures;
     let nw = header.omega_rad_s.len();
-    let nh = header.headings_deg.len();
+    let nh = header.headings.headings_deg.len();
     let n = ns * STRUCTURE_DOFS;
     check_size(origin, n, nw)?;
-    if n.saturating_mul(nw).saturating_mul(header.heading_index.len()) > MAXIMUM_ENTRIES {
+    if n.saturating_mul(nw).saturating_mul(header.headings.heading_index.len()) > MAXIMUM_ENTRIES {
         return Err(Error::invalid(
             origin,
             "FORCERAO",
@@ -155,7 +229,7 @@ pub fn parse_aqwa(text: &str, origin: &Path) -> Result<AqwaRun> {
         origin,
         structures: ns,
         frequencies: nw,
-        headings: header.heading_index.len(),
+        headings: header.headings.heading_index.len(),
     };
 
     let general = reader.general(section("GENERAL")?)?;
@@ -174,26 +248,103 @@ pub fn parse_aqwa(text: &str, origin: &Path) -> Result<AqwaRun> {
         .map(|s| reader.per_structure(s, "DISPLACEMENT", 1, "the displaced volume, m³"))
         .transpose()?;
 
+    let forcerao = section("FORCERAO")?.line;
+    let values = forcerao_values(origin, &header, &general, &cog, &forces)?;
+    let (excitation, duplicate) = merge_headings(
+        origin,
+        "FORCERAO",
+        &header.headings,
+        &header.omega_rad_s,
+        forcerao,
+        values,
+    )?;
+    build_run(
+        origin,
+        RunParts {
+            omega_rad_s: header.omega_rad_s,
+            general,
+            centres: cog.iter().map(|c| [c[0], c[1], c[2]]).collect(),
+            stiffness,
+            added_mass: (added_mass, "ADDEDMASS"),
+            damping: (damping, "DAMPING"),
+            infinite: high_frequency.map(|blocks| (blocks, "ADDEDMASS_HF")),
+            excitation,
+            duplicate: header.headings.duplicate_heading_deg.zip(duplicate),
+            mass: mass.map(|m| m.iter().map(|block| block[0]).collect()),
+            volume: displacement.map(|v| v.iter().map(|record| record[0]).collect()),
+            infinite_note: "ADDEDMASS_HF, AQWA's added mass at ω = 100 rad/s (LHFR option), taken as A∞",
+            no_infinite_note: "none: the file has no ADDEDMASS_HF (AQWA writes it with the LHFR option)",
+            zero_frequency_note: optional("ADDEDMASS_LF")
+                .is_some()
+                .then_some("ADDEDMASS_LF and DAMPING_LF (ω ≈ 0.001 rad/s) not kept: owc's table has no A(0)"),
+            extra_notes: Vec::new(),
+        },
+    )
+}
+
+/// What a reading of an `.AH1` or a `.LIS` gathered, before the table is assembled.
+pub(super) struct RunParts {
+    /// The run's frequencies, increasing, rad/s.
+    pub omega_rad_s: Vec<f64>,
+    /// Depth, density and gravity.
+    pub general: General,
+    /// Each structure's COG in the fixed reference axes, m.
+    pub centres: Vec<[f64; 3]>,
+    /// Each structure's hydrostatic stiffness about its COG, row-major 6×6, SI.
+    pub stiffness: Vec<Vec<f64>>,
+    /// Per frequency the (m, k) blocks of A, and the name of the table (for messages).
+    pub added_mass: (Vec<Vec<Block>>, &'static str),
+    /// Per frequency the (m, k) blocks of B, and the table's name.
+    pub damping: (Vec<Vec<Block>>, &'static str),
+    /// The (m, k) blocks of A at ω = 100 rad/s, taken as A∞, and the table's name.
+    pub infinite: Option<(Vec<Block>, &'static str)>,
+    /// The excitation per distinct heading (owc's e^{+iωt} about the origin).
+    pub excitation: Vec<HeadingExcitation>,
+    /// A heading listed twice (degrees) and how far its two copies differ.
+    pub duplicate: Option<(f64, DuplicateDifference)>,
+    /// Each structure's mass, kg, where the file gives it.
+    pub mass: Option<Vec<f64>>,
+    /// Each structure's displaced volume, m³, where the file gives it.
+    pub volume: Option<Vec<f64>>,
+    /// The `added_mass_infinite_frequency` note with and without A∞.
+    pub infinite_note: &'static str,
+    pub no_infinite_note: &'static str,
+    /// The note on A(0) the file holds and owc does not keep, if it holds one.
+    pub zero_frequency_note: Option<&'static str>,
+    /// Further notes of the reader (key, text).
+    pub extra_notes: Vec<(String, String)>,
+}
+
+/// The run's [`ModeTable`] over modes 1 … 6 N_s from the parts a reader gathered, with the
+/// notes both readers write; `origin` names the file read.
+pub(super) fn build_run(origin: &Path, parts: RunParts) -> Result<AqwaRun> {
+    let ns = parts.centres.len();
+    let nw = parts.omega_rad_s.len();
+    let n = ns * STRUCTURE_DOFS;
     // `+ 0.0` turns AQWA's printed −0.000 into 0.
-    let centres: Vec<[f64; 3]> = cog.iter().map(|c| [c[0] + 0.0, c[1] + 0.0, c[2] + 0.0]).collect();
-    let (added_mass, uncoupled) = assemble(origin, "ADDEDMASS", &added_mass, ns, nw)?;
-    let (radiation_damping, _) = assemble(origin, "DAMPING", &damping, ns, nw)?;
-    let infinite = high_frequency
-        .map(|blocks| -> Result<DMatrix<Option<f64>>> {
-            let mut limit = assemble(origin, "ADDEDMASS_HF", &[blocks], ns, 1)?.0;
+    let centres: Vec<[f64; 3]> = parts
+        .centres
+        .iter()
+        .map(|c| [c[0] + 0.0, c[1] + 0.0, c[2] + 0.0])
+        .collect();
+    let (added_mass, uncoupled) = assemble(origin, parts.added_mass.1, &parts.added_mass.0, ns, nw)?;
+    let (radiation_damping, _) = assemble(origin, parts.damping.1, &parts.damping.0, ns, nw)?;
+    let infinite = parts
+        .infinite
+        .map(|(blocks, name)| -> Result<DMatrix<Option<f64>>> {
+            let mut limit = assemble(origin, name, &[blocks], ns, 1)?.0;
             Ok(limit.remove(0))
         })
         .transpose()?;
     let mut hydrostatic_stiffness = DMatrix::zeros(n, n);
-    for (k, c) in stiffness.iter().enumerate() {
+    for (k, c) in parts.stiffness.iter().enumerate() {
         for i in 0..STRUCTURE_DOFS {
             for j in 0..STRUCTURE_DOFS {
                 hydrostatic_stiffness[(k * STRUCTURE_DOFS + i, k * STRUCTURE_DOFS + j)] = c[i * STRUCTURE_DOFS + j];
             }
         }
     }
-    let (excitation, duplicate) = excitation(origin, &header, &general, &centres, &forces, section("FORCERAO")?.line)?;
-
+    let general = parts.general;
     let mut notes = vec![
         ("source".to_string(), format!("AQWA {}", origin.display())),
         (
@@ -202,8 +353,8 @@ pub fn parse_aqwa(text: &str, origin: &Path) -> Result<AqwaRun> {
         ),
     ];
     for (k, centre) in centres.iter().enumerate() {
-        let mass = mass.as_ref().map(|m| m[k][0]);
-        let volume = displacement.as_ref().map(|v| v[k][0]);
+        let mass = parts.mass.as_ref().and_then(|m| m.get(k).copied());
+        let volume = parts.volume.as_ref().and_then(|v| v.get(k).copied());
         notes.push(structure_note(k, centre, mass, volume, general.density_kg_m3));
     }
     if !uncoupled.is_empty() {
@@ -222,27 +373,26 @@ pub fn parse_aqwa(text: &str, origin: &Path) -> Result<AqwaRun> {
     notes.push((
         "added_mass_infinite_frequency".to_string(),
         if infinite.is_some() {
-            "ADDEDMASS_HF, AQWA's added mass at ω = 100 rad/s (LHFR option), taken as A∞".to_string()
+            parts.infinite_note
         } else {
-            "none: the file has no ADDEDMASS_HF (AQWA writes it with the LHFR option)".to_string()
-        },
+            parts.no_infinite_note
+        }
+        .to_string(),
     ));
-    if optional("ADDEDMASS_LF").is_some() {
-        notes.push((
-            "added_mass_zero_frequency".to_string(),
-            "ADDEDMASS_LF and DAMPING_LF (ω ≈ 0.001 rad/s) not kept: owc's table has no A(0)".to_string(),
-        ));
+    if let Some(note) = parts.zero_frequency_note {
+        notes.push(("added_mass_zero_frequency".to_string(), note.to_string()));
     }
-    if let (Some(h), Some(d)) = (header.duplicate_heading_deg, duplicate) {
+    if let Some((h, d)) = parts.duplicate {
         notes.push(heading_note(h, d));
     }
+    notes.extend(parts.extra_notes);
     Ok(AqwaRun {
         table: ModeTable {
             modes: (1..=n).collect(),
-            omega_rad_s: header.omega_rad_s.clone(),
+            omega_rad_s: parts.omega_rad_s,
             added_mass,
             radiation_damping,
-            excitation,
+            excitation: parts.excitation,
             hydrostatic_stiffness: Some(hydrostatic_stiffness),
             added_mass_infinite_frequency: infinite,
             metadata: TableMetadata {
@@ -342,13 +492,52 @@ fn split<'a>(text: &'a str, origin: &Path) -> Result<(Vec<Token<'a>>, Vec<(Strin
 /// The file's header: the structures, headings and frequencies.
 struct Header {
     structures: usize,
-    /// Headings in [0, 360), degrees, without repeats, in file order.
-    headings_deg: Vec<f64>,
-    /// For each of the file's heading indices, the index into `headings_deg` it stands for.
-    heading_index: Vec<usize>,
-    /// A heading the file gives twice (−180° and 180°), once normalized.
-    duplicate_heading_deg: Option<f64>,
+    headings: HeadingSet,
     omega_rad_s: Vec<f64>,
+}
+
+/// A run's headings as the file lists them, and the distinct headings they stand for.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct HeadingSet {
+    /// Headings in [0, 360), degrees, without repeats, in file order.
+    pub headings_deg: Vec<f64>,
+    /// For each of the file's heading indices, the index into `headings_deg` it stands for.
+    pub heading_index: Vec<usize>,
+    /// A heading the file gives twice (−180° and 180°), once normalized.
+    pub duplicate_heading_deg: Option<f64>,
+}
+
+impl HeadingSet {
+    /// The distinct headings of the headings a file lists (degrees, any range: −180° and 180°
+    /// are one heading).
+    pub fn new(listed_deg: &[f64]) -> Self {
+        let mut headings_deg: Vec<f64> = Vec::new();
+        let mut heading_index = Vec::with_capacity(listed_deg.len());
+        let mut duplicate_heading_deg = None;
+        for &h in listed_deg {
+            let normalized = normalized_heading_deg(h);
+            match headings_deg.iter().position(|&e| (e - normalized).abs() < 1e-6) {
+                Some(i) => {
+                    heading_index.push(i);
+                    duplicate_heading_deg = Some(normalized);
+                }
+                None => {
+                    heading_index.push(headings_deg.len());
+                    headings_deg.push(normalized);
+                }
+            }
+        }
+        HeadingSet {
+            headings_deg,
+            heading_index,
+            duplicate_heading_deg,
+        }
+    }
+
+    /// The distinct heading (degrees) of the file's heading `j` (0-based).
+    pub fn heading_deg(&self, j: usize) -> f64 {
+        self.headings_deg[self.heading_index[j]]
+    }
 }
 
 /// A whole number from `low` to `high` in a token, or an error naming the line and what it is.
@@ -464,36 +653,18 @@ fn parse_header<'a>(tokens: &[Token<'a>], origin: &Path) -> Result<Header> {
         }
         structures = k;
     }
-    let mut headings_deg: Vec<f64> = Vec::new();
-    let mut heading_index = Vec::with_capacity(headings_raw.len());
-    let mut duplicate_heading_deg = None;
-    for &h in &headings_raw {
-        let normalized = normalized_heading_deg(h);
-        match headings_deg.iter().position(|&e| (e - normalized).abs() < 1e-6) {
-            Some(i) => {
-                heading_index.push(i);
-                duplicate_heading_deg = Some(normalized);
-            }
-            None => {
-                heading_index.push(headings_deg.len());
-                headings_deg.push(normalized);
-            }
-        }
-    }
     Ok(Header {
         structures,
-        headings_deg,
-        heading_index,
-        duplicate_heading_deg,
+        headings: HeadingSet::new(&headings_raw),
         omega_rad_s: omega,
     })
 }
 
-/// `GENERAL`: depth, density and gravity of the run.
-struct General {
-    water_depth_m: f64,
-    density_kg_m3: f64,
-    gravity_m_s2: f64,
+/// Depth, density and gravity of the run (`GENERAL`).
+pub(super) struct General {
+    pub water_depth_m: f64,
+    pub density_kg_m3: f64,
+    pub gravity_m_s2: f64,
 }
 
 /// Reads the records of the sections; `origin` names the file.
@@ -840,7 +1011,7 @@ type Assembled = (Vec<DMatrix<Option<f64>>>, Vec<(usize, usize)>);
 /// The (m, k) blocks per frequency as matrices over all modes; every diagonal block must be
 /// there at every frequency, an off-diagonal pair at every frequency or at none (then zero: AQWA
 /// computed no interaction, listed in the returned pairs).
-fn assemble(origin: &Path, name: &str, blocks: &[Vec<Block>], ns: usize, nw: usize) -> Result<Assembled> {
+pub(super) fn assemble(origin: &Path, name: &str, blocks: &[Vec<Block>], ns: usize, nw: usize) -> Result<Assembled> {
     let n = ns * STRUCTURE_DOFS;
     let mut out = vec![DMatrix::from_element(n, n, None); nw];
     let mut uncoupled = Vec::new();
@@ -888,15 +1059,32 @@ fn assemble(origin: &Path, name: &str, blocks: &[Vec<Block>], ns: usize, nw: usi
     Ok((out, uncoupled))
 }
 
-/// The excitation per distinct heading, in owc's e^{+iωt} about the origin (module docs).
-fn excitation(
+/// Per heading the file lists, frequency and mode: the excitation in owc's e^{+iωt} about
+/// the origin, indexed [heading][frequency][mode], `None` where the file has no value.
+pub(super) type ListedExcitation = Vec<Vec<Vec<Option<Complex64>>>>;
+
+/// An AQWA force (amplitude, N/m or N·m/m, and phase lag after the crest at the COG, degrees) in
+/// owc's e^{+iωt} about the origin (module docs): |X| e^{−i (φ + k (x_G cos β + y_G sin β))}.
+pub(super) fn crest_to_origin(
+    amplitude: f64,
+    phase_deg: f64,
+    wavenumber_rad_m: f64,
+    heading_deg: f64,
+    cog_m: [f64; 3],
+) -> Complex64 {
+    let beta = heading_deg.to_radians();
+    let shift = wavenumber_rad_m * (cog_m[0] * beta.cos() + cog_m[1] * beta.sin());
+    Complex64::from_polar(amplitude, -(phase_deg.to_radians() + shift))
+}
+
+/// The `FORCERAO` records as [`ListedExcitation`].
+fn forcerao_values(
     origin: &Path,
     header: &Header,
     general: &General,
-    centres: &[[f64; 3]],
+    centres: &[Vec<f64>],
     forces: &[Record],
-    section_line: usize,
-) -> Result<(Vec<HeadingExcitation>, Option<DuplicateDifference>)> {
+) -> Result<ListedExcitation> {
     let (ns, nw) = (header.structures, header.omega_rad_s.len());
     let n = ns * STRUCTURE_DOFS;
     let wavenumbers: Vec<f64> = header
@@ -904,9 +1092,7 @@ fn excitation(
         .iter()
         .map(|&w| wavenumber(w, general.water_depth_m, general.gravity_m_s2))
         .collect();
-    // Per file heading (not yet merged): values[f][mode], and the line each came from.
-    let file_headings = header.heading_index.len();
-    let mut values = vec![vec![vec![None; n]; nw]; file_headings];
+    let mut values = vec![vec![vec![None; n]; nw]; header.headings.heading_index.len()];
     for record in forces {
         let (k, j, f) = (record.indices[0], record.indices[1], record.indices[2]);
         let slot = &mut values[j - 1][f - 1][(k - 1) * STRUCTURE_DOFS];
@@ -917,27 +1103,42 @@ fn excitation(
                 format!("FORCERAO: structure {k}, heading {j}, frequency {f} appears twice"),
             ));
         }
-        let beta = header.headings_deg[header.heading_index[j - 1]].to_radians();
-        let [x, y, _] = centres[k - 1];
-        let shift = wavenumbers[f - 1] * (x * beta.cos() + y * beta.sin());
+        let c = &centres[k - 1];
         for i in 0..STRUCTURE_DOFS {
-            let amplitude = record.values[i];
-            let phase = record.values[STRUCTURE_DOFS + i].to_radians();
-            values[j - 1][f - 1][(k - 1) * STRUCTURE_DOFS + i] =
-                Some(Complex64::from_polar(amplitude, -(phase + shift)));
+            values[j - 1][f - 1][(k - 1) * STRUCTURE_DOFS + i] = Some(crest_to_origin(
+                record.values[i],
+                record.values[STRUCTURE_DOFS + i],
+                wavenumbers[f - 1],
+                header.headings.heading_deg(j - 1),
+                [c[0], c[1], c[2]],
+            ));
         }
     }
+    Ok(values)
+}
+
+/// The excitation per distinct heading from the values per listed heading: every structure's
+/// forces at every listed heading and frequency (else refused, naming the table `name` and the
+/// line it starts on), the two copies of a heading listed twice compared and the first kept.
+pub(super) fn merge_headings(
+    origin: &Path,
+    name: &str,
+    headings: &HeadingSet,
+    omega_rad_s: &[f64],
+    section_line: usize,
+    values: ListedExcitation,
+) -> Result<(Vec<HeadingExcitation>, Option<DuplicateDifference>)> {
     for (j, heading) in values.iter().enumerate() {
         for (f, row) in heading.iter().enumerate() {
-            if let Some(k) = (0..ns).find(|&k| row[k * STRUCTURE_DOFS].is_none()) {
+            if let Some(k) = (0..row.len() / STRUCTURE_DOFS).find(|&k| row[k * STRUCTURE_DOFS].is_none()) {
                 return Err(line_error(
                     origin,
                     section_line,
                     format!(
-                        "FORCERAO has no record for structure {}, heading {j1} ({}°), frequency {f1} ({} rad/s)",
+                        "{name} has no record for structure {}, heading {j1} ({}°), frequency {f1} ({} rad/s)",
                         k + 1,
-                        Number(header.headings_deg[header.heading_index[j]]),
-                        Number(header.omega_rad_s[f]),
+                        Number(headings.heading_deg(j)),
+                        Number(omega_rad_s[f]),
                         j1 = j + 1,
                         f1 = f + 1
                     ),
@@ -945,29 +1146,36 @@ fn excitation(
             }
         }
     }
-    let mut merged: Vec<Option<Vec<Vec<Option<Complex64>>>>> = vec![None; header.headings_deg.len()];
+    let mut merged: Vec<Option<Vec<Vec<Option<Complex64>>>>> = vec![None; headings.headings_deg.len()];
     let mut difference = None;
     for (j, heading) in values.into_iter().enumerate() {
-        let target = header.heading_index[j];
+        let target = headings.heading_index[j];
         match &merged[target] {
             None => merged[target] = Some(heading),
             Some(first) => {
-                let d = duplicate_heading_difference(origin, header, section_line, target, first, &heading)?;
+                let d = duplicate_heading_difference(
+                    origin,
+                    name,
+                    (headings.headings_deg[target], omega_rad_s),
+                    section_line,
+                    first,
+                    &heading,
+                )?;
                 if difference.is_none_or(|e: DuplicateDifference| d.relative > e.relative) {
                     difference = Some(d);
                 }
             }
         }
     }
-    let headings = merged
+    let excitation = merged
         .into_iter()
-        .zip(&header.headings_deg)
+        .zip(&headings.headings_deg)
         .map(|(values, &heading_deg)| HeadingExcitation {
             heading_deg,
             values: values.unwrap_or_default(),
         })
         .collect();
-    Ok((headings, difference))
+    Ok((excitation, difference))
 }
 
 /// The largest difference between the two copies of a heading the file gives twice (−180° and
@@ -977,9 +1185,9 @@ fn excitation(
 /// tenths of a percent. Refused beyond [`DUPLICATE_HEADING_TOLERANCE`].
 fn duplicate_heading_difference(
     origin: &Path,
-    header: &Header,
+    name: &str,
+    (heading_deg, omega_rad_s): (f64, &[f64]),
     section_line: usize,
-    heading: usize,
     first: &[Vec<Option<Complex64>>],
     second: &[Vec<Option<Complex64>>],
 ) -> Result<DuplicateDifference> {
@@ -997,7 +1205,7 @@ fn duplicate_heading_difference(
                 worst = DuplicateDifference {
                     relative,
                     mode: mode + 1,
-                    omega_rad_s: header.omega_rad_s[f],
+                    omega_rad_s: omega_rad_s[f],
                 };
             }
             if relative > DUPLICATE_HEADING_TOLERANCE {
@@ -1007,10 +1215,10 @@ fn duplicate_heading_difference(
                     origin,
                     section_line,
                     format!(
-                        "FORCERAO gives heading {}° twice (as ±180°) with different forces: structure {k} {} at {} rad/s is {} {unit} once and {} {unit} once, {}% of the structure's largest {} there (at most {}% is accepted)",
-                        Number(header.headings_deg[heading]),
+                        "{name} gives heading {}° twice (as ±180°) with different forces: structure {k} {} at {} rad/s is {} {unit} once and {} {unit} once, {}% of the structure's largest {} there (at most {}% is accepted)",
+                        Number(heading_deg),
                         dof_name(dof),
-                        Number(header.omega_rad_s[f]),
+                        Number(omega_rad_s[f]),
                         Number::significant(xa.norm(), 5),
                         Number::significant(xb.norm(), 5),
                         Number::significant(100.0 * relative, 3),
@@ -1026,7 +1234,7 @@ fn duplicate_heading_difference(
 
 /// Where the two copies of a heading differ most.
 #[derive(Debug, Clone, Copy, Default)]
-struct DuplicateDifference {
+pub(super) struct DuplicateDifference {
     relative: f64,
     mode: usize,
     omega_rad_s: f64,

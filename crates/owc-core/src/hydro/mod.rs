@@ -8,6 +8,7 @@
 //! N·m/m; C in N/m, N or N·m/rad.
 
 pub mod aqwa;
+pub mod aqwa_lis;
 pub mod bemio;
 pub mod capytaine;
 pub mod hygiene;

@@ -12,7 +12,7 @@ use crate::case::file::{ChamberSection, HydrodynamicsSection};
 use crate::dof::Dof;
 use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
-use crate::hydro::aqwa::{database_file, read_aqwa};
+use crate::hydro::aqwa::{read_run, run_file, AqwaTables};
 use crate::hydro::bemio::read_bemio;
 use crate::hydro::capytaine::read_capytaine;
 use crate::hydro::hygiene::{HygieneOptions, HygieneReport};
@@ -61,6 +61,7 @@ pub(crate) fn bem_fields_given(hydro: &HydrodynamicsSection) -> Vec<&'static str
         ("hydrostatic_stiffness", hydro.hydrostatic_stiffness.is_some()),
         ("piston_mode", hydro.piston_mode.is_some()),
         ("lid_centre_x_m", hydro.lid_centre_x_m.is_some()),
+        ("aqwa_tables", hydro.aqwa_tables.is_some()),
     ]
     .into_iter()
     .filter_map(|(name, given)| given.then_some(name))
@@ -90,6 +91,8 @@ pub struct BemSource {
     /// Whether the case gave `reference_point_m` (a file that records its rotation centre is
     /// checked against it, else supplies it).
     pub reference_point_given: bool,
+    /// `hydrodynamics.aqwa_tables` as stated (`None`: the `.AH1` where it exists, else the `.LIS`).
+    pub aqwa_tables: Option<AqwaTables>,
 }
 
 /// `hydrodynamics.piston_mode` as stated.
@@ -143,8 +146,8 @@ impl BemSource {
                 read_bemio(&self.path, self.wamit.water_density_kg_m3, self.wamit.gravity_m_s2)?,
             )),
             BemFormat::Aqwa => {
-                let path = database_file(&self.path);
-                Ok((path.clone(), read_aqwa(&path)?.table))
+                let path = run_file(&self.path, self.aqwa_tables);
+                Ok((path.clone(), read_run(&path)?.table))
             }
         }
     }
@@ -187,8 +190,8 @@ impl BemSource {
             return Ok((self.path.clone(), database));
         }
         if self.format == BemFormat::Aqwa {
-            let path = database_file(&self.path);
-            let run = read_aqwa(&path)?;
+            let path = run_file(&self.path, self.aqwa_tables);
+            let run = read_run(&path)?;
             run.check_modes(&path, &self.import)?;
             let (piston_mode, note) = self.piston_mode(&path, &run.table)?;
             // AQWA's coefficients are about each structure's COG: the mapped pitch's is the
@@ -346,7 +349,36 @@ pub(crate) fn bem_source(
         piston_mode,
         lid_centre,
         reference_point_given: hydro.reference_point_m.is_some(),
+        aqwa_tables: aqwa_tables(check, hydro, format)?,
     })
+}
+
+/// `hydrodynamics.aqwa_tables`, which belongs to `format = "aqwa"`.
+fn aqwa_tables(check: &Checker<'_>, hydro: &HydrodynamicsSection, format: BemFormat) -> Result<Option<AqwaTables>> {
+    let Some(name) = hydro.aqwa_tables.as_deref() else {
+        return Ok(None);
+    };
+    let field = "hydrodynamics.aqwa_tables";
+    if format != BemFormat::Aqwa {
+        return Err(check.invalid(
+            field,
+            format!(
+                "belongs to AQWA runs (`format = \"aqwa\"`), not to {} files",
+                format.name()
+            ),
+        ));
+    }
+    match name {
+        "database" => Ok(Some(AqwaTables::Database)),
+        "listing" => Ok(Some(AqwaTables::Listing)),
+        other => Err(check.invalid(
+            field,
+            format!(
+                "`{}` is not an AQWA file; expected `database` (the .AH1) or `listing` (the .LIS)",
+                crate::error::compact_numbers(&other.chars().take(40).collect::<String>())
+            ),
+        )),
+    }
 }
 
 /// `hydrodynamics.piston_mode`, which needs the piston in the DOF map.
