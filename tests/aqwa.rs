@@ -1,10 +1,13 @@
-//! ANSYS AQWA-LINE `.AH1` files in (docs/HYDRO_FORMATS.md, "AQWA .AH1").
+//! ANSYS AQWA-LINE `.AH1` and `.LIS` files in (docs/HYDRO_FORMATS.md, "AQWA .AH1 and .LIS").
 //!
 //! - The committed fixture `tests/fixtures/bem/aqwa/hull_lid.AH1` (a hull, structure 1, and a
 //!   lid over its water column, structure 2, written in AQWA 2020 R1's layout with round numbers)
 //!   reads to the values its numbers give through the documented conversions: AQWA's phase lag
 //!   after the crest at the COG to owc's e^{+iωt} about the origin, the coefficients moved from
 //!   the COG to owc's reference point, the lid's heave as owc's absolute piston.
+//! - The listing fixture `hull_lid.LIS` (the same run in the listing's layout, written by
+//!   tools/bem_format_fixtures.py `--aqwa-listing`) reads exactly as the `.AH1`; WEC-Sim's
+//!   `cylinder.LIS` as its `.AH1` to the listing's printed digits.
 //! - Bad files are refused naming the file, the line and the rule; the CLI converts and checks
 //!   the fixture, and exits 2 on a bad one.
 //! - WEC-Sim's public AQWA examples (not committed; `OWC_WECSIM_DIR` names the folder holding
@@ -20,7 +23,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use owc_core::case::file::HydrodynamicsSection;
 use owc_core::case::source::bem::read_checked_bem_source;
-use owc_core::hydro::aqwa::{parse_aqwa, read_aqwa};
+use owc_core::hydro::aqwa::{parse_aqwa, read_aqwa, read_run};
 use owc_core::hydro::aqwa_lis::read_aqwa_listing;
 use owc_core::hydro::modes::{ImportOptions, ModeMap, PistonMode};
 use owc_core::hydro::table::read_table;
@@ -525,6 +528,7 @@ fn wecsim_aqwa_examples_read_with_reciprocity_and_symmetric_hydrostatics() {
     // multi-structure runs have noisy B for their deep bodies and A spoilt at low frequency.)
     for (name, structures, band_rad_s, tolerance_a, tolerance_b) in [
         ("Cylinder/cylinder", 1, (0.2, 6.0), Some(0.02), Some(0.02)),
+        ("Cylinder/cylinder.LIS", 1, (0.2, 6.0), Some(0.02), Some(0.02)),
         ("Sphere/sphere", 1, (0.1, 1.5), Some(0.02), Some(0.02)),
         ("Cubes/cubes", 2, (0.3, 1.0), None, None),
         ("Coer_Comp/coer_comp", 1, (0.5, 6.0), Some(0.02), None),
@@ -533,7 +537,13 @@ fn wecsim_aqwa_examples_read_with_reciprocity_and_symmetric_hydrostatics() {
         ("RM3/RM3", 2, (0.3, 2.0), Some(0.05), None),
         ("WEC3/WEC3", 3, (0.3, 2.0), None, None),
     ] {
-        let run = read_aqwa(&dir.join(format!("{name}.AH1"))).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // A name with its extension is the listing (read by `hydro::aqwa_lis`).
+        let file = if name.ends_with(".LIS") {
+            dir.join(name)
+        } else {
+            dir.join(format!("{name}.AH1"))
+        };
+        let run = read_run(&file).unwrap_or_else(|e| panic!("{name}: {e}"));
         let table = &run.table;
         assert_eq!(run.centres_of_gravity_m.len(), structures, "{name}");
         assert_eq!(table.modes.len(), 6 * structures);
@@ -599,11 +609,13 @@ fn wecsim_aqwa_examples_read_with_reciprocity_and_symmetric_hydrostatics() {
 #[test]
 fn wecsim_axisymmetric_bodies_obey_haskind_and_the_phase_convention() {
     let Some(dir) = wecsim_aqwa() else { return };
+    // The cylinder's listing too: its forces' three digits add up to 1 % to |X|².
     for (name, band_rad_s, tolerance) in [
-        ("Cylinder/cylinder", (0.2, 6.0), 0.03),
-        ("Sphere/sphere", (0.1, 1.5), 0.03),
+        ("Cylinder/cylinder.AH1", (0.2, 6.0), 0.03),
+        ("Cylinder/cylinder.LIS", (0.2, 6.0), 0.03),
+        ("Sphere/sphere.AH1", (0.1, 1.5), 0.03),
     ] {
-        let run = read_aqwa(&dir.join(format!("{name}.AH1"))).unwrap();
+        let run = read_run(&dir.join(name)).unwrap();
         let t = &run.table;
         let depth = t.metadata.water_depth_m.unwrap();
         let (rho, g) = (

@@ -176,10 +176,10 @@ pub fn bem(input: &str) -> Outcome {
     let find = |suffix: &str| files.iter().find(|(name, _)| name.ends_with(suffix));
     let empty = (String::new(), String::new());
     let path = |name: &str| PathBuf::from(format!("fuzz_bem/{name}"));
-    if let Some((name, text)) = files
-        .iter()
-        .find(|(name, _)| name.to_ascii_lowercase().ends_with(".ah1"))
-    {
+    if let Some((name, text)) = files.iter().find(|(name, _)| {
+        let name = name.to_ascii_lowercase();
+        name.ends_with(".ah1") || name.ends_with(".lis")
+    }) {
         let database = aqwa_database(text, &path(name));
         return bem_outcome(database, &files);
     }
@@ -269,13 +269,19 @@ pub fn bem(input: &str) -> Outcome {
     bem_outcome(database, &files)
 }
 
-/// An AQWA `.AH1` read as a case reads it: structure 1's X, Z, RY as surge, heave and pitch about
-/// its COG, structure 2's Z (when there is one) as the piston, then the load-time checks.
+/// An AQWA `.AH1` (or `.LIS`, by the listing reader) read as a case reads it: structure 1's X, Z,
+/// RY as surge, heave and pitch about its COG, structure 2's Z (when there is one) as the piston,
+/// then the load-time checks.
 fn aqwa_database(text: &str, origin: &Path) -> owc_core::Result<owc_core::HydroDatabase> {
-    use owc_core::hydro::aqwa::parse_aqwa;
+    use owc_core::hydro::aqwa::{is_listing, parse_aqwa};
+    use owc_core::hydro::aqwa_lis::parse_aqwa_listing;
     use owc_core::hydro::modes::{ImportOptions, ModeMap, PistonMode};
     use owc_core::Dof;
-    let run = parse_aqwa(text, origin)?;
+    let run = if is_listing(origin) {
+        parse_aqwa_listing(text, origin)?
+    } else {
+        parse_aqwa(text, origin)?
+    };
     let mut entries = vec![(Dof::Surge, 1), (Dof::Heave, 3), (Dof::Pitch, 5)];
     if run.table.modes.contains(&9) {
         entries.push((Dof::Piston, 9));
@@ -448,6 +454,20 @@ mod tests {
         let cut: String = seed.lines().take(100).collect::<Vec<_>>().join("\n");
         match bem(&cut) {
             Outcome::Rejected(message) => assert!(message.starts_with("fuzz_bem/hull_lid.AH1"), "{message}"),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// The AQWA listing seed reads as the database seed does; cut short, it is refused naming
+    /// the `.LIS`.
+    #[test]
+    fn the_aqwa_listing_seed_is_read_and_a_truncated_one_refused() {
+        let seed = std::fs::read_to_string(crate::workspace().join("fuzz/corpus/bem/aqwa_hull_lid_listing.txt"))
+            .expect("the AQWA listing seed");
+        assert!(matches!(bem(&seed), Outcome::Accepted(shape) if shape.starts_with("4 DOFs")));
+        let cut: String = seed.lines().take(300).collect::<Vec<_>>().join("\n");
+        match bem(&cut) {
+            Outcome::Rejected(message) => assert!(message.starts_with("fuzz_bem/hull_lid.LIS"), "{message}"),
             other => panic!("{other:?}"),
         }
     }

@@ -1,5 +1,6 @@
 //! ANSYS AQWA-LINE's ASCII hydrodynamic database, the `.AH1` file (`OPTIONS AHD1`), read into a
-//! [`ModeTable`] over the run's structures (docs/HYDRO_FORMATS.md, "AQWA .AH1").
+//! [`ModeTable`] over the run's structures (docs/HYDRO_FORMATS.md, "AQWA .AH1 and .LIS"); the listing `.LIS` is
+//! read by [`super::aqwa_lis`] into the same [`AqwaRun`].
 //!
 //! Layout (AQWA 2020 R1, file version 5, the version of WEC-Sim's examples): comment lines
 //! starting with `*`; per structure k a header `k N_β N_ω β_1 … β_Nβ` (headings in degrees: the

@@ -218,9 +218,9 @@ fn page_kind(squeezed: &str) -> Kind {
     }
 }
 
-/// One structure's force rows of a table: per listed heading and frequency the six amplitudes
-/// and six phases.
-type ForceRows = Vec<Vec<Option<[f64; 12]>>>;
+/// One structure's force rows of a table: per (listed heading, frequency) the six amplitudes
+/// and six phases (as many as the file holds rows).
+type ForceRows = std::collections::HashMap<(usize, usize), [f64; 12]>;
 
 /// Where a force table stands: the heading its rows are of and the next frequency.
 #[derive(Clone, Copy)]
@@ -564,6 +564,22 @@ impl<'a> Listing<'a> {
     fn grow(&mut self, k: usize) -> Result<()> {
         if k > self.structures {
             check_size(self.origin, k * STRUCTURE_DOFS, self.omega.len())?;
+            let entries = (k * STRUCTURE_DOFS)
+                .saturating_mul(self.omega.len())
+                .saturating_mul(self.listed_deg.len());
+            if entries > super::modes::MAXIMUM_ENTRIES {
+                return Err(Error::invalid(
+                    self.origin,
+                    "forces",
+                    format!(
+                        "{} modes at {} frequencies and {} directions would need more than {} entries",
+                        k * STRUCTURE_DOFS,
+                        self.omega.len(),
+                        self.listed_deg.len(),
+                        super::modes::MAXIMUM_ENTRIES
+                    ),
+                ));
+            }
             let n = k * k;
             let regrow = |blocks: &mut Vec<Vec<Block>>, old: usize, count: usize| {
                 for frequency in blocks.iter_mut() {
@@ -732,14 +748,13 @@ impl<'a> Listing<'a> {
     /// The rows of a force table from line index `start` to the end of the page.
     fn force_rows(&mut self, k: usize, table: ForceTable, lines: &[Line<'_>], start: usize) -> Result<usize> {
         let nw = self.omega.len();
-        let nh = self.listed_deg.len();
         if self.force_line == 0 {
             self.force_line = lines.get(start.saturating_sub(1)).map_or(1, |l| l.number);
         }
         let position = match self.forces.iter().position(|(t, s, _)| *t == table && *s == k) {
             Some(p) => p,
             None => {
-                self.forces.push((table, k, vec![vec![None; nw]; nh]));
+                self.forces.push((table, k, ForceRows::new()));
                 self.forces.len() - 1
             }
         };
@@ -864,8 +879,8 @@ impl<'a> Listing<'a> {
                 record[2 * d] = amplitude;
                 record[2 * d + 1] = phase;
             }
-            let slot = &mut self.forces[position].2[next.heading][next.frequency];
-            if slot.is_some() {
+            let rows = &mut self.forces[position].2;
+            if rows.contains_key(&(next.heading, next.frequency)) {
                 return Err(self.error(
                     line.number,
                     format!(
@@ -876,7 +891,7 @@ impl<'a> Listing<'a> {
                     ),
                 ));
             }
-            *slot = Some(record);
+            rows.insert((next.heading, next.frequency), record);
             cursor = Some(next);
         }
         if let Some(c) = cursor {
@@ -1015,7 +1030,7 @@ impl<'a> Listing<'a> {
                     for d in 0..STRUCTURE_DOFS {
                         let mut sum = Some(num_complex::Complex64::new(0.0, 0.0));
                         for table in &tables {
-                            sum = match (sum, table[j][f]) {
+                            sum = match (sum, table.get(&(j, f))) {
                                 (Some(s), Some(r)) => Some(
                                     s + crest_to_origin(
                                         r[2 * d],
