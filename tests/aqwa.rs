@@ -978,3 +978,39 @@ fn the_cli_reads_a_listing_without_its_database_and_exits_2_on_a_bad_one() {
         out.stderr
     );
 }
+
+/// Without its combined force table, the cylinder's listing is read by adding its DIFFRACTION and
+/// FROUDE KRYLOV tables (noted): the sum is the combined table to the two tables' three digits
+/// (a wrong sign or phase convention in the sum would be off by the size of the forces).
+#[test]
+fn wecsim_cylinder_listing_adds_diffraction_and_froude_krylov_without_the_total() {
+    let Some(dir) = wecsim_aqwa() else { return };
+    let path = dir.join("Cylinder/cylinder.LIS");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let total = read_aqwa_listing(&path).unwrap();
+    let edited = text.replace(
+        "FROUDE KRYLOV + DIFFRACTION FORCES-VARIATION WITH WAVE PERIOD/FREQUENCY",
+        "FROUDE KRYLOV + DIFFRACTION FORCES (NOT READ)",
+    );
+    let split = owc_core::hydro::aqwa_lis::parse_aqwa_listing(&edited, &path).unwrap();
+    assert!(split.table.metadata.notes.iter().any(|(k, _)| k == "aqwa_forces"));
+    let mut worst: f64 = 0.0;
+    for (ht, hs) in total.table.excitation.iter().zip(&split.table.excitation) {
+        for dof in 0..6 {
+            let largest = ht.values.iter().map(|r| r[dof].unwrap().norm()).fold(0.0, f64::max);
+            for (rt, rs) in ht.values.iter().zip(&hs.values) {
+                let (xt, xs) = (rt[dof].unwrap(), rs[dof].unwrap());
+                if xt.norm() > 0.01 * largest {
+                    worst = worst.max((xt - xs).norm() / xt.norm());
+                }
+            }
+        }
+    }
+    println!(
+        "cylinder.LIS: DIFFRACTION + FROUDE KRYLOV within {:.2} % of the combined table",
+        100.0 * worst
+    );
+    // Each table's half unit of the third digit is 0.5 % of its entry; where diffraction and
+    // Froude–Krylov partly cancel, up to twice that of the sum.
+    assert!(worst < 0.02, "{worst}");
+}
