@@ -52,6 +52,10 @@ const HEADLINES: &[(&str, &str, &str, f64, f64)] = &[
     ("bbdb_basin.toml", "mdof", "frequency_domain", 0.1270, 1.16),
     ("bbdb_basin.toml", "sdof", "time_domain", 0.6807, 1.95),
     ("bbdb_basin.toml", "mdof", "time_domain", 0.1259, 1.16),
+    ("bbdb_basin_losses.toml", "sdof", "frequency_domain", 0.0444, 1.95),
+    ("bbdb_basin_losses.toml", "mdof", "frequency_domain", 0.0146, 1.24),
+    ("bbdb_basin_losses.toml", "sdof", "time_domain", 0.0444, 1.95),
+    ("bbdb_basin_losses.toml", "mdof", "time_domain", 0.0146, 1.24),
     (
         "bbdb_basin_orifice.toml",
         "sdof",
@@ -85,7 +89,7 @@ const HEADLINES: &[(&str, &str, &str, f64, f64)] = &[
 #[test]
 fn the_basin_bbdb_gives_the_headline_numbers_of_reproduction_md() {
     let dir = tempfile::tempdir().expect("temp dir");
-    for case in ["bbdb_basin.toml", "bbdb_basin_orifice.toml"] {
+    for case in ["bbdb_basin.toml", "bbdb_basin_orifice.toml", "bbdb_basin_losses.toml"] {
         let out = dir.path().join(case);
         run(case, &out);
         let frequency = peaks(&out.join("frequency_domain.csv"));
