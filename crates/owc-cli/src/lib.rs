@@ -12,6 +12,9 @@
 //! failure or a failure to write the results (the output folder is then left as it was, see
 //! [`commands::run::Staging`]).
 //!
+//! `owc fit` and `owc optimize` calibrate and optimize case fields (docs/TUNING.md): bad free
+//! parameters, points, objectives or constraints are exit 2 naming the field.
+//!
 //! `owc plot RUN_DIR` draws the figures of a run folder as SVG (docs/PLOTS.md); a bad run folder
 //! is exit 2 with the file, line and column named, and nothing is written.
 
@@ -55,6 +58,11 @@ pub enum Command {
     Convert(commands::convert::ConvertArgs),
     /// Write a Froude-scaled copy of a case and its table (laboratory model ↔ prototype).
     Scale(commands::scale::ScaleArgs),
+    /// Calibrate case fields to measured points (bounded least squares) and write the calibrated case.
+    Fit(commands::fit::FitArgs),
+    /// Maximize CWR at a period, mean CWR over a band or the annual energy over free case fields,
+    /// under amplitude constraints.
+    Optimize(commands::optimize::OptimizeArgs),
     /// Draw the figures of a run folder (the seed's Figures 3–13, RAOs, time series) as SVG.
     Plot(commands::plot::PlotArgs),
     /// Print the CSV columns with their units and meaning (Markdown table).
@@ -99,6 +107,8 @@ pub fn run(cli: Cli, stdout: &mut dyn Write) -> Result<(), CliError> {
         Command::Convert(args) => commands::convert::run(&args, stdout),
         Command::Scale(args) => commands::scale::run(&args, stdout),
         Command::Plot(args) => commands::plot::run(&args, stdout),
+        Command::Fit(args) => commands::fit::run(&args, stdout),
+        Command::Optimize(args) => commands::optimize::run(&args, stdout),
         Command::Columns => commands::columns::run(stdout),
     }
 }

@@ -56,6 +56,11 @@
 //!   B(ω) extended beyond the band ─► K(t) samples, Ogilvie checks, A∞ (table or least squares)
 //!   ─► per-pair vector fits of K̃(iω) ─► one passive MIMO state space; RadiationReport
 //!   convolution::ConvolutionMemory: μ by the trapezoidal rule at the run's Δt
+//!
+//! tuning::Evaluator (the case once: coefficients read once, one model, the periods needed)
+//!   per value of the free parameters: the TOML document edited ─► CheckedCase (every rule) ─►
+//!   sweep::frequency_domain (or sweep::sea_states) ─► tuning::fit (bounded Levenberg–Marquardt,
+//!   statistics) or tuning::optimize (grid, then golden section / Nelder–Mead)
 //! ```
 //!
 //! The command line (`owc-cli`) and the Python module (`owc-py`) are thin layers over this
@@ -100,6 +105,8 @@ pub mod sweep;
 /// Time-domain integration: Newmark-β with the linear mechanics eliminated and Newton on the
 /// chamber pressure alone.
 pub mod time_domain;
+/// Calibration to measured points and optimization of a case's numbers (`owc fit`, `owc optimize`).
+pub mod tuning;
 /// Measured points (`[validation]`) to set beside the results.
 pub mod validation;
 /// The range of a linear answer: amplitude limits (`[validity]`) and the ratios of a response.

@@ -4,8 +4,12 @@ pub mod check;
 pub mod columns;
 /// `owc convert`.
 pub mod convert;
+/// `owc fit`.
+pub mod fit;
 /// `owc hydro`.
 pub mod hydro;
+/// `owc optimize`.
+pub mod optimize;
 /// `owc plot`.
 pub mod plot;
 /// `owc run`.

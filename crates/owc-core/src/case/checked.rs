@@ -13,6 +13,7 @@ use super::settings::{case_name, CaseSettings};
 use super::source::CoefficientSource;
 use super::Case;
 use crate::error::Result;
+use crate::hydro::hygiene::HygieneReport;
 use crate::hydro::HydroDatabase;
 use crate::validation::Validation;
 
@@ -74,11 +75,42 @@ impl CheckedCase {
     /// balance and the device's static stability), the solve options, the sea states, `[validation]`, and last
     /// the work estimate against the limits.
     pub fn from_case_file(file: CaseFile, path: &Path, database: Option<HydroDatabase>) -> Result<CheckedCase> {
+        CheckedCase::check(file, path, Coefficients::Choose(database))
+    }
+
+    /// The coefficient source of a parsed document as the checks read it (the `[hydrodynamics]`
+    /// files read, through the hygiene stage and checked; a section checked, not solved), with
+    /// the hygiene's report: what [`from_case_file_with_source`](Self::from_case_file_with_source)
+    /// takes, so that a document edited many times (`crate::tuning`) reads its files once.
+    pub fn read_source(file: &CaseFile, path: &Path) -> Result<(CoefficientSource, HygieneReport)> {
+        let check = Checker { path };
+        let environment = check.environment(&file.environment)?;
+        let symmetry_tolerance = check.symmetry_tolerance(&file.hydrodynamics)?;
+        CoefficientSource::choose(&check, file, &environment, symmetry_tolerance, None)
+    }
+
+    /// Checks a parsed document whose coefficient source was read already by
+    /// [`read_source`](Self::read_source) from a document with the same `[environment]` and
+    /// `[hydrodynamics]`: every other check runs as in [`from_case_file`](Self::from_case_file).
+    pub fn from_case_file_with_source(
+        file: CaseFile,
+        path: &Path,
+        source: (CoefficientSource, HygieneReport),
+    ) -> Result<CheckedCase> {
+        CheckedCase::check(file, path, Coefficients::Read(source))
+    }
+
+    fn check(file: CaseFile, path: &Path, coefficients: Coefficients) -> Result<CheckedCase> {
         let check = Checker { path };
         let environment = check.environment(&file.environment)?;
         let limits = check.limits(&file.limits)?;
         let symmetry_tolerance = check.symmetry_tolerance(&file.hydrodynamics)?;
-        let (source, hygiene) = CoefficientSource::choose(&check, &file, &environment, symmetry_tolerance, database)?;
+        let (source, hygiene) = match coefficients {
+            Coefficients::Choose(database) => {
+                CoefficientSource::choose(&check, &file, &environment, symmetry_tolerance, database)?
+            }
+            Coefficients::Read(read) => read,
+        };
         source.check_metadata(&check, &environment)?;
 
         let waves = check.waves(check.waves_section(&file)?, &environment, source.table_frequencies())?;
@@ -164,6 +196,14 @@ impl CheckedCase {
             radiation_models,
         })
     }
+}
+
+/// Where [`CheckedCase::check`] takes the coefficient source from.
+enum Coefficients {
+    /// `[hydrodynamics]` (or the database handed in), read now.
+    Choose(Option<HydroDatabase>),
+    /// Read before, by [`CheckedCase::read_source`].
+    Read((CoefficientSource, HygieneReport)),
 }
 
 /// The band (rad/s) the sea states must fall in: the table's, or a section's frequencies.
