@@ -15,6 +15,8 @@ pub mod convert;
 pub mod dict;
 pub mod errors;
 pub mod hydro;
+/// `fit` and `optimize`: the engine's tuning, reports as dicts.
+pub mod tuning;
 
 /// The compiled module.
 #[pymodule]
@@ -25,6 +27,8 @@ fn _owc(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<hydro::HydroDatabase>()?;
     module.add_class::<convert::Columns>()?;
     module.add_function(wrap_pyfunction!(case::columns, module)?)?;
+    module.add_function(wrap_pyfunction!(tuning::fit, module)?)?;
+    module.add_function(wrap_pyfunction!(tuning::optimize, module)?)?;
     module.add("SolverError", py.get_type::<errors::SolverError>())?;
     module.add("NewtonError", py.get_type::<errors::NewtonError>())?;
     Ok(())

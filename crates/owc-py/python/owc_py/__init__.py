@@ -17,11 +17,17 @@ Irregular seas: ``case.run_sea_states()`` (sea states, power matrix, annual ener
 :func:`owc_py.sweep.power_matrices` (Dask itself is optional). Results as an ``xarray.Dataset``
 (when xarray is installed): :func:`to_dataset`. Coefficients from Capytaine:
 :func:`hydro_from_capytaine`.
+
+Calibration and optimization of case fields (docs/TUNING.md): :func:`fit` (bounded least squares
+to measured points, with residuals, leave-one-out, sensitivities and correlations) and
+:func:`optimize` (CWR at a period, mean CWR over a band, or the annual energy, under amplitude
+constraints); objectives that rebuild coefficients on a Dask cluster:
+:func:`owc_py.tuning.optimize_with_dask`.
 """
-from ._owc import Case, Columns, HydroDatabase, NewtonError, SolverError, __version__, columns
+from ._owc import Case, Columns, HydroDatabase, NewtonError, SolverError, __version__, columns, fit, optimize
 from .capytaine import hydro_from_capytaine
 from .datasets import to_dataset
-from . import sweep
+from . import sweep, tuning
 
 __all__ = [
     "Case",
@@ -30,8 +36,11 @@ __all__ = [
     "NewtonError",
     "SolverError",
     "columns",
+    "fit",
+    "optimize",
     "hydro_from_capytaine",
     "sweep",
     "to_dataset",
+    "tuning",
     "__version__",
 ]

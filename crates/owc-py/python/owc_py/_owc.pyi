@@ -223,3 +223,26 @@ def columns(kind: str) -> list[tuple[str, str, str]]:
     """(name, unit, description) of the columns of "frequency_domain", "time_domain", "comparison",
     "time_series", "sea_states", "power_matrix" (the same as "sea_states"), "annual_energy" or
     "irregular_time_domain"."""
+
+def fit(
+    case: str | PathLike[str],
+    points: str | PathLike[str],
+    free: dict[str, tuple[float, float]],
+    model: str | None = None,
+    leave_one_out: bool = True,
+) -> dict[str, Any]:
+    """Fits the free case fields {field path: (lower, upper)} to the measured points CSV by
+    bounded least squares (docs/TUNING.md); the report as a dict, with ``case_text`` the
+    calibrated case. ValueError names the field for bad input."""
+
+def optimize(
+    case: str | PathLike[str],
+    objective: str,
+    free: dict[str, tuple[float, float]],
+    constraints: dict[str, float] | None = None,
+    model: str | None = None,
+    band_points: int = 21,
+) -> dict[str, Any]:
+    """Maximizes "cwr@T=…", "mean_cwr@…..…" or "aep" over the free case fields under amplitude
+    constraints {"max_pitch_rad": …, "max_stroke_m": …, "max_pressure_pa": …}; the report as a
+    dict, with ``case_text`` the optimized case."""
