@@ -276,6 +276,46 @@ fn benchmarks(c: &mut Criterion) {
     });
     group.finish();
     c.bench_function("default_case_load", |b| b.iter(default_case));
+    tuning(c);
+}
+
+/// `owc fit` and `owc optimize` (docs/TUNING.md): one evaluation of the README's default case
+/// through the tuning's evaluator (the TOML document edited, every case check, the coefficients
+/// reused, the frequency domain of one model at the case's 37 periods), and one whole fit of the
+/// default case to its seed points (cases/bbdb_basin_seed_points.csv) with `pto.area_m2` free in
+/// [2e-4, 1e-2] m², as `owc fit` runs it (grid starts, leave-one-out, statistics).
+fn tuning(c: &mut Criterion) {
+    use owc_core::tuning::{self, EvaluationKind, Evaluator, FitOptions, FreeParameter, Points};
+    let cases = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("cases");
+    let path = cases.join("bbdb_basin.toml");
+    let text = std::fs::read_to_string(&path).expect("the default case");
+    let periods: Vec<f64> = Case::from_file(&path)
+        .expect("loads")
+        .omega_rad_s
+        .iter()
+        .map(|w| 2.0 * std::f64::consts::PI / w)
+        .collect();
+    let free = || vec![FreeParameter::new(&path, "pto.area_m2", 2e-4, 1e-2).expect("free parameter")];
+    let points = Points::read(&cases.join("bbdb_basin_seed_points.csv")).expect("seed points");
+    let mut group = c.benchmark_group("tuning");
+    group.sampling_mode(SamplingMode::Flat);
+    for model in [Model::Sdof, Model::Mdof] {
+        let evaluator =
+            Evaluator::new(&path, &text, free(), model, EvaluationKind::Periods(periods.clone())).expect("evaluator");
+        let start = evaluator.start();
+        group.bench_function(format!("bbdb_basin_one_evaluation_{}_37_periods", model.name()), |b| {
+            b.iter(|| evaluator.frequency_domain(black_box(&start)).expect("solves"))
+        });
+    }
+    group.sample_size(10);
+    group.bench_function("bbdb_basin_fit_seed_points_area", |b| {
+        b.iter(|| {
+            tuning::fit(&path, &text, &points, free(), Model::Mdof, &FitOptions::default())
+                .expect("fit")
+                .cost
+        })
+    });
+    group.finish();
 }
 
 criterion_group!(benches, benchmarks);

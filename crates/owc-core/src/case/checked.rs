@@ -15,6 +15,7 @@ use super::Case;
 use crate::error::Result;
 use crate::hydro::hygiene::HygieneReport;
 use crate::hydro::HydroDatabase;
+use crate::mooring::CatenaryMooring;
 use crate::validation::Validation;
 
 /// A case whose every field is checked and whose cost is estimated, with nothing solved yet.
@@ -75,41 +76,46 @@ impl CheckedCase {
     /// balance and the device's static stability), the solve options, the sea states, `[validation]`, and last
     /// the work estimate against the limits.
     pub fn from_case_file(file: CaseFile, path: &Path, database: Option<HydroDatabase>) -> Result<CheckedCase> {
-        CheckedCase::check(file, path, Coefficients::Choose(database))
+        CheckedCase::check(file, path, Coefficients::Choose(database.map(Box::new)))
     }
 
-    /// The coefficient source of a parsed document as the checks read it (the `[hydrodynamics]`
-    /// files read, through the hygiene stage and checked; a section checked, not solved), with
-    /// the hygiene's report: what [`from_case_file_with_source`](Self::from_case_file_with_source)
-    /// takes, so that a document edited many times (`crate::tuning`) reads its files once.
-    pub fn read_source(file: &CaseFile, path: &Path) -> Result<(CoefficientSource, HygieneReport)> {
+    /// What the checks of a parsed document read from files or solve at length, for a document
+    /// edited many times (`crate::tuning`): its coefficient source (the `[hydrodynamics]` files
+    /// read, through the hygiene stage and checked; a section checked, not solved) with the
+    /// hygiene's report, and its `[[body.catenary]]` lines solved and linearized.
+    pub fn reusable_inputs(file: &CaseFile, path: &Path) -> Result<ReusableInputs> {
         let check = Checker { path };
         let environment = check.environment(&file.environment)?;
         let symmetry_tolerance = check.symmetry_tolerance(&file.hydrodynamics)?;
-        CoefficientSource::choose(&check, file, &environment, symmetry_tolerance, None)
+        let (source, hygiene) = CoefficientSource::choose(&check, file, &environment, symmetry_tolerance, None)?;
+        let lines = check.catenary(check.body_section(file)?, &environment)?;
+        Ok(ReusableInputs {
+            source,
+            hygiene,
+            lines: Some(lines),
+        })
     }
 
-    /// Checks a parsed document whose coefficient source was read already by
-    /// [`read_source`](Self::read_source) from a document with the same `[environment]` and
-    /// `[hydrodynamics]`: every other check runs as in [`from_case_file`](Self::from_case_file).
-    pub fn from_case_file_with_source(
-        file: CaseFile,
-        path: &Path,
-        source: (CoefficientSource, HygieneReport),
-    ) -> Result<CheckedCase> {
-        CheckedCase::check(file, path, Coefficients::Read(source))
+    /// Checks a parsed document with `reused` inputs, computed by
+    /// [`reusable_inputs`](Self::reusable_inputs) from a document with the same `[environment]`
+    /// and `[hydrodynamics]` (and the same `[[body.catenary]]` where `reused.lines` is given):
+    /// every other check runs as in [`from_case_file`](Self::from_case_file).
+    pub fn from_case_file_with_inputs(file: CaseFile, path: &Path, reused: &ReusableInputs) -> Result<CheckedCase> {
+        CheckedCase::check(file, path, Coefficients::Reused(reused))
     }
 
-    fn check(file: CaseFile, path: &Path, coefficients: Coefficients) -> Result<CheckedCase> {
+    fn check(file: CaseFile, path: &Path, coefficients: Coefficients<'_>) -> Result<CheckedCase> {
         let check = Checker { path };
         let environment = check.environment(&file.environment)?;
         let limits = check.limits(&file.limits)?;
         let symmetry_tolerance = check.symmetry_tolerance(&file.hydrodynamics)?;
-        let (source, hygiene) = match coefficients {
+        let (source, hygiene, solved_lines) = match coefficients {
             Coefficients::Choose(database) => {
-                CoefficientSource::choose(&check, &file, &environment, symmetry_tolerance, database)?
+                let (source, hygiene) =
+                    CoefficientSource::choose(&check, &file, &environment, symmetry_tolerance, database.map(|d| *d))?;
+                (source, hygiene, None)
             }
-            Coefficients::Read(read) => read,
+            Coefficients::Reused(reused) => (reused.source.clone(), reused.hygiene.clone(), reused.lines.as_ref()),
         };
         source.check_metadata(&check, &environment)?;
 
@@ -122,6 +128,7 @@ impl CheckedCase {
             source.section(),
             source.piston_stiffness(),
             &waves.omega_rad_s,
+            solved_lines,
         )?;
         check.weight_and_buoyancy(&mut source, &file, &device, catenary.as_ref(), &environment)?;
         check.static_stability(&device, catenary.as_ref(), &source, &models)?;
@@ -198,12 +205,24 @@ impl CheckedCase {
     }
 }
 
-/// Where [`CheckedCase::check`] takes the coefficient source from.
-enum Coefficients {
-    /// `[hydrodynamics]` (or the database handed in), read now.
-    Choose(Option<HydroDatabase>),
-    /// Read before, by [`CheckedCase::read_source`].
-    Read((CoefficientSource, HygieneReport)),
+/// Where [`CheckedCase::check`] takes the coefficient source (and the lines) from.
+enum Coefficients<'a> {
+    /// `[hydrodynamics]` (or the database handed in), read now; the lines solved now.
+    Choose(Option<Box<HydroDatabase>>),
+    /// Computed before, by [`CheckedCase::reusable_inputs`].
+    Reused(&'a ReusableInputs),
+}
+
+/// The inputs [`CheckedCase::from_case_file_with_inputs`] reuses.
+#[derive(Debug, Clone)]
+pub struct ReusableInputs {
+    /// The coefficient source, read and checked.
+    pub source: CoefficientSource,
+    /// What the hygiene stage changed in it.
+    pub hygiene: HygieneReport,
+    /// The `[[body.catenary]]` lines solved and linearized (`Some(None)`: no lines); `None`
+    /// solves them again at every check (when they are edited between uses).
+    pub lines: Option<Option<CatenaryMooring>>,
 }
 
 /// The band (rad/s) the sea states must fall in: the table's, or a section's frequencies.

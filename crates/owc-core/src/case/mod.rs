@@ -37,7 +37,7 @@ pub mod source;
 
 use std::path::Path;
 
-pub use checked::CheckedCase;
+pub use checked::{CheckedCase, ReusableInputs};
 pub use checks::MINIMUM_STEPS_PER_PERIOD;
 pub use file::*;
 pub use hydrodynamics_case::HydrodynamicsCase;

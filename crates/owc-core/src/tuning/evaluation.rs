@@ -4,19 +4,19 @@
 //! The document is edited as parsed TOML, so that a value the case refuses (a mass that does not
 //! float, an unstable mooring) is refused in a tuning too, naming its field. What a tuning holds
 //! fixed is prepared once in [`Evaluator::new`]: the coefficient source is read (table, BEM files,
-//! hygiene, checks) once and reused by every evaluation ([`CheckedCase::from_case_file_with_source`]),
-//! the spectral settings (sea states, the scatter file) are checked once with the case, and the
+//! hygiene, checks) once and reused by every evaluation, and so is the `[[body.catenary]]` lines'
+//! solution unless the tuning edits them ([`CheckedCase::from_case_file_with_inputs`]; the lines'
+//! solve was most of an evaluation's checks), the spectral settings (sea states, the scatter file) are checked once with the case, and the
 //! document asks for one model, the frequency domain only and the periods the tuning needs. No
 //! file is read per evaluation.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::parameters::FreeParameter;
+use super::parameters::{FreeParameter, PathStep};
 use crate::assembly::Model;
-use crate::case::{Case, CaseFile, CheckedCase, CoefficientSource};
+use crate::case::{Case, CaseFile, CheckedCase, ReusableInputs};
 use crate::error::{Error, Number, Result};
-use crate::hydro::hygiene::HygieneReport;
 use crate::results::ResponseRow;
 use crate::sea_state::{SpectralResults, SpectralSettings};
 use crate::sweep;
@@ -36,7 +36,7 @@ pub struct Evaluator {
     path: PathBuf,
     text: String,
     document: toml::Table,
-    source: (CoefficientSource, HygieneReport),
+    reused: ReusableInputs,
     spectral: Option<SpectralSettings>,
     /// The free parameters, in the order of every value vector.
     pub parameters: Vec<FreeParameter>,
@@ -115,8 +115,16 @@ impl Evaluator {
         };
         prepare(&mut document, model, &periods_s);
         let file = to_case_file(&document, path)?;
-        let source = CheckedCase::read_source(&file, path)?;
-        let Some(database) = source.0.database() else {
+        let mut reused = CheckedCase::reusable_inputs(&file, path)?;
+        // Lines edited by the tuning (or their water) are solved again at every evaluation.
+        let lines_edited = parameters.iter().any(|p| {
+            matches!(p.path.first(), Some(PathStep::Key(s)) if s == "environment")
+                || matches!(p.path.get(..2), Some([PathStep::Key(b), PathStep::Key(c)]) if b == "body" && c == "catenary")
+        });
+        if lines_edited {
+            reused.lines = None;
+        }
+        let Some(database) = reused.source.database() else {
             return Err(Error::invalid(
                 path,
                 "hydrodynamics",
@@ -129,7 +137,7 @@ impl Evaluator {
             path: path.to_path_buf(),
             text: text.to_owned(),
             document,
-            source,
+            reused,
             spectral,
             parameters,
             case_values,
@@ -167,7 +175,7 @@ impl Evaluator {
             parameter.set_in(&mut document, value);
         }
         let file = to_case_file(&document, &self.path)?;
-        let mut case = CheckedCase::from_case_file_with_source(file, &self.path, self.source.clone())?.build()?;
+        let mut case = CheckedCase::from_case_file_with_inputs(file, &self.path, &self.reused)?.build()?;
         if self.spectral.is_some() {
             case.settings.spectral = self.spectral.clone();
         }

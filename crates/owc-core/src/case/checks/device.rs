@@ -44,7 +44,10 @@ impl Checker<'_> {
     /// linearized stiffness is added to the body's mooring stiffness. `section` is the hull's
     /// geometry when the coefficients come from the section solver; `piston_stiffness` the
     /// coefficients' piston hydrostatic stiffness (N/m).
-    /// `omega_rad_s` are the case's wave frequencies.
+    /// `omega_rad_s` are the case's wave frequencies. `solved_lines`, when given, are the lines
+    /// already solved for the same `[[body.catenary]]` and `[environment]` (a tuning's
+    /// evaluations, `crate::tuning`): the catenary solve is most of a frequency-domain
+    /// evaluation's checks.
     pub(crate) fn device(
         &self,
         file: &CaseFile,
@@ -52,10 +55,14 @@ impl Checker<'_> {
         section: Option<&Section>,
         piston_stiffness: Option<f64>,
         omega_rad_s: &[f64],
+        solved_lines: Option<&Option<CatenaryMooring>>,
     ) -> Result<(Device, Option<CatenaryMooring>)> {
         let body_section = self.body_section(file)?;
         let mut body = self.body(body_section, env, section)?;
-        let catenary = self.catenary(body_section, env)?;
+        let catenary = match solved_lines {
+            Some(lines) => lines.clone(),
+            None => self.catenary(body_section, env)?,
+        };
         if let Some(lines) = &catenary {
             body.mooring_stiffness += lines.linearization.stiffness;
         }
