@@ -123,3 +123,36 @@ fn the_basin_bbdb_gives_the_headline_numbers_of_reproduction_md() {
         assert_eq!(validation.lines().count(), 3, "{validation}");
     }
 }
+
+/// docs/REPRODUCTION.md, "A calibration to the seed's points": the nozzle area alone fitted to
+/// the seed's two stated points ends where the MDOF CWR at 1.25 s is largest, 2.90e-4 m², still
+/// predicting 0.258 there (against 1.468).
+#[test]
+fn the_calibration_to_the_seed_points_gives_the_numbers_of_reproduction_md() {
+    let cases = common::workspace().join("cases");
+    let outcome = common::owc(&[
+        "fit",
+        cases.join("bbdb_basin.toml").to_str().expect("utf-8"),
+        "--points",
+        cases.join("bbdb_basin_seed_points.csv").to_str().expect("utf-8"),
+        "--free",
+        "pto.area_m2=2e-4..1e-2",
+    ]);
+    assert_eq!(outcome.code, 0, "{}", outcome.stderr);
+    let fitted: f64 = outcome
+        .stdout
+        .lines()
+        .find(|l| l.trim_start().starts_with("pto.area_m2"))
+        .and_then(|l| l.split_whitespace().nth(2))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no fitted area in {}", outcome.stdout));
+    assert!((fitted / 2.90e-4 - 1.0).abs() < 5e-3, "fitted area {fitted} m²");
+    let predicted: f64 = outcome
+        .stdout
+        .lines()
+        .find(|l| l.split_whitespace().take(2).eq(["2", "1.25"]))
+        .and_then(|l| l.split_whitespace().nth(4))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no prediction at 1.25 s in {}", outcome.stdout));
+    assert!((predicted - 0.258).abs() < 5e-4, "predicted CWR {predicted} at 1.25 s");
+}
