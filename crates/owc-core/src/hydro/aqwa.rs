@@ -1,6 +1,6 @@
 //! ANSYS AQWA-LINE's ASCII hydrodynamic database, the `.AH1` file (`OPTIONS AHD1`), read into a
 //! [`ModeTable`] over the run's structures (docs/HYDRO_FORMATS.md, "AQWA .AH1 and .LIS"); the listing `.LIS` is
-//! read by [`super::aqwa_lis`] into the same [`AqwaRun`].
+//! read by `aqwa_lis` into the same [`AqwaRun`].
 //!
 //! Layout (AQWA 2020 R1, file version 5, the version of WEC-Sim's examples): comment lines
 //! starting with `*`; per structure k a header `k N_β N_ω β_1 … β_Nβ` (headings in degrees: the
@@ -102,7 +102,7 @@ pub fn database_file(path: &Path) -> std::path::PathBuf {
 pub enum AqwaTables {
     /// The database `NAME.AH1` (five significant digits throughout).
     Database,
-    /// The listing `NAME.LIS` ([`super::aqwa_lis`]; forces to three significant digits).
+    /// The listing `NAME.LIS` (read by `aqwa_lis`; forces to three significant digits).
     Listing,
 }
 
@@ -159,16 +159,6 @@ pub fn is_listing(path: &Path) -> bool {
     path.extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("lis"))
-}
-
-/// Reads the run from `file` as [`run_file`] chose it: a `.LIS` with the listing reader
-/// ([`super::aqwa_lis`]), anything else as an `.AH1`.
-pub fn read_run(file: &Path) -> Result<AqwaRun> {
-    if is_listing(file) {
-        super::aqwa_lis::read_aqwa_listing(file)
-    } else {
-        read_aqwa(file)
-    }
 }
 
 /// Reads an `.AH1` file (see the module documentation).

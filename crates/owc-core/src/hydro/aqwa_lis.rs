@@ -32,6 +32,16 @@ use crate::error::{Error, Number, Result};
 use crate::waves::wavenumber;
 
 /// Reads a `.LIS` file (see the module documentation).
+/// Reads the run from `file` as [`super::aqwa::run_file`] chose it: a `.LIS` with the listing
+/// reader, anything else as an `.AH1` ([`super::aqwa::read_aqwa`]).
+pub fn read_run(file: &Path) -> Result<AqwaRun> {
+    if super::aqwa::is_listing(file) {
+        read_aqwa_listing(file)
+    } else {
+        super::aqwa::read_aqwa(file)
+    }
+}
+
 pub fn read_aqwa_listing(path: &Path) -> Result<AqwaRun> {
     let bytes = std::fs::read(path).map_err(|source| Error::Read {
         file: path.to_path_buf(),
