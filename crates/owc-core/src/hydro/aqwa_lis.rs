@@ -31,7 +31,6 @@ use super::modes::{check_size, excerpt, line_error, numbered_lines, parse_fortra
 use crate::error::{Error, Number, Result};
 use crate::waves::wavenumber;
 
-/// Reads a `.LIS` file (see the module documentation).
 /// Reads the run from `file` as [`super::aqwa::run_file`] chose it: a `.LIS` with the listing
 /// reader, anything else as an `.AH1` ([`super::aqwa::read_aqwa`]).
 pub fn read_run(file: &Path) -> Result<AqwaRun> {
@@ -42,6 +41,7 @@ pub fn read_run(file: &Path) -> Result<AqwaRun> {
     }
 }
 
+/// Reads a `.LIS` file (see the module documentation).
 pub fn read_aqwa_listing(path: &Path) -> Result<AqwaRun> {
     let bytes = std::fs::read(path).map_err(|source| Error::Read {
         file: path.to_path_buf(),
