@@ -49,6 +49,29 @@ fn read_case(function: &str, case: &Bound<'_, PyAny>) -> PyResult<(PathBuf, Stri
     Ok((path, text))
 }
 
+/// The parameters of a report as a list of dicts (a fit's with its `standard_error`).
+fn parameter_dicts<'py>(
+    py: Python<'py>,
+    parameters: &[tuning::TunedParameter],
+    with_standard_error: bool,
+) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for p in parameters {
+        let d = PyDict::new(py);
+        d.set_item("field", &p.field)?;
+        d.set_item("case_value", p.case_value)?;
+        d.set_item("value", p.value)?;
+        d.set_item("lower", p.lower)?;
+        d.set_item("upper", p.upper)?;
+        d.set_item("active_bound", p.active_bound)?;
+        if with_standard_error {
+            d.set_item("standard_error", p.standard_error)?;
+        }
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
 /// Fits the free fields of the case file `case` to the measured points of the CSV `points`
 /// (docs/TUNING.md: `period_s` and any of capture_width_ratio, chamber_pressure_amplitude_pa,
 /// relative_stroke_amplitude_m, …, optional `<column>_uncertainty`, `weight`, `source`), the
@@ -97,19 +120,7 @@ pub fn fit<'py>(
         .map_err(errors::to_py)?;
     let out = PyDict::new(py);
     out.set_item("model", report.model.name())?;
-    let parameters = PyList::empty(py);
-    for p in &report.parameters {
-        let d = PyDict::new(py);
-        d.set_item("field", &p.field)?;
-        d.set_item("case_value", p.case_value)?;
-        d.set_item("value", p.value)?;
-        d.set_item("lower", p.lower)?;
-        d.set_item("upper", p.upper)?;
-        d.set_item("active_bound", p.active_bound)?;
-        d.set_item("standard_error", p.standard_error)?;
-        parameters.append(d)?;
-    }
-    out.set_item("parameters", parameters)?;
+    out.set_item("parameters", parameter_dicts(py, &report.parameters, true)?)?;
     let residuals = PyList::empty(py);
     for r in &report.residuals {
         let d = PyDict::new(py);
@@ -221,18 +232,7 @@ pub fn optimize<'py>(
     let out = PyDict::new(py);
     out.set_item("model", report.model.name())?;
     out.set_item("objective_name", report.objective.describe())?;
-    let parameters = PyList::empty(py);
-    for p in &report.parameters {
-        let d = PyDict::new(py);
-        d.set_item("field", &p.field)?;
-        d.set_item("case_value", p.case_value)?;
-        d.set_item("value", p.value)?;
-        d.set_item("lower", p.lower)?;
-        d.set_item("upper", p.upper)?;
-        d.set_item("active_bound", p.active_bound)?;
-        parameters.append(d)?;
-    }
-    out.set_item("parameters", parameters)?;
+    out.set_item("parameters", parameter_dicts(py, &report.parameters, false)?)?;
     let outcome = |o: &tuning::optimize::Outcome| -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("objective", o.objective)?;

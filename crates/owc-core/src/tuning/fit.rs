@@ -14,7 +14,7 @@ use nalgebra::DMatrix;
 
 use super::evaluation::{EvaluationKind, Evaluator};
 use super::least_squares::{self, LeastSquaresOptions, LeastSquaresSolution, Termination};
-use super::parameters::FreeParameter;
+use super::parameters::{FreeParameter, TunedParameter};
 use crate::assembly::Model;
 use crate::dof::Dof;
 use crate::error::{Error, Number, Result};
@@ -356,33 +356,13 @@ pub struct PointResidual {
     pub leave_one_out_predicted: Option<f64>,
 }
 
-/// One free parameter's result.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FittedParameter {
-    /// The field path.
-    pub field: String,
-    /// The case's value before the fit.
-    pub case_value: f64,
-    /// The fitted value.
-    pub value: f64,
-    /// The box.
-    pub lower: f64,
-    /// The box.
-    pub upper: f64,
-    /// `lower` or `upper` when the fit rests on that bound.
-    pub active_bound: Option<&'static str>,
-    /// Standard error from the covariance (`None` at a bound or where JᵀJ is singular or the
-    /// residual variance undefined).
-    pub standard_error: Option<f64>,
-}
-
 /// Everything `owc fit` reports.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FitReport {
     /// The model fitted.
     pub model: Model,
     /// The parameters.
-    pub parameters: Vec<FittedParameter>,
+    pub parameters: Vec<TunedParameter>,
     /// One per measured value, in file order.
     pub residuals: Vec<PointResidual>,
     /// Measured values and data lines.
@@ -766,7 +746,7 @@ fn report(
         .parameters
         .iter()
         .enumerate()
-        .map(|(j, q)| FittedParameter {
+        .map(|(j, q)| TunedParameter {
             field: q.field.clone(),
             case_value: evaluator.case_values[j],
             value: values[j],

@@ -21,4 +21,4 @@ pub mod parameters;
 pub use evaluation::{EvaluationKind, Evaluator};
 pub use fit::{fit, FitOptions, FitReport, Points};
 pub use optimize::{optimize, Constraint, ConstraintKind, Objective, OptimizeOptions, OptimizeReport};
-pub use parameters::FreeParameter;
+pub use parameters::{FreeParameter, TunedParameter};

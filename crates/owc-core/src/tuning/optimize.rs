@@ -14,7 +14,7 @@ use std::cmp::Ordering;
 use std::path::Path;
 
 use super::evaluation::{EvaluationKind, Evaluator};
-use super::parameters::FreeParameter;
+use super::parameters::{FreeParameter, TunedParameter};
 use crate::assembly::Model;
 use crate::dof::Dof;
 use crate::error::{Error, Number, Result};
@@ -289,23 +289,6 @@ pub struct ConstraintReport {
     pub active: bool,
 }
 
-/// One parameter at the optimum.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OptimizedParameter {
-    /// The field path.
-    pub field: String,
-    /// The case's value.
-    pub case_value: f64,
-    /// The optimum.
-    pub value: f64,
-    /// The box.
-    pub lower: f64,
-    /// The box.
-    pub upper: f64,
-    /// `lower` or `upper` when the optimum rests on that bound (within 1e-6 of the box).
-    pub active_bound: Option<&'static str>,
-}
-
 /// Everything `owc optimize` reports.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OptimizeReport {
@@ -314,7 +297,7 @@ pub struct OptimizeReport {
     /// The objective.
     pub objective: Objective,
     /// The parameters at the optimum.
-    pub parameters: Vec<OptimizedParameter>,
+    pub parameters: Vec<TunedParameter>,
     /// The outcome at the optimum.
     pub outcome: Outcome,
     /// The outcome at the case's own values (`None` if refused, failed, or outside the box).
@@ -579,7 +562,7 @@ pub fn optimize_with(
         .parameters
         .iter()
         .enumerate()
-        .map(|(j, q)| OptimizedParameter {
+        .map(|(j, q)| TunedParameter {
             field: q.field.clone(),
             case_value: evaluator.case_values[j],
             value: values[j],
@@ -592,6 +575,7 @@ pub fn optimize_with(
             } else {
                 None
             },
+            standard_error: None,
         })
         .collect();
     Ok(OptimizeReport {

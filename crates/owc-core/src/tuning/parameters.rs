@@ -339,3 +339,23 @@ mod tests {
             .contains("is not in the case"));
     }
 }
+
+/// One free parameter's result: the fitted value (`owc fit`) or the optimum (`owc optimize`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TunedParameter {
+    /// The field path.
+    pub field: String,
+    /// The case's value before the tuning.
+    pub case_value: f64,
+    /// The fitted value or the optimum.
+    pub value: f64,
+    /// The box.
+    pub lower: f64,
+    /// The box.
+    pub upper: f64,
+    /// `lower` or `upper` when the result rests on that bound.
+    pub active_bound: Option<&'static str>,
+    /// A fit's standard error from the covariance (`None` at a bound, where JᵀJ is singular or
+    /// the residual variance undefined, and for an optimum).
+    pub standard_error: Option<f64>,
+}
