@@ -616,7 +616,9 @@ fn fast_sweep_row_is_the_full_coupled_solve_at_its_conductance() {
     synthetic.omega_rad_s = (0..40).map(|k| 1.0 + 7.0 * k as f64 / 39.0).collect();
     synthetic.time_series_omega_rad_s.clear();
     cases.push(synthetic);
-    for case in &cases {
+    // A case with quadratic drag (bbdb_basin_losses) solves a re-damped system per drag
+    // iteration, not this one: tests/drag.rs checks that path against closed forms.
+    for case in cases.iter().filter(|c| !c.device.drag.is_on()) {
         let a = case.wave_height_m / 2.0;
         let loss = loss_coefficient(case);
         for row in sweep::frequency_domain(case).expect("solves") {
