@@ -125,6 +125,8 @@ def main():
     parser.add_argument("--lid", choices=["file", "true", "false", "auto"], default="file",
                         help="the lid: the device file's (default), on, off, or \"auto\" (docs/DEVICES.md, Irregular frequencies)")
     parser.add_argument("--lid-panel-ratio", type=float, default=None, help="the lid's panel edge over the hull's (default: the file's)")
+    parser.add_argument("--precision", choices=["float64", "float32"], default="float64",
+                        help="the Green function's floating point ([solver] precision; docs/DEVICES.md, Single precision)")
     args = parser.parse_args()
     loaded = spec.read_device_file(DEVICE_FILE)
     device, panel_size, lid = loaded.device, loaded.mesh.panel_sizes_m[-1], loaded.mesh.lid
@@ -133,7 +135,8 @@ def main():
     shipped = os.path.join(ROOT, "cases", "bbdb_basin_hydro.csv")
     print(f"machine: {machine()}", flush=True)
     print(f"load before: {uptime()}", flush=True)
-    solver = {"panel_size_m": panel_size, "lid": lid, "lid_panel_ratio": lid_ratio, "convergence_levels": args.convergence_levels}
+    solver = {"panel_size_m": panel_size, "lid": lid, "lid_panel_ratio": lid_ratio, "convergence_levels": args.convergence_levels,
+              "precision": args.precision}
     if not args.skip_build:
         started = time.perf_counter()
         out = device_build.build(
@@ -147,7 +150,7 @@ def main():
         print(f"cores busy on average: {out.log.cpu_seconds / wall:.2f} (autogroup scheduling gives this session's processes "
               "one share of the CPU beside the other sessions')", flush=True)
         print(f"adaptive build: {wall:.1f} s wall, {len(out.choice.results)} frequencies, {out.panels} panels "
-              f"(half meshes), lid {lid!r} x{lid_ratio:g}, {args.workers} workers", flush=True)
+              f"(half meshes), lid {lid!r} x{lid_ratio:g}, {args.workers} workers, {args.precision}", flush=True)
         print("".join(n for n in out.table_text.splitlines() if n.startswith("# irregular")), flush=True)
         print(f"solves: "
               f"solver {out.log.solver_seconds:.1f} s wall, {out.log.cpu_seconds:.1f} s CPU "
@@ -159,7 +162,8 @@ def main():
         print(f"load after: {uptime()}", flush=True)
     if not args.skip_speedup:
         omegas = np.linspace(2.0, 8.0, args.speedup_frequencies).tolist()
-        settings = bem.SolverSettings(panel_size_m=panel_size, lid=lid is not False, lid_panel_ratio=lid_ratio)
+        settings = bem.SolverSettings(panel_size_m=panel_size, lid=lid is not False, lid_panel_ratio=lid_ratio,
+                                      precision=args.precision)
         problem = bem.problem(device, bem.device_meshes(device, panel_size, settings), settings)
         from dask.distributed import Client, LocalCluster
         times = {}

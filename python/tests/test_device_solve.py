@@ -60,6 +60,26 @@ def test_cache_hit_equals_the_miss_bit_for_bit(tmp_path):
     assert more_headings.key() != problem.key()
 
 
+def test_single_precision_agrees_to_its_rounding_and_has_its_own_cache_key():
+    """``[solver] precision = "float32"`` (docs/DEVICES.md, "Single precision"): Capytaine's
+    influence matrices and their LU in single precision. The direct method's system is a
+    second-kind integral equation (well conditioned, κ ≈ 10–100), so the coefficients move by
+    about κ·u with u = 6e-8 the single-precision rounding: below 1e-4 of their scale (a mesh error
+    is ≥ 1e-2), and more than double precision's 1e-9 (the option really changes the arithmetic)."""
+    device = Tube()
+    results = {}
+    for precision in ("float64", "float32"):
+        settings = bem.SolverSettings(panel_size_m=SIZE, lid=False, precision=precision)
+        problem = bem.problem(device, device.meshes(SIZE, lid=False, symmetric=True), settings)
+        results[precision] = (problem, bem.solve_frequency(problem, 4.0))
+    (p64, r64), (p32, r32) = results["float64"], results["float32"]
+    assert p32.key() != p64.key()
+    s = bem.scales([r64])
+    diff = bem.scaled_difference(bem._quantities(r32), bem._quantities(r64), s)
+    assert 1e-9 < max(diff.values()) < 1e-4, diff
+    assert np.max(np.abs(r32.excitation - r64.excitation) / s["excitation"]) < 1e-4
+
+
 SERIAL = """
 import pickle, sys
 sys.path.insert(0, {tests!r})
@@ -206,6 +226,7 @@ def test_build_writes_a_table_report_and_case_that_owc_checks(tmp_path):
         ("solver", {}, "solver.panel_size_m"),
         ("solver", {"panel_size_m": 0.05, "method": "indirect"}, "solver.method"),
         ("solver", {"panel_size_m": 0.05, "headings": 12}, "solver.headings"),
+        ("solver", {"panel_size_m": 0.05, "precision": "float16"}, "solver.precision"),
         ("case", {"pto": {"type": "valve"}}, "case.pto"),
         ("case", {"regular_periods": 0}, "case.regular_periods"),
         ("case", {"regular_periods": 2.5}, "case.regular_periods"),

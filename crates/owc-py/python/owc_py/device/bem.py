@@ -36,6 +36,8 @@ import numpy as np
 
 from .geometry import DOF_NAMES, Device, DeviceMeshes
 
+PRECISIONS = ("float64", "float32")  # the Green function's floating point ([solver] precision)
+
 # Capytaine's names of the four DOFs of the joined bodies, in owc's order (PHYSICS section 1).
 CAPYTAINE_DOFS = ("hull__Surge", "hull__Heave", "hull__Pitch", "piston__Heave")
 
@@ -46,6 +48,7 @@ class SolverSettings:
 
     panel_size_m: float  # panel edge of the table's mesh, m
     method: str = "direct"  # Capytaine's boundary integral equation (PHYSICS section 10: direct)
+    precision: str = "float64"  # the Green function's and the linear systems' floating point ("float32": faster)
     headings: int = 13  # wave directions over [0, π] for the Haskind check (mirrored to 2π when symmetric)
     lid: bool | str = True  # the device's interior waterplane as Capytaine's lid (irregular frequencies); "auto": see build
     lid_panel_ratio: float = 1.0  # the lid's panel edge over the level's panel size (≥ 1: a cheaper lid)
@@ -123,6 +126,7 @@ class Problem:
     headings_rad: tuple[float, ...]  # wave directions (towards), rad; 0 and π among them
     method: str
     symmetric_device: bool  # |X(2π − β)| = |X(β)|: the Haskind integral mirrors [0, π]
+    precision: str = "float64"  # Capytaine's Delhommeau floating_point_precision ("float64" or "float32")
 
     @property
     def panels(self) -> int:
@@ -148,7 +152,9 @@ class Problem:
             "gravity_m_s2": float(self.gravity_m_s2).hex(),
             "headings_rad": [float(b).hex() for b in self.headings_rad],
             "method": self.method,
-            "green_function": "Delhommeau()",
+            # float64 keeps the key it had before the option existed (the caches stay valid)
+            "green_function": "Delhommeau()" if self.precision == "float64"
+            else f"Delhommeau(floating_point_precision={self.precision!r})",
             "layout": 2,  # FrequencyResult's arrays and the Prony seeding; bump when they change
         }
         h.update(json.dumps(description, sort_keys=True).encode())
@@ -183,6 +189,7 @@ def problem(device: Device, meshes: DeviceMeshes, settings: SolverSettings) -> P
         headings_rad=headings(settings.headings, device.symmetric_about_xz),
         method=settings.method,
         symmetric_device=bool(device.symmetric_about_xz),
+        precision=settings.precision,
     )
 
 
@@ -259,7 +266,7 @@ class FrequencyResult:
 
 # ------------------------------------------------------------------ one frequency
 _PROCESS_BODIES: dict[str, Any] = {}  # problem key → Capytaine Multibody (per process: Dask workers keep theirs)
-_PROCESS_SOLVER: list[Any] = []
+_PROCESS_SOLVER: dict[str, Any] = {}  # precision → Capytaine BEMSolver (per process)
 
 
 def bodies(problem: Problem):
@@ -289,12 +296,22 @@ def _process_bodies(problem: Problem):
     return _PROCESS_BODIES[key]
 
 
-def _process_solver():
+def _process_solver(precision: str = "float64"):
+    """The process's solver: the direct method (PHYSICS section 10) with Capytaine's Delhommeau
+    Green function in ``precision`` (``"float32"``: the influence matrices and their LU in single
+    precision, ≈ 15 % less CPU per solve, the coefficients within ≈ 1e-5 of their scale:
+    docs/DEVICES.md, "Single precision")."""
     import capytaine as cpt
 
-    if not _PROCESS_SOLVER:
-        _PROCESS_SOLVER.append(cpt.BEMSolver(method="direct"))
-    return _PROCESS_SOLVER[0]
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision = {precision!r}: expected one of {', '.join(PRECISIONS)}")
+    if precision not in _PROCESS_SOLVER:
+        if precision == "float64":  # Capytaine's default Green function, as before the option existed
+            _PROCESS_SOLVER[precision] = cpt.BEMSolver(method="direct")
+        else:
+            green = cpt.Delhommeau(floating_point_precision=precision)
+            _PROCESS_SOLVER[precision] = cpt.BEMSolver(method="direct", green_function=green)
+    return _PROCESS_SOLVER[precision]
 
 
 def _seed_prony(problem: Problem, omega_rad_s: float) -> None:
@@ -322,7 +339,7 @@ def solve_frequency(problem: Problem, omega_rad_s: float) -> FrequencyResult:
     started, cpu = time.perf_counter(), time.process_time()
     _seed_prony(problem, omega_rad_s)
     body = _process_bodies(problem)
-    solver = _process_solver()
+    solver = _process_solver(problem.precision)
     test_matrix = xr.Dataset(
         coords={
             "omega": [float(omega_rad_s)],

@@ -122,14 +122,14 @@ def frequencies_section(table: Optional[dict], file: str) -> bem.FrequencySettin
 
 SOLVER_KEYS = {
     "panel_size_m", "method", "headings", "lid", "symmetric", "convergence_levels", "convergence_ratio",
-    "convergence_frequencies", "lid_panel_ratio",
+    "convergence_frequencies", "lid_panel_ratio", "precision",
 }
 
 
 def solver_section(table: Optional[dict], file: str) -> bem.SolverSettings:
     """``[solver]``: ``panel_size_m`` (required, m), ``method`` ("direct"), ``headings`` (odd, over
     [0, π]), ``lid``, ``symmetric``, ``convergence_levels`` (1–3), ``convergence_ratio`` (> 1),
-    ``convergence_frequencies``."""
+    ``convergence_frequencies``, ``precision`` ("float64", or "float32": faster, within ≈ 1e-5)."""
     table = table or {}
     section = "solver"
     _unknown(table, SOLVER_KEYS, section, file)
@@ -141,12 +141,16 @@ def solver_section(table: Optional[dict], file: str) -> bem.SolverSettings:
     headings = _number(table, "headings", section, file, 13, integer=True, low=3, high=181)
     if headings % 2 == 0:
         raise SectionError(file, f"{section}.headings", f"{headings}: expected an odd number (0, π/2 and π among them)")
+    precision = table.get("precision", "float64")
+    if precision not in bem.PRECISIONS:
+        raise SectionError(file, f"{section}.precision", f"{precision!r}: expected \"float64\" or \"float32\"")
     lid = table.get("lid", True)
     if not (isinstance(lid, bool) or lid == "auto"):
         raise SectionError(file, f"{section}.lid", f"expected true, false or \"auto\", got {lid!r}")
     return bem.SolverSettings(
         panel_size_m=_number(table, "panel_size_m", section, file, None),
         method=method,
+        precision=precision,
         headings=headings,
         lid=lid,
         lid_panel_ratio=_number(table, "lid_panel_ratio", section, file, 1.0, low=1.0, high=10.0),
@@ -201,11 +205,11 @@ SOLVE_SECTION_VALIDATORS = {"frequencies": frequencies_section, "solver": solver
 # In a device file the mesh levels, the lid and the symmetry are [mesh]'s (owc_py.device.spec):
 # its [solver] holds the solver's own options only.
 MESH_KEYS_IN_SOLVER = ("panel_size_m", "lid", "symmetric", "convergence_levels", "convergence_ratio", "lid_panel_ratio")
-DEVICE_FILE_SOLVER_KEYS = {"method", "headings", "convergence_frequencies"}
+DEVICE_FILE_SOLVER_KEYS = {"method", "headings", "convergence_frequencies", "precision"}
 
 
 def solver_options_section(table: Optional[dict], file: str) -> dict:
-    """A device file's ``[solver]``: ``method``, ``headings``, ``convergence_frequencies`` (the
+    """A device file's ``[solver]``: ``method``, ``headings``, ``convergence_frequencies``, ``precision`` (the
     panel sizes, lid and symmetry are ``[mesh]``'s); returns them as SolverSettings fields."""
     table = table or {}
     for key in MESH_KEYS_IN_SOLVER:
@@ -213,7 +217,8 @@ def solver_options_section(table: Optional[dict], file: str) -> dict:
             raise SectionError(file, f"solver.{key}", "set in [mesh] in a device file (panel_sizes_m, lid, symmetric)")
     _unknown(table, DEVICE_FILE_SOLVER_KEYS, "solver", file)
     checked = solver_section({**table, "panel_size_m": 1.0}, file)
-    return {"method": checked.method, "headings": checked.headings, "convergence_frequencies": checked.convergence_frequencies}
+    return {"method": checked.method, "headings": checked.headings, "convergence_frequencies": checked.convergence_frequencies,
+            "precision": checked.precision}
 
 
 def _spec_validator(validate):
@@ -575,7 +580,9 @@ def table_notes(device, problem, s_settings, f_settings, choice, summary, conv, 
     sym = "half meshes (reflection about y = 0)" if problem.hull.half else "full meshes"
     lid = f"a {problem.lid_panels}-panel lid" if problem.lid is not None else "no lid"
     notes = [
-        ("source", f"Capytaine {cpt.__version__}, method={problem.method}, {problem.panels} panels "
+        ("source", f"Capytaine {cpt.__version__}, method={problem.method}"
+                   + (f", precision={problem.precision}" if problem.precision != "float64" else "")
+                   + f", {problem.panels} panels "
                    f"({s_settings.panel_size_m} m, {sym}, {lid}), {len(omegas)} frequencies, "
                    f"owc_py.device build, {datetime.date.today().isoformat()}"),
         ("device", f"{device.family} `{device.name}`; piston disc at z=-{device.piston_depth_m} m"),
@@ -627,7 +634,8 @@ def report_text(device, problem, s_settings, f_settings, choice, rows, summary, 
     import capytaine as cpt
 
     out = [f"# {device.name}: coefficient table report", ""]
-    out += [f"Device family `{device.family}`; Capytaine {cpt.__version__}, `BEMSolver(method=\"{problem.method}\")`, "
+    green = "" if problem.precision == "float64" else f", green_function=Delhommeau(floating_point_precision=\"{problem.precision}\")"
+    out += [f"Device family `{device.family}`; Capytaine {cpt.__version__}, `BEMSolver(method=\"{problem.method}\"{green})`, "
             f"hull (surge, heave, pitch about the origin) + massless piston disc (PHYSICS.md section 10).", ""]
     out += ["## Mesh", "",
             f"- table's mesh: {problem.panels} panels at {s_settings.panel_size_m} m "
