@@ -8,7 +8,7 @@ use crate::common;
 
 use common::{owc, workspace};
 use owc_core::time_domain::{self, InitialState, TimeDomainInputs, TimeDomainOptions, TimeStep};
-use owc_core::{plan, sweep, Case, Model};
+use owc_core::{plan, sweep, Case, Model, PowerTakeOff};
 
 const SHIPPED: &str = "cases/bbdb_prototype_wells.toml";
 
@@ -408,5 +408,144 @@ fn irregular_rows_carry_the_chain_of_their_series() {
             mean.spectral.response.power_chain.expect("chain").rotor_speed_rad_s,
             chain.rotor_speed_std_rad_s
         );
+    }
+}
+
+#[test]
+fn the_generator_curve_at_the_mean_load_holds_against_irregular_runs() {
+    // docs/PTO.md "Generator efficiency": on a rotor the spectral solve takes the generator's
+    // efficiency at the mean load, P̄_e = min(η(x̄) x̄, 1) P_rated with x̄ = T_c(Ω*) Ω*/P_rated,
+    // where the time domain averages η(x(t)) x(t) over the load's fluctuation. Measured on
+    // cases/bbdb_prototype_irregular.toml (JONSWAP Hm0 2.5 m, Te 9 s, three seeds of 1200 s)
+    // with the shipped wave-to-wire turbine and rotor and the part-load curve of the energy
+    // balance above, the rotor started at the spectral speed:
+    // - the spectral chain is that formula at its own speed (the engine's P̄_e against the
+    //   test's η(x̄) x̄, to rounding);
+    // - the approximation's own error on the time domain's trajectory, the Jensen gap
+    //   f(x̄) − E[f(x)] of f(x) = x η(x), is within its bound: f is quadratic on each interval
+    //   of the curve (f'' = 2 s_k, s_k the interval's slope) with kinks where the slope changes
+    //   (f' jumps by x_k Δs_k), so |E f − f(x̄)| ≤ max s_k Var(x) + Σ x_k |Δs_k| σ_x over the
+    //   intervals and kinks the load visits;
+    // - the spectral P̄_e's error against the time domain moves by no more than that gap plus
+    //   the curve's slope times the spectral mean load's own error from the one with the
+    //   constant efficiency (the same runs with η = 0.95).
+    let folder = tempfile::tempdir().expect("temp");
+    let points = [(0.05, 0.70), (0.25, 0.88), (0.5, 0.93), (0.8, 0.95), (1.2, 0.94)];
+    let mut text = String::from("load_fraction,efficiency\n");
+    for (x, e) in points {
+        text.push_str(&format!("{x},{e}\n"));
+    }
+    let curve = write(folder.path(), "part_load.csv", &text);
+    let rated = 500_000.0;
+    let (coefficient, exponent) = (0.2, 2.0); // the shipped control, T_c = a Ω^b (N m)
+    let irregular_case = |generator: &str| {
+        let wells = case(&case_text(generator, true));
+        let mut irregular = Case::from_file(&workspace().join("cases/bbdb_prototype_irregular.toml")).expect("loads");
+        irregular.device.power_take_off = wells.device.power_take_off;
+        irregular
+    };
+    // (model) → (spectral − TD)/TD of P̄_e with the constant efficiency
+    let mut constant_errors = Vec::new();
+    for (generator, with_curve) in [
+        ("generator_efficiency = 0.95".to_string(), false),
+        (format!("generator_efficiency_file = {curve:?}"), true),
+    ] {
+        let case = irregular_case(&generator);
+        let spectral = sweep::sea_states(&case).expect("spectral");
+        for (k, model) in [Model::Sdof, Model::Mdof].into_iter().enumerate() {
+            let row = spectral.sea_states.iter().find(|r| r.model == model).expect("row");
+            let chain = row.response.power_chain.expect("a turbine");
+            let mean_load = coefficient * chain.rotor_speed_rad_s.powf(exponent + 1.0) / rated;
+            let efficiency = if with_curve {
+                interpolate(&points, mean_load)
+            } else {
+                0.95
+            };
+            let formula = (efficiency * mean_load).min(1.0) * rated;
+            assert!(
+                (chain.electrical_power_w - formula).abs() <= 1e-9 * formula,
+                "{model:?}: spectral P̄_e {} vs η(x̄) x̄ P_rated {formula}",
+                chain.electrical_power_w
+            );
+            let mut started = case.clone();
+            if let PowerTakeOff::Turbine { rotor_speed_rad_s, .. } = &mut started.device.power_take_off {
+                *rotor_speed_rad_s = chain.rotor_speed_rad_s;
+            }
+            let results = sweep::irregular::irregular(&started, &|| {}).expect("irregular");
+            let loads: Vec<(f64, f64)> = results
+                .series
+                .iter()
+                .filter(|s| s.model == model && s.sea_state_index == 0)
+                .flat_map(|s| s.samples.iter().filter(|s| s.time_s > 100.0))
+                .map(|s| {
+                    let c = s.chain.expect("a turbine");
+                    (c.generator_input_w / rated, c.electrical_power_w / rated)
+                })
+                .collect();
+            let n = loads.len() as f64;
+            let mean_x = loads.iter().map(|l| l.0).sum::<f64>() / n;
+            let variance = loads.iter().map(|l| (l.0 - mean_x).powi(2)).sum::<f64>() / n;
+            let mean_f = loads.iter().map(|l| l.1).sum::<f64>() / n;
+            let td_electrical = mean_f * rated;
+            let error = (chain.electrical_power_w - td_electrical) / td_electrical;
+            if !with_curve {
+                constant_errors.push(error);
+                eprintln!(
+                    "{model:?}, η 0.95: spectral P̄_e {:.1} W, TD {td_electrical:.1} W: {error:+.4}",
+                    chain.electrical_power_w
+                );
+                continue;
+            }
+            let (lowest, highest) = loads
+                .iter()
+                .fold((f64::INFINITY, 0.0_f64), |(lo, hi), l| (lo.min(l.0), hi.max(l.0)));
+            assert!(
+                highest * interpolate(&points, highest) < 1.0,
+                "the rating binds: {highest}"
+            );
+            // The slopes of the intervals the load visits (constant beyond the points), the kinks inside.
+            let mut knots = vec![(f64::NEG_INFINITY, 0.0)];
+            for w in points.windows(2) {
+                knots.push((w[0].0, (w[1].1 - w[0].1) / (w[1].0 - w[0].0)));
+            }
+            knots.push((points[points.len() - 1].0, 0.0));
+            let mut slope_max = 0.0_f64;
+            let mut kinks = 0.0;
+            for (j, &(start, slope)) in knots.iter().enumerate() {
+                let end = knots.get(j + 1).map_or(f64::INFINITY, |k| k.0);
+                if end > lowest && start < highest {
+                    slope_max = slope_max.max(slope.abs());
+                }
+                if j > 0 && start > lowest && start < highest {
+                    kinks += start * (slope - knots[j - 1].1).abs();
+                }
+            }
+            let f_at_mean = mean_x * interpolate(&points, mean_x);
+            let gap = f_at_mean - mean_f;
+            let bound = slope_max * variance + kinks * variance.sqrt();
+            let load_error = (mean_load - mean_x) / mean_x;
+            eprintln!(
+                "{model:?}, curve: load {lowest:.4}–{highest:.4}, x̄ {mean_x:.4} (σ {:.4}); spectral x̄ {mean_load:.4} ({load_error:+.4}); \
+                 Jensen gap (f(x̄) − E f)/E f {:+.2e} (bound {:.2e}); spectral P̄_e {:.1} W, TD {td_electrical:.1} W: {error:+.4} \
+                 (with η 0.95: {:+.4})",
+                variance.sqrt(),
+                gap / mean_f,
+                bound / mean_f,
+                chain.electrical_power_w,
+                constant_errors[k]
+            );
+            assert!(gap.abs() <= bound * (1.0 + 1e-9) + 1e-12, "gap {gap} bound {bound}");
+            // What the curve adds to the spectral error. The control's torque does not depend on
+            // the efficiency (the rating does not bind), so both runs have the same speed and load:
+            // (1 + error)/(1 + constant error) = η(x̄_s)/η(x̄) · f(x̄)/E f, the curve's slope times
+            // the spectral load's own error (η(x̄_s)/η(x̄) − 1 ≈ s (x̄_s − x̄)/η) and the gap.
+            let slope_effect = interpolate(&points, mean_load) / interpolate(&points, mean_x) - 1.0;
+            let added = (1.0 + error) / (1.0 + constant_errors[k]) - 1.0;
+            assert!(
+                (added - slope_effect).abs() <= bound / mean_f * (1.0 + slope_effect.abs()) + 1e-9,
+                "the curve adds {added:+.4} to the spectral error; its slope effect {slope_effect:+.4}, gap bound {:.2e}",
+                bound / mean_f
+            );
+        }
     }
 }
