@@ -134,3 +134,48 @@ def test_bad_error_estimates_are_refused():
         bem.treat_damping(b, np.ones(4), SCALE, 0.0)
     with pytest.raises(ValueError, match="sigma"):
         bem.treat_damping(b, np.array([1.0, np.nan, 1.0, 1.0]), SCALE, FLOOR)
+
+
+def test_the_extension_stops_below_a_defect_owcs_reader_finds():
+    """A table whose added mass has a spike above the band (what owc's hygiene stage calls an
+    irregular frequency, or a defect like one, and a case's reader refuses by default): the
+    build keeps the rows below it (docs/DEVICES.md, "Frequencies"); a spike in the band stays,
+    for the case's reader to name. The spike is found by owc's own detector through
+    ``HydroDatabase.irregular_frequencies``, on the table text the build writes."""
+    import owc_py
+    from owc_py.device import build as device_build
+
+    omegas = [float(w) for w in np.linspace(0.5, 4.0, 15)]
+
+    def table(spike_at):
+        lines = ["# owc hydrodynamic table, format 1", "quantity,omega_rad_s,dof_i,dof_j,real,imag"]
+        dofs = ("surge", "heave", "pitch", "piston")
+        for w in omegas:
+            for k, d in enumerate(dofs):
+                a = 100.0 * (k + 1) * (1.0 + 0.1 * w)
+                if d == "heave" and abs(w - spike_at) < 1e-9:
+                    a *= 1.3
+                b = (k + 1) * w * math.exp(-w)
+                for e in dofs:
+                    lines.append(f"added_mass,{w!r},{d},{e},{a if e == d else 0.0!r},0.0")
+                    lines.append(f"radiation_damping,{w!r},{d},{e},{b if e == d else 0.0!r},0.0")
+                lines.append(f"excitation,{w!r},{d},,{(k + 1) * math.exp(-w)!r},0.0")
+        for k, d in enumerate(dofs[1:]):
+            lines.append(f"hydrostatic_stiffness,,{d},{d},{1000.0 * (k + 1)!r},0.0")
+        return "\n".join(lines) + "\n"
+
+    results = [bem.FrequencyResult(float(w), np.eye(4), np.eye(4), np.ones((1, 4), complex), np.zeros(1))
+               for w in omegas]
+    spike = float(omegas[11])  # 3.25 rad/s, above a band that ends at 2.5 rad/s
+    database = owc_py.HydroDatabase.from_table_string(table(spike), symmetry_tolerance=0.05)
+    found = database.irregular_frequencies(0.05)
+    assert [w for w, _ in found] == [spike], found
+    assert "added_mass" in found[0][1] or "A(heave, heave)" in found[0][1], found
+    kept, (omega, evidence) = device_build.stop_below_defects(results, found, band_top_rad_s=2.5)
+    assert omega == spike and [r.omega_rad_s for r in kept] == [float(w) for w in omegas if w < spike]
+    # In the band: left for the case's reader.
+    assert device_build.stop_below_defects(results, found, band_top_rad_s=3.5) is None
+    # A smooth table has none.
+    assert owc_py.HydroDatabase.from_table_string(table(-1.0), symmetry_tolerance=0.05).irregular_frequencies(0.05) == []
+    with pytest.raises(ValueError, match="definiteness_tolerance"):
+        database.irregular_frequencies(-1.0)

@@ -738,6 +738,25 @@ impl HydroDatabase {
             .collect()
     }
 
+    /// The irregular frequencies (or defects like them) owc's reader finds in the database, lowest
+    /// first, as (ω rad/s, evidence) pairs: what a case's `hydrodynamics.irregular_frequencies`
+    /// refuses by default (docs/HYDRO_FORMATS.md, "Hygiene"). ``definiteness_tolerance`` is the
+    /// case's symmetry tolerance (the largest negative eigenvalue of the scaled B accepted).
+    #[pyo3(signature = (definiteness_tolerance))]
+    fn irregular_frequencies(&self, definiteness_tolerance: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, String)>> {
+        let argument = Argument {
+            function: "HydroDatabase.irregular_frequencies",
+            name: "definiteness_tolerance",
+        };
+        let tolerance = argument.positive(argument.extract::<f64>(definiteness_tolerance)?, "", true)?;
+        Ok(
+            owc_core::hydro::hygiene::find_irregular_frequencies(&self.inner, tolerance)
+                .into_iter()
+                .map(|found| (found.omega_rad_s, found.evidence))
+                .collect(),
+        )
+    }
+
     /// Writes the database as WAMIT files `STEM.1`, `STEM.3`, `STEM.hst` and `STEM.out` (ULEN =
     /// 1 m; owc's surge, heave, pitch, piston as WAMIT modes 1, 3, 5, 7), normalized with ``rho``
     /// (kg/m³) and ``g`` (m/s²) (default: the table's metadata); ``water_depth`` in m (> 0, inf:

@@ -170,6 +170,8 @@ class HydroDatabase:
     @property
     def hygiene(self) -> list[str]:
         """What the hygiene stage changed when the files were read, one line per change."""
+    def irregular_frequencies(self, definiteness_tolerance: float) -> list[tuple[float, str]]:
+        """The irregular frequencies (or defects like them) owc's reader finds, lowest first: (ω rad/s, evidence)."""
     @property
     def omega(self) -> npt.NDArray[np.float64]: """rad/s"""
     @property

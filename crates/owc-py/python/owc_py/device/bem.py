@@ -823,6 +823,14 @@ class NoiseRule:
     def changed(self) -> list[DampingTreatment]:
         return [t for t in self.treatments if t.action in ("symmetrized", "projected")]
 
+    def below(self, omega_rad_s: float) -> "NoiseRule":
+        """The rule over the rows below ``omega_rad_s`` (a table cut there): its limits at or above
+        the cut no longer apply (the DOF's data end at the table's top)."""
+        return NoiseRule([w for w in self.examined if w < omega_rad_s],
+                         [t for t in self.treatments if t.omega_rad_s < omega_rad_s],
+                         {d: w for d, w in self.limits.items() if w < omega_rad_s},
+                         {w: m for w, m in self.methods.items() if w < omega_rad_s})
+
 
 @dataclass
 class RowErrors:

@@ -16,7 +16,7 @@ import math
 import os
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any, Optional
+from typing import Any, Optional, Sequence
 
 import numpy as np
 
@@ -437,31 +437,55 @@ def build(
             choice = replace(choice, results=results)
     finally:
         close()
-    rows = bem.checks(results, problem)
-    summary = bem.check_summary(rows, noise)
-    # owc refuses asymmetric A, B beyond its tolerance (docs/HYDRO_TABLE.md): the case carries the
-    # BEM's own worst reciprocity, rounded up, and never less than owc's default 0.05.
-    worst = max(summary["reciprocity_added_mass"][0], summary["reciprocity_damping"][0])
-    tolerance = max(0.05, math.ceil(worst * 1.2 * 100.0) / 100.0)
-    stiffness = hydrostatic_stiffness(device)
-    seconds = time.perf_counter() - started
-    notes = table_notes(device, problem, s_settings, f_settings, choice, summary, conv, log, seconds, noise, irregular)
-    text = bem.table_text(results, stiffness, notes, device)
+    band_top = f_settings.omega_rad_s[-1] if f_settings.omega_rad_s is not None else f_settings.maximum_rad_s
     import owc_py
 
-    try:
-        database = owc_py.HydroDatabase.from_table_string(text, symmetry_tolerance=tolerance)
-    except ValueError as error:  # owc's checks refuse the BEM's table (e.g. an irregular frequency in the band)
-        raise BuildError(f"{device.name}: owc refuses the computed table: {error}") from None
+    while True:
+        rows = bem.checks(results, problem)
+        summary = bem.check_summary(rows, noise)
+        # owc refuses asymmetric A, B beyond its tolerance (docs/HYDRO_TABLE.md): the case carries the
+        # BEM's own worst reciprocity, rounded up, and never less than owc's default 0.05.
+        worst = max(summary["reciprocity_added_mass"][0], summary["reciprocity_damping"][0])
+        tolerance = max(0.05, math.ceil(worst * 1.2 * 100.0) / 100.0)
+        stiffness = hydrostatic_stiffness(device)
+        seconds = time.perf_counter() - started
+        notes = table_notes(device, problem, s_settings, f_settings, choice, summary, conv, log, seconds, noise, irregular)
+        text = bem.table_text(results, stiffness, notes, device)
+        try:
+            database = owc_py.HydroDatabase.from_table_string(text, symmetry_tolerance=tolerance)
+        except ValueError as error:  # owc's checks refuse the BEM's table (e.g. an irregular frequency in the band)
+            raise BuildError(f"{device.name}: owc refuses the computed table: {error}") from None
+        # The defects a case's reader refuses (an irregular frequency, or a spike like one: owc's
+        # hygiene stage, docs/HYDRO_FORMATS.md) above the band are the extension's: it stops below
+        # the first, as below a row whose B is not positive semi-definite (docs/DEVICES.md, "Frequencies").
+        cut = stop_below_defects(results, database.irregular_frequencies(tolerance), band_top)
+        if cut is None:
+            break
+        results, (omega, evidence) = cut
+        noise = noise.below(omega) if noise is not None else None
+        choice = replace(choice, results=results, tail=bem.tail_status(results, f_settings),
+                         top_reason=f"owc's reader finds a defect at {omega:.4g} rad/s ({evidence}); the extension "
+                                    "stops below it")
     report = report_text(device, problem, s_settings, f_settings, choice, rows, summary, conv, log, seconds, tolerance,
                          own_client is not None, noise, irregular)
-    band_top = f_settings.omega_rad_s[-1] if f_settings.omega_rad_s is not None else f_settings.maximum_rad_s
     case_text = case_toml(device, template, results, problem, tolerance, band_top, f_settings, noise)
     outcome = Build(database, text, report, case_text, device, choice, rows, conv, log, problem.panels, seconds, tolerance,
                     noise=noise)
     if output is not None:
         outcome.files = write(outcome, output)
     return outcome
+
+
+def stop_below_defects(results, found: Sequence[tuple[float, str]], band_top_rad_s: float):
+    """``found``: owc's irregular frequencies of the table, (ω rad/s, evidence). None when none lies
+    above the band's top (those in the band stay: the case's reader names them); else the results
+    below the first above it and that (ω, evidence)."""
+    above = [(w, evidence) for w, evidence in found if w > band_top_rad_s * (1 + 1e-12)]
+    if not above:
+        return None
+    first = min(above)
+    kept = [r for r in results if r.omega_rad_s < first[0]]
+    return kept, first
 
 
 def write(outcome: Build, output: str | os.PathLike[str]) -> dict[str, str]:
