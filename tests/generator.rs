@@ -128,6 +128,17 @@ fn turbine_efficiency_points() -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// A part-load generator curve, η 0.70 at 5 % load to 0.95 at 80 % and 0.94 at 120 % (an
+/// illustration, not a published generator's): its points and the CSV written in `folder`.
+fn part_load_curve(folder: &std::path::Path) -> ([(f64, f64); 5], String) {
+    let points = [(0.05, 0.70), (0.25, 0.88), (0.5, 0.93), (0.8, 0.95), (1.2, 0.94)];
+    let mut text = String::from("load_fraction,efficiency\n");
+    for (x, e) in points {
+        text.push_str(&format!("{x},{e}\n"));
+    }
+    (points, write(folder, "part_load.csv", &text))
+}
+
 /// The energy balance's runs: (the rotor's control, or constant speed; the wave amplitude, m).
 /// On the rotor the load stays near its mean (0.16 here); at constant speed it swings over the
 /// wave period from 0 through the rating.
@@ -144,12 +155,7 @@ fn the_chain_conserves_energy_with_a_load_dependent_efficiency() {
     // shaft power is electrical + generator losses + brake + the rotor's kinetic energy change,
     // to the trapezoidal rule's O(Δt²) (as tests/rotor.rs), the means by the trapezoidal rule.
     let folder = tempfile::tempdir().expect("temp");
-    let points = [(0.05, 0.70), (0.25, 0.88), (0.5, 0.93), (0.8, 0.95), (1.2, 0.94)];
-    let mut text = String::from("load_fraction,efficiency\n");
-    for (x, e) in points {
-        text.push_str(&format!("{x},{e}\n"));
-    }
-    let curve = write(folder.path(), "part_load.csv", &text);
+    let (points, curve) = part_load_curve(folder.path());
     for (power_law, amplitude) in RUNS {
         let case = case(&case_text(&format!("generator_efficiency_file = {curve:?}"), power_law));
         let (rated, diameter): (f64, f64) = (500_000.0, 3.0);
@@ -430,12 +436,7 @@ fn the_generator_curve_at_the_mean_load_holds_against_irregular_runs() {
     //   the curve's slope times the spectral mean load's own error from the one with the
     //   constant efficiency (the same runs with η = 0.95).
     let folder = tempfile::tempdir().expect("temp");
-    let points = [(0.05, 0.70), (0.25, 0.88), (0.5, 0.93), (0.8, 0.95), (1.2, 0.94)];
-    let mut text = String::from("load_fraction,efficiency\n");
-    for (x, e) in points {
-        text.push_str(&format!("{x},{e}\n"));
-    }
-    let curve = write(folder.path(), "part_load.csv", &text);
+    let (points, curve) = part_load_curve(folder.path());
     let rated = 500_000.0;
     let (coefficient, exponent) = (0.2, 2.0); // the shipped control, T_c = a Ω^b (N m)
     let irregular_case = |generator: &str| {
