@@ -541,9 +541,10 @@ fn field_list(error: &str) -> Option<Vec<String>> {
 #[test]
 fn every_field_the_case_format_accepts_has_a_scaling_rule() {
     // If this fails, a field was added to the case format: give it its rule in
-    // owc_core::scaling::RULES (and docs/SCALING.md), or `owc scale` refuses every case using it.
+    // owc_core::scaling::RULES (a registered wave input: its SCALING, beside its check) and
+    // docs/SCALING.md, or `owc scale` refuses every case using it.
     let mut sections = vec![String::new()];
-    sections.extend(scaling::SECTIONS.iter().map(|s| s.to_string()));
+    sections.extend(scaling::sections().iter().map(|s| s.to_string()));
     for section in sections {
         if section.is_empty() {
             // the top level: every field is a section
@@ -555,7 +556,7 @@ fn every_field_the_case_format_accepts_has_a_scaling_rule() {
             assert!(fields.len() > 5, "{fields:?}");
             for field in fields {
                 assert!(
-                    scaling::SECTIONS.contains(&field.as_str()),
+                    scaling::sections().contains(&field.as_str()),
                     "section `{field}` has no scaling rules"
                 );
             }
@@ -585,7 +586,7 @@ fn every_field_the_case_format_accepts_has_a_scaling_rule() {
         }
         for field in accepted_fields(&section) {
             let key = format!("{section}.{field}");
-            if scaling::SECTIONS.contains(&key.as_str()) {
+            if scaling::sections().contains(&key.as_str()) {
                 continue;
             }
             assert!(scaling::rule_for(&key).is_some(), "`{key}` has no scaling rule");

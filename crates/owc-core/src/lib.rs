@@ -84,6 +84,8 @@ pub mod environment;
 pub mod error;
 /// Frequency-domain solver (linear turbine, orifice describing function).
 pub mod frequency;
+/// The vocabulary of Froude scaling: units and what a case key does under scaling (a leaf).
+pub mod froude;
 /// Hydrodynamic database, its checks and its table format.
 pub mod hydro;
 /// Irregular seas in the time domain: settings, result rows, `irregular_time_domain.csv`.

@@ -27,18 +27,34 @@
 //! `owc_py.columns(kind)` and `Case.run_all()` pick it up unchanged; docs/CSV_COLUMNS.md is
 //! regenerated from `owc columns`.
 //!
-//! **What a new wave input touches** (counted on `[record]`). Its own files: the input in
-//! `waves/` (`waves/record.rs`), its check (`case/checks/record.rs`), its runs
+//! **What a new wave input touches** (counted on `[record]`, issue 23; the exercise done for a
+//! hypothetical second measured input, `[paddle]`, a wave maker's signal driving its own runs).
+//! Its own files, one per layer it reaches: the input in `waves/` (`waves/record.rs`: it
+//! implements [`crate::waves::WaveInput`] and holds its section's serde mirror,
+//! [`crate::waves::record::RecordSection`]), its case section (`case/checks/record.rs`: one
+//! `impl WaveInputSection` with its check, the files it names and its Froude rules), its runs
 //! (`sweep/record.rs`) and, since it has results of its own, its rows (`record_time_domain.rs`).
-//! Its registrations: the [`crate::waves::WaveInput`] variant (with its arms of `components` and
-//! `label`); its case section — the serde mirror's field in `case/file.rs`, the
-//! [`CaseSettings`] field set in `case/checked.rs`, its files in `case/inputs.rs`, its scaling
-//! rules in `scaling.rs`; and here its [`Analysis`] (variant and arms) and one element of
-//! [`REGISTRATIONS`] per table; plus the `mod` lines. That is more than the issue's target of its
-//! own file plus three registrations: a wave input is a case section (mirror, settings, inputs,
-//! scaling) as well as a wave, and those four are the registrations still spread out. A wave
-//! input that needs no table of its own (one more kind of η(t) for the existing runs) stops
-//! at its file, its `WaveInput` arm and its case section.
+//! Its registrations, three:
+//! 1. the case file's field of its section (`case/file.rs`, one line: serde needs the named
+//!    field, and `#[serde(flatten)]` would lose the TOML errors' line numbers and field lists);
+//! 2. its line in `case/wave_inputs.rs`'s list (`record: Record => RecordSettings`), from which
+//!    its settings field (read as `case.record`), its check (after the built-in sections'),
+//!    its input files and its sections and scaling rules (`owc scale`) are all read: `checked.rs`,
+//!    `settings.rs`, `inputs.rs` and `scaling.rs` name no wave input;
+//! 3. here, only when it has an analysis and tables of its own: its [`Analysis`] variant, its
+//!    element of `ANALYSES` (whether a case asks for it, its run, its run count), its
+//!    [`RunResults`] field and one element of [`REGISTRATIONS`] per table (with its arm of the
+//!    time-series element when it writes time series); and its variant in the test's list.
+//!
+//! Plus a `mod` line per own file (`waves/mod.rs`, `case/checks/mod.rs`, `sweep/mod.rs`,
+//! `lib.rs`). Before issue 23's restructuring it was seven shared files (`waves/mod.rs`'s enum
+//! variant and two arms; `case/file.rs`; `case/settings.rs`; `case/checked.rs`, call and field;
+//! `case/inputs.rs`, three entries; `scaling.rs`, a section, six rules and a `Rule` variant with
+//! its arm; and here the variant, three arms, the results field and the tables). A wave input
+//! that needs no table of its own (one more kind of η(t) for the existing runs) stops at its
+//! files and registrations 1 and 2. The sea states (`[sea_state]`, `[power_matrix]`,
+//! `[scatter]`) and the regular waves (`[waves]`) stay built-in sections (see
+//! [`crate::case::wave_inputs`] for why).
 //! A new heading or height of the regular waves is a field of `waves/regular.rs` and `[waves]`
 //! (`waves.heading_deg`: `case/file.rs`, `case/checks/environment.rs`, `case/settings.rs`).
 
@@ -209,26 +225,117 @@ fn validates_record(case: &CaseSettings) -> bool {
     case.record.as_ref().is_some_and(|r| !r.validation.is_empty())
 }
 
-/// The analyses the case asks for, in the order [`run`] runs them: the frequency domain, the
-/// sea states (with it), then the time domain's regular, irregular and record runs.
+/// The analyses the case asks for, in the order [`run`] runs them ([`ANALYSES`]' order): the
+/// frequency domain, the sea states (with it), then the time domain's regular, irregular and
+/// record runs.
 pub fn analyses(case: &CaseSettings) -> Vec<Analysis> {
-    let mut list = Vec::new();
-    if case.solve_frequency_domain {
-        list.push(Analysis::FrequencyDomain);
-        if case.spectral.is_some() {
-            list.push(Analysis::SeaStates);
-        }
+    ANALYSES
+        .iter()
+        .filter(|r| (r.asked)(case))
+        .map(|r| r.analysis)
+        .collect()
+}
+
+/// One analysis, registered once: whether a case asks for it, how it runs into its part of
+/// [`RunResults`], and how many time-domain runs it reports. [`analyses`], [`run_analyses`] and
+/// [`time_domain_run_count`] are read off [`ANALYSES`].
+struct AnalysisRegistration {
+    /// The analysis.
+    analysis: Analysis,
+    /// Whether [`run`] runs it for the case.
+    asked: fn(&CaseSettings) -> bool,
+    /// Runs it into its part of the results ([`Error::NotInCase`] when the case lacks what it
+    /// needs).
+    run: fn(&Case, &mut RunResults, &(dyn Fn() + Sync)) -> Result<()>,
+    /// The time-domain runs it reports through `progress`.
+    runs: fn(&Case) -> usize,
+}
+
+/// Every analysis, in the order [`run`] runs them. A new analysis is its [`Analysis`] variant,
+/// its element here and its field of [`RunResults`].
+const ANALYSES: &[AnalysisRegistration] = &[
+    AnalysisRegistration {
+        analysis: Analysis::FrequencyDomain,
+        asked: |case| case.solve_frequency_domain,
+        run: |case, results, _| {
+            results.frequency_domain = Some(crate::sweep::frequency_domain(case)?);
+            Ok(())
+        },
+        runs: |_| 0,
+    },
+    AnalysisRegistration {
+        analysis: Analysis::SeaStates,
+        asked: |case| case.solve_frequency_domain && case.spectral.is_some(),
+        run: |case, results, _| {
+            if case.spectral.is_none() {
+                return Err(not_in_case(
+                    case,
+                    "no sea state to solve: give `[sea_state]` or `[power_matrix]` (docs/SEA_STATES.md)",
+                ));
+            }
+            results.spectral = Some(crate::sweep::sea_states(case)?);
+            Ok(())
+        },
+        runs: |_| 0,
+    },
+    AnalysisRegistration {
+        analysis: Analysis::RegularTimeDomain,
+        asked: |case| case.time_domain.is_some(),
+        run: |case, results, progress| {
+            let options = case.time_domain.unwrap_or_default();
+            results.regular_time_domain = Some(crate::sweep::time_domain(case, &options, progress)?);
+            Ok(())
+        },
+        runs: |case| case.models.len() * case.omega_rad_s.len(),
+    },
+    AnalysisRegistration {
+        analysis: Analysis::IrregularTimeDomain,
+        asked: |case| case.time_domain.is_some() && case.irregular.is_some(),
+        run: |case, results, progress| {
+            if case.irregular.is_none() {
+                return Err(not_in_case(
+                    case,
+                    "no irregular runs: they need `solve.time_domain = true` and `[sea_state]` or `[power_matrix]` (docs/TIME_DOMAIN.md)",
+                ));
+            }
+            results.irregular_time_domain = Some(crate::sweep::irregular::irregular(case, progress)?);
+            Ok(())
+        },
+        runs: crate::sweep::irregular::run_count,
+    },
+    AnalysisRegistration {
+        analysis: Analysis::RecordTimeDomain,
+        asked: |case| case.time_domain.is_some() && case.record.is_some(),
+        run: |case, results, progress| {
+            if case.record.is_none() || case.time_domain.is_none() {
+                return Err(not_in_case(
+                    case,
+                    "no record run: it needs `[record]` and `solve.time_domain = true` (docs/RECORDS.md)",
+                ));
+            }
+            let record = crate::sweep::record::record(case)?;
+            for _ in &record.rows {
+                progress();
+            }
+            results.record_time_domain = Some(record);
+            Ok(())
+        },
+        runs: |case| case.models.len(),
+    },
+];
+
+/// The case lacks what an analysis needs: `missing` says what.
+fn not_in_case(case: &Case, missing: &'static str) -> Error {
+    Error::NotInCase {
+        file: case.path.clone(),
+        case: case.name.clone(),
+        missing,
     }
-    if case.time_domain.is_some() {
-        list.push(Analysis::RegularTimeDomain);
-        if case.irregular.is_some() {
-            list.push(Analysis::IrregularTimeDomain);
-        }
-        if case.record.is_some() {
-            list.push(Analysis::RecordTimeDomain);
-        }
-    }
-    list
+}
+
+/// The registration of `analysis` (every [`Analysis`] has one: a test checks it).
+fn registration(analysis: Analysis) -> Option<&'static AnalysisRegistration> {
+    ANALYSES.iter().find(|r| r.analysis == analysis)
 }
 
 /// The time-domain analysis of a front end that asks for one (Python's `run_time_domain`):
@@ -264,48 +371,11 @@ pub fn run(case: &Case, progress: &(dyn Fn() + Sync)) -> Result<RunResults> {
 /// `[record]` and the time domain); the regular time domain runs with the case's
 /// `[time_domain]` or its defaults.
 pub fn run_analyses(case: &Case, analyses: &[Analysis], progress: &(dyn Fn() + Sync)) -> Result<RunResults> {
-    let missing = |missing: &'static str| Error::NotInCase {
-        file: case.path.clone(),
-        case: case.name.clone(),
-        missing,
-    };
     let mut results = RunResults::default();
-    for analysis in analyses {
-        match analysis {
-            Analysis::FrequencyDomain => results.frequency_domain = Some(crate::sweep::frequency_domain(case)?),
-            Analysis::SeaStates => {
-                if case.spectral.is_none() {
-                    return Err(missing(
-                        "no sea state to solve: give `[sea_state]` or `[power_matrix]` (docs/SEA_STATES.md)",
-                    ));
-                }
-                results.spectral = Some(crate::sweep::sea_states(case)?);
-            }
-            Analysis::RegularTimeDomain => {
-                let options = case.time_domain.unwrap_or_default();
-                results.regular_time_domain = Some(crate::sweep::time_domain(case, &options, progress)?);
-            }
-            Analysis::IrregularTimeDomain => {
-                if case.irregular.is_none() {
-                    return Err(missing(
-                        "no irregular runs: they need `solve.time_domain = true` and `[sea_state]` or `[power_matrix]` (docs/TIME_DOMAIN.md)",
-                    ));
-                }
-                results.irregular_time_domain = Some(crate::sweep::irregular::irregular(case, progress)?);
-            }
-            Analysis::RecordTimeDomain => {
-                if case.record.is_none() || case.time_domain.is_none() {
-                    return Err(missing(
-                        "no record run: it needs `[record]` and `solve.time_domain = true` (docs/RECORDS.md)",
-                    ));
-                }
-                let record = crate::sweep::record::record(case)?;
-                for _ in &record.rows {
-                    progress();
-                }
-                results.record_time_domain = Some(record);
-            }
-        }
+    for &analysis in analyses {
+        let registered = registration(analysis)
+            .ok_or_else(|| not_in_case(case, "an analysis owc does not register (a bug: see ANALYSES)"))?;
+        (registered.run)(case, &mut results, progress)?;
     }
     Ok(results)
 }
@@ -313,13 +383,9 @@ pub fn run_analyses(case: &Case, analyses: &[Analysis], progress: &(dyn Fn() + S
 /// Time-domain runs [`run`] reports through `progress`.
 pub fn time_domain_run_count(case: &Case) -> usize {
     analyses(case)
-        .iter()
-        .map(|analysis| match analysis {
-            Analysis::RegularTimeDomain => case.models.len() * case.omega_rad_s.len(),
-            Analysis::IrregularTimeDomain => crate::sweep::irregular::run_count(case),
-            Analysis::RecordTimeDomain => case.models.len(),
-            Analysis::FrequencyDomain | Analysis::SeaStates => 0,
-        })
+        .into_iter()
+        .filter_map(registration)
+        .map(|r| (r.runs)(case))
         .sum()
 }
 
@@ -895,4 +961,34 @@ pub fn kinds_of(analysis: Analysis) -> Vec<&'static str> {
         .filter(|e| e.analysis == Some(analysis))
         .flat_map(|e| e.kinds)
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_analysis_is_registered_once() {
+        // Every variant, by an exhaustive match: a new one does not compile until it is listed.
+        let variants = |analysis: Analysis| match analysis {
+            Analysis::FrequencyDomain
+            | Analysis::SeaStates
+            | Analysis::RegularTimeDomain
+            | Analysis::IrregularTimeDomain
+            | Analysis::RecordTimeDomain => analysis,
+        };
+        let all = [
+            Analysis::FrequencyDomain,
+            Analysis::SeaStates,
+            Analysis::RegularTimeDomain,
+            Analysis::IrregularTimeDomain,
+            Analysis::RecordTimeDomain,
+        ]
+        .map(variants);
+        for analysis in all {
+            let registered = ANALYSES.iter().filter(|r| r.analysis == analysis).count();
+            assert_eq!(registered, 1, "{analysis:?} is registered {registered} times");
+        }
+        assert_eq!(ANALYSES.len(), all.len());
+    }
 }

@@ -27,51 +27,7 @@ use crate::error::{Error, Number, Result};
 use crate::hydro::weight::{GravityTerm, HydrostaticsBasis};
 use crate::hydro::{table, HydroDatabase};
 
-/// A physical unit kg^a m^b s^c (radians are dimensionless).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Unit {
-    /// Exponent of the kilogram.
-    pub kg: f64,
-    /// Exponent of the metre.
-    pub m: f64,
-    /// Exponent of the second.
-    pub s: f64,
-}
-
-impl Unit {
-    /// kg^a m^b s^c.
-    pub const fn new(kg: f64, m: f64, s: f64) -> Unit {
-        Unit { kg, m, s }
-    }
-
-    /// The Froude exponent e of the unit: the quantity scales by λ^e, e = 3a + b + c/2.
-    pub fn froude_exponent(self) -> f64 {
-        3.0 * self.kg + self.m + 0.5 * self.s
-    }
-
-    /// The product of two units.
-    pub fn times(self, other: Unit) -> Unit {
-        Unit::new(self.kg + other.kg, self.m + other.m, self.s + other.s)
-    }
-
-    /// The quotient of two units.
-    pub fn per(self, other: Unit) -> Unit {
-        Unit::new(self.kg - other.kg, self.m - other.m, self.s - other.s)
-    }
-}
-
-/// Dimensionless (also rad).
-pub const ONE: Unit = Unit::new(0.0, 0.0, 0.0);
-/// m.
-pub const METRE: Unit = Unit::new(0.0, 1.0, 0.0);
-/// s.
-pub const SECOND: Unit = Unit::new(0.0, 0.0, 1.0);
-/// kg.
-pub const KILOGRAM: Unit = Unit::new(1.0, 0.0, 0.0);
-/// N = kg m s⁻².
-pub const NEWTON: Unit = Unit::new(1.0, 1.0, -2.0);
-/// Pa = N/m².
-pub const PASCAL: Unit = Unit::new(1.0, -1.0, -2.0);
+pub use crate::froude::{FileKind, Rule, Unit, KILOGRAM, METRE, NEWTON, ONE, PASCAL, PER_SECOND, SECOND};
 
 /// The unit of a DOF's coordinate: m for surge, heave and the piston, rad for pitch.
 pub fn coordinate(dof: Dof) -> Unit {
@@ -218,47 +174,9 @@ pub fn scale_database(database: &HydroDatabase, lambda: f64) -> HydroDatabase {
     }
 }
 
-/// What a case key does under scaling.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Rule {
-    /// A number, or a (nested) list of numbers, of this unit.
-    Scaled(Unit),
-    /// Unchanged: text, flags, counts, dimensionless numbers and the unscaled constants.
-    Unchanged,
-    /// The mean air volume V0, by the [`AirVolumeRule`].
-    AirVolume,
-    /// The 3×3 mooring stiffness on (surge, heave, pitch), by [`stiffness_unit`] per entry.
-    MooringStiffness,
-    /// `body.additional_damping`: a 3×3 damping on (surge, heave, pitch), by entry.
-    BodyDamping,
-    /// f_p on (surge, heave, pitch, piston), by [`pressure_force_unit`] per entry.
-    PressureForceVector,
-    /// A file the scaler rewrites beside the new case.
-    File(FileKind),
-    /// `[[body.catenary]]`: a list of lines, each key by [`CATENARY_RULES`].
-    CatenaryLines,
-    /// `validation.file`: measured points, which the scaler does not rewrite (refused).
-    MeasuredPoints,
-    /// `record.file`: a measured η(t), which the scaler does not rewrite (refused).
-    MeasuredRecord,
-    /// `pto.control_coefficient_n_m_s_b`: a of T = a Ω^b, N m (s/rad)^b = kg m² s^(b−2), by
-    /// the section's `control_exponent` b (default 2): λ^(5 + (b−2)/2) under Froude.
-    ControlCoefficient,
-}
-
-/// The files a case refers to that `owc scale` rewrites.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FileKind {
-    /// `hydrodynamics.table`: the coefficient table.
-    HydroTable,
-    /// `scatter.file`: a CSV of `hm0_m, te_s, occurrence|hours_per_year`.
-    Scatter,
-    /// `sea_state.spectrum_file`: a CSV spectrum.
-    Spectrum,
-}
-
-/// The sections of a case, in the order of docs/CASE_FORMAT.md (the order they are written).
-pub const SECTIONS: [&str; 19] = [
+/// The built-in sections of a case, in the order of docs/CASE_FORMAT.md (the order they are
+/// written); [`sections`] adds the registered wave inputs' after them.
+pub const SECTIONS: [&str; 18] = [
     "case",
     "environment",
     "waves",
@@ -277,8 +195,15 @@ pub const SECTIONS: [&str; 19] = [
     "limits",
     "validation",
     "validity",
-    "record",
 ];
+
+/// Every section of a case the scaler knows, in the order it writes them: the built-in
+/// [`SECTIONS`], then each registered wave input's ([`crate::case::wave_inputs`]).
+pub fn sections() -> Vec<&'static str> {
+    let mut sections = SECTIONS.to_vec();
+    sections.extend(crate::case::wave_inputs::sections());
+    sections
+}
 
 /// The keys of one `[[body.catenary]]` line and their units.
 pub const CATENARY_RULES: &[(&str, Unit)] = &[
@@ -290,9 +215,8 @@ pub const CATENARY_RULES: &[(&str, Unit)] = &[
     ("axial_stiffness_n", NEWTON),
 ];
 
-const PER_SECOND: Unit = Unit::new(0.0, 0.0, -1.0);
-
-/// Every key the scaler knows, in the order it writes them, with its rule.
+/// Every key of the built-in sections the scaler knows, in the order it writes them, with its
+/// rule; [`rules`] adds the registered wave inputs' after them.
 pub const RULES: &[(&str, Rule)] = &[
     ("case.name", Rule::Unchanged),
     ("case.description", Rule::Unchanged),
@@ -460,17 +384,20 @@ pub const RULES: &[(&str, Rule)] = &[
     ("validation.file", Rule::MeasuredPoints),
     ("validation.source", Rule::Unchanged),
     ("validation.label", Rule::Unchanged),
-    ("record.file", Rule::MeasuredRecord),
-    ("record.probe_x_m", Rule::Scaled(METRE)),
-    ("record.time_step_s", Rule::Scaled(SECOND)),
-    ("record.ramp_s", Rule::Scaled(SECOND)),
-    ("record.transient_s", Rule::Scaled(SECOND)),
-    ("record.validation", Rule::MeasuredRecord),
 ];
+
+/// Every key the scaler knows, in the order it writes them, with its rule: the built-in
+/// [`RULES`], then each registered wave input's ([`crate::case::wave_inputs`]; `[record]`'s are
+/// in `case/checks/record.rs`).
+pub fn rules() -> Vec<(&'static str, Rule)> {
+    let mut rules = RULES.to_vec();
+    rules.extend(crate::case::wave_inputs::scaling_rules());
+    rules
+}
 
 /// The rule of a dotted key, or `None` when the scaler does not know it.
 pub fn rule_for(key: &str) -> Option<Rule> {
-    RULES.iter().find(|(k, _)| *k == key).map(|&(_, rule)| rule)
+    rules().into_iter().find(|(k, _)| *k == key).map(|(_, rule)| rule)
 }
 
 /// How to scale a case document.
@@ -515,7 +442,7 @@ fn scale_table(table: &toml::Table, prefix: &str, origin: &Path, options: &Scale
             format!("{prefix}.{key}")
         };
         let new = match value {
-            toml::Value::Table(inner) if SECTIONS.contains(&path.as_str()) => {
+            toml::Value::Table(inner) if sections().contains(&path.as_str()) => {
                 toml::Value::Table(scale_table(inner, &path, origin, options)?)
             }
             _ => {
@@ -603,11 +530,7 @@ fn scale_value(
             path,
             "the control coefficient scales by its section's control_exponent (scale_table resolves it)",
         )),
-        Rule::MeasuredRecord => Err(Error::invalid(
-            origin,
-            path,
-            "`owc scale` does not rewrite a measured record (its times would scale by λ^½, its elevations by λ): leave `[record]` out of the case to scale it, and scale the record yourself",
-        )),
+        Rule::Refused(why) => Err(Error::invalid(origin, path, why)),
         Rule::File(kind) => {
             let given = match kind {
                 FileKind::HydroTable => &options.table_file,
@@ -792,7 +715,7 @@ pub fn scale_csv(text: &str, origin: &Path, columns: &[(&str, Unit)], lambda: f6
 }
 
 /// Writes a scaled case document as TOML: `header` lines first (each prefixed `# `), then the
-/// sections in the order of [`SECTIONS`] and their keys in the order of [`RULES`].
+/// sections in the order of [`sections`] and their keys in the order of [`rules`].
 pub fn format_case_document(document: &toml::Table, header: &[String]) -> String {
     let mut out = String::new();
     for line in header {
@@ -804,11 +727,12 @@ pub fn format_case_document(document: &toml::Table, header: &[String]) -> String
             out.push('\n');
         }
     }
-    for section in SECTIONS {
+    let rules = rules();
+    for section in sections() {
         let Some(table) = section_table(document, section) else {
             continue;
         };
-        let leaves: Vec<(&str, &toml::Value)> = RULES
+        let leaves: Vec<(&str, &toml::Value)> = rules
             .iter()
             .filter_map(|(key, _)| {
                 let (owner, leaf) = key.rsplit_once('.')?;
@@ -1052,9 +976,10 @@ mod tests {
 
     #[test]
     fn every_rule_belongs_to_a_known_section() {
-        for (key, _) in RULES {
+        let sections = sections();
+        for (key, _) in rules() {
             let (section, _) = key.rsplit_once('.').expect("dotted");
-            assert!(SECTIONS.contains(&section), "{key}");
+            assert!(sections.contains(&section), "{key}");
         }
     }
 

@@ -5,12 +5,13 @@
 
 use std::path::Path;
 
-use super::checks::Checker;
+use super::checks::{Checker, WaveInputContext};
 use super::file::{parse_case_file, read_case_text, CaseFile};
 use super::inputs::case_input_files;
 use super::limits::{self, Limits, WorkEstimate};
 use super::settings::{case_name, CaseSettings};
 use super::source::CoefficientSource;
+use super::wave_inputs;
 use super::Case;
 use crate::error::Result;
 use crate::hydro::hygiene::HygieneReport;
@@ -143,7 +144,16 @@ impl CheckedCase {
         let radiation_settings = check.radiation_settings(&file, radiation, band)?;
         let validation = validation(&file, path)?;
         let validity = check.validity(file.validity.as_ref(), &device)?;
-        let record = check.record(&file, solve.time_domain.as_ref(), radiation, band, &environment)?;
+        let wave_inputs = wave_inputs::check(
+            &check,
+            &file,
+            &WaveInputContext {
+                time_domain: solve.time_domain.as_ref(),
+                radiation,
+                band_rad_s: band,
+                environment: &environment,
+            },
+        )?;
         let settings = CaseSettings {
             path: path.to_path_buf(),
             input_files: case_input_files(&file, path),
@@ -167,7 +177,7 @@ impl CheckedCase {
             validation,
             hygiene,
             validity,
-            record,
+            wave_inputs,
         };
         if let Some(database) = source.database() {
             check.isentropic_stroke(&settings, database)?;

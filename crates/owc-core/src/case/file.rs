@@ -11,6 +11,7 @@ use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
 
 use crate::error::{Error, Number};
+pub use crate::waves::record::{RecordSection, RecordValidationSection};
 
 /// A count written as a TOML integer (≥ 0). Its own visitor keeps the messages short: a float
 /// such as 8e201 is named compactly instead of in 202 digits.
@@ -105,40 +106,6 @@ pub struct CaseFile {
     pub validity: Option<ValiditySection>,
     /// A measured incident-wave record to drive the time domain with (docs/RECORDS.md).
     pub record: Option<RecordSection>,
-}
-
-/// `[record]`: a measured η(t) driving the time domain (docs/RECORDS.md).
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RecordSection {
-    /// CSV `time_s,elevation_m` (uniform sampling), relative to the case file.
-    pub file: String,
-    /// The probe's position x_p relative to the device, along the waves' direction (+x), m:
-    /// negative upwave.
-    pub probe_x_m: f64,
-    /// Time step of the run, s (default: the record's sampling interval).
-    pub time_step_s: Option<f64>,
-    /// Excitation ramp ½(1 − cos πt/T_r) from the record's start, s (default: 1/16 of the
-    /// record).
-    pub ramp_s: Option<f64>,
-    /// Start of the run discarded before the statistics, s (default: 1/8 of the record; at
-    /// least the ramp).
-    pub transient_s: Option<f64>,
-    /// Measured series to compare the run with.
-    pub validation: Option<RecordValidationSection>,
-}
-
-/// `[record] validation = { … }`: measured series on the record's clock (docs/RECORDS.md).
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RecordValidationSection {
-    /// CSV `time_s,pressure_pa`: the measured chamber pressure, relative to the case file.
-    pub pressure_pa: Option<String>,
-    /// CSV `time_s,elevation_m`: a measured incident elevation at the device.
-    pub elevation_m: Option<String>,
-    /// Edges of the bands of the spectral comparison, rad/s, increasing (default: 0, ½, 0.8,
-    /// 1.25 and 2 times the record's mean frequency, and the measured Nyquist frequency).
-    pub bands_rad_s: Option<Vec<f64>>,
 }
 
 /// `[validity]`: the amplitudes beyond which a linear answer is marked (crate::validity).

@@ -3,7 +3,9 @@
 //!
 //! [`case_input_files`] lists every file a case file names, resolved against the case file as the
 //! checks resolve them: the case itself, `hydrodynamics.table`, the WAMIT or Nemoh files of
-//! `hydrodynamics.files`, `sea_state.spectrum_file`, `scatter.file` and `validation.file`. The
+//! `hydrodynamics.files`, `sea_state.spectrum_file`, `scatter.file`, `validation.file`, the files
+//! of the registered wave inputs ([`super::wave_inputs`]: `record.file` and its `validation`
+//! series) and the turbine's curve files. The
 //! [`CheckedCase`](super::CheckedCase) keeps the list in
 //! [`CaseSettings::input_files`](super::CaseSettings::input_files).
 
@@ -11,6 +13,7 @@ use std::fs;
 use std::path::{Component, Path, PathBuf};
 
 use super::file::CaseFile;
+use super::wave_inputs;
 use crate::hydro::nemoh::NemohFiles;
 use crate::hydro::wamit::WamitFiles;
 
@@ -57,19 +60,17 @@ pub fn case_input_files(file: &CaseFile, path: &Path) -> Vec<PathBuf> {
         file.sea_state.as_ref().and_then(|s| s.spectrum_file.as_deref()),
         file.scatter.as_ref().map(|s| s.file.as_str()),
         file.validation.as_ref().map(|v| v.file.as_str()),
-        file.record.as_ref().map(|r| r.file.as_str()),
-        file.record
-            .as_ref()
-            .and_then(|r| r.validation.as_ref())
-            .and_then(|v| v.pressure_pa.as_deref()),
-        file.record
-            .as_ref()
-            .and_then(|r| r.validation.as_ref())
-            .and_then(|v| v.elevation_m.as_deref()),
+    ];
+    let device = [
         file.pto.as_ref().and_then(|p| p.curve_file()),
         file.pto.as_ref().and_then(|p| p.generator_efficiency_file()),
     ];
-    files.extend(named.into_iter().flatten().map(|name| folder.join(name)));
+    let named = named
+        .into_iter()
+        .flatten()
+        .chain(wave_inputs::input_files(file))
+        .chain(device.into_iter().flatten());
+    files.extend(named.map(|name| folder.join(name)));
     files
 }
 

@@ -16,6 +16,10 @@
 //!    With radiation memory, [`radiation`] builds the radiation model of each model from that
 //!    database and checks the runs' time steps against it (`owc check` runs it too).
 //!
+//! [`wave_inputs`] registers the wave inputs that are case sections of their own (`[record]`):
+//! each one's mirror, check, settings, files and scaling rules come from its own file, and the
+//! stages above go over the registry instead of naming each input.
+//!
 //! [`inputs`] lists the files a case reads (kept in [`CaseSettings::input_files`]) and tells
 //! whether two paths name the same file, so that no command writes over its inputs.
 //!
@@ -34,6 +38,7 @@ pub mod radiation;
 pub mod section_case;
 pub mod settings;
 pub mod source;
+pub mod wave_inputs;
 
 use std::path::Path;
 

@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use super::file::CaseFile;
+use super::wave_inputs::WaveInputSettings;
 use crate::assembly::Model;
 use crate::device::Device;
 use crate::environment::Environment;
@@ -15,7 +16,6 @@ use crate::mooring::CatenaryMooring;
 use crate::time_domain::{RadiationKind, TimeDomainOptions};
 use crate::validation::Validation;
 use crate::validity::ValidityLimits;
-use crate::waves::record::RecordSettings;
 use crate::waves::sea_states::SpectralSettings;
 use crate::waves::spectral::IrregularSettings;
 
@@ -72,8 +72,18 @@ pub struct CaseSettings {
     pub hygiene: HygieneReport,
     /// The range of a linear answer (`[validity]`).
     pub validity: ValidityLimits,
-    /// The measured record driving a time-domain run (`[record]`), read and checked.
-    pub record: Option<RecordSettings>,
+    /// The registered wave inputs' settings ([`super::wave_inputs`]: `[record]`), read as the
+    /// case's own fields (`case.record`) through `Deref`.
+    pub wave_inputs: WaveInputSettings,
+}
+
+/// The registered wave inputs' settings read as fields of the case (`case.record`), as the case
+/// reads its settings.
+impl std::ops::Deref for CaseSettings {
+    type Target = WaveInputSettings;
+    fn deref(&self) -> &WaveInputSettings {
+        &self.wave_inputs
+    }
 }
 
 /// The case's name: `case.name`, or the file stem.

@@ -21,6 +21,7 @@ use crate::time_domain::irregular::{
 use crate::time_domain::memory::{KernelMemory, StateSpaceMemory};
 use crate::time_domain::plant::Plant;
 use crate::time_domain::{InitialState, RadiationKind, Sample};
+use crate::waves::spectral::SpectralRealization;
 use crate::waves::spectral::{self as irregular_time_domain, IrregularSettings};
 use crate::waves::WaveInput;
 
@@ -75,7 +76,7 @@ pub fn irregular(case: &Case, progress: &(dyn Fn() + Sync)) -> Result<IrregularR
     for (k, state) in states.iter().enumerate() {
         for &seed in &settings.seeds {
             // The record against the repeat period was checked with the case.
-            let wave = WaveInput::Spectral {
+            let wave = SpectralRealization {
                 sea_state_index: k,
                 sea_state: state,
                 discretization: settings.discretization(seed),

@@ -28,6 +28,7 @@ use std::path::{Path, PathBuf};
 
 use num_complex::Complex64;
 use rustfft::FftPlanner;
+use serde::Deserialize;
 
 use super::components::WaveComponents;
 use super::dispersion;
@@ -37,6 +38,40 @@ use crate::error::{Error, Number, Result};
 pub const MINIMUM_SAMPLES: usize = 32;
 /// How far a sample time may lie from the uniform grid t_0 + nΔt, in units of Δt.
 pub const SAMPLING_TOLERANCE: f64 = 1e-6;
+
+/// `[record]`: a measured η(t) driving the time domain (docs/RECORDS.md).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordSection {
+    /// CSV `time_s,elevation_m` (uniform sampling), relative to the case file.
+    pub file: String,
+    /// The probe's position x_p relative to the device, along the waves' direction (+x), m:
+    /// negative upwave.
+    pub probe_x_m: f64,
+    /// Time step of the run, s (default: the record's sampling interval).
+    pub time_step_s: Option<f64>,
+    /// Excitation ramp ½(1 − cos πt/T_r) from the record's start, s (default: 1/16 of the
+    /// record).
+    pub ramp_s: Option<f64>,
+    /// Start of the run discarded before the statistics, s (default: 1/8 of the record; at
+    /// least the ramp).
+    pub transient_s: Option<f64>,
+    /// Measured series to compare the run with.
+    pub validation: Option<RecordValidationSection>,
+}
+
+/// `[record] validation = { … }`: measured series on the record's clock (docs/RECORDS.md).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordValidationSection {
+    /// CSV `time_s,pressure_pa`: the measured chamber pressure, relative to the case file.
+    pub pressure_pa: Option<String>,
+    /// CSV `time_s,elevation_m`: a measured incident elevation at the device.
+    pub elevation_m: Option<String>,
+    /// Edges of the bands of the spectral comparison, rad/s, increasing (default: 0, ½, 0.8,
+    /// 1.25 and 2 times the record's mean frequency, and the measured Nyquist frequency).
+    pub bands_rad_s: Option<Vec<f64>>,
+}
 
 /// A measured elevation record: uniform samples η(t_n), t_n = t_0 + nΔt.
 #[derive(Debug, Clone, PartialEq)]
@@ -111,6 +146,36 @@ pub struct RecordComponents {
     pub omega_rad_s: Vec<f64>,
     /// The record's one-sided spectral density at ω_j, m²·s/rad.
     pub spectral_density_m2_s_rad: Vec<f64>,
+}
+
+/// A case's record moved from its probe to the device (a [`super::WaveInput`]).
+#[derive(Debug, Clone, Copy)]
+pub struct RecordAtDevice<'a> {
+    /// The record, its probe and band.
+    pub settings: &'a RecordSettings,
+    /// Water depth h, m.
+    pub water_depth_m: f64,
+    /// Gravity g, m/s².
+    pub gravity_m_s2: f64,
+}
+
+impl super::WaveInput for RecordAtDevice<'_> {
+    fn components(&self) -> Result<WaveComponents> {
+        let settings = self.settings;
+        Ok(settings
+            .record
+            .components(
+                settings.probe_x_m,
+                settings.band_rad_s,
+                self.water_depth_m,
+                self.gravity_m_s2,
+            )
+            .components)
+    }
+
+    fn label(&self) -> String {
+        LABEL.to_string()
+    }
 }
 
 impl MeasuredRecord {

@@ -66,6 +66,16 @@ impl RegularWave {
     }
 }
 
+impl super::WaveInput for RegularWave {
+    fn components(&self) -> crate::error::Result<WaveComponents> {
+        Ok(RegularWave::components(self))
+    }
+
+    fn label(&self) -> String {
+        RegularWave::label(self)
+    }
+}
+
 /// The label of the regular wave of frequency ω (rad/s): `omega_<ω to 4 decimals>`.
 pub fn label(omega_rad_s: f64) -> String {
     format!("omega_{omega_rad_s:.4}")

@@ -94,6 +94,30 @@ pub fn label(sea_state_index: usize, seed: u64) -> String {
     format!("sea_state_{sea_state_index}_seed_{seed}")
 }
 
+/// One realization of a sea state: its spectrum cut into components over a band, with the seed
+/// of the phases (a [`super::WaveInput`]).
+#[derive(Debug, Clone, Copy)]
+pub struct SpectralRealization<'a> {
+    /// Index of the sea state ([`sea_states`]).
+    pub sea_state_index: usize,
+    /// The sea state.
+    pub sea_state: &'a SeaState,
+    /// How it is cut into components (with the seed).
+    pub discretization: DiscretizationSettings,
+    /// The band the components may span (the coefficients'), rad/s.
+    pub band_rad_s: (f64, f64),
+}
+
+impl super::WaveInput for SpectralRealization<'_> {
+    fn components(&self) -> crate::error::Result<super::components::WaveComponents> {
+        super::components::discretize(&self.sea_state.spectrum, self.band_rad_s, &self.discretization)
+    }
+
+    fn label(&self) -> String {
+        label(self.sea_state_index, self.discretization.seed)
+    }
+}
+
 /// The sea states of a case in the order of `irregular_time_domain.csv`: the `[sea_state]`,
 /// then the `[power_matrix]` bins, Hm0-major.
 pub fn sea_states(settings: &SpectralSettings) -> Vec<&SeaState> {

@@ -9,7 +9,8 @@
 //! - [`solve`]: `[solve]` (models, frequency-domain options) and `[time_domain]`;
 //! - [`spectral`]: `[sea_state]`, `[power_matrix]`, `[scatter]` and the files they name;
 //! - [`time_domain`]: `[time_domain]`'s `radiation` and the fields of irregular runs;
-//! - [`record`]: `[record]`, a measured η(t) and where its probe stands;
+//! - [`record`]: `[record]`, a measured η(t) and where its probe stands (a registered wave
+//!   input: [`WaveInputSection`], listed in [`super::wave_inputs`]);
 //! - [`weight`]: the weight term of the coefficients' pitch stiffness and the weight–buoyancy
 //!   balance against `[body]`;
 //! - [`stroke`]: an isentropic time domain against the linear response (the water column must
@@ -23,7 +24,10 @@
 use std::path::Path;
 
 use super::file::WholeNumber;
+use crate::environment::Environment;
 use crate::error::{Error, Number, Result};
+use crate::froude::Rule;
+use crate::time_domain::{RadiationKind, TimeDomainOptions};
 
 pub mod device;
 pub mod environment;
@@ -48,6 +52,40 @@ pub use solve::{
     MINIMUM_STEPS_PER_PERIOD, NEWTON_TOLERANCE_RANGE,
 };
 pub use weight::{MASS_BALANCE_TOLERANCE, WEIGHT_TERM_TOLERANCE};
+
+/// What the check of a registered wave input ([`WaveInputSection`]) is given besides its
+/// section: the parts of the case checked before it.
+pub(crate) struct WaveInputContext<'a> {
+    /// The time-domain options, when the case asks for the time domain.
+    pub(crate) time_domain: Option<&'a TimeDomainOptions>,
+    /// The radiation force of the time domain (`time_domain.radiation`).
+    pub(crate) radiation: RadiationKind,
+    /// The coefficients' band, rad/s.
+    pub(crate) band_rad_s: (f64, f64),
+    /// Water and air.
+    pub(crate) environment: &'a Environment,
+}
+
+/// A wave input that is a case section of its own (`[record]`), registered once in
+/// [`super::wave_inputs`]: everything the case layer needs of it, in its own file — the mirror
+/// of its section (`Section`, deserialized as the case file's field of the registered name), its
+/// check into its settings, the files it names and how `owc scale` treats its keys.
+pub(crate) trait WaveInputSection {
+    /// Its section as written (serde mirror, `deny_unknown_fields`).
+    type Section;
+    /// Its checked settings (`case.record`).
+    type Settings;
+    /// Its sections of the case file, dotted from the top (`owc scale` writes them in this
+    /// order, after the built-in ones).
+    const SECTIONS: &'static [&'static str];
+    /// How `owc scale` treats each of its keys (dotted from the top, in the order written).
+    const SCALING: &'static [(&'static str, Rule)];
+    /// The files its section names, as written (relative to the case file).
+    fn input_files(section: &Self::Section) -> Vec<&str>;
+    /// Its check, run after every built-in section's (so the first error of a case is the same
+    /// whatever is registered): the settings, or an error naming the file, field and rule.
+    fn check(check: &Checker<'_>, section: &Self::Section, context: &WaveInputContext<'_>) -> Result<Self::Settings>;
+}
 
 /// Validation helpers that name the case file.
 pub(crate) struct Checker<'a> {

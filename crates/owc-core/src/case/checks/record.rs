@@ -1,13 +1,16 @@
 //! `[record]`: a measured η(t) (docs/RECORDS.md), read and checked with the case: its file's
 //! sampling ([`MeasuredRecord::read`]), where its probe stands, the run's time step, ramp and
 //! transient, and the share of its variance inside the coefficients' band.
+//!
+//! `[record]` is a registered wave input ([`Record`], listed in [`crate::case::wave_inputs`]):
+//! its section's mirror is [`RecordSection`] (beside the record in [`crate::waves::record`]), and
+//! its check, the files it names and its scaling rules are here.
 
-use super::Checker;
-use crate::case::file::CaseFile;
-use crate::environment::Environment;
+use super::{Checker, WaveInputContext, WaveInputSection};
 use crate::error::{Error, Number, Result};
-use crate::time_domain::{RadiationKind, TimeDomainOptions};
-use crate::waves::record::{read_series, MeasuredRecord, MeasuredSeries, Quantity, RecordSettings};
+use crate::froude::{Rule, METRE, SECOND};
+use crate::time_domain::RadiationKind;
+use crate::waves::record::{read_series, MeasuredRecord, MeasuredSeries, Quantity, RecordSection, RecordSettings};
 
 /// Farthest a probe may stand from the device, m.
 pub const MAXIMUM_PROBE_DISTANCE_M: f64 = 1e4;
@@ -15,20 +18,52 @@ pub const MAXIMUM_PROBE_DISTANCE_M: f64 = 1e4;
 /// outside it are left out (the time domain has no X(ω) there).
 pub const MINIMUM_FRACTION_IN_BAND: f64 = 0.99;
 
+/// `[record]`, a registered wave input.
+pub(crate) struct Record;
+
+impl WaveInputSection for Record {
+    type Section = RecordSection;
+    type Settings = RecordSettings;
+    const SECTIONS: &'static [&'static str] = &["record"];
+    const SCALING: &'static [(&'static str, Rule)] = &[
+        ("record.file", Rule::Refused(REFUSED_BY_SCALE)),
+        ("record.probe_x_m", Rule::Scaled(METRE)),
+        ("record.time_step_s", Rule::Scaled(SECOND)),
+        ("record.ramp_s", Rule::Scaled(SECOND)),
+        ("record.transient_s", Rule::Scaled(SECOND)),
+        ("record.validation", Rule::Refused(REFUSED_BY_SCALE)),
+    ];
+
+    fn input_files(section: &RecordSection) -> Vec<&str> {
+        let validation = section.validation.as_ref();
+        [
+            Some(section.file.as_str()),
+            validation.and_then(|v| v.pressure_pa.as_deref()),
+            validation.and_then(|v| v.elevation_m.as_deref()),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    fn check(check: &Checker<'_>, section: &RecordSection, context: &WaveInputContext<'_>) -> Result<RecordSettings> {
+        check.record(section, context)
+    }
+}
+
+/// Why `owc scale` refuses `record.file` and `record.validation`.
+const REFUSED_BY_SCALE: &str = "`owc scale` does not rewrite a measured record (its times would scale by λ^½, its elevations by λ): leave `[record]` out of the case to scale it, and scale the record yourself";
+
 impl Checker<'_> {
-    /// The `[record]`, when the case has one: only with the time domain and radiation memory.
-    /// `band` is the coefficients' band, rad/s.
-    pub(crate) fn record(
-        &self,
-        file: &CaseFile,
-        time_domain: Option<&TimeDomainOptions>,
-        radiation: RadiationKind,
-        band: (f64, f64),
-        environment: &Environment,
-    ) -> Result<Option<RecordSettings>> {
-        let Some(section) = &file.record else {
-            return Ok(None);
-        };
+    /// The `[record]`: only with the time domain and radiation memory; `context.band_rad_s` is
+    /// the coefficients' band.
+    fn record(&self, section: &RecordSection, context: &WaveInputContext<'_>) -> Result<RecordSettings> {
+        let WaveInputContext {
+            time_domain,
+            radiation,
+            band_rad_s: band,
+            environment,
+        } = *context;
         if time_domain.is_none() {
             return Err(self.invalid(
                 "record",
@@ -159,7 +194,7 @@ impl Checker<'_> {
             }
             settings.validation_bands_rad_s = edges;
         }
-        Ok(Some(settings))
+        Ok(settings)
     }
 
     /// A measured series must hold at least [`crate::waves::record::MINIMUM_SAMPLES`] samples
