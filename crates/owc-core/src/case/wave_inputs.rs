@@ -1,10 +1,10 @@
 //! The registry of the wave inputs that are case sections of their own (`[record]`): one line
-//! each in [`registered!`]'s list below, from which the case layer reads everything it needs of
+//! each in the `registered!` list below, from which the case layer reads everything it needs of
 //! them — their checked settings ([`WaveInputSettings`], read as `case.record` through `Deref`),
 //! their checks (run in [`super::checked`] after the built-in sections, in the list's order), the
 //! files their sections name ([`super::inputs::case_input_files`]) and their sections and
 //! scaling rules (`owc scale`, [`crate::scaling::sections`] and [`crate::scaling::rules`]). Each
-//! one implements [`WaveInputSection`] in its own file (`case/checks/record.rs`); its section's
+//! one implements `WaveInputSection` ([`super::checks`]) in its own file (`case/checks/record.rs`); its section's
 //! mirror is the case file's field of the same name ([`super::file::CaseFile`], one line: serde
 //! needs the named field there, and `#[serde(flatten)]` would lose the line numbers and field
 //! lists of the TOML errors).
