@@ -285,6 +285,49 @@ fn the_rotor_integration_is_second_order() {
 }
 
 #[test]
+fn the_rotor_trajectory_at_the_default_tolerance_is_the_tight_solves() {
+    // The step solves the chamber and the rotor by one Newton on the pair (s, Ω), the rotor's
+    // correction applied to first order (pto/rotor.rs `rotor_step`). Its answer must be the
+    // converged one: against the same run solved to a scaled correction of 1e-13 (every
+    // correction then far below the first-order finish's error), the speed over the whole
+    // trajectory differs by less than a thousandth of the integrator's own error, which the
+    // difference between Δt = T/200 and T/400 estimates (three quarters of it, order 2). A
+    // solver error of the size of the rotor's first guess (≈ Δt² Ω̈, 1e-6 of Ω here) fails.
+    let case = shipped();
+    let (_, fd) = frequency_domain(&case, Model::Mdof, 8.0, 1.0);
+    let pto = with_rotor(case.device.power_take_off, 0.8 * fd.rotor_speed_rad_s, None);
+    let speeds = |steps: usize, tolerance: f64| {
+        let options = TimeDomainOptions {
+            time_step: TimeStep::StepsPerPeriod(steps),
+            periods: 12,
+            averaging_periods: 1,
+            newton_tolerance: tolerance,
+            ..Default::default()
+        };
+        let run = time_domain(&case, Model::Mdof, 8.0, 1.0, pto, &options, true);
+        run.samples
+            .expect("recorded")
+            .iter()
+            .map(|s| s.chain.expect("a turbine").rotor_speed_rad_s)
+            .collect::<Vec<f64>>()
+    };
+    let default = TimeDomainOptions::default().newton_tolerance;
+    let (coarse, fine, tight) = (speeds(200, default), speeds(400, default), speeds(200, 1e-13));
+    assert_eq!(coarse.len(), tight.len());
+    let solver = coarse
+        .iter()
+        .zip(&tight)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let integrator = (coarse.last().expect("samples") - fine.last().expect("samples")).abs();
+    eprintln!("Ω trajectory: solver error {solver:.3e} rad/s, integrator error {integrator:.3e} rad/s (12 T)");
+    assert!(
+        integrator > 0.0 && solver < 1e-3 * integrator,
+        "{solver:e} vs {integrator:e}"
+    );
+}
+
+#[test]
 fn the_spectral_speed_and_power_hold_against_irregular_runs() {
     // cases/bbdb_prototype_irregular.toml (JONSWAP Hm0 2.5 m, Te 9 s, three seeds of 1200 s,
     // state-space memory) with the shipped wave-to-wire turbine, its rotor started at the

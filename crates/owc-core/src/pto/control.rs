@@ -28,6 +28,8 @@ pub struct GeneratorTorque {
     pub slope_n_m_s: f64,
     /// The control's T_c (converted to electricity), N m.
     pub control_n_m: f64,
+    /// dT_c/dΩ, N m s.
+    pub control_slope_n_m_s: f64,
 }
 
 impl Rotor {
@@ -61,12 +63,14 @@ impl Rotor {
                 total_n_m: control + stiffness * over,
                 slope_n_m_s: slope + stiffness,
                 control_n_m: control,
+                control_slope_n_m_s: slope,
             }
         } else {
             GeneratorTorque {
                 total_n_m: control,
                 slope_n_m_s: slope,
                 control_n_m: control,
+                control_slope_n_m_s: slope,
             }
         }
     }

@@ -182,15 +182,21 @@ pub trait PneumaticLaw {
     /// (p, dp/ds, Q, dQ/ds) at t_n+1 for the unknown s there, the law's state at t_n
     /// (`previous`) and the step Δt (s), with the state at t_n+1 it implies; the slopes are
     /// total (the state's dependence on s included). `speed_guess_rad_s` starts the state's
-    /// own solve (≤ 0: from `previous`).
+    /// own solve (≤ 0: from `previous`); the state's equation is solved by Newton to within a
+    /// correction the step's own Newton iteration then tests ([`DynamicEvaluation`]).
     fn dynamic_pressure_and_flux(
         &self,
         s: f64,
         previous: &PtoState,
         _time_step_s: f64,
         _speed_guess_rad_s: f64,
-    ) -> ((f64, f64, f64, f64), PtoState) {
-        (self.pressure_and_flux(s), *previous)
+    ) -> DynamicEvaluation {
+        DynamicEvaluation {
+            law: self.pressure_and_flux(s),
+            state: *previous,
+            state_slope: PtoState::default(),
+            relative_correction: 0.0,
+        }
     }
     /// The chain beyond the chamber at one instant of the time domain; `None` for a law with
     /// no turbine model.
@@ -247,13 +253,59 @@ pub struct PowerChain {
 }
 
 /// The state a PTO law carries from step to step in the time domain: a turbine's rotor (zero
-/// for the laws without one).
+/// for the laws without one), with the chain's instantaneous terms at that state (so that the
+/// recorder need not evaluate the curve again).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PtoState {
     /// Rotor speed Ω, rad/s.
     pub rotor_speed_rad_s: f64,
     /// Net torque T_t − T_gen on the rotor, N m.
     pub net_torque_n_m: f64,
+    /// The turbine's torque T_t, N m.
+    pub turbine_torque_n_m: f64,
+    /// The generator control's torque T_c (converted to electricity), N m.
+    pub control_torque_n_m: f64,
+    /// The overspeed brake's torque T_b = T_gen − T_c, N m.
+    pub brake_torque_n_m: f64,
+    /// Flux through the relief valve Q_v, m³/s (0 without one).
+    pub valve_flux_m3_s: f64,
+}
+
+impl PtoState {
+    /// The state plus `slope` × δs, field by field: a state carried along its equation's root
+    /// by a change δs of the step's unknown (to first order; the rest is O(δs²)).
+    #[inline]
+    pub fn advanced(&self, slope: &PtoState, ds: f64) -> PtoState {
+        PtoState {
+            rotor_speed_rad_s: self.rotor_speed_rad_s + slope.rotor_speed_rad_s * ds,
+            net_torque_n_m: self.net_torque_n_m + slope.net_torque_n_m * ds,
+            turbine_torque_n_m: self.turbine_torque_n_m + slope.turbine_torque_n_m * ds,
+            control_torque_n_m: self.control_torque_n_m + slope.control_torque_n_m * ds,
+            brake_torque_n_m: self.brake_torque_n_m + slope.brake_torque_n_m * ds,
+            valve_flux_m3_s: self.valve_flux_m3_s + slope.valve_flux_m3_s * ds,
+        }
+    }
+}
+
+/// One evaluation of a law with a state at t_n+1
+/// ([`PneumaticLaw::dynamic_pressure_and_flux`]): the step's Newton iteration on s and the
+/// state's own Newton (a rotor's speed) together are Newton's method on the pair (s, Ω), the
+/// speed eliminated by its linearization (docs/PTO.md "Rotor and control").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicEvaluation {
+    /// (p, dp/ds, Q, dQ/ds): Pa, m³/s and their total slopes in s.
+    pub law: (f64, f64, f64, f64),
+    /// The state at t_n+1 for this s, after the state's last Newton correction (applied to
+    /// first order).
+    pub state: PtoState,
+    /// d/ds of every field of `state` along the root of the state's equation (per unit of s;
+    /// its `rotor_speed_rad_s` is dΩ_n+1/ds): the next evaluation at s' starts the speed from
+    /// Ω + (s' − s) dΩ/ds, the pair's Newton update, and the step's converged state is
+    /// `state` carried to its final s to first order ([`PtoState::advanced`]).
+    pub state_slope: PtoState,
+    /// |δΩ|/Ω of that last correction (dimensionless): the step's convergence test includes
+    /// it beside its own scaled correction of s (0 for a law without a state).
+    pub relative_correction: f64,
 }
 
 /// The chain beyond the chamber at one instant of the time domain.
@@ -335,7 +387,7 @@ impl PneumaticLaw for Law {
         previous: &PtoState,
         time_step_s: f64,
         speed_guess_rad_s: f64,
-    ) -> ((f64, f64, f64, f64), PtoState) {
+    ) -> DynamicEvaluation {
         dispatch!(self, l => l.dynamic_pressure_and_flux(s, previous, time_step_s, speed_guess_rad_s))
     }
     #[inline]

@@ -13,11 +13,13 @@
 //!
 //! - Time domain: Ω is a state of the step, integrated by the trapezoidal rule
 //!   I (Ω_n+1 − Ω_n)/Δt = ½ (N_n + N_n+1), N = T_t − T_gen, in the same implicit step as the
-//!   chamber (second order, A-stable, as the chamber's and Newmark's rules). For each iterate of
-//!   the step's unknown s = Q_t the rotor equation is solved for Ω_n+1(s) by Newton (from the
-//!   last iterate's speed), and the chamber sees p(s, Ω_n+1(s)) with the total slope
-//!   dp/ds = ∂p/∂Q + ∂p/∂Ω dΩ/ds, dΩ/ds = ½ ∂T_t/∂Q / (I/Δt − ½ ∂N/∂Ω): Newton on the
-//!   coupled pair, the rotor eliminated exactly.
+//!   chamber (second order, A-stable, as the chamber's and Newmark's rules). Each iterate of
+//!   the step's unknown s = Q_t takes one Newton correction of the rotor equation (applied to
+//!   first order; more only from a far guess), and the chamber sees p(s, Ω_n+1) with the total
+//!   slope dp/ds = ∂p/∂Q + ∂p/∂Ω dΩ/ds, dΩ/ds = ½ ∂T_t/∂Q / (I/Δt − ½ ∂N/∂Ω): Newton on the
+//!   coupled pair (s, Ω), the rotor eliminated by its linearization, converged when both
+//!   corrections pass the step's test (`rotor_step` derives why; docs/PTO.md "The step's
+//!   Newton on (Q_t, Ω)").
 //! - Regular waves and sea states: the rotor runs at the constant speed Ω* where the mean
 //!   turbine torque over the flux (harmonic of amplitude |Q̂|, or Gaussian of σ_Q, at fixed Ω)
 //!   balances the generator's, E[T_t(Q, Ω*)] = T_gen(Ω*) (the stochastic model of a Wells
@@ -27,12 +29,15 @@
 
 use super::control::Rotor;
 use super::turbine::{CurveTurbine, Flow, Scales};
-use super::{ChainInstant, PowerChain, PtoState};
+use super::{ChainInstant, DynamicEvaluation, PowerChain, PtoState};
 
 /// The settled-speed search's step in ln Ω within a factor e of the initial speed (10 %).
 pub const SPEED_SEARCH_STEP: f64 = 0.1;
 /// Its step farther away.
 pub const SPEED_SEARCH_FAR_STEP: f64 = 0.5;
+/// The largest correction of the time-domain step's rotor Newton, relative to Ω, applied to first
+/// order without another evaluation of the curve (`rotor_step` derives it).
+pub const FIRST_ORDER_CORRECTION: f64 = 1e-4;
 
 /// The turbine's pressure and torque at (Q_t, Ω) with their partial derivatives.
 #[derive(Debug, Clone, Copy)]
@@ -43,6 +48,8 @@ struct RotorTerms {
     torque: f64,
     torque_q: f64,
     torque_w: f64,
+    /// 1/Ω, s/rad.
+    inverse_speed: f64,
 }
 
 impl CurveTurbine {
@@ -77,21 +84,45 @@ impl CurveTurbine {
             torque: torque_scale * pi,
             torque_q: sign * torque_scale * inverse_flux * pi_slope,
             torque_w: torque_scale * inverse_speed * (2.0 * pi - phi * pi_slope),
+            inverse_speed,
         }
     }
 
-    /// The state at a turbine flux Q_t (m³/s) and speed Ω (rad/s): Ω and the net torque.
+    /// The state at a turbine flux Q_t (m³/s) and speed Ω (rad/s): Ω, the torques and the
+    /// valve's flux there.
     pub(super) fn rotor_state(&self, rotor: &Rotor, flux_m3_s: f64, speed: f64) -> PtoState {
         let terms = self.rotor_terms(flux_m3_s, speed);
         let generator = rotor.generator_torque(speed, self.mechanical_cap_w());
         PtoState {
             rotor_speed_rad_s: speed,
             net_torque_n_m: terms.torque - generator.total_n_m,
+            turbine_torque_n_m: terms.torque,
+            control_torque_n_m: generator.control_n_m,
+            brake_torque_n_m: generator.total_n_m - generator.control_n_m,
+            valve_flux_m3_s: self.relief_valve.map_or(0.0, |v| v.flux(terms.pressure).0),
         }
     }
 
     /// The step's law at t_n+1 with the rotor: Ω_n+1 from the trapezoidal rule for the turbine
     /// flux s (m³/s), then (p, dp/ds, Q, dQ/ds) with the total slopes, and the new state.
+    ///
+    /// g(Ω) = I (Ω − Ω_n)/Δt − ½ (N_n + T_t(s, Ω) − T_gen(Ω)) = 0 by Newton from the guess
+    /// (the step's: Ω + (s − s_k) dΩ/ds of its last evaluation, else Ω_n + Δt N_n/I). Newton
+    /// is iterated only while its correction δ exceeds [`FIRST_ORDER_CORRECTION`] Ω; the last δ
+    /// is applied to Ω, p and the torques to first order and returned (relative) for the step's
+    /// convergence test. The step's Newton on s and this one together are Newton's method on
+    /// the pair (s, Ω) with Ω eliminated through its linearization (a bordered 2×2 update):
+    /// they converge together, and the step stops only when both its correction of s and δ are
+    /// below its tolerance (time_domain/step.rs). Why δ need not be iterated away here: g is
+    /// nearly linear in Ω, g_Ω = I/Δt − ½ ∂N/∂Ω ≈ I/Δt, g_ΩΩ = −½ ∂²N/∂Ω² ~ N/Ω² with N the
+    /// torque scale, so Newton's error after a correction δ is (g_ΩΩ/2g_Ω) δ² ≈ (Δt/τ)(δ/Ω)² Ω
+    /// with τ = IΩ/N the rotor's time constant; p, T_t carried to first order are off by
+    /// (δ/Ω)² of themselves (the curve's log-curvature O(1)). With δ ≤ 1e-4 Ω both are below
+    /// 1e-8 relative, under the step's own resolution (√ε ≈ 1.5e-8, its polish), so its
+    /// bracketing cannot be misled farther than that. In a run δ is the guess's error: the first
+    /// evaluation of a step starts from the explicit Euler predictor, O(Δt²) (≈ 1e-5 Ω in
+    /// benches/time_domain.rs), the later ones from the pair's Newton update, O(δ²) (≈ 1e-14 Ω),
+    /// so the converged state is the root to rounding and one evaluation of the curve does.
     #[inline]
     pub(super) fn rotor_step(
         &self,
@@ -100,7 +131,7 @@ impl CurveTurbine {
         previous: &PtoState,
         time_step_s: f64,
         speed_guess_rad_s: f64,
-    ) -> ((f64, f64, f64, f64), PtoState) {
+    ) -> DynamicEvaluation {
         let cap = self.mechanical_cap_w();
         let rate = rotor.inertia_kg_m2 / time_step_s;
         let (speed_n, net_n) = (previous.rotor_speed_rad_s, previous.net_torque_n_m);
@@ -112,25 +143,21 @@ impl CurveTurbine {
         if speed.is_nan() || speed <= 0.0 {
             speed = speed_n;
         }
-        // g(Ω) = I (Ω − Ω_n)/Δt − ½ (N_n + T_t − T_gen): Newton until a correction is at most
-        // 1e-10 Ω. That last correction is applied to the terms to first order (what is left is
-        // its square times their curvature, below rounding), so a good guess (the step's
-        // predictor) costs one evaluation of the curve.
         let mut terms = self.rotor_terms(s, speed);
         let mut generator = rotor.generator_torque(speed, cap);
-        let mut slope = 1.0;
-        for _ in 0..50 {
+        let mut inverse_slope;
+        let mut correction;
+        let mut iteration = 0;
+        loop {
             let residual = rate * (speed - speed_n) - 0.5 * (net_n + terms.torque - generator.total_n_m);
-            slope = rate - 0.5 * (terms.torque_w - generator.slope_n_m_s);
+            let mut slope = rate - 0.5 * (terms.torque_w - generator.slope_n_m_s);
             if slope.is_nan() || slope <= 0.0 {
                 slope = rate;
             }
-            let correction = residual / slope;
-            if correction.abs() <= 1e-10 * speed {
-                speed -= correction;
-                terms.pressure -= terms.pressure_w * correction;
-                terms.torque -= terms.torque_w * correction;
-                generator.total_n_m -= generator.slope_n_m_s * correction;
+            inverse_slope = 1.0 / slope;
+            correction = residual * inverse_slope;
+            iteration += 1;
+            if correction.abs() <= FIRST_ORDER_CORRECTION * speed || iteration >= 50 {
                 break;
             }
             speed = if speed - correction > 0.0 {
@@ -141,23 +168,47 @@ impl CurveTurbine {
             terms = self.rotor_terms(s, speed);
             generator = rotor.generator_torque(speed, cap);
         }
-        let speed_slope = 0.5 * terms.torque_q / slope;
+        let relative_correction = (correction * terms.inverse_speed).abs();
+        speed -= correction;
+        terms.pressure -= terms.pressure_w * correction;
+        terms.torque -= terms.torque_w * correction;
+        generator.total_n_m -= generator.slope_n_m_s * correction;
+        generator.control_n_m -= generator.control_slope_n_m_s * correction;
+        // Along the root of g: dΩ/ds = ½ ∂T_t/∂Q / g_Ω (T_gen does not depend on s), and every
+        // torque's total slope through it.
+        let speed_slope = 0.5 * terms.torque_q * inverse_slope;
+        let turbine_slope = terms.torque_q + terms.torque_w * speed_slope;
+        let generator_slope = generator.slope_n_m_s * speed_slope;
+        let control_slope = generator.control_slope_n_m_s * speed_slope;
         let p = terms.pressure;
         let dp = terms.pressure_q + terms.pressure_w * speed_slope;
-        let law = match self.relief_valve {
-            None => (p, dp, s, 1.0),
+        let (law, valve_flux, valve_slope) = match self.relief_valve {
+            None => ((p, dp, s, 1.0), 0.0, 0.0),
             Some(valve) => {
                 let (q_v, dq_v) = valve.flux(p);
-                (p, dp, s + q_v, 1.0 + dq_v * dp)
+                ((p, dp, s + q_v, 1.0 + dq_v * dp), q_v, dq_v * dp)
             }
         };
-        (
+        DynamicEvaluation {
             law,
-            PtoState {
+            state: PtoState {
                 rotor_speed_rad_s: speed,
                 net_torque_n_m: terms.torque - generator.total_n_m,
+                turbine_torque_n_m: terms.torque,
+                control_torque_n_m: generator.control_n_m,
+                brake_torque_n_m: generator.total_n_m - generator.control_n_m,
+                valve_flux_m3_s: valve_flux,
             },
-        )
+            state_slope: PtoState {
+                rotor_speed_rad_s: speed_slope,
+                net_torque_n_m: turbine_slope - generator_slope,
+                turbine_torque_n_m: turbine_slope,
+                control_torque_n_m: control_slope,
+                brake_torque_n_m: generator_slope - control_slope,
+                valve_flux_m3_s: valve_slope,
+            },
+            relative_correction,
+        }
     }
 
     /// The chain at an instant of the step's unknown s = Q_t (m³/s) and state.
@@ -177,18 +228,17 @@ impl CurveTurbine {
                 }
             }
             Some(rotor) => {
+                // The torques and the valve's flux of the step's converged evaluation.
                 let speed = state.rotor_speed_rad_s;
-                let terms = self.rotor_terms(s, speed);
-                let generator = rotor.generator_torque(speed, self.mechanical_cap_w());
-                let input = generator.control_n_m * speed;
+                let input = state.control_torque_n_m * speed;
                 ChainInstant {
-                    shaft_power_w: terms.torque * speed,
+                    shaft_power_w: state.turbine_torque_n_m * speed,
                     generator_input_w: input,
-                    brake_power_w: (generator.total_n_m - generator.control_n_m) * speed,
+                    brake_power_w: state.brake_torque_n_m * speed,
                     electrical_power_w: self.generator.electrical_power_w(input),
                     rotor_speed_rad_s: speed,
                     rotor_kinetic_energy_j: 0.5 * rotor.inertia_kg_m2 * speed * speed,
-                    valve_flux_m3_s: self.relief_valve.map_or(0.0, |v| v.flux(terms.pressure).0),
+                    valve_flux_m3_s: state.valve_flux_m3_s,
                 }
             }
         }

@@ -28,7 +28,7 @@ use std::sync::OnceLock;
 
 use super::control::Rotor;
 pub use super::generator::Generator;
-use super::{ChainInstant, PneumaticLaw, PowerChain, PtoState, StepUnknown};
+use super::{ChainInstant, DynamicEvaluation, PneumaticLaw, PowerChain, PtoState, StepUnknown};
 
 /// Points of the describing function's quadrature over a quarter period.
 pub const HARMONIC_POINTS: usize = 64;
@@ -784,9 +784,14 @@ impl PneumaticLaw for CurveTurbine {
         previous: &PtoState,
         time_step_s: f64,
         speed_guess_rad_s: f64,
-    ) -> ((f64, f64, f64, f64), PtoState) {
+    ) -> DynamicEvaluation {
         match self.rotor {
-            None => (self.pressure_and_flux(s), *previous),
+            None => DynamicEvaluation {
+                law: self.pressure_and_flux(s),
+                state: *previous,
+                state_slope: PtoState::default(),
+                relative_correction: 0.0,
+            },
             Some(rotor) => self.rotor_step(&rotor, s, previous, time_step_s, speed_guess_rad_s),
         }
     }

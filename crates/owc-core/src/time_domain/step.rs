@@ -17,7 +17,7 @@ use super::chamber::{Chamber, Pneumatic};
 use super::plant::{HullDrag, Memory, Plant, WaterColumnDrag};
 use super::{NEWMARK_BETA, NEWMARK_GAMMA};
 use crate::error::{Error, Result};
-use crate::pto::{PneumaticLaw, PtoState};
+use crate::pto::{DynamicEvaluation, PneumaticLaw, PtoState};
 use std::cell::Cell;
 
 /// The state at t_n: what Newmark and the trapezoidal rule carry from step to step.
@@ -104,6 +104,8 @@ struct Evaluation {
     /// dp/dt of the isentropic law, Pa/s, and its slope in s (0 for the other laws).
     rate: f64,
     rate_slope: f64,
+    /// The law's state's last relative Newton correction (a rotor's |δΩ|/Ω; 0 without one).
+    state_correction: f64,
 }
 
 /// The scalar pressure equation R(s) = 0 of one step.
@@ -116,12 +118,13 @@ struct PressureEquation<'a> {
     pressure: f64,
     outflow: f64,
     pressure_rate: f64,
-    /// Whether the law has a state (a rotor), its value at t_n, and (s, Ω) of the last two
-    /// evaluations, [s₁, Ω₁, s₂, Ω₂] (Ω = 0: none yet): the next one's start is their secant's
-    /// Ω at its s, so that the rotor's own Newton starts within O(δs²) of its root.
+    /// Whether the law has a state (a rotor), its value at t_n, and the law's last evaluation
+    /// with its s (`None`: none yet). The next evaluation at s' starts the rotor's Newton from
+    /// Ω + (s' − s) dΩ/ds, Newton's update of the pair (s, Ω), within O(δ²) of its root; the
+    /// step's converged state is the last evaluation carried to the root to first order.
     dynamic: bool,
     pto_before: PtoState,
-    speed_history: Cell<[f64; 4]>,
+    last_dynamic: Cell<Option<(f64, DynamicEvaluation)>>,
 }
 
 impl NewmarkStep {
@@ -390,7 +393,7 @@ impl NewmarkStep {
             pressure_rate: state.pressure_rate_pa_s,
             dynamic: self.pneumatic.has_state(),
             pto_before: state.pto,
-            speed_history: Cell::new([0.0; 4]),
+            last_dynamic: Cell::new(None),
         };
         // Start from the quadratic extrapolation of s_n, s_n−1, s_n−2 (s is smooth: the
         // pressure for a turbine, the flux for an orifice): an O(Δt³) guess.
@@ -399,7 +402,21 @@ impl NewmarkStep {
         let solution = equation.solve(start, &acceleration_known, time_s)?;
         let unknown = solution.unknown;
 
-        let ((p, _, flux, _), pto) = equation.law(unknown);
+        let (p, flux, pto) = match equation.last_dynamic.get() {
+            Some((evaluated, last)) if equation.dynamic => {
+                // A law with a state: the last evaluation carried from its s to the root by the
+                // last correction δ to first order, instead of solving the rotor at the root
+                // again. The step returns δ below √ε (scaled) or a polish's, O(δ_prev²), so what
+                // is left, O(δ²), is rounding (as for the pressure rate, `Solution::at`).
+                let ds = unknown - evaluated;
+                let (p, dp, q, dq) = last.law;
+                (p + dp * ds, q + dq * ds, last.state.advanced(&last.state_slope, ds))
+            }
+            _ => {
+                let ((p, _, flux, _), pto, _) = equation.law(unknown);
+                (p, flux, pto)
+            }
+        };
         let (effective_pressure, _) = self.effective_pressure(equation.volume_rate_known, p);
         let acceleration = acceleration_known + self.pressure_response * effective_pressure;
         Ok(Solved {
@@ -432,22 +449,22 @@ struct Solved {
 
 impl PressureEquation<'_> {
     /// The PTO law at s for t_n+1, with the law's state there (the state at t_n for a law
-    /// without one).
+    /// without one) and the state's last relative Newton correction (0 without one).
     #[inline]
-    fn law(&self, s: f64) -> ((f64, f64, f64, f64), PtoState) {
+    fn law(&self, s: f64) -> ((f64, f64, f64, f64), PtoState, f64) {
         let pneumatic = &self.step.pneumatic;
         if self.dynamic {
-            let [s1, w1, s2, w2] = self.speed_history.get();
-            let guess = if w2 > 0.0 && s1 != s2 {
-                w1 + (w1 - w2) / (s1 - s2) * (s - s1)
-            } else {
-                w1
+            let guess = match self.last_dynamic.get() {
+                Some((evaluated, last)) => {
+                    last.state.rotor_speed_rad_s + last.state_slope.rotor_speed_rad_s * (s - evaluated)
+                }
+                None => 0.0,
             };
-            let (law, after) = pneumatic.dynamic_pressure_and_flux(s, &self.pto_before, self.step.dt, guess);
-            self.speed_history.set([s, after.rotor_speed_rad_s, s1, w1]);
-            (law, after)
+            let e = pneumatic.dynamic_pressure_and_flux(s, &self.pto_before, self.step.dt, guess);
+            self.last_dynamic.set(Some((s, e)));
+            (e.law, e.state, e.relative_correction)
         } else {
-            (pneumatic.pressure_and_flux(s), self.pto_before)
+            (pneumatic.pressure_and_flux(s), self.pto_before, 0.0)
         }
     }
 
@@ -456,7 +473,7 @@ impl PressureEquation<'_> {
     #[inline]
     fn evaluate(&self, s: f64) -> Option<Evaluation> {
         let step = self.step;
-        let ((p, dp_ds, q, dq_ds), _) = self.law(s);
+        let ((p, dp_ds, q, dq_ds), _, state_correction) = self.law(s);
         let (effective_pressure, de_dp) = step.effective_pressure(self.volume_rate_known, p);
         let effective_slope = de_dp * dp_ds;
         let fp_v = self.volume_rate_known + step.gamma_dt * step.pressure_coupling * effective_pressure;
@@ -495,6 +512,7 @@ impl PressureEquation<'_> {
             effective_slope,
             rate,
             rate_slope,
+            state_correction,
         })
     }
 
@@ -532,6 +550,11 @@ impl PressureEquation<'_> {
                 if !e.residual.is_finite() {
                     return Err(not_converged(time_s, iterations, f64::INFINITY));
                 }
+                if self.dynamic && e.state_correction > POLISH_BELOW && iterations < settings.maximum_iterations {
+                    // s is at its root for the state's corrected value, which the state's own
+                    // Newton has not confirmed yet: evaluate again at s from it.
+                    continue;
+                }
                 // A correction below one ulp of s (or R(s) = 0 exactly): R(s) is rounding.
                 return Ok(Solution::at(s, 0.0, iterations, &e));
             }
@@ -545,6 +568,10 @@ impl PressureEquation<'_> {
                 return Err(not_converged(time_s, iterations, f64::INFINITY));
             }
             let mut scaled = correction.abs() / (next.abs() + scales.pneumatic);
+            if self.dynamic {
+                // Newton on the pair (s, Ω): the rotor's correction must pass as well.
+                scaled = scaled.max(e.state_correction);
+            }
             if scaled < settings.tolerance {
                 // ξ̈ = a₀ + w p_e moves by w δp_e, δp_e ≈ (dp_e/ds) δs; ‖ξ̈‖∞ is only needed
                 // once the pneumatic correction has passed.
