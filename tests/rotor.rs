@@ -328,6 +328,34 @@ fn the_rotor_trajectory_at_the_default_tolerance_is_the_tight_solves() {
 }
 
 #[test]
+fn time_domain_csv_gives_the_generators_mean_efficiency() {
+    // time_domain.csv's `generator_efficiency` = P̄_e / P̄_in, as irregular_time_domain.csv's.
+    // The shipped generator has a constant η_gen = 0.95 and its control caps the input at
+    // P_rated/η_gen, so on the rotor P_e = η_gen T_c Ω at every step and the ratio of the means
+    // is η_gen to rounding, at every period, whether the input reaches the cap or not.
+    let mut case = shipped();
+    case.omega_rad_s = vec![2.0 * std::f64::consts::PI / 8.0, 2.0 * std::f64::consts::PI / 12.0];
+    let options = TimeDomainOptions {
+        time_step: TimeStep::StepsPerPeriod(100),
+        periods: 20,
+        ..Default::default()
+    };
+    let results = sweep::time_domain(&case, &options, &|| ()).expect("runs");
+    let columns = owc_core::time_domain_columns();
+    let column = columns
+        .iter()
+        .find(|c| c.name == "generator_efficiency")
+        .expect("time_domain.csv has generator_efficiency");
+    assert!(!results.rows.is_empty());
+    for row in &results.rows {
+        let owc_core::Cell::Number(efficiency) = (column.value)(row) else {
+            panic!("a number on a turbine's row")
+        };
+        assert!((efficiency - 0.95).abs() < 1e-12, "{efficiency}");
+    }
+}
+
+#[test]
 fn the_spectral_speed_and_power_hold_against_irregular_runs() {
     // cases/bbdb_prototype_irregular.toml (JONSWAP Hm0 2.5 m, Te 9 s, three seeds of 1200 s,
     // state-space memory) with the shipped wave-to-wire turbine, its rotor started at the

@@ -752,6 +752,19 @@ pub fn time_domain_columns() -> Vec<Column<ResponseRow>> {
             value: |r| chain_value(r, |c| c.generator_input_w),
         },
         Column {
+            name: "generator_efficiency",
+            unit: "-",
+            description: "electrical_power_w / generator_input_power_w: the generator's mean efficiency over the window, its rating's shedding included (as irregular_time_domain.csv's); 0 when both are 0; empty as rotor_speed_std_rad_s",
+            value: |r| {
+                number(
+                    r.time_domain
+                        .as_ref()
+                        .and_then(|t| t.chain.as_ref())
+                        .and_then(|c| ratio(c.electrical_power_w, c.generator_input_w)),
+                )
+            },
+        },
+        Column {
             name: "brake_power_w",
             unit: "W",
             description: "mean power of the overspeed brake above pto.maximum_rotor_speed_rad_s over the window; empty as rotor_speed_std_rad_s",
