@@ -276,14 +276,60 @@ fn gaussian_fixed_point(
         iterations,
         relative_residual: residual.abs(),
     };
-    // Start where the pneumatic damping f_p²/G matches the chamber's own scale: G = |f_p·v|⁻¹·…
-    // is not known a priori, so start from G = 1e-4 m³/(s·Pa) and expand by e² per step.
-    let (mut lower, mut upper) = (-4.0 * std::f64::consts::LN_10, -4.0 * std::f64::consts::LN_10);
-    let mut f_lower = residual(lower);
-    let mut f_upper = f_lower;
-    if !f_lower.is_finite() {
-        // No flow at any frequency (a zero spectrum): nothing moves, the orifice is open.
-        return Ok((f64::INFINITY, iterations));
+    let (mut lower, mut f_lower, mut upper, mut f_upper);
+    if let Some(start) = law.gaussian_start() {
+        // From the law's estimate, secant steps in ln G (the first with slope 1: φ = ln G +
+        // ln(E[Qp]/E[Q²]) rises with slope 1 where the law is linear) until the residual is
+        // within the tolerance or changes sign; then the bracket's Illinois below.
+        let mut a = start.ln();
+        let mut fa = residual(a);
+        if !fa.is_finite() {
+            return Ok((f64::INFINITY, iterations));
+        }
+        if fa.abs() <= tolerance {
+            return Ok((a.exp(), iterations));
+        }
+        let mut slope = 1.0;
+        let (mut b, mut fb) = (a, fa);
+        for _ in 0..200 {
+            let step = (-fa / slope).clamp(-2.0, 2.0);
+            b = a + step;
+            fb = residual(b);
+            if !fb.is_finite() {
+                return Err(not_converged(iterations, fb));
+            }
+            if fb.abs() <= tolerance {
+                return Ok((b.exp(), iterations));
+            }
+            if (fb > 0.0) != (fa > 0.0) {
+                break;
+            }
+            let secant = (fb - fa) / (b - a);
+            // φ rises with ln G; a secant that does not (rounding near a flat stretch) gives
+            // way to the slope-1 step.
+            slope = if secant > 0.0 && secant.is_finite() {
+                secant
+            } else {
+                1.0
+            };
+            (a, fa) = (b, fb);
+        }
+        if fa <= fb {
+            (lower, f_lower, upper, f_upper) = (a, fa, b, fb);
+        } else {
+            (lower, f_lower, upper, f_upper) = (b, fb, a, fa);
+        }
+    } else {
+        // Start where the pneumatic damping f_p²/G matches the chamber's own scale: G =
+        // |f_p·v|⁻¹·… is not known a priori, so start from G = 1e-4 m³/(s·Pa) and expand by e²
+        // per step.
+        (lower, upper) = (-4.0 * std::f64::consts::LN_10, -4.0 * std::f64::consts::LN_10);
+        f_lower = residual(lower);
+        f_upper = f_lower;
+        if !f_lower.is_finite() {
+            // No flow at any frequency (a zero spectrum): nothing moves, the orifice is open.
+            return Ok((f64::INFINITY, iterations));
+        }
     }
     for _ in 0..200 {
         if f_lower <= 0.0 && f_upper >= 0.0 {

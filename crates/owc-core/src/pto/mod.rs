@@ -218,6 +218,12 @@ pub trait PneumaticLaw {
     /// flux has standard deviation σ_Q (m³/s), G_eq = E[Q²]/E[Q p(Q)] (minimum mean-square
     /// error, PHYSICS §11).
     fn gaussian_residual(&self, conductance_m3_s_pa: f64, flux_std_m3_s: f64) -> f64;
+    /// A conductance (m³ s⁻¹ Pa⁻¹) near the Gaussian fixed point's, where its iteration starts
+    /// by secant steps; `None`: the iteration expands a bracket from 1e-4 m³/(s·Pa) by factors
+    /// e² (the orifice's, unchanged).
+    fn gaussian_start(&self) -> Option<f64> {
+        None
+    }
     /// E[p Q] (W) of a zero-mean Gaussian flux of standard deviation σ_Q (m³/s) through the law,
     /// linearized to G (m³ s⁻¹ Pa⁻¹) with pressure variance σ_p² (Pa²).
     fn gaussian_mean_power(&self, conductance_m3_s_pa: f64, pressure_variance_pa2: f64, flux_std_m3_s: f64) -> f64;
@@ -358,6 +364,9 @@ impl PneumaticLaw for Law {
     #[inline]
     fn gaussian_residual(&self, conductance_m3_s_pa: f64, flux_std_m3_s: f64) -> f64 {
         dispatch!(self, l => l.gaussian_residual(conductance_m3_s_pa, flux_std_m3_s))
+    }
+    fn gaussian_start(&self) -> Option<f64> {
+        dispatch!(self, l => l.gaussian_start())
     }
     fn gaussian_mean_power(&self, conductance_m3_s_pa: f64, pressure_variance_pa2: f64, flux_std_m3_s: f64) -> f64 {
         dispatch!(self, l => l.gaussian_mean_power(conductance_m3_s_pa, pressure_variance_pa2, flux_std_m3_s))

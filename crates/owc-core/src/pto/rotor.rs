@@ -26,7 +26,7 @@
 //!   is measured against the time domain in docs/PTO.md.
 
 use super::control::Rotor;
-use super::turbine::{CurveTurbine, Flow, Scales};
+use super::turbine::{CurveTurbine, Flow, Scales, Sweep};
 use super::{ChainInstant, PowerChain, PtoState};
 
 /// The settled-speed search's step in ln Ω within a factor e of the initial speed (10 %).
@@ -194,22 +194,43 @@ impl CurveTurbine {
         }
     }
 
+    /// The mean turbine torque T̄ (N m) of `flow` at speed Ω (rad/s) and its logarithmic slope
+    /// Ω dT̄/dΩ at that flow (N m): per point T_t = ρ Ω² D⁵ Π(Φ_t) at the turbine's share Q_t,
+    /// Ω dT_t/dΩ = ρ Ω² D⁵ (2Π − Φ_t Π′ + Π′ Ω dQ_t/dΩ /(Ω D³)), with Ω dQ_t/dΩ = 0 while the
+    /// valve is closed and −G_v ρ Ω² D² (2Ψ − Φ_t Ψ′)/(1 + G_v ∂p/∂Q_t) while it is open (the
+    /// valve's balance Q_t + G_v (p(Q_t, Ω) − p_v) = Q differentiated). T̄ is
+    /// [`CurveTurbine::mean_torque`] to the bit.
+    fn mean_torque_and_slope(&self, flow: Flow, speed: f64) -> (f64, f64) {
+        let scales = self.scales_at(speed);
+        let mut sweep = Sweep::new(matches!(flow, Flow::Gaussian(_)));
+        let valve = self.relief_valve.map_or(0.0, |v| v.conductance_m3_s_pa);
+        let pair = |q: f64| {
+            let share = self.share(&scales, q, &mut sweep);
+            let phi = share.turbine * scales.inverse_flux;
+            let (pi, pi_slope) = (share.power_coefficient, share.power_slope);
+            let rate = if share.open {
+                let psi = share.pressure / scales.pressure_pa;
+                -valve * scales.pressure_pa * (2.0 * psi - phi * share.psi_slope)
+                    / (1.0 + valve * scales.slope * share.psi_slope)
+            } else {
+                0.0
+            };
+            (
+                scales.power_w * pi,
+                scales.power_w * (2.0 * pi - phi * pi_slope + pi_slope * rate * scales.inverse_flux),
+            )
+        };
+        let (power, slope) = match flow {
+            Flow::Harmonic(amplitude) => CurveTurbine::harmonic_mean_pair(amplitude, pair),
+            Flow::Gaussian(std) => CurveTurbine::gaussian_mean_pair(std, pair),
+        };
+        (power / speed, slope / speed)
+    }
+
     /// The mean turbine torque (N m) of `flow` at speed Ω (rad/s).
     fn mean_torque(&self, flow: Flow, speed: f64) -> f64 {
         let scales = self.scales_at(speed);
-        // The quadratures' points increase in |Q|: each starts the valve's inversion from the
-        // last one's turbine flux.
-        let (mut before, mut guess) = (0.0, 0.0);
-        let shaft = |q: f64| {
-            let turbine = self.turbine_share(&scales, q, 2.0 * guess - before).0;
-            (before, guess) = (guess, turbine);
-            self.shaft_power_at(&scales, turbine)
-        };
-        let power = match flow {
-            Flow::Harmonic(amplitude) => CurveTurbine::harmonic_mean(amplitude, shaft),
-            Flow::Gaussian(std) => CurveTurbine::gaussian_mean(std, shaft),
-        };
-        power / speed
+        power_mean(self, &scales, flow) / speed
     }
 
     /// Ω* of E[T_t(Q, Ω*)] = T_gen(Ω*) for `flow`: the balance the rotor settles to from its
@@ -268,42 +289,55 @@ impl CurveTurbine {
         if !bracketed {
             return b.exp();
         }
-        // Illinois on [a, b] in x = ln Ω, to rounding.
-        let mut side = 0;
-        let mut x = b;
+        // Newton in x = ln Ω on the bracket [a, b] with N̄′ = Ē[Ω ∂T_t/∂Ω] − Ω T_gen′, kept
+        // inside it (bisection where a step leaves it or does not halve the last), to rounding:
+        // a correction within 4 ulps of x (the result), or the bracket's ends that close.
+        let net = |x: f64| {
+            let speed = x.exp();
+            let (torque, torque_slope) = self.mean_torque_and_slope(flow, speed);
+            let generator = rotor.generator_torque(speed, cap);
+            (
+                torque - generator.total_n_m,
+                torque_slope - speed * generator.slope_n_m_s,
+            )
+        };
+        let (mut lo, mut f_lo, mut hi, f_hi) = if a < b { (a, fa, b, fb) } else { (b, fb, a, fa) };
+        let mut x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        if !(x > lo && x < hi) {
+            x = 0.5 * (lo + hi);
+        }
+        let mut last_step = hi - lo;
         for _ in 0..200 {
-            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-            if hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(lo.abs()).max(1.0) {
-                // The bracket at rounding (x is its last evaluated end).
-                break;
-            }
-            x = (a * fb - b * fa) / (fb - fa);
-            if !(x > lo && x < hi) {
-                x = 0.5 * (lo + hi);
-                if !(x > lo && x < hi) {
-                    // The ends are adjacent numbers: the root to rounding.
-                    break;
-                }
-            }
-            let fx = balance(x);
+            let (fx, slope) = net(x);
             if fx == 0.0 {
                 break;
             }
-            if (fx > 0.0) == (fb > 0.0) {
-                b = x;
-                fb = fx;
-                if side == -1 {
-                    fa *= 0.5;
-                }
-                side = -1;
+            if (fx > 0.0) == (f_lo > 0.0) {
+                (lo, f_lo) = (x, fx);
             } else {
-                a = x;
-                fa = fx;
-                if side == 1 {
-                    fb *= 0.5;
-                }
-                side = 1;
+                hi = x;
             }
+            let limit = 4.0 * f64::EPSILON * hi.abs().max(lo.abs()).max(1.0);
+            let newton = x - fx / slope;
+            let inside = newton > lo && newton < hi;
+            if inside && (newton - x).abs() <= limit {
+                x = newton;
+                break;
+            }
+            if hi - lo <= limit {
+                break;
+            }
+            let next = if inside && (newton - x).abs() <= 0.5 * last_step {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if !(next > lo && next < hi) {
+                // The ends are adjacent numbers: the root to rounding.
+                break;
+            }
+            last_step = (next - x).abs();
+            x = next;
         }
         x.exp()
     }
@@ -312,17 +346,25 @@ impl CurveTurbine {
     pub(super) fn settled_chain(&self, rotor: &Rotor, flow: Flow) -> PowerChain {
         let speed = self.settled_speed(rotor, flow);
         let scales: Scales = self.scales_at(speed);
-        let shaft = |q: f64| self.shaft_power_at(&scales, self.turbine_flux(&scales, q));
-        let shaft_power_w = match flow {
-            Flow::Harmonic(amplitude) => CurveTurbine::harmonic_mean(amplitude, shaft),
-            Flow::Gaussian(std) => CurveTurbine::gaussian_mean(std, shaft),
-        };
+        let shaft_power_w = power_mean(self, &scales, flow);
         let generator = rotor.generator_torque(speed, self.mechanical_cap_w());
         PowerChain {
             shaft_power_w,
             electrical_power_w: self.generator.electrical_power_w(generator.control_n_m * speed),
             rotor_speed_rad_s: speed,
         }
+    }
+}
+
+/// The mean shaft power (W) of `flow` at the speed of `scales`: the harmonic quadrature's points
+/// come in decreasing |Q|, the Gaussian one's in increasing |Q| ([`Sweep`]).
+fn power_mean(turbine: &CurveTurbine, scales: &Scales, flow: Flow) -> f64 {
+    let increasing = matches!(flow, Flow::Gaussian(_));
+    let mut sweep = Sweep::new(increasing);
+    let shaft = |q: f64| scales.power_w * turbine.share(scales, q, &mut sweep).power_coefficient;
+    match flow {
+        Flow::Harmonic(amplitude) => CurveTurbine::harmonic_mean(amplitude, shaft),
+        Flow::Gaussian(std) => CurveTurbine::gaussian_mean(std, shaft),
     }
 }
 
@@ -417,5 +459,41 @@ mod tests {
             }
         }
         assert!(checked >= 20, "{checked}");
+    }
+
+    #[test]
+    fn the_mean_torques_slope_is_its_derivative_in_speed() {
+        // Ω dT̄/dΩ of `mean_torque_and_slope` (which the settled speed's Newton uses) against a
+        // central difference of `mean_torque` in ln Ω (h = 1e-5: truncation ~1e-10, rounding
+        // ~1e-11 relative), with and without the valve, for both flows; T̄ itself to the bit.
+        for valve in [
+            None,
+            Some(crate::pto::ReliefValve {
+                opening_pressure_pa: 150.0,
+                conductance_m3_s_pa: 5e-3,
+            }),
+        ] {
+            let (mut t, _) = turbine(60.0, 2e-5, f64::INFINITY);
+            t.relief_valve = valve;
+            for flow in [
+                Flow::Harmonic(0.4),
+                Flow::Gaussian(0.3),
+                Flow::Harmonic(1.5),
+                Flow::Gaussian(1.0),
+            ] {
+                // Speeds where no quadrature point sits on a knot of the curve (a kink of Π′).
+                for speed in [21.37, 55.3, 117.7] {
+                    let (torque, slope) = t.mean_torque_and_slope(flow, speed);
+                    assert_eq!(torque, t.mean_torque(flow, speed), "{flow:?} {speed}");
+                    let h: f64 = 1e-5;
+                    let difference =
+                        (t.mean_torque(flow, speed * h.exp()) - t.mean_torque(flow, speed * (-h).exp())) / (2.0 * h);
+                    assert!(
+                        (slope - difference).abs() <= 1e-4 * (slope.abs() + 1e-3 * torque.abs()),
+                        "{valve:?} {flow:?} Ω {speed}: {slope} vs {difference} (T̄ {torque})"
+                    );
+                }
+            }
+        }
     }
 }

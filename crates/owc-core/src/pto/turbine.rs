@@ -418,6 +418,55 @@ impl ReliefValve {
     }
 }
 
+/// The turbine's share of a total flux and the curve there ([`CurveTurbine::share`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Share {
+    /// Q_t ≥ 0, m³/s.
+    pub turbine: f64,
+    /// p = ρ Ω² D² Ψ(Φ_t) ≥ 0, Pa.
+    pub pressure: f64,
+    /// dΨ/dΦ at Φ_t, dimensionless.
+    pub psi_slope: f64,
+    /// Π(Φ_t), dimensionless.
+    pub power_coefficient: f64,
+    /// dΠ/dΦ at Φ_t, dimensionless.
+    pub power_slope: f64,
+    /// Whether the valve is open (Q_t < |Q|).
+    pub open: bool,
+}
+
+/// A quadrature's last open points, in order of |Q| ([`CurveTurbine::share`]'s predictor).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(super) struct Sweep {
+    /// Whether the points come in increasing |Q| (then an open point is followed by open ones).
+    pub increasing: bool,
+    /// Consecutive open points recorded (the predictor uses up to two).
+    open_points: usize,
+    /// |Q| of the last two open points, latest first, m³/s.
+    flux: [f64; 2],
+    /// Their Q_t, m³/s.
+    turbine: [f64; 2],
+    /// dQ_t/dQ at the latest, dimensionless.
+    slope: f64,
+}
+
+impl Sweep {
+    /// A sweep in increasing (`true`) or decreasing |Q|.
+    pub fn new(increasing: bool) -> Sweep {
+        Sweep {
+            increasing,
+            ..Sweep::default()
+        }
+    }
+
+    fn record(&mut self, flux: f64, turbine: f64, slope: f64) {
+        self.flux = [flux, self.flux[0]];
+        self.turbine = [turbine, self.turbine[0]];
+        self.slope = slope;
+        self.open_points += 1;
+    }
+}
+
 /// The dimensional scales of a turbine at one rotor speed Ω (rad/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scales {
@@ -531,25 +580,12 @@ impl CurveTurbine {
         scales.power_w * self.curve.power_coefficient(flux_m3_s.abs() / scales.flux_m3_s)
     }
 
-    /// (P_t, P_e) at the total flux out Q (m³/s) at constant speed: the shaft power of the
-    /// turbine's share and the generator's output, W.
-    fn powers_at_flux(&self, scales: &Scales, flux_m3_s: f64) -> (f64, f64) {
-        let shaft = self.shaft_power_at(scales, self.turbine_flux(scales, flux_m3_s));
-        (shaft, self.generator.electrical_power_w(shaft))
-    }
-
-    /// The turbine's share Q_t (m³/s) of a total flux out Q (m³/s): Q itself without a valve.
-    #[inline]
-    pub(super) fn turbine_flux(&self, scales: &Scales, flux_m3_s: f64) -> f64 {
-        self.turbine_share(scales, flux_m3_s, 0.0).0
-    }
-
     /// (Q_t, p): the turbine's share of a total flux out Q (m³/s) and the chamber pressure (Pa)
     /// at which the total flux out (turbine and valve) is Q; with the valve closed at p(Q)
     /// (|p| ≤ p_v) one evaluation of the curve. `guess` of |Q_t| (m³/s) is used once the valve
     /// is found open, if it lies inside the bracket (0, |Q|): a quadrature's previous point,
     /// where the valve holds the pressure near p_v and Q_t changes little (≤ 0: none).
-    #[inline]
+    #[cfg(test)]
     pub(super) fn turbine_flux_and_pressure_from(&self, scales: &Scales, flux_m3_s: f64, guess: f64) -> (f64, f64) {
         let (turbine, pressure) = self.turbine_share(scales, flux_m3_s, guess);
         (
@@ -560,7 +596,8 @@ impl CurveTurbine {
 
     /// Q_t of [`CurveTurbine::turbine_flux_and_pressure_from`], and p where it is known without
     /// another evaluation (the valve closed).
-    #[inline]
+    /// (The direct inversion, from |Q|: the reference of the tests of [`CurveTurbine::share`].)
+    #[cfg(test)]
     pub(super) fn turbine_share(&self, scales: &Scales, flux_m3_s: f64, guess: f64) -> (f64, Option<f64>) {
         let Some(valve) = self.relief_valve else {
             return (flux_m3_s, None);
@@ -609,20 +646,124 @@ impl CurveTurbine {
         (sign * s, None)
     }
 
+    /// The turbine's share of a total flux |Q| = `target` ≥ 0 (m³/s) at the speed of `scales`,
+    /// with the curve's values there ([`Share`]): the quadratures' form of
+    /// `CurveTurbine::turbine_share` (the tests' reference), one evaluation of the curve per point where the valve
+    /// is closed and one to two where it is open.
+    ///
+    /// The points of a quadrature come in order of |Q| (`sweep` carries the last ones). With
+    /// the valve open the share solves r(s) = s + G_v (p(s) − p_v) − |Q| = 0 (the valve's law
+    /// continued below p_v: the same root, no kink) by Newton in the bracket (0, |Q|), started
+    /// from the sweep's quadratic extrapolation of Q_t(Q) (the last two open points' values
+    /// and the last one's slope dQ_t/dQ = 1/(1 + G_v p′)), and stopped at a correction of
+    /// 1e-9 Q_t: that correction is applied to Q_t, p and Π to first order (what is left is its
+    /// square times the curve's curvature, below rounding), so the converging evaluation is
+    /// the last. Along increasing |Q| a point after an open one is open (Q_t(Q) and p rise
+    /// with Q), so its test at |Q| is skipped and the bracket starts at the last Q_t.
+    #[inline]
+    pub(super) fn share(&self, scales: &Scales, target: f64, sweep: &mut Sweep) -> Share {
+        let f = scales.inverse_flux;
+        let at = |s: f64| {
+            let (psi, psi_slope, pi, pi_slope) = self.curve.coefficients(s * f);
+            (scales.pressure_pa * psi, psi_slope, pi, pi_slope)
+        };
+        let closed = |s: f64, (p, psi_slope, pi, pi_slope): (f64, f64, f64, f64)| Share {
+            turbine: s,
+            pressure: p,
+            psi_slope,
+            power_coefficient: pi,
+            power_slope: pi_slope,
+            open: false,
+        };
+        let Some(valve) = self.relief_valve else {
+            return closed(target, at(target));
+        };
+        let (g, opening) = (valve.conductance_m3_s_pa, valve.opening_pressure_pa);
+        let skip_test = sweep.increasing && sweep.open_points > 0;
+        let predictor = match sweep.open_points {
+            0 => None,
+            1 => Some(sweep.turbine[0] + sweep.slope * (target - sweep.flux[0])),
+            _ => {
+                let (q1, s1, m1) = (sweep.flux[0], sweep.turbine[0], sweep.slope);
+                let d21 = sweep.flux[1] - q1;
+                let curvature = (sweep.turbine[1] - s1 - m1 * d21) / (d21 * d21);
+                let d = target - q1;
+                Some(s1 + d * (m1 + curvature * d))
+            }
+        };
+        let (mut lower, upper) = if skip_test {
+            (sweep.turbine[0], target)
+        } else {
+            (0.0, target)
+        };
+        let inside = |s: f64| s > lower && s < upper;
+        let (mut s, mut values, mut use_predictor) = match predictor {
+            Some(start) if skip_test && inside(start) => (start, at(start), false),
+            _ => {
+                let values = at(target);
+                if !skip_test && values.0 <= opening {
+                    // Closed at |Q| itself: p(|Q|) is the answer.
+                    sweep.open_points = 0;
+                    return closed(target, values);
+                }
+                (target, values, predictor.is_some())
+            }
+        };
+        let mut upper = upper;
+        let mut iteration = 0;
+        loop {
+            let (p, psi_slope, pi, pi_slope) = values;
+            let dp = scales.slope * psi_slope;
+            let residual = s + g * (p - opening) - target;
+            let slope = 1.0 + g * dp;
+            if residual < 0.0 {
+                lower = s;
+            } else if residual > 0.0 {
+                upper = s;
+            }
+            let newton = s - residual / slope;
+            // A Newton correction of 1e-9 leaves an error of order its square (below
+            // rounding): applied to first order, the converging evaluation is the last. (Tested
+            // before the bracket: a correction below an ulp of s does not leave s.)
+            let converged = !use_predictor && (newton - s).abs() <= 1e-9 * s.max(4.0 * f64::EPSILON * target);
+            let next = match predictor {
+                _ if residual == 0.0 => s,
+                _ if converged => newton.clamp(lower, upper),
+                Some(start) if use_predictor && start > lower && start < upper => start,
+                _ if newton > lower && newton < upper => newton,
+                _ => 0.5 * (lower + upper),
+            };
+            if converged || residual == 0.0 || iteration == 199 {
+                let delta = next - s;
+                sweep.record(target, next, 1.0 / slope);
+                return Share {
+                    turbine: next,
+                    pressure: p + dp * delta,
+                    psi_slope,
+                    power_coefficient: pi + pi_slope * f * delta,
+                    power_slope: pi_slope,
+                    open: true,
+                };
+            }
+            use_predictor = false;
+            s = next;
+            values = at(s);
+            iteration += 1;
+        }
+    }
+
     /// E[Q p(Q)] / E[Q²] of a zero-mean Gaussian flux of standard deviation σ_Q (m³/s), Pa s/m³.
     fn gaussian_pressure_ratio(&self, scales: &Scales, flux_std_m3_s: f64) -> f64 {
         let n = GAUSSIAN_POINTS;
         let h = GAUSSIAN_RANGE / n as f64;
         let (weights, _) = gaussian_weights();
         let (mut qp, mut qq) = (0.0, 0.0);
-        // The last two points' Q_t: the next one's guess is their line's (equal steps in u).
-        let (mut before, mut guess) = (0.0, 0.0);
+        let mut sweep = Sweep::new(true);
         for (k, &weight) in weights.iter().enumerate().skip(1) {
             // u = |Q|/σ_Q; the trapezoidal weight halves the end u = 8 (u = 0 adds nothing).
             let u = k as f64 * h;
             let q = u * flux_std_m3_s;
-            let (turbine, p) = self.turbine_flux_and_pressure_from(scales, q, 2.0 * guess - before);
-            (before, guess) = (guess, turbine);
+            let p = self.share(scales, q, &mut sweep).pressure;
             qp += weight * q * p;
             qq += weight * q * q;
         }
@@ -637,12 +778,10 @@ impl CurveTurbine {
         let h = GAUSSIAN_RANGE / n as f64;
         let (weights, total) = gaussian_weights();
         let (mut shaft, mut electrical) = (0.0, 0.0);
-        let (mut before, mut guess) = (0.0, 0.0);
+        let mut sweep = Sweep::new(true);
         for (k, &weight) in weights.iter().enumerate() {
             let u = k as f64 * h;
-            let turbine = self.turbine_share(scales, u * flux_std_m3_s, 2.0 * guess - before).0;
-            (before, guess) = (guess, turbine);
-            let p_t = self.shaft_power_at(scales, turbine);
+            let p_t = scales.power_w * self.share(scales, u * flux_std_m3_s, &mut sweep).power_coefficient;
             let p_e = self.generator.electrical_power_w(p_t);
             shaft += weight * p_t;
             electrical += weight * p_e;
@@ -690,6 +829,32 @@ impl CurveTurbine {
             sum += f(flux_amplitude_m3_s * c);
         }
         sum / n as f64
+    }
+
+    /// [`CurveTurbine::harmonic_mean`] of two functions evaluated together.
+    pub(super) fn harmonic_mean_pair(flux_amplitude_m3_s: f64, mut f: impl FnMut(f64) -> (f64, f64)) -> (f64, f64) {
+        let n = HARMONIC_POINTS as f64;
+        let (mut first, mut second) = (0.0, 0.0);
+        for &c in harmonic_cosines() {
+            let (a, b) = f(flux_amplitude_m3_s * c);
+            first += a;
+            second += b;
+        }
+        (first / n, second / n)
+    }
+
+    /// [`CurveTurbine::gaussian_mean`] of two functions evaluated together.
+    pub(super) fn gaussian_mean_pair(flux_std_m3_s: f64, mut f: impl FnMut(f64) -> (f64, f64)) -> (f64, f64) {
+        let h = GAUSSIAN_RANGE / GAUSSIAN_POINTS as f64;
+        let (weights, total) = gaussian_weights();
+        let (mut first, mut second) = (0.0, 0.0);
+        for (k, &weight) in weights.iter().enumerate() {
+            let u = k as f64 * h;
+            let (a, b) = f(u * flux_std_m3_s);
+            first += weight * a;
+            second += weight * b;
+        }
+        (first / total, second / total)
     }
 
     /// E[f(Q)] over a zero-mean Gaussian flux of standard deviation σ_Q (m³/s) (f even in Q):
@@ -816,14 +981,11 @@ impl PneumaticLaw for CurveTurbine {
         // p̂₁ = (4/π) ∫₀^{π/2} p(|Q̂| cos θ) cos θ dθ, midpoint rule.
         let n = HARMONIC_POINTS;
         let h = 0.5 * PI / n as f64;
-        let mut guess = 0.0;
+        // The midpoints' cosines fall with θ: a sweep in decreasing |Q|.
+        let mut sweep = Sweep::new(false);
         let sum: f64 = harmonic_cosines()
             .iter()
-            .map(|&c| {
-                let (turbine, p) = self.turbine_flux_and_pressure_from(&scales, flux_amplitude_m3_s * c, guess);
-                guess = turbine;
-                p * c
-            })
+            .map(|&c| self.share(&scales, flux_amplitude_m3_s * c, &mut sweep).pressure * c)
             .sum();
         let first_harmonic = 4.0 / PI * h * sum;
         // ln(G / G_eq), G_eq = |Q̂| / p̂₁.
@@ -835,6 +997,12 @@ impl PneumaticLaw for CurveTurbine {
         }
         let scales = self.gaussian_scales(flux_std_m3_s);
         (conductance_m3_s_pa * self.gaussian_pressure_ratio(&scales, flux_std_m3_s)).ln()
+    }
+    fn gaussian_start(&self) -> Option<f64> {
+        // The turbine's conductance at small flux at its constant (or initial) speed: exact for
+        // a linear curve without a valve, within a factor of a few elsewhere on the shipped case.
+        let g = self.scales.flux_m3_s / (self.scales.pressure_pa * self.curve.slope_at_origin());
+        (g.is_finite() && g > 0.0).then_some(g)
     }
     fn gaussian_mean_power(&self, _conductance_m3_s_pa: f64, _pressure_variance_pa2: f64, flux_std_m3_s: f64) -> f64 {
         if flux_std_m3_s.is_nan() || flux_std_m3_s <= 0.0 {
@@ -850,8 +1018,13 @@ impl PneumaticLaw for CurveTurbine {
         // The mean over a period of P(|Q̂| cos θ), P even in Q: the midpoint rule on a quarter.
         let n = HARMONIC_POINTS;
         let (mut shaft, mut electrical) = (0.0, 0.0);
+        let mut sweep = Sweep::new(false);
         for &c in harmonic_cosines() {
-            let (p_t, p_e) = self.powers_at_flux(&self.scales, flux_amplitude_m3_s * c);
+            let p_t = self.scales.power_w
+                * self
+                    .share(&self.scales, flux_amplitude_m3_s * c, &mut sweep)
+                    .power_coefficient;
+            let p_e = self.generator.electrical_power_w(p_t);
             shaft += p_t;
             electrical += p_e;
         }
@@ -1023,5 +1196,90 @@ mod tests {
             let expected = s + p.signum() * (p.abs() - 2000.0).max(0.0) * 5e-3;
             assert!((q - expected).abs() <= 1e-12 * q.abs());
         }
+    }
+
+    /// A Wells-like curve with a knee and a stall (Ψ steepening beyond Φ = 0.08), for the valve.
+    fn stalling() -> TurbineCurve {
+        let points = [
+            [0.0, 0.0, 0.0],
+            [0.02, 0.026, 0.3],
+            [0.05, 0.065, 0.6],
+            [0.08, 0.105, 0.5],
+            [0.1, 0.16, 0.3],
+            [0.15, 0.3, 0.1],
+            [0.2, 0.45, 0.0],
+        ];
+        TurbineCurve::new(&points, PowerColumn::Efficiency).expect("valid")
+    }
+
+    #[test]
+    fn the_quadratures_share_is_the_valves_exact_inversion() {
+        // `share` (the quadratures' sweep: a predictor from the last points, a skipped test,
+        // the first-order finish) against a bisection of the valve's balance to adjacent
+        // numbers and the curve evaluated at its Q_t, on sweeps up and down through the valve's opening and past the
+        // curve's last point, at several speeds. Bound: Newton stops at a correction
+        // δ ≤ 1e-9 Q_t, leaving (|r″|/2r′) δ² ≤ 1e-16 Q_t on this curve (|G_v p″| Q_t/(1 + G_v p′)
+        // ≤ 1e2), and the finish's ½ p″ δ² as much: 1e-12 leaves room for rounding only.
+        let valve = ReliefValve {
+            opening_pressure_pa: 8000.0,
+            conductance_m3_s_pa: 0.5,
+        };
+        let mut open_points = 0;
+        for speed in [30.0, 85.0, 140.0] {
+            let turbine = CurveTurbine::new(
+                TurbineKind::Wells,
+                stalling(),
+                3.0,
+                speed,
+                1.225,
+                Some(valve),
+                Generator::default(),
+                None,
+            );
+            let scales = turbine.scales;
+            // Q at the valve's opening and at the curve's last point (Φ = 0.2).
+            let opening = turbine.unknown_of_pressure(8000.0);
+            let last = 0.2 * scales.flux_m3_s + 0.5 * (scales.pressure_pa * 0.45 - 8000.0).max(0.0);
+            for (top, n) in [(1.02 * opening, 400), (3.0 * last, 300), (0.5 * opening, 64)] {
+                for increasing in [true, false] {
+                    let mut sweep = Sweep::new(increasing);
+                    for i in 0..=n {
+                        let j = if increasing { i } else { n - i };
+                        let q = top * j as f64 / n as f64;
+                        let share = turbine.share(&scales, q, &mut sweep);
+                        // Bisection to adjacent numbers on Q_t + Q_v(p(Q_t)) = Q.
+                        let excess = |s: f64| s + valve.flux(turbine.turbine_pressure_at(&scales, s).0).0 - q;
+                        let (mut lo, mut hi) = (0.0, q);
+                        let exact = if excess(q) <= 0.0 {
+                            q
+                        } else {
+                            loop {
+                                let mid = 0.5 * (lo + hi);
+                                if mid <= lo || mid >= hi {
+                                    break lo;
+                                }
+                                if excess(mid) < 0.0 {
+                                    lo = mid;
+                                } else {
+                                    hi = mid;
+                                }
+                            }
+                        };
+                        let (p, _) = turbine.turbine_pressure_at(&scales, exact);
+                        let pi = turbine.curve.power_coefficient(exact * scales.inverse_flux);
+                        let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+                        assert!(near(share.turbine, exact), "Ω {speed} Q {q}: {share:?} vs {exact}");
+                        assert!(near(share.pressure, p), "Ω {speed} Q {q}: {share:?} vs p {p}");
+                        assert!(
+                            (share.power_coefficient - pi).abs() <= 1e-12 * pi.max(1e-2),
+                            "Ω {speed} Q {q}: {share:?} vs Π {pi}"
+                        );
+                        assert_eq!(share.open, exact < q, "Ω {speed} Q {q}");
+                        open_points += usize::from(share.open);
+                    }
+                }
+            }
+        }
+        assert!(open_points > 1000, "{open_points}");
     }
 }
