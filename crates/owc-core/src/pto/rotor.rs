@@ -421,21 +421,12 @@ fn power_mean(turbine: &CurveTurbine, scales: &Scales, flow: Flow) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pto::turbine::{PowerColumn, TurbineCurve, TurbineKind};
+    use crate::pto::turbine::{TurbineCurve, TurbineKind};
     use crate::pto::Generator;
 
     /// A Wells-like curve: Ψ nearly linear, η rising to 0.6 and stalling beyond Φ ≈ 0.08.
     fn wells_like() -> TurbineCurve {
-        let points = [
-            [0.0, 0.0, 0.0],
-            [0.02, 0.026, 0.3],
-            [0.05, 0.065, 0.6],
-            [0.08, 0.105, 0.5],
-            [0.1, 0.16, 0.3],
-            [0.15, 0.3, 0.1],
-            [0.2, 0.45, 0.0],
-        ];
-        TurbineCurve::new(&points, PowerColumn::Efficiency).expect("valid")
+        crate::pto::turbine::tests::stalling()
     }
 
     fn turbine(initial_speed: f64, coefficient: f64, rated_power_w: f64) -> (CurveTurbine, Rotor) {

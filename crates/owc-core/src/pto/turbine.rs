@@ -1053,7 +1053,7 @@ impl PneumaticLaw for CurveTurbine {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn wells(k: f64) -> TurbineCurve {
@@ -1203,8 +1203,9 @@ mod tests {
         }
     }
 
-    /// A Wells-like curve with a knee and a stall (Ψ steepening beyond Φ = 0.08), for the valve.
-    fn stalling() -> TurbineCurve {
+    /// A Wells-like curve with a knee and a stall (Ψ steepening beyond Φ = 0.08), η rising to 0.6
+    /// and falling beyond Φ ≈ 0.08 (the valve's tests here, the rotor's in `pto/rotor.rs`).
+    pub(crate) fn stalling() -> TurbineCurve {
         let points = [
             [0.0, 0.0, 0.0],
             [0.02, 0.026, 0.3],
