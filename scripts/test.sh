@@ -52,5 +52,7 @@ fi
 VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" \
     .venv/bin/maturin develop --quiet --profile "$PROFILE" -m crates/owc-py/Cargo.toml
 export OWC_BINARY="$PWD/target/$PROFILE/owc"
-cd python/tests && ../../.venv/bin/python -m pytest -q --durations=15 .
+# Two pytest processes (pytest-xdist) on the machine's two cores: 94 → 67 s of wall on the idle
+# machine (docs/RELIABILITY.md, "CI time"); every test uses its own tmp_path.
+cd python/tests && ../../.venv/bin/python -m pytest -q -n 2 --durations=15 .
 stage "done"
