@@ -20,7 +20,7 @@ use crate::assembly::CoupledSystem;
 use crate::device::PowerTakeOff;
 use crate::drag::{self, DragChannel};
 use crate::error::{Error, Result};
-use crate::pto::{Law, PneumaticLaw};
+use crate::pto::{GaussianMemo, Law, PneumaticLaw};
 
 /// √(π/8): the Gaussian describing function of p = K_q |Q| Q is G_eq = √(π/8) / (K_q σ_Q).
 pub use crate::pto::orifice::GAUSSIAN_CONDUCTANCE_FACTOR;
@@ -238,9 +238,11 @@ pub fn solve(
         g * g * sum
     };
     let law = power_take_off.law(air_density_kg_m3);
+    // Fresh for this sea state: its result depends on it alone.
+    let mut memo = GaussianMemo::default();
     let (conductance, iterations) = match law.linear_conductance() {
         Some(conductance_m3_s_pa) => (conductance_m3_s_pa, 0),
-        None => gaussian_fixed_point(bases, &flux_variance, &law, tolerance, maximum_iterations)?,
+        None => gaussian_fixed_point(bases, &flux_variance, &law, &mut memo, tolerance, maximum_iterations)?,
     };
     Ok(statistics(
         bases,
@@ -249,6 +251,7 @@ pub fn solve(
         iterations,
         free_surface_area_m2,
         &law,
+        &mut memo,
     ))
 }
 
@@ -261,6 +264,7 @@ fn gaussian_fixed_point(
     bases: &[ResponseBasis],
     flux_variance: &impl Fn(f64) -> f64,
     law: &Law,
+    memo: &mut GaussianMemo,
     tolerance: f64,
     maximum_iterations: usize,
 ) -> Result<(f64, usize)> {
@@ -269,7 +273,7 @@ fn gaussian_fixed_point(
     let mut residual = |u: f64| -> f64 {
         iterations += 1;
         let g = u.exp();
-        law.gaussian_residual(g, flux_variance(g).sqrt())
+        law.gaussian_residual_memo(g, flux_variance(g).sqrt(), memo)
     };
     let not_converged = |iterations: usize, residual: f64| Error::DescribingFunctionNotConverged {
         omega_rad_s,
@@ -393,6 +397,7 @@ fn statistics(
     iterations: usize,
     free_surface_area_m2: f64,
     law: &Law,
+    memo: &mut GaussianMemo,
 ) -> SpectralResponse {
     let n = bases.first().map(|b| b.excitation_response.len()).unwrap_or(0);
     let mut displacement_variance = DVector::<f64>::zeros(n);
@@ -423,8 +428,7 @@ fn statistics(
         flux += w * q.norm_sqr();
     }
     let flux_std = flux.sqrt();
-    let mean_power_w = law.gaussian_mean_power(conductance, pressure, flux_std);
-    let power_chain = law.gaussian_power_chain(flux_std);
+    let (mean_power_w, power_chain) = law.gaussian_statistics(conductance, pressure, flux_std, memo);
     SpectralResponse {
         conductance_m3_s_pa: conductance,
         iterations,

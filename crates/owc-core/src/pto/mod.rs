@@ -9,6 +9,8 @@
 //!   time domain  (time_domain::step)  pressure_and_flux(s), unknown_of_pressure(p), step_unknown
 //!   frequency    (frequency)          linear_conductance | square_law_loss | harmonic_residual
 //!   spectral     (sea_state)          linear_conductance | gaussian_residual, gaussian_mean_power
+//!                                     (through a per-sea-state GaussianMemo: gaussian_residual_memo,
+//!                                     gaussian_statistics)
 //!   rotor state  (time_domain::step)  has_state, initial_state, dynamic_pressure_and_flux
 //!   output                            label, instant_chain, harmonic/gaussian_power_chain
 //! ```
@@ -245,6 +247,40 @@ pub trait PneumaticLaw {
     fn gaussian_power_chain(&self, _flux_std_m3_s: f64) -> Option<PowerChain> {
         None
     }
+
+    // --- one sea state's fixed point with a memo (sea_state) ---
+
+    /// [`PneumaticLaw::gaussian_residual`] with what the law keeps between the residuals of
+    /// one sea state's fixed point (`memo`, fresh for each sea state, so a result depends on
+    /// its sea state alone): the turbine keeps its settled-speed walk and its last residual's
+    /// powers ([`GaussianMemo`]).
+    fn gaussian_residual_memo(&self, conductance_m3_s_pa: f64, flux_std_m3_s: f64, _memo: &mut GaussianMemo) -> f64 {
+        self.gaussian_residual(conductance_m3_s_pa, flux_std_m3_s)
+    }
+    /// ([`PneumaticLaw::gaussian_mean_power`], [`PneumaticLaw::gaussian_power_chain`]) at the
+    /// fixed point, with the memo of its residuals.
+    fn gaussian_statistics(
+        &self,
+        conductance_m3_s_pa: f64,
+        pressure_variance_pa2: f64,
+        flux_std_m3_s: f64,
+        _memo: &mut GaussianMemo,
+    ) -> (f64, Option<PowerChain>) {
+        (
+            self.gaussian_mean_power(conductance_m3_s_pa, pressure_variance_pa2, flux_std_m3_s),
+            self.gaussian_power_chain(flux_std_m3_s),
+        )
+    }
+}
+
+/// What a law keeps between the Gaussian residuals of one sea state's fixed point
+/// ([`PneumaticLaw::gaussian_residual_memo`]); plain data, empty at the start of each sea state.
+#[derive(Debug, Clone, Default)]
+pub struct GaussianMemo {
+    /// The settled-speed search's walk of the last residuals (a turbine on a rotor).
+    pub(crate) walk: rotor::SpeedWalk,
+    /// The last residual's pass: its conductance and what the statistics need.
+    pub(crate) last: Option<turbine::LastGaussian>,
 }
 
 /// Mean powers beyond the chamber: the turbine's shaft and the generator's output.
@@ -428,5 +464,18 @@ impl PneumaticLaw for Law {
     }
     fn gaussian_power_chain(&self, flux_std_m3_s: f64) -> Option<PowerChain> {
         dispatch!(self, l => l.gaussian_power_chain(flux_std_m3_s))
+    }
+    #[inline]
+    fn gaussian_residual_memo(&self, conductance_m3_s_pa: f64, flux_std_m3_s: f64, memo: &mut GaussianMemo) -> f64 {
+        dispatch!(self, l => l.gaussian_residual_memo(conductance_m3_s_pa, flux_std_m3_s, memo))
+    }
+    fn gaussian_statistics(
+        &self,
+        conductance_m3_s_pa: f64,
+        pressure_variance_pa2: f64,
+        flux_std_m3_s: f64,
+        memo: &mut GaussianMemo,
+    ) -> (f64, Option<PowerChain>) {
+        dispatch!(self, l => l.gaussian_statistics(conductance_m3_s_pa, pressure_variance_pa2, flux_std_m3_s, memo))
     }
 }

@@ -31,6 +31,31 @@ use super::control::Rotor;
 use super::turbine::{CurveTurbine, Flow, Scales, Sweep};
 use super::{ChainInstant, DynamicEvaluation, PowerChain, PtoState};
 
+/// One point of the settled-speed walk ([`SpeedWalk`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WalkPoint {
+    /// ln Ω of the point.
+    x: f64,
+    /// N̄ = E[T_t] − T_gen there, N m.
+    net: f64,
+    /// The σ_Q it was evaluated at, m³/s.
+    flux_std_m3_s: f64,
+    /// |E[T_t]| + |T_gen|, N m (the scale of its rounding).
+    scale: f64,
+}
+
+/// The settled-speed walk of a sea state's last residuals, point by point from the initial
+/// speed ([`CurveTurbine::settled_speed_walked`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SpeedWalk {
+    /// The walk's points in order, each with the σ_Q of its last evaluation.
+    pub(crate) points: Vec<WalkPoint>,
+    /// Mean torques evaluated by the walk so far (a count, for tests and docs/PERFORMANCE.md).
+    pub evaluations: usize,
+    /// ln Ω of the last refined root, where the next refinement in the same bracket starts.
+    pub(crate) root: Option<f64>,
+}
+
 /// The settled-speed search's step in ln Ω within a factor e of the initial speed (10 %).
 pub const SPEED_SEARCH_STEP: f64 = 0.1;
 /// Its step farther away.
@@ -54,7 +79,7 @@ struct RotorTerms {
 
 impl CurveTurbine {
     /// The mechanical input at which the generator delivers its rating, W.
-    fn mechanical_cap_w(&self) -> f64 {
+    pub(super) fn mechanical_cap_w(&self) -> f64 {
         self.generator.rated_power_w / self.generator.efficiency
     }
 
@@ -295,8 +320,8 @@ impl CurveTurbine {
     /// (dN̄/dΩ < 0 where it is simple). The search walks from Ω0 in that direction by steps of
     /// [`SPEED_SEARCH_STEP`] in ln Ω while |ln(Ω/Ω0)| ≤ 1, then of [`SPEED_SEARCH_FAR_STEP`]
     /// (a stable and an unstable root closer together than a step, a balance the mean torque
-    /// barely reaches, are not resolved), and refines the first sign change by the Illinois
-    /// regula falsi in ln Ω to rounding (the bracket's ends adjacent, or N̄ = 0 exactly): the
+    /// barely reaches, are not resolved), and refines the first sign change by Newton in ln Ω, kept
+    /// inside the bracket, to rounding (`refine_settled_speed`): the
     /// describing function's fixed point around it must not see the search's tolerance as
     /// noise (at 1e-12 in ln Ω it could not converge to 1e-14). A flow too weak to turn the rotor
     /// gives the lowest speed searched, 1e-6 Ω0.
@@ -339,9 +364,155 @@ impl CurveTurbine {
         if !bracketed {
             return b.exp();
         }
+        self.refine_settled_speed(rotor, flow, a, fa, b, fb)
+    }
+
+    /// The settled speed (rad/s) of a Gaussian flux σ_Q (m³/s): the root of
+    /// [`CurveTurbine::settled_speed`] (the same bracket, Newton to rounding), its walk's signs
+    /// taken from `walk` (the last residuals' walks of the same sea state) where a Lipschitz
+    /// bound certifies them, and its Newton started from the last residual's root where that
+    /// lies in the bracket (then the result is the plain search's root to a few ulps of ln Ω,
+    /// the two Newton iterations ending within 4 ulps each).
+    ///
+    /// The walk's outcome depends only on the signs of N̄ at its points x_j (ln Ω, fixed by the
+    /// direction); the refinement only on the bracket's ends and their values. With the point
+    /// N̄(x_j; σ_j) of an earlier σ_j, the mean torque's derivative in σ_Q bounds the change:
+    /// T̄(σ) = Σ_k w_k P_t(σ u_k)/(Ω Σ_k w_k) with dP_t/dQ = ρ Ω² D² Π′(Φ_t) dQ_t/dQ and
+    /// 0 ≤ dQ_t/dQ ≤ 1 (the valve's share), so |dT̄/dσ| ≤ ρ Ω D² M c_u, M the curve's bound of
+    /// |Π′| up to Φ_max = 8 max(σ, σ_j)/(Ω D³) (the largest point's Φ ≥ Φ_t) and
+    /// c_u = Σ_k w_k u_k / Σ_k w_k (≈ E|u| = √(2/π)); T_gen does not depend on σ. Where
+    /// |N̄(x_j; σ_j)| exceeds that bound times |σ − σ_j| plus 1e-9 (|T̄| + T_gen) (the
+    /// evaluations' rounding and the share's Newton, ~1e-13, with room), the sign at σ is the
+    /// stored one and the point is not evaluated. Without a last root in the bracket its ends
+    /// are evaluated at σ and the refinement is the plain search's, bit for bit; a fresh value
+    /// there whose sign contradicts a certified one (never seen; it would be a wrong bound)
+    /// falls back to the plain search.
+    pub(super) fn settled_speed_walked(&self, rotor: &Rotor, flux_std_m3_s: f64, walk: &mut SpeedWalk) -> f64 {
+        let flow = Flow::Gaussian(flux_std_m3_s);
+        let cap = self.mechanical_cap_w();
+        let sigma = flux_std_m3_s;
+        let mean_u = super::turbine::gaussian_mean_abs_u();
+        let (d, rho) = (self.rotor_diameter_m, self.air_density_kg_m3);
+        let d3 = d * d * d;
+        let mut evaluate = |points: &mut Vec<WalkPoint>, j: usize, x: f64| -> f64 {
+            let speed = x.exp();
+            let torque = self.mean_torque(flow, speed);
+            let generator = rotor.generator_torque(speed, cap).total_n_m;
+            let point = WalkPoint {
+                x,
+                net: torque - generator,
+                flux_std_m3_s: sigma,
+                scale: torque.abs() + generator.abs(),
+            };
+            if j < points.len() {
+                points[j] = point;
+            } else {
+                points.push(point);
+            }
+            walk.evaluations += 1;
+            point.net
+        };
+        // The stored N̄ at point j if its sign at σ is certified.
+        let certified = |points: &[WalkPoint], j: usize, x: f64| -> Option<f64> {
+            let point = points.get(j)?;
+            if point.x != x {
+                return None;
+            }
+            let speed = x.exp();
+            let phi_max = super::turbine::GAUSSIAN_RANGE * point.flux_std_m3_s.max(sigma) / (speed * d3);
+            let lipschitz = rho * speed * d * d * self.curve.power_slope_bound(phi_max) * mean_u;
+            let bound = lipschitz * (sigma - point.flux_std_m3_s).abs() + 1e-9 * point.scale;
+            (point.net.abs() > bound).then_some(point.net)
+        };
+        let mut points = std::mem::take(&mut walk.points);
+        let start = self.rotor_speed_rad_s.ln();
+        let floor = start + (1e-6_f64).ln();
+        let (mut fa, mut fa_fresh) = match certified(&points, 0, start) {
+            Some(net) => (net, false),
+            None => (evaluate(&mut points, 0, start), true),
+        };
+        if fa == 0.0 {
+            walk.points = points;
+            return start.exp();
+        }
+        let direction = if fa > 0.0 { 1.0 } else { -1.0 };
+        let mut a = start;
+        let mut b = a;
+        let mut j = 0;
+        let mut outcome = None;
+        for _ in 0..200 {
+            let step = if (a - start).abs() < 1.0 - 1e-9 {
+                SPEED_SEARCH_STEP
+            } else {
+                SPEED_SEARCH_FAR_STEP
+            };
+            b = a + direction * step;
+            if direction < 0.0 && b <= floor {
+                outcome = Some(floor.exp());
+                break;
+            }
+            j += 1;
+            let (fb, fb_fresh) = match certified(&points, j, b) {
+                Some(net) => (net, false),
+                None => (evaluate(&mut points, j, b), true),
+            };
+            if fb == 0.0 {
+                outcome = Some(b.exp());
+                break;
+            }
+            if (fb > 0.0) != (fa > 0.0) {
+                // The bracket is the plain walk's. Newton from the last residual's root when it
+                // lies inside (only the ends' signs are needed: no evaluation at the ends),
+                // else from the ends' secant at σ itself, as the plain search.
+                let (lo, f_lo, hi) = if a < b { (a, fa, b) } else { (b, fb, a) };
+                if let Some(root) = walk.root.filter(|&r| r > lo && r < hi) {
+                    points.truncate(j + 1);
+                    walk.points = points;
+                    let x = self.newton_settled_speed(rotor, flow, lo, f_lo, hi, root);
+                    walk.root = Some(x);
+                    return x.exp();
+                }
+                let fa_here = if fa_fresh { fa } else { evaluate(&mut points, j - 1, a) };
+                let fb_here = if fb_fresh { fb } else { evaluate(&mut points, j, b) };
+                points.truncate(j + 1);
+                if (fa_here > 0.0) != (fa > 0.0) || (fb_here > 0.0) != (fb > 0.0) || fa_here == 0.0 || fb_here == 0.0 {
+                    walk.points = Vec::new();
+                    walk.root = None;
+                    return self.settled_speed(rotor, flow);
+                }
+                walk.points = points;
+                let speed = self.refine_settled_speed(rotor, flow, a, fa_here, b, fb_here);
+                walk.root = Some(speed.ln());
+                return speed;
+            }
+            a = b;
+            fa = fb;
+            fa_fresh = fb_fresh;
+        }
+        points.truncate(j + 1);
+        walk.points = points;
+        outcome.unwrap_or_else(|| b.exp())
+    }
+
+    /// The refinement of [`CurveTurbine::settled_speed`] on its walk's bracket [a, b] of ln Ω
+    /// with N̄ = fa, fb there (opposite signs).
+    fn refine_settled_speed(&self, rotor: &Rotor, flow: Flow, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
         // Newton in x = ln Ω on the bracket [a, b] with N̄′ = Ē[Ω ∂T_t/∂Ω] − Ω T_gen′, kept
         // inside it (bisection where a step leaves it or does not halve the last), to rounding:
-        // a correction within 4 ulps of x (the result), or the bracket's ends that close.
+        // a correction within 4 ulps of x (the result), or the bracket's ends that close; from
+        // the secant of the ends.
+        let (lo, f_lo, hi, f_hi) = if a < b { (a, fa, b, fb) } else { (b, fb, a, fa) };
+        let mut x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        if !(x > lo && x < hi) {
+            x = 0.5 * (lo + hi);
+        }
+        self.newton_settled_speed(rotor, flow, lo, f_lo, hi, x).exp()
+    }
+
+    /// The refinement's Newton in x = ln Ω from x0 inside the bracket (lo, hi) (N̄ of the sign
+    /// of `f_lo` at lo, the other at hi; only the signs are used), to rounding: x of the root.
+    fn newton_settled_speed(&self, rotor: &Rotor, flow: Flow, lo: f64, f_lo: f64, hi: f64, x0: f64) -> f64 {
+        let cap = self.mechanical_cap_w();
         let net = |x: f64| {
             let speed = x.exp();
             let (torque, torque_slope) = self.mean_torque_and_slope(flow, speed);
@@ -351,11 +522,8 @@ impl CurveTurbine {
                 torque_slope - speed * generator.slope_n_m_s,
             )
         };
-        let (mut lo, mut f_lo, mut hi, f_hi) = if a < b { (a, fa, b, fb) } else { (b, fb, a, fa) };
-        let mut x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-        if !(x > lo && x < hi) {
-            x = 0.5 * (lo + hi);
-        }
+        let (mut lo, mut f_lo, mut hi) = (lo, f_lo, hi);
+        let mut x = x0;
         let mut last_step = hi - lo;
         for _ in 0..200 {
             let (fx, slope) = net(x);
@@ -389,7 +557,7 @@ impl CurveTurbine {
             last_step = (next - x).abs();
             x = next;
         }
-        x.exp()
+        x
     }
 
     /// The mean chain at the settled speed of `flow`.
@@ -500,6 +668,97 @@ mod tests {
             }
         }
         assert!(checked >= 20, "{checked}");
+    }
+
+    #[test]
+    fn the_walked_settled_speed_is_the_plain_searchs_root_and_walks_less() {
+        // `settled_speed_walked` against `settled_speed` over sequences of σ_Q as a sea state's
+        // fixed point makes them (large first steps, then converging ones, a jump back), with
+        // and without the valve, the rating's cap and the brake, from initial speeds on either
+        // side of the balances: the same root (the certificate only skips points whose sign it
+        // proves; a wrong sign would give another bracket, off by ≥ 1e-3 in ln Ω) to 8 ulps of
+        // ln Ω (two Newton iterations each ending within 4), bit for bit on a sequence's first
+        // call, and at most two walk points evaluated once the steps are small (1e-6 relative)
+        // where the rotor turns.
+        let mut skipped = 0;
+        for valve in [
+            None,
+            Some(crate::pto::ReliefValve {
+                opening_pressure_pa: 150.0,
+                conductance_m3_s_pa: 5e-3,
+            }),
+        ] {
+            for (coefficient, rated) in [(2e-5, f64::INFINITY), (3e-5, f64::INFINITY), (2e-5, 2.0)] {
+                for initial in [5.0, 40.0, 90.0, 300.0] {
+                    let (mut t, rotor) = turbine(initial, coefficient, rated);
+                    t.relief_valve = valve;
+                    for start in [0.05, 0.3, 1.2] {
+                        let mut walk = SpeedWalk::default();
+                        let sequence = [
+                            start,
+                            2.0 * start,
+                            1.3 * start,
+                            1.4 * start,
+                            1.41 * start,
+                            1.4100014 * start,
+                            1.410001 * start,
+                            0.5 * start,
+                        ];
+                        for (i, &sigma) in sequence.iter().enumerate() {
+                            let before = walk.evaluations;
+                            let walked = t.settled_speed_walked(&rotor, sigma, &mut walk);
+                            let plain = t.settled_speed(&rotor, Flow::Gaussian(sigma));
+                            let ulps = 8.0 * f64::EPSILON * plain.ln().abs().max(1.0);
+                            assert!(
+                                (walked.ln() - plain.ln()).abs() <= ulps && (i > 0 || walked == plain),
+                                "{valve:?} a {coefficient} Ω0 {initial} σ {sigma}: {walked} vs {plain}"
+                            );
+                            let evaluated = walk.evaluations - before;
+                            // (A rotor too weakly driven, walking down to the floor 1e-6 Ω0
+                            // through stalled speeds, has N̄ ≈ −T_gen ~ 1e-12 N m there, below
+                            // the bound's reach: those points are evaluated.)
+                            if i == 6 && walked > 1.0001e-6 * initial {
+                                assert!(evaluated <= 2, "Ω0 {initial} σ {sigma}: {evaluated} points");
+                            }
+                            skipped += walk.points.len() + 1 - evaluated.min(walk.points.len() + 1);
+                        }
+                    }
+                }
+            }
+        }
+        assert!(skipped > 100, "{skipped}");
+    }
+
+    #[test]
+    fn the_statistics_of_one_pass_are_the_separate_expectations_bit_for_bit() {
+        // `gaussian_statistics` (one pass, the speed settled once) against `gaussian_mean_power`
+        // and `gaussian_power_chain` (a pass and a settled speed each), on a rotor and at
+        // constant speed, with and without the valve; and from a residual's memo at the same G.
+        use crate::pto::{GaussianMemo, PneumaticLaw};
+        for valve in [
+            None,
+            Some(crate::pto::ReliefValve {
+                opening_pressure_pa: 150.0,
+                conductance_m3_s_pa: 5e-3,
+            }),
+        ] {
+            for on_rotor in [true, false] {
+                let (mut t, _) = turbine(60.0, 2e-5, 2.0);
+                t.relief_valve = valve;
+                if !on_rotor {
+                    t.rotor = None;
+                }
+                for sigma in [0.05, 0.3, 1.5] {
+                    let expected = (t.gaussian_mean_power(1e-3, 0.0, sigma), t.gaussian_power_chain(sigma));
+                    let mut memo = GaussianMemo::default();
+                    assert_eq!(t.gaussian_statistics(1e-3, 0.0, sigma, &mut memo), expected, "{sigma}");
+                    let mut memo = GaussianMemo::default();
+                    let residual = t.gaussian_residual_memo(2e-3, sigma, &mut memo);
+                    assert_eq!(residual.to_bits(), t.gaussian_residual(2e-3, sigma).to_bits());
+                    assert_eq!(t.gaussian_statistics(2e-3, 0.0, sigma, &mut memo), expected, "{sigma}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -28,7 +28,7 @@ use std::sync::OnceLock;
 
 use super::control::Rotor;
 pub use super::generator::Generator;
-use super::{ChainInstant, DynamicEvaluation, PneumaticLaw, PowerChain, PtoState, StepUnknown};
+use super::{ChainInstant, DynamicEvaluation, GaussianMemo, PneumaticLaw, PowerChain, PtoState, StepUnknown};
 
 /// Points of the describing function's quadrature over a quarter period.
 pub const HARMONIC_POINTS: usize = 64;
@@ -38,7 +38,7 @@ pub const HARMONIC_POINTS: usize = 64;
 /// quarter of the cost (docs/PTO.md).
 pub const GAUSSIAN_POINTS: usize = 64;
 /// The Gaussian quadrature's range in standard deviations (e^{−32} of the density is left out).
-const GAUSSIAN_RANGE: f64 = 8.0;
+pub(super) const GAUSSIAN_RANGE: f64 = 8.0;
 /// The fewest points a curve may have (the origin and two more).
 pub const MINIMUM_CURVE_POINTS: usize = 3;
 /// The most points a curve may have: the curve is held inline, so that a [`super::PowerTakeOff`]
@@ -112,6 +112,9 @@ pub struct TurbineCurve {
     bucket_start: [u8; BUCKETS],
     /// BUCKETS / Φ_last, dimensionless.
     bucket_scale: f64,
+    /// A bound of |dΠ/dΦ| over intervals 0..=k (a running maximum of each interval's bound),
+    /// dimensionless ([`TurbineCurve::power_slope_bound`]).
+    power_slope_bound: [f64; MAXIMUM_CURVE_POINTS],
 }
 
 impl TurbineCurve {
@@ -193,6 +196,7 @@ impl TurbineCurve {
             column: power,
             bucket_start: [0; BUCKETS],
             bucket_scale: 0.0,
+            power_slope_bound: [0.0; MAXIMUM_CURVE_POINTS],
         };
         for (k, &[phi, psi, third]) in points.iter().enumerate() {
             curve.flow[k] = phi;
@@ -209,6 +213,24 @@ impl TurbineCurve {
             curve.cubic[k] = [m0, 3.0 * rise - 2.0 * m0 - m1, -2.0 * rise + m0 + m1];
             curve.inverse_width[k] = 1.0 / h;
             curve.power_rise[k] = (curve.power[k + 1] - curve.power[k]) / (curve.flow[k + 1] - curve.flow[k]);
+        }
+        // |Π′| on interval k: Π′ = r_k directly given; Π = η Φ Ψ gives Π′ = r_k Φ Ψ + η (Ψ + Φ Ψ′)
+        // with Φ ≤ Φ_k+1, 0 ≤ Ψ ≤ Ψ_k+1 (monotone), η ≤ max(η_k, η_k+1) and
+        // 0 ≤ Ψ′ = (c1 + 2 c2 t + 3 c3 t²)/h ≤ (|c1| + 2|c2| + 3|c3|)/h.
+        let mut running = 0.0f64;
+        for k in 0..len - 1 {
+            let bound = match power {
+                PowerColumn::PowerCoefficient => curve.power_rise[k].abs(),
+                PowerColumn::Efficiency => {
+                    let [c1, c2, c3] = curve.cubic[k];
+                    let psi_slope = (c1.abs() + 2.0 * c2.abs() + 3.0 * c3.abs()) * curve.inverse_width[k];
+                    let (phi, psi) = (curve.flow[k + 1], curve.pressure[k + 1]);
+                    let eta = curve.power[k].max(curve.power[k + 1]);
+                    curve.power_rise[k].abs() * phi * psi + eta * (psi + phi * psi_slope)
+                }
+            };
+            running = running.max(bound);
+            curve.power_slope_bound[k] = running;
         }
         // Rounding is monotone: Φ_k · scale < j ≤ Φ · scale (rounded) implies Φ_k < Φ, so
         // bucket j's Φ all lie at or above interval bucket_start[j].
@@ -275,7 +297,7 @@ impl TurbineCurve {
 
     /// (Ψ, dΨ/dΦ, Π, dΠ/dΦ) at Φ ≥ 0 with one search for the interval: the values of
     /// [`TurbineCurve::pressure_coefficient`] and [`TurbineCurve::power_coefficient_and_slope`].
-    #[inline]
+    #[inline(always)]
     pub fn coefficients(&self, phi: f64) -> (f64, f64, f64, f64) {
         let last = self.len - 1;
         let ((psi, psi_slope), given, rise) = if phi >= self.flow[last] {
@@ -369,6 +391,26 @@ impl TurbineCurve {
     /// dΨ/dΦ at Φ = 0, dimensionless.
     pub fn slope_at_origin(&self) -> f64 {
         self.slope[0]
+    }
+
+    /// A bound M of |dΠ/dΦ| over 0 ≤ Φ ≤ Φ_max (Π is continuous and piecewise smooth, so
+    /// |Π(Φ₁) − Π(Φ₀)| ≤ M |Φ₁ − Φ₀| there): the running maximum of the intervals' bounds up to
+    /// the interval of Φ_max, and beyond the last point (Π = η_last Φ Ψ, Ψ along its last slope
+    /// m: Π′ = η_last (Ψ + Φ m), rising with Φ) its value at Φ_max; dimensionless.
+    pub fn power_slope_bound(&self, phi_max: f64) -> f64 {
+        let last = self.len - 1;
+        if phi_max < self.flow[last] {
+            return self.power_slope_bound[self.interval(phi_max.max(0.0))];
+        }
+        let beyond = match self.column {
+            PowerColumn::PowerCoefficient => 0.0,
+            PowerColumn::Efficiency => {
+                let m = self.slope[last];
+                let psi = self.pressure[last] + m * (phi_max - self.flow[last]);
+                self.power[last] * (psi + phi_max * m)
+            }
+        };
+        self.power_slope_bound[last - 1].max(beyond)
     }
 }
 
@@ -465,6 +507,29 @@ impl Sweep {
         self.slope = slope;
         self.open_points += 1;
     }
+}
+
+/// What one pass of the Gaussian quadrature gives ([`CurveTurbine::gaussian_pass`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct GaussianPass {
+    /// E[Q p]/E[Q²], Pa s/m³.
+    ratio: f64,
+    /// E[P_t], W.
+    shaft_power_w: f64,
+    /// E[P_e] at constant speed (0 on a rotor: its generator's torque gives it), W.
+    electrical_power_w: f64,
+}
+
+/// A sea state's last Gaussian residual ([`super::GaussianMemo`]): its trial conductance, the
+/// speed and the pass there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LastGaussian {
+    /// The trial G, m³ s⁻¹ Pa⁻¹.
+    conductance_m3_s_pa: f64,
+    /// The speed of the pass, rad/s.
+    rotor_speed_rad_s: f64,
+    /// The pass.
+    pass: GaussianPass,
 }
 
 /// The dimensional scales of a turbine at one rotor speed Ω (rad/s).
@@ -752,41 +817,66 @@ impl CurveTurbine {
         }
     }
 
-    /// E[Q p(Q)] / E[Q²] of a zero-mean Gaussian flux of standard deviation σ_Q (m³/s), Pa s/m³.
-    fn gaussian_pressure_ratio(&self, scales: &Scales, flux_std_m3_s: f64) -> f64 {
-        let n = GAUSSIAN_POINTS;
-        let h = GAUSSIAN_RANGE / n as f64;
-        let (weights, _) = gaussian_weights();
-        let (mut qp, mut qq) = (0.0, 0.0);
-        let mut sweep = Sweep::new(true);
-        for (k, &weight) in weights.iter().enumerate().skip(1) {
-            // u = |Q|/σ_Q; the trapezoidal weight halves the end u = 8 (u = 0 adds nothing).
-            let u = k as f64 * h;
-            let q = u * flux_std_m3_s;
-            let p = self.share(scales, q, &mut sweep).pressure;
-            qp += weight * q * p;
-            qq += weight * q * q;
-        }
-        qp / qq
-    }
-
-    /// E[(P_t, P_e)] of a zero-mean Gaussian flux of standard deviation σ_Q (m³/s), W: the
-    /// trapezoidal rule of [`CurveTurbine::gaussian_pressure_ratio`], normalized by its own
-    /// integral of the density.
-    fn gaussian_powers(&self, scales: &Scales, flux_std_m3_s: f64) -> (f64, f64) {
+    /// One pass of the Gaussian quadrature at σ_Q (m³/s) and the speed of `scales` giving
+    /// what a residual and the statistics need together: E[Q p(Q)]/E[Q²] (Pa s/m³), E[P_t] and,
+    /// when `electrical` (at constant speed), E[P_e] (W). The trapezoidal rule in u = |Q|/σ_Q
+    /// over [0, 8] (its weight halves the end; the point u = 0 adds nothing to E[Q p] and E[Q²]),
+    /// the powers normalized by the rule's own integral of the density.
+    fn gaussian_pass(&self, scales: &Scales, flux_std_m3_s: f64, electrical: bool) -> GaussianPass {
         let n = GAUSSIAN_POINTS;
         let h = GAUSSIAN_RANGE / n as f64;
         let (weights, total) = gaussian_weights();
-        let (mut shaft, mut electrical) = (0.0, 0.0);
+        let (mut qp, mut qq, mut shaft, mut electrical_sum) = (0.0, 0.0, 0.0, 0.0);
         let mut sweep = Sweep::new(true);
         for (k, &weight) in weights.iter().enumerate() {
             let u = k as f64 * h;
-            let p_t = scales.power_w * self.share(scales, u * flux_std_m3_s, &mut sweep).power_coefficient;
-            let p_e = self.generator.electrical_power_w(p_t);
+            let q = u * flux_std_m3_s;
+            let share = self.share(scales, q, &mut sweep);
+            if k > 0 {
+                qp += weight * q * share.pressure;
+                qq += weight * q * q;
+            }
+            let p_t = scales.power_w * share.power_coefficient;
             shaft += weight * p_t;
-            electrical += weight * p_e;
+            if electrical {
+                electrical_sum += weight * self.generator.electrical_power_w(p_t);
+            }
         }
-        (shaft / total, electrical / total)
+        GaussianPass {
+            ratio: qp / qq,
+            shaft_power_w: shaft / total,
+            electrical_power_w: electrical_sum / total,
+        }
+    }
+
+    /// The settled speed (rad/s) and scales of a Gaussian flux σ_Q (m³/s), the walk kept in
+    /// `memo` (`rotor.rs`, bit for bit [`CurveTurbine::gaussian_speed_rad_s`]).
+    fn gaussian_speed_with(&self, flux_std_m3_s: f64, memo: &mut GaussianMemo) -> (f64, Scales) {
+        match self.rotor {
+            None => (self.rotor_speed_rad_s, self.scales),
+            Some(rotor) => {
+                let speed = self.settled_speed_walked(&rotor, flux_std_m3_s, &mut memo.walk);
+                (speed, self.scales_at(speed))
+            }
+        }
+    }
+
+    /// The residual's pass at σ_Q (m³/s), recorded in `memo` with its conductance.
+    fn gaussian_pass_with(
+        &self,
+        conductance_m3_s_pa: f64,
+        flux_std_m3_s: f64,
+        memo: &mut GaussianMemo,
+    ) -> LastGaussian {
+        let (speed, scales) = self.gaussian_speed_with(flux_std_m3_s, memo);
+        let pass = self.gaussian_pass(&scales, flux_std_m3_s, self.rotor.is_none());
+        let last = LastGaussian {
+            conductance_m3_s_pa,
+            rotor_speed_rad_s: speed,
+            pass,
+        };
+        memo.last = Some(last);
+        last
     }
 
     /// The speed of a harmonic flux of amplitude |Q̂| (m³/s): the constant speed, or the one
@@ -858,7 +948,7 @@ impl CurveTurbine {
     }
 
     /// E[f(Q)] over a zero-mean Gaussian flux of standard deviation σ_Q (m³/s) (f even in Q):
-    /// the trapezoidal rule of [`CurveTurbine::gaussian_powers`].
+    /// the trapezoidal rule of [`CurveTurbine::gaussian_pass`].
     pub(super) fn gaussian_mean(flux_std_m3_s: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
         let n = GAUSSIAN_POINTS;
         let h = GAUSSIAN_RANGE / n as f64;
@@ -888,6 +978,17 @@ fn gaussian_weights() -> &'static ([f64; GAUSSIAN_POINTS + 1], f64) {
             total += *weight;
         }
         (weights, total)
+    })
+}
+
+/// c_u = Σ_k w_k u_k / Σ_k w_k of the Gaussian weights ([`gaussian_weights`]): the quadrature's
+/// E|u| (≈ √(2/π)), computed once.
+pub(super) fn gaussian_mean_abs_u() -> f64 {
+    static MEAN: OnceLock<f64> = OnceLock::new();
+    *MEAN.get_or_init(|| {
+        let h = GAUSSIAN_RANGE / GAUSSIAN_POINTS as f64;
+        let (weights, total) = gaussian_weights();
+        weights.iter().enumerate().map(|(k, w)| w * k as f64 * h).sum::<f64>() / total
     })
 }
 
@@ -1001,7 +1102,7 @@ impl PneumaticLaw for CurveTurbine {
             return (conductance_m3_s_pa / self.conductance_without_flow()).ln();
         }
         let scales = self.gaussian_scales(flux_std_m3_s);
-        (conductance_m3_s_pa * self.gaussian_pressure_ratio(&scales, flux_std_m3_s)).ln()
+        (conductance_m3_s_pa * self.gaussian_pass(&scales, flux_std_m3_s, false).ratio).ln()
     }
     fn gaussian_start(&self) -> Option<f64> {
         // The turbine's conductance at small flux at its constant (or initial) speed: exact for
@@ -1014,7 +1115,53 @@ impl PneumaticLaw for CurveTurbine {
             return 0.0;
         }
         let scales = self.gaussian_scales(flux_std_m3_s);
-        flux_std_m3_s * flux_std_m3_s * self.gaussian_pressure_ratio(&scales, flux_std_m3_s)
+        flux_std_m3_s * flux_std_m3_s * self.gaussian_pass(&scales, flux_std_m3_s, false).ratio
+    }
+    fn gaussian_residual_memo(&self, conductance_m3_s_pa: f64, flux_std_m3_s: f64, memo: &mut GaussianMemo) -> f64 {
+        if flux_std_m3_s.is_nan() || flux_std_m3_s <= 0.0 {
+            memo.last = None;
+            return (conductance_m3_s_pa / self.conductance_without_flow()).ln();
+        }
+        let last = self.gaussian_pass_with(conductance_m3_s_pa, flux_std_m3_s, memo);
+        (conductance_m3_s_pa * last.pass.ratio).ln()
+    }
+    fn gaussian_statistics(
+        &self,
+        conductance_m3_s_pa: f64,
+        pressure_variance_pa2: f64,
+        flux_std_m3_s: f64,
+        memo: &mut GaussianMemo,
+    ) -> (f64, Option<PowerChain>) {
+        if flux_std_m3_s.is_nan() || flux_std_m3_s <= 0.0 {
+            return (
+                self.gaussian_mean_power(conductance_m3_s_pa, pressure_variance_pa2, flux_std_m3_s),
+                self.gaussian_power_chain(flux_std_m3_s),
+            );
+        }
+        // The fixed point's last residual was at this G, with σ_Q(G) from the fixed point's
+        // sum, which is the statistics' σ_Q to a few ulps: its pass is the statistics' (one
+        // pass and one settled speed fewer; docs/PTO.md "The spectral statistics from the last
+        // residual"). Otherwise (a G the fixed point did not try last) a pass of its own.
+        let last = match memo.last {
+            Some(last) if last.conductance_m3_s_pa == conductance_m3_s_pa => last,
+            _ => self.gaussian_pass_with(conductance_m3_s_pa, flux_std_m3_s, memo),
+        };
+        let speed = last.rotor_speed_rad_s;
+        let electrical_power_w = match self.rotor {
+            None => last.pass.electrical_power_w,
+            Some(rotor) => {
+                let generator = rotor.generator_torque(speed, self.mechanical_cap_w());
+                self.generator.electrical_power_w(generator.control_n_m * speed)
+            }
+        };
+        (
+            flux_std_m3_s * flux_std_m3_s * last.pass.ratio,
+            Some(PowerChain {
+                shaft_power_w: last.pass.shaft_power_w,
+                electrical_power_w,
+                rotor_speed_rad_s: speed,
+            }),
+        )
     }
     fn harmonic_power_chain(&self, flux_amplitude_m3_s: f64) -> Option<PowerChain> {
         if let Some(rotor) = self.rotor {
@@ -1043,10 +1190,10 @@ impl PneumaticLaw for CurveTurbine {
         if let Some(rotor) = self.rotor {
             return Some(self.settled_chain(&rotor, Flow::Gaussian(flux_std_m3_s)));
         }
-        let (shaft_power_w, electrical_power_w) = self.gaussian_powers(&self.scales, flux_std_m3_s);
+        let pass = self.gaussian_pass(&self.scales, flux_std_m3_s, true);
         Some(PowerChain {
-            shaft_power_w,
-            electrical_power_w,
+            shaft_power_w: pass.shaft_power_w,
+            electrical_power_w: pass.electrical_power_w,
             rotor_speed_rad_s: self.rotor_speed_rad_s,
         })
     }
@@ -1216,6 +1363,49 @@ pub(crate) mod tests {
             [0.2, 0.45, 0.0],
         ];
         TurbineCurve::new(&points, PowerColumn::Efficiency).expect("valid")
+    }
+
+    #[test]
+    fn the_power_slope_bound_bounds_the_power_coefficients_rise() {
+        // |Π(Φ₁) − Π(Φ₀)| ≤ M(Φ_max) |Φ₁ − Φ₀| for 0 ≤ Φ₀, Φ₁ ≤ Φ_max (the settled-speed walk's
+        // certificate rests on it), on pairs spread over the curve and beyond its last point,
+        // for η and Π curves; and the bound is not idle (within a factor 20 of the steepest
+        // difference seen over the whole range).
+        let power = [[0.0, 0.0, 0.0], [0.05, 0.1, 0.004], [0.1, 0.3, 0.02], [0.2, 0.5, 0.03]];
+        let curves = [
+            stalling(),
+            wells(0.7),
+            TurbineCurve::new(&power, PowerColumn::PowerCoefficient).expect("valid"),
+        ];
+        let mut state = 12345u64;
+        let mut uniform = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for curve in curves {
+            for phi_max in [0.01, 0.04, 0.07, 0.12, 0.19, 0.25, 0.5, 1.0] {
+                let bound = curve.power_slope_bound(phi_max);
+                let mut steepest = 0.0f64;
+                for _ in 0..4000 {
+                    let (a, b) = (phi_max * uniform(), phi_max * uniform());
+                    let rise = (curve.power_coefficient(a) - curve.power_coefficient(b)).abs();
+                    assert!(
+                        rise <= bound * (a - b).abs() * (1.0 + 1e-9) + 1e-15,
+                        "Φ_max {phi_max}: {a} {b} rise {rise} > {bound} × {}",
+                        (a - b).abs()
+                    );
+                    if (a - b).abs() > 1e-6 {
+                        steepest = steepest.max(rise / (a - b).abs());
+                    }
+                }
+                assert!(
+                    bound <= 20.0 * steepest.max(1e-3),
+                    "Φ_max {phi_max}: {bound} vs {steepest}"
+                );
+            }
+        }
     }
 
     #[test]
