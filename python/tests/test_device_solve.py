@@ -80,6 +80,36 @@ def test_single_precision_agrees_to_its_rounding_and_has_its_own_cache_key():
     assert np.max(np.abs(r32.excitation - r64.excitation) / s["excitation"]) < 1e-4
 
 
+@pytest.mark.parametrize("symmetric,lid", [(True, True), (False, False)])
+def test_one_pass_solve_equals_capytaines_loop(symmetric, lid):
+    """owc_py.device.direct_solve (the solve loop of ``precision = "float32"``): all problems of a
+    frequency multiplied by S and solved with D's LU in one pass is the same algebra as
+    Capytaine's problem-by-problem loop. In double precision the two differ only in the order of
+    floating-point sums: 1e-9 of each entry's scale, on half meshes with a lid (the
+    block-diagonalized LU) and on a full mesh without (the dense one)."""
+    import capytaine as cpt
+    from owc_py.device.direct_solve import OnePassDirectSolver
+
+    problem = tube_problem(symmetric=symmetric, lid=lid)
+    assert problem.hull.half == symmetric
+    results = []
+    for solver in (cpt.BEMSolver(method="direct"), OnePassDirectSolver(green_function=cpt.Delhommeau())):
+        bem._PROCESS_SOLVER["float64"] = solver
+        try:
+            results.append(bem.solve_frequency(problem, 4.0))
+        finally:
+            bem._PROCESS_SOLVER.clear()
+    loop, one_pass = results
+    s = bem.scales([loop])
+    diff = bem.scaled_difference(bem._quantities(one_pass), bem._quantities(loop), s)
+    assert max(diff.values()) < 1e-9, diff
+    assert np.max(np.abs(one_pass.excitation - loop.excitation) / s["excitation"]) < 1e-9
+    # and it is the solver that float32 uses (float64 keeps Capytaine's loop)
+    assert isinstance(bem._process_solver("float32"), OnePassDirectSolver)
+    assert not isinstance(bem._process_solver("float64"), OnePassDirectSolver)
+    bem._PROCESS_SOLVER.clear()
+
+
 SERIAL = """
 import pickle, sys
 sys.path.insert(0, {tests!r})

@@ -157,6 +157,8 @@ class Problem:
             else f"Delhommeau(floating_point_precision={self.precision!r})",
             "layout": 2,  # FrequencyResult's arrays and the Prony seeding; bump when they change
         }
+        if self.precision != "float64":  # its solve loop: owc_py.device.direct_solve (float64: Capytaine's)
+            description["solve"] = "one pass"
         h.update(json.dumps(description, sort_keys=True).encode())
         return h.hexdigest()
 
@@ -300,7 +302,8 @@ def _process_solver(precision: str = "float64"):
     """The process's solver: the direct method (PHYSICS section 10) with Capytaine's Delhommeau
     Green function in ``precision`` (``"float32"``: the influence matrices and their LU in single
     precision, ≈ 15 % less CPU per solve, the coefficients within ≈ 1e-5 of their scale:
-    docs/DEVICES.md, "Single precision")."""
+    docs/DEVICES.md, "Single precision"; its problems solved in one pass per frequency,
+    :mod:`owc_py.device.direct_solve`)."""
     import capytaine as cpt
 
     if precision not in PRECISIONS:
@@ -308,9 +311,11 @@ def _process_solver(precision: str = "float64"):
     if precision not in _PROCESS_SOLVER:
         if precision == "float64":  # Capytaine's default Green function, as before the option existed
             _PROCESS_SOLVER[precision] = cpt.BEMSolver(method="direct")
-        else:
+        else:  # one matrix product and one multi-right-hand-side solve per frequency
+            from .direct_solve import OnePassDirectSolver
+
             green = cpt.Delhommeau(floating_point_precision=precision)
-            _PROCESS_SOLVER[precision] = cpt.BEMSolver(method="direct", green_function=green)
+            _PROCESS_SOLVER[precision] = OnePassDirectSolver(green_function=green)
     return _PROCESS_SOLVER[precision]
 
 
