@@ -77,6 +77,53 @@ struct RotorTerms {
     inverse_speed: f64,
 }
 
+/// Where the settled-speed walk ends ([`settled_speed_walk`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum WalkEnd {
+    /// The result's ln Ω, no refinement needed: N̄ = 0 exactly at a walk point, the floor
+    /// 1e-6 Ω0 reached walking down, or no sign change in the walk's 200 steps; `last` is the
+    /// index of the last walk point used.
+    At { x: f64, last: usize },
+    /// The first sign change: walk point j − 1 at ln Ω = a with N̄ = fa, point j at b with fb.
+    Bracket { j: usize, a: f64, fa: f64, b: f64, fb: f64 },
+}
+
+/// The walk of the settled-speed search ([`CurveTurbine::settled_speed`]) from ln Ω0 = `start`:
+/// `net(j, x)` is N̄ (or a value of its sign) at walk point j, ln Ω = x (point 0 the start). The
+/// walk goes in the direction N̄(start) points to, by [`SPEED_SEARCH_STEP`] in ln Ω while
+/// |x − start| < 1, then by [`SPEED_SEARCH_FAR_STEP`], to the first sign change.
+fn settled_speed_walk(start: f64, mut net: impl FnMut(usize, f64) -> f64) -> WalkEnd {
+    let floor = start + (1e-6_f64).ln();
+    let mut fa = net(0, start);
+    if fa == 0.0 {
+        return WalkEnd::At { x: start, last: 0 };
+    }
+    let direction = if fa > 0.0 { 1.0 } else { -1.0 };
+    let mut a = start;
+    let mut b = a;
+    for j in 1..=200 {
+        let step = if (a - start).abs() < 1.0 - 1e-9 {
+            SPEED_SEARCH_STEP
+        } else {
+            SPEED_SEARCH_FAR_STEP
+        };
+        b = a + direction * step;
+        if direction < 0.0 && b <= floor {
+            return WalkEnd::At { x: floor, last: j - 1 };
+        }
+        let fb = net(j, b);
+        if fb == 0.0 {
+            return WalkEnd::At { x: b, last: j };
+        }
+        if (fb > 0.0) != (fa > 0.0) {
+            return WalkEnd::Bracket { j, a, fa, b, fb };
+        }
+        a = b;
+        fa = fb;
+    }
+    WalkEnd::At { x: b, last: 200 }
+}
+
 impl CurveTurbine {
     /// The mechanical input at which the generator delivers its rating, W.
     pub(super) fn mechanical_cap_w(&self) -> f64 {
@@ -327,44 +374,14 @@ impl CurveTurbine {
     /// gives the lowest speed searched, 1e-6 Ω0.
     pub(super) fn settled_speed(&self, rotor: &Rotor, flow: Flow) -> f64 {
         let cap = self.mechanical_cap_w();
-        let balance = |x: f64| {
+        let balance = |_: usize, x: f64| {
             let speed = x.exp();
             self.mean_torque(flow, speed) - rotor.generator_torque(speed, cap).total_n_m
         };
-        let start = self.rotor_speed_rad_s.ln();
-        let floor = start + (1e-6_f64).ln();
-        let (mut a, mut fa) = (start, balance(start));
-        if fa == 0.0 {
-            return start.exp();
+        match settled_speed_walk(self.rotor_speed_rad_s.ln(), balance) {
+            WalkEnd::At { x, .. } => x.exp(),
+            WalkEnd::Bracket { a, fa, b, fb, .. } => self.refine_settled_speed(rotor, flow, a, fa, b, fb),
         }
-        let direction = if fa > 0.0 { 1.0 } else { -1.0 };
-        let (mut b, mut fb) = (a, fa);
-        let mut bracketed = false;
-        for _ in 0..200 {
-            let step = if (a - start).abs() < 1.0 - 1e-9 {
-                SPEED_SEARCH_STEP
-            } else {
-                SPEED_SEARCH_FAR_STEP
-            };
-            b = a + direction * step;
-            if direction < 0.0 && b <= floor {
-                return floor.exp();
-            }
-            fb = balance(b);
-            if fb == 0.0 {
-                return b.exp();
-            }
-            if (fb > 0.0) != (fa > 0.0) {
-                bracketed = true;
-                break;
-            }
-            a = b;
-            fa = fb;
-        }
-        if !bracketed {
-            return b.exp();
-        }
-        self.refine_settled_speed(rotor, flow, a, fa, b, fb)
     }
 
     /// The settled speed (rad/s) of a Gaussian flux σ_Q (m³/s): the root of
@@ -425,73 +442,52 @@ impl CurveTurbine {
             (point.net.abs() > bound).then_some(point.net)
         };
         let mut points = std::mem::take(&mut walk.points);
-        let start = self.rotor_speed_rad_s.ln();
-        let floor = start + (1e-6_f64).ln();
-        let (mut fa, mut fa_fresh) = match certified(&points, 0, start) {
-            Some(net) => (net, false),
-            None => (evaluate(&mut points, 0, start), true),
-        };
-        if fa == 0.0 {
-            walk.points = points;
-            return start.exp();
-        }
-        let direction = if fa > 0.0 { 1.0 } else { -1.0 };
-        let mut a = start;
-        let mut b = a;
-        let mut j = 0;
-        let mut outcome = None;
-        for _ in 0..200 {
-            let step = if (a - start).abs() < 1.0 - 1e-9 {
-                SPEED_SEARCH_STEP
-            } else {
-                SPEED_SEARCH_FAR_STEP
-            };
-            b = a + direction * step;
-            if direction < 0.0 && b <= floor {
-                outcome = Some(floor.exp());
-                break;
-            }
-            j += 1;
-            let (fb, fb_fresh) = match certified(&points, j, b) {
+        // Whether walk point j was evaluated at σ (not certified from an earlier σ_j).
+        let mut fresh = Vec::new();
+        let end = settled_speed_walk(self.rotor_speed_rad_s.ln(), |j, x| {
+            let (net, evaluated) = match certified(&points, j, x) {
                 Some(net) => (net, false),
-                None => (evaluate(&mut points, j, b), true),
+                None => (evaluate(&mut points, j, x), true),
             };
-            if fb == 0.0 {
-                outcome = Some(b.exp());
-                break;
-            }
-            if (fb > 0.0) != (fa > 0.0) {
-                // The bracket is the plain walk's. Newton from the last residual's root when it
-                // lies inside (only the ends' signs are needed: no evaluation at the ends),
-                // else from the ends' secant at σ itself, as the plain search.
-                let (lo, f_lo, hi) = if a < b { (a, fa, b) } else { (b, fb, a) };
-                if let Some(root) = walk.root.filter(|&r| r > lo && r < hi) {
-                    points.truncate(j + 1);
-                    walk.points = points;
-                    let x = self.newton_settled_speed(rotor, flow, lo, f_lo, hi, root);
-                    walk.root = Some(x);
-                    return x.exp();
-                }
-                let fa_here = if fa_fresh { fa } else { evaluate(&mut points, j - 1, a) };
-                let fb_here = if fb_fresh { fb } else { evaluate(&mut points, j, b) };
-                points.truncate(j + 1);
-                if (fa_here > 0.0) != (fa > 0.0) || (fb_here > 0.0) != (fb > 0.0) || fa_here == 0.0 || fb_here == 0.0 {
-                    walk.points = Vec::new();
-                    walk.root = None;
-                    return self.settled_speed(rotor, flow);
-                }
+            fresh.truncate(j);
+            fresh.push(evaluated);
+            net
+        });
+        let (j, a, fa, b, fb) = match end {
+            WalkEnd::At { x, last } => {
+                points.truncate(last + 1);
                 walk.points = points;
-                let speed = self.refine_settled_speed(rotor, flow, a, fa_here, b, fb_here);
-                walk.root = Some(speed.ln());
-                return speed;
+                return x.exp();
             }
-            a = b;
-            fa = fb;
-            fa_fresh = fb_fresh;
+            WalkEnd::Bracket { j, a, fa, b, fb } => (j, a, fa, b, fb),
+        };
+        // The bracket is the plain walk's. Newton from the last residual's root when it lies
+        // inside (only the ends' signs are needed: no evaluation at the ends), else from the
+        // ends' secant at σ itself, as the plain search.
+        let (lo, f_lo, hi) = if a < b { (a, fa, b) } else { (b, fb, a) };
+        if let Some(root) = walk.root.filter(|&r| r > lo && r < hi) {
+            points.truncate(j + 1);
+            walk.points = points;
+            let x = self.newton_settled_speed(rotor, flow, lo, f_lo, hi, root);
+            walk.root = Some(x);
+            return x.exp();
         }
+        let fa_here = if fresh[j - 1] {
+            fa
+        } else {
+            evaluate(&mut points, j - 1, a)
+        };
+        let fb_here = if fresh[j] { fb } else { evaluate(&mut points, j, b) };
         points.truncate(j + 1);
+        if (fa_here > 0.0) != (fa > 0.0) || (fb_here > 0.0) != (fb > 0.0) || fa_here == 0.0 || fb_here == 0.0 {
+            walk.points = Vec::new();
+            walk.root = None;
+            return self.settled_speed(rotor, flow);
+        }
         walk.points = points;
-        outcome.unwrap_or_else(|| b.exp())
+        let speed = self.refine_settled_speed(rotor, flow, a, fa_here, b, fb_here);
+        walk.root = Some(speed.ln());
+        speed
     }
 
     /// The refinement of [`CurveTurbine::settled_speed`] on its walk's bracket [a, b] of ln Ω
