@@ -618,6 +618,16 @@ mod tests {
         (t, rotor)
     }
 
+    /// No relief valve, and one opening at 150 Pa with G_v = 5e-3 m³/(s·Pa): the tests' two.
+    fn without_and_with_valve() -> [Option<crate::pto::ReliefValve>; 2] {
+        [
+            None,
+            Some(crate::pto::ReliefValve {
+                opening_pressure_pa: 150.0,
+                conductance_m3_s_pa: 5e-3,
+            }),
+        ]
+    }
     #[test]
     fn the_settled_speed_is_the_first_balance_the_rotor_meets_from_its_initial_speed() {
         // A brute-force walk of N̄(Ω) = E[T_t] − T_gen from Ω0 by steps of 0.1 % in ln Ω, in
@@ -677,13 +687,7 @@ mod tests {
         // call, and at most two walk points evaluated once the steps are small (1e-6 relative)
         // where the rotor turns.
         let mut skipped = 0;
-        for valve in [
-            None,
-            Some(crate::pto::ReliefValve {
-                opening_pressure_pa: 150.0,
-                conductance_m3_s_pa: 5e-3,
-            }),
-        ] {
+        for valve in without_and_with_valve() {
             for (coefficient, rated) in [(2e-5, f64::INFINITY), (3e-5, f64::INFINITY), (2e-5, 2.0)] {
                 for initial in [5.0, 40.0, 90.0, 300.0] {
                     let (mut t, rotor) = turbine(initial, coefficient, rated);
@@ -731,13 +735,7 @@ mod tests {
         // and `gaussian_power_chain` (a pass and a settled speed each), on a rotor and at
         // constant speed, with and without the valve; and from a residual's memo at the same G.
         use crate::pto::{GaussianMemo, PneumaticLaw};
-        for valve in [
-            None,
-            Some(crate::pto::ReliefValve {
-                opening_pressure_pa: 150.0,
-                conductance_m3_s_pa: 5e-3,
-            }),
-        ] {
+        for valve in without_and_with_valve() {
             for on_rotor in [true, false] {
                 let (mut t, _) = turbine(60.0, 2e-5, 2.0);
                 t.relief_valve = valve;
@@ -762,13 +760,7 @@ mod tests {
         // Ω dT̄/dΩ of `mean_torque_and_slope` (which the settled speed's Newton uses) against a
         // central difference of `mean_torque` in ln Ω (h = 1e-5: truncation ~1e-10, rounding
         // ~1e-11 relative), with and without the valve, for both flows; T̄ itself to the bit.
-        for valve in [
-            None,
-            Some(crate::pto::ReliefValve {
-                opening_pressure_pa: 150.0,
-                conductance_m3_s_pa: 5e-3,
-            }),
-        ] {
+        for valve in without_and_with_valve() {
             let (mut t, _) = turbine(60.0, 2e-5, f64::INFINITY);
             t.relief_valve = valve;
             for flow in [
