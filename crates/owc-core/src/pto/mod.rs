@@ -21,6 +21,7 @@
 //! ("PTO layer") lists what a new law touches.
 
 pub mod control;
+pub mod curve;
 pub mod generator;
 pub mod linear;
 pub mod orifice;

@@ -590,7 +590,7 @@ mod tests {
 
     /// A Wells-like curve: Ψ nearly linear, η rising to 0.6 and stalling beyond Φ ≈ 0.08.
     fn wells_like() -> TurbineCurve {
-        crate::pto::turbine::tests::stalling()
+        crate::pto::curve::tests::stalling()
     }
 
     fn turbine(initial_speed: f64, coefficient: f64, rated_power_w: f64) -> (CurveTurbine, Rotor) {
