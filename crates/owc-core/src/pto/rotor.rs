@@ -52,6 +52,8 @@ pub struct SpeedWalk {
     pub(crate) points: Vec<WalkPoint>,
     /// Mean torques evaluated by the walk so far (a count, for tests and docs/PERFORMANCE.md).
     pub evaluations: usize,
+    /// Mean torques with their slope evaluated by the refinements so far (a count, as above).
+    pub refinement_evaluations: usize,
     /// ln Ω of the last refined root, where the next refinement in the same bracket starts.
     pub(crate) root: Option<f64>,
 }
@@ -380,7 +382,7 @@ impl CurveTurbine {
         };
         match settled_speed_walk(self.rotor_speed_rad_s.ln(), balance) {
             WalkEnd::At { x, .. } => x.exp(),
-            WalkEnd::Bracket { a, fa, b, fb, .. } => self.refine_settled_speed(rotor, flow, a, fa, b, fb),
+            WalkEnd::Bracket { a, fa, b, fb, .. } => self.refine_settled_speed(rotor, flow, (a, fa), (b, fb), &mut 0),
         }
     }
 
@@ -468,7 +470,7 @@ impl CurveTurbine {
         if let Some(root) = walk.root.filter(|&r| r > lo && r < hi) {
             points.truncate(j + 1);
             walk.points = points;
-            let x = self.newton_settled_speed(rotor, flow, lo, f_lo, hi, root);
+            let x = self.newton_settled_speed(rotor, flow, lo, f_lo, hi, root, &mut walk.refinement_evaluations);
             walk.root = Some(x);
             return x.exp();
         }
@@ -485,14 +487,27 @@ impl CurveTurbine {
             return self.settled_speed(rotor, flow);
         }
         walk.points = points;
-        let speed = self.refine_settled_speed(rotor, flow, a, fa_here, b, fb_here);
+        let speed = self.refine_settled_speed(
+            rotor,
+            flow,
+            (a, fa_here),
+            (b, fb_here),
+            &mut walk.refinement_evaluations,
+        );
         walk.root = Some(speed.ln());
         speed
     }
 
     /// The refinement of [`CurveTurbine::settled_speed`] on its walk's bracket [a, b] of ln Ω
-    /// with N̄ = fa, fb there (opposite signs).
-    fn refine_settled_speed(&self, rotor: &Rotor, flow: Flow, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
+    /// with N̄ = fa, fb there (opposite signs); `count` adds the mean torques it evaluates.
+    fn refine_settled_speed(
+        &self,
+        rotor: &Rotor,
+        flow: Flow,
+        (a, fa): (f64, f64),
+        (b, fb): (f64, f64),
+        count: &mut usize,
+    ) -> f64 {
         // Newton in x = ln Ω on the bracket [a, b] with N̄′ = Ē[Ω ∂T_t/∂Ω] − Ω T_gen′, kept
         // inside it (bisection where a step leaves it or does not halve the last), to rounding:
         // a correction within 4 ulps of x (the result), or the bracket's ends that close; from
@@ -502,12 +517,23 @@ impl CurveTurbine {
         if !(x > lo && x < hi) {
             x = 0.5 * (lo + hi);
         }
-        self.newton_settled_speed(rotor, flow, lo, f_lo, hi, x).exp()
+        self.newton_settled_speed(rotor, flow, lo, f_lo, hi, x, count).exp()
     }
 
     /// The refinement's Newton in x = ln Ω from x0 inside the bracket (lo, hi) (N̄ of the sign
-    /// of `f_lo` at lo, the other at hi; only the signs are used), to rounding: x of the root.
-    fn newton_settled_speed(&self, rotor: &Rotor, flow: Flow, lo: f64, f_lo: f64, hi: f64, x0: f64) -> f64 {
+    /// of `f_lo` at lo, the other at hi; only the signs are used), to rounding: x of the root;
+    /// `count` adds the mean torques (with their slope) it evaluates.
+    #[allow(clippy::too_many_arguments)]
+    fn newton_settled_speed(
+        &self,
+        rotor: &Rotor,
+        flow: Flow,
+        lo: f64,
+        f_lo: f64,
+        hi: f64,
+        x0: f64,
+        count: &mut usize,
+    ) -> f64 {
         let cap = self.mechanical_cap_w();
         let net = |x: f64| {
             let speed = x.exp();
@@ -523,6 +549,7 @@ impl CurveTurbine {
         let mut last_step = hi - lo;
         for _ in 0..200 {
             let (fx, slope) = net(x);
+            *count += 1;
             if fx == 0.0 {
                 break;
             }
@@ -533,11 +560,18 @@ impl CurveTurbine {
             }
             let limit = 4.0 * f64::EPSILON * hi.abs().max(lo.abs()).max(1.0);
             let newton = x - fx / slope;
-            let inside = newton > lo && newton < hi;
-            if inside && (newton - x).abs() <= limit {
-                x = newton;
+            if (newton - x).abs() <= limit {
+                // Converged: a correction within 4 ulps. x has just become one of the bracket's
+                // ends, so the correction may point onto or just past it (then x itself): a
+                // strict test of "inside" here sent such converged iterates to bisection, ~45
+                // halvings down to the same root (docs/PERFORMANCE.md, "The settled speed's
+                // converged Newton").
+                if newton >= lo && newton <= hi {
+                    x = newton;
+                }
                 break;
             }
+            let inside = newton > lo && newton < hi;
             if hi - lo <= limit {
                 break;
             }
@@ -706,7 +740,18 @@ mod tests {
                         ];
                         for (i, &sigma) in sequence.iter().enumerate() {
                             let before = walk.evaluations;
+                            let refined_before = walk.refinement_evaluations;
                             let walked = t.settled_speed_walked(&rotor, sigma, &mut walk);
+                            // Newton to rounding from the bracket's secant or the last root:
+                            // quadratic, with bisections where a step leaves the bracket (up to
+                            // 0.5 wide in ln Ω) or does not halve: 2–7 mean torques, at most 14
+                            // here (a converged iterate on the bracket's end once went on to ~45
+                            // bisections of the same root).
+                            let refined = walk.refinement_evaluations - refined_before;
+                            assert!(
+                                refined <= 16,
+                                "Ω0 {initial} σ {sigma}: {refined} refinement evaluations"
+                            );
                             let plain = t.settled_speed(&rotor, Flow::Gaussian(sigma));
                             let ulps = 8.0 * f64::EPSILON * plain.ln().abs().max(1.0);
                             assert!(
