@@ -54,8 +54,9 @@ pub struct SpeedWalk {
     pub evaluations: usize,
     /// Mean torques with their slope evaluated by the refinements so far (a count, as above).
     pub refinement_evaluations: usize,
-    /// ln Ω of the last refined root, where the next refinement in the same bracket starts.
-    pub(crate) root: Option<f64>,
+    /// (ln σ_Q, ln Ω) of the last refined root and of the one before, newest first: the next
+    /// refinement in the same bracket starts from their secant in ln σ_Q (or the last root).
+    pub(crate) roots: [Option<(f64, f64)>; 2],
 }
 
 /// The settled-speed search's step in ln Ω within a factor e of the initial speed (10 %).
@@ -463,15 +464,27 @@ impl CurveTurbine {
             }
             WalkEnd::Bracket { j, a, fa, b, fb } => (j, a, fa, b, fb),
         };
-        // The bracket is the plain walk's. Newton from the last residual's root when it lies
-        // inside (only the ends' signs are needed: no evaluation at the ends), else from the
+        // The bracket is the plain walk's. Newton from the last residuals' roots when they lie
+        // inside — their secant in ln σ_Q at this σ (the root moves smoothly with σ_Q), else the
+        // last root — (only the ends' signs are needed: no evaluation at the ends), else from the
         // ends' secant at σ itself, as the plain search.
         let (lo, f_lo, hi) = if a < b { (a, fa, b) } else { (b, fb, a) };
-        if let Some(root) = walk.root.filter(|&r| r > lo && r < hi) {
+        let log_sigma = sigma.ln();
+        let inside = |x: f64| x > lo && x < hi;
+        let start = match walk.roots {
+            [Some((s1, r1)), Some((s0, r0))] if inside(r1) && s1 != s0 => {
+                Some(r1 + (r1 - r0) / (s1 - s0) * (log_sigma - s1))
+                    .filter(|&x| inside(x))
+                    .or(Some(r1))
+            }
+            [Some((_, r1)), _] if inside(r1) => Some(r1),
+            _ => None,
+        };
+        if let Some(start) = start {
             points.truncate(j + 1);
             walk.points = points;
-            let x = self.newton_settled_speed(rotor, flow, lo, f_lo, hi, root, &mut walk.refinement_evaluations);
-            walk.root = Some(x);
+            let x = self.newton_settled_speed(rotor, flow, lo, f_lo, hi, start, &mut walk.refinement_evaluations);
+            walk.roots = [Some((log_sigma, x)), walk.roots[0]];
             return x.exp();
         }
         let fa_here = if fresh[j - 1] {
@@ -483,7 +496,7 @@ impl CurveTurbine {
         points.truncate(j + 1);
         if (fa_here > 0.0) != (fa > 0.0) || (fb_here > 0.0) != (fb > 0.0) || fa_here == 0.0 || fb_here == 0.0 {
             walk.points = Vec::new();
-            walk.root = None;
+            walk.roots = [None, None];
             return self.settled_speed(rotor, flow);
         }
         walk.points = points;
@@ -494,7 +507,7 @@ impl CurveTurbine {
             (b, fb_here),
             &mut walk.refinement_evaluations,
         );
-        walk.root = Some(speed.ln());
+        walk.roots = [Some((log_sigma, speed.ln())), walk.roots[0]];
         speed
     }
 
