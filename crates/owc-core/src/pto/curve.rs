@@ -443,7 +443,7 @@ pub(crate) mod tests {
     }
 
     /// A Wells-like curve with a knee and a stall (Ψ steepening beyond Φ = 0.08), η rising to 0.6
-    /// and falling beyond Φ ≈ 0.08 (the valve's tests here, the rotor's in `pto/rotor.rs`).
+    /// and falling beyond Φ ≈ 0.08 (the valve's tests in `pto/turbine.rs`, the rotor's in `pto/rotor.rs`).
     pub(crate) fn stalling() -> TurbineCurve {
         let points = [
             [0.0, 0.0, 0.0],

@@ -129,7 +129,7 @@ fn settled_speed_walk(start: f64, mut net: impl FnMut(usize, f64) -> f64) -> Wal
 
 impl CurveTurbine {
     /// The mechanical input at which the generator delivers its rating, W.
-    pub(super) fn mechanical_cap_w(&self) -> f64 {
+    fn mechanical_cap_w(&self) -> f64 {
         self.generator.rated_power_w / self.generator.efficiency
     }
 
@@ -390,9 +390,10 @@ impl CurveTurbine {
     /// The settled speed (rad/s) of a Gaussian flux σ_Q (m³/s): the root of
     /// [`CurveTurbine::settled_speed`] (the same bracket, Newton to rounding), its walk's signs
     /// taken from `walk` (the last residuals' walks of the same sea state) where a Lipschitz
-    /// bound certifies them, and its Newton started from the last residual's root where that
-    /// lies in the bracket (then the result is the plain search's root to a few ulps of ln Ω,
-    /// the two Newton iterations ending within 4 ulps each).
+    /// bound certifies them, and its Newton started from the secant in ln σ_Q of the last two
+    /// residuals' roots (or the last root) where that lies in the bracket (then the result is the
+    /// plain search's root to a few ulps of ln Ω, the two Newton iterations ending within 4 ulps
+    /// each).
     ///
     /// The walk's outcome depends only on the signs of N̄ at its points x_j (ln Ω, fixed by the
     /// direction); the refinement only on the bracket's ends and their values. With the point
@@ -607,13 +608,18 @@ impl CurveTurbine {
     pub(super) fn settled_chain(&self, rotor: &Rotor, flow: Flow) -> PowerChain {
         let speed = self.settled_speed(rotor, flow);
         let scales: Scales = self.scales_at(speed);
-        let shaft_power_w = power_mean(self, &scales, flow);
-        let generator = rotor.generator_torque(speed, self.mechanical_cap_w());
         PowerChain {
-            shaft_power_w,
-            electrical_power_w: self.generator.electrical_power_w(generator.control_n_m * speed),
+            shaft_power_w: power_mean(self, &scales, flow),
+            electrical_power_w: self.settled_electrical_power_w(rotor, speed),
             rotor_speed_rad_s: speed,
         }
+    }
+
+    /// The generator's electrical output (W) at a settled speed Ω (rad/s): η_gen of the
+    /// control torque's mechanical input T_c Ω (the brake's share dissipated).
+    pub(super) fn settled_electrical_power_w(&self, rotor: &Rotor, speed: f64) -> f64 {
+        let generator = rotor.generator_torque(speed, self.mechanical_cap_w());
+        self.generator.electrical_power_w(generator.control_n_m * speed)
     }
 }
 
@@ -675,6 +681,7 @@ mod tests {
             }),
         ]
     }
+
     #[test]
     fn the_settled_speed_is_the_first_balance_the_rotor_meets_from_its_initial_speed() {
         // A brute-force walk of N̄(Ω) = E[T_t] − T_gen from Ω0 by steps of 0.1 % in ln Ω, in
@@ -755,7 +762,7 @@ mod tests {
                             let before = walk.evaluations;
                             let refined_before = walk.refinement_evaluations;
                             let walked = t.settled_speed_walked(&rotor, sigma, &mut walk);
-                            // Newton to rounding from the bracket's secant or the last root:
+                            // Newton to rounding from the bracket's secant or the last roots':
                             // quadratic, with bisections where a step leaves the bracket (up to
                             // 0.5 wide in ln Ω) or does not halve: 2–7 mean torques, at most 14
                             // here (a converged iterate on the bracket's end once went on to ~45

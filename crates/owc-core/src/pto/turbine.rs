@@ -764,8 +764,7 @@ impl PneumaticLaw for CurveTurbine {
         }
         // The fixed point's last residual was at this G, with σ_Q(G) from the fixed point's
         // sum, which is the statistics' σ_Q to a few ulps: its pass is the statistics' (one
-        // pass and one settled speed fewer; docs/PTO.md "The spectral statistics from the last
-        // residual"). Otherwise (a G the fixed point did not try last) a pass of its own.
+        // pass and one settled speed fewer; docs/PTO.md "The spectral solve's memo"). Otherwise (a G the fixed point did not try last) a pass of its own.
         let last = match memo.last {
             Some(last) if last.conductance_m3_s_pa == conductance_m3_s_pa => last,
             _ => self.gaussian_pass_with(conductance_m3_s_pa, flux_std_m3_s, memo),
@@ -773,10 +772,7 @@ impl PneumaticLaw for CurveTurbine {
         let speed = last.rotor_speed_rad_s;
         let electrical_power_w = match self.rotor {
             None => last.pass.electrical_power_w,
-            Some(rotor) => {
-                let generator = rotor.generator_torque(speed, self.mechanical_cap_w());
-                self.generator.electrical_power_w(generator.control_n_m * speed)
-            }
+            Some(rotor) => self.settled_electrical_power_w(&rotor, speed),
         };
         (
             flux_std_m3_s * flux_std_m3_s * last.pass.ratio,
