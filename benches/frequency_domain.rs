@@ -23,6 +23,7 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use owc_core::assembly::ModelTemplate;
 use owc_core::frequency::{self, SchurBasis};
+use owc_core::pto::SpeedTable;
 use owc_core::sea_state::{self, ResponseBasis};
 use owc_core::spectrum::{Shape, Spectrum};
 use owc_core::{sweep, Case, CoupledSystem, Model, PowerTakeOff};
@@ -103,15 +104,18 @@ fn power_matrix_setup_of(case: Case, hm0_m: (f64, f64), te_s: (f64, f64)) -> Pow
 }
 
 /// The 400 sea states × both models: the weights (the integrals of S against the nodes' hats,
-/// `sea_state::spectral_weights`, once per sea state as the sweep does), then `sea_state::solve`;
+/// `sea_state::spectral_weights`, once per sea state as the sweep does), then
+/// `sea_state::solve_cached` with one table for the matrix (as the sweep keeps one per thread);
 /// returns the sum of the mean powers (so that nothing is optimized away).
 fn power_matrix(setup: &PowerMatrixSetup) -> f64 {
     let case = &setup.case;
     let mut total = 0.0;
+    // One table for the matrix, as `sweep::sea_states` keeps one per thread.
+    let mut table = SpeedTable::default();
     for spectrum in &setup.spectra {
         let weights = sea_state::spectral_weights(spectrum, &setup.quadrature);
         for bases in &setup.bases {
-            let response = sea_state::solve(
+            let response = sea_state::solve_cached(
                 bases,
                 &weights,
                 &case.device.power_take_off,
@@ -119,6 +123,7 @@ fn power_matrix(setup: &PowerMatrixSetup) -> f64 {
                 case.device.chamber.free_surface_area_m2,
                 case.frequency_domain.describing_function_tolerance,
                 case.frequency_domain.maximum_describing_function_iterations,
+                &mut table,
             )
             .expect("converges");
             total += response.mean_power_w;

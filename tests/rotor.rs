@@ -477,3 +477,120 @@ fn bad_rotor_fields_exit_2_naming_the_file_and_the_field() {
         assert!(outcome.stderr.contains(field), "{what}: {}", outcome.stderr);
     }
 }
+
+/// The spectral solve of many sea states with a table kept across them
+/// (`sea_state::solve_cached`: Newton on the conductance and the settled speed together,
+/// crates/owc-core/src/pto/spectral_rotor.rs) against the generic fixed point (`sea_state::solve`)
+/// on a 6 × 6 matrix of JONSWAP sea states of the shipped case, both models, with its speed
+/// control (Ω0 = 85 rad/s, walking down), with the rotor started where it stalls (Ω0 = 2 rad/s:
+/// no torque, the speed at the search's floor) and below the balances (Ω0 = 6 rad/s, walking up).
+/// Checked: every answer is a root of the law's own residual φ(G) = ln(G E[Qp]/E[Q²]) at the
+/// plain settled speed to the fixed point's tolerance (what both paths promise); the two paths'
+/// G, powers and speeds agree to what two roots within that tolerance can differ by (|Δ ln G| ≤
+/// 2 tol/φ′, φ′ = d φ/d ln G ≥ 0.3 here, with room: 1e-8); the result does not depend on what
+/// the table held before (forward and reverse order with fresh tables: bit for bit); and the
+/// joint Newton takes fewer residual passes than the generic iteration (it is the fast path).
+#[test]
+fn the_spectral_joint_newton_is_the_fixed_points_root_whatever_the_table_held() {
+    use owc_core::pto::SpeedTable;
+    use owc_core::sea_state::{self, ResponseBasis};
+    use owc_core::spectrum::{Shape, Spectrum};
+    let shipped = shipped();
+    for initial_speed in [None, Some(2.0), Some(6.0)] {
+        let mut case = shipped.clone();
+        if let Some(speed) = initial_speed {
+            case.device.power_take_off = with_rotor(case.device.power_take_off, speed, None);
+        }
+        let (lo, hi) = case.hydrodynamics.frequency_range();
+        let quadrature = sea_state::quadrature(lo, hi, 120);
+        let bases: Vec<Vec<ResponseBasis>> = Model::ALL
+            .iter()
+            .map(|&model| {
+                quadrature
+                    .iter()
+                    .map(|&(omega, _)| {
+                        ResponseBasis::new(&sweep::system(&case, model, omega).expect("assembles")).expect("basis")
+                    })
+                    .collect()
+            })
+            .collect();
+        let states: Vec<Vec<f64>> = (0..6)
+            .flat_map(|i| (0..6).map(move |j| (0.5 + 0.95 * i as f64, 6.0 + 1.52 * j as f64)))
+            .map(|(hm0, te)| {
+                let spectrum = Spectrum::from_energy_period(Shape::Jonswap { peak_enhancement: 3.3 }, hm0, te);
+                sea_state::spectral_weights(&spectrum, &quadrature)
+            })
+            .collect();
+        let pto = case.device.power_take_off;
+        let rho = case.environment.air_density_kg_m3;
+        let area = case.device.chamber.free_surface_area_m2;
+        let tolerance = case.frequency_domain.describing_function_tolerance;
+        let maximum = case.frequency_domain.maximum_describing_function_iterations;
+        let law = pto.law(rho);
+        let solve_all = |order: &mut dyn Iterator<Item = usize>| {
+            let mut table = SpeedTable::default();
+            let mut out = vec![Vec::new(); states.len()];
+            for s in order {
+                for b in &bases {
+                    let r = sea_state::solve_cached(b, &states[s], &pto, rho, area, tolerance, maximum, &mut table)
+                        .expect("solves");
+                    out[s].push(r);
+                }
+            }
+            out
+        };
+        let forward = solve_all(&mut (0..states.len()));
+        let reverse = solve_all(&mut (0..states.len()).rev());
+        assert_eq!(
+            forward, reverse,
+            "Ω0 {initial_speed:?}: the table's history changed a result"
+        );
+        let (mut joint_iterations, mut generic_iterations) = (0, 0);
+        let (mut slowest, mut fastest) = (f64::INFINITY, 0.0f64);
+        for (s, weights) in states.iter().enumerate() {
+            for (m, b) in bases.iter().enumerate() {
+                let fast = &forward[s][m];
+                let plain = sea_state::solve(b, weights, &pto, rho, area, tolerance, maximum).expect("solves");
+                joint_iterations += fast.iterations;
+                generic_iterations += plain.iterations;
+                let residual = law.gaussian_residual(fast.conductance_m3_s_pa, fast.flux_std_m3_s);
+                // (σ_Q of the statistics is the fixed point's to a few ulps.)
+                assert!(
+                    residual.abs() <= tolerance * (1.0 + 1e-3),
+                    "Ω0 {initial_speed:?} state {s} model {m}: residual {residual:e}"
+                );
+                let (fast_chain, plain_chain) = (fast.power_chain.expect("chain"), plain.power_chain.expect("chain"));
+                slowest = slowest.min(fast_chain.rotor_speed_rad_s);
+                fastest = fastest.max(fast_chain.rotor_speed_rad_s);
+                for (name, x, y) in [
+                    ("G", fast.conductance_m3_s_pa, plain.conductance_m3_s_pa),
+                    ("P̄", fast.mean_power_w, plain.mean_power_w),
+                    ("shaft", fast_chain.shaft_power_w, plain_chain.shaft_power_w),
+                    (
+                        "electrical",
+                        fast_chain.electrical_power_w,
+                        plain_chain.electrical_power_w,
+                    ),
+                    ("speed", fast_chain.rotor_speed_rad_s, plain_chain.rotor_speed_rad_s),
+                ] {
+                    assert!(
+                        x == y || relative(x, y).abs() <= 1e-8,
+                        "Ω0 {initial_speed:?} state {s} model {m}: {name} {x} vs {y}"
+                    );
+                }
+            }
+        }
+        // The three starts do what they are for: the rotor turning in every sea state (2.7–110
+        // rad/s from 85), a stalled rotor at the floor 1e-6 Ω0, a walk
+        // up from 6 rad/s.
+        match initial_speed {
+            Some(2.0) => assert!(slowest <= 2e-6 * (1.0 + 1e-9), "Ω0 2: slowest {slowest}"),
+            Some(_) => assert!(fastest > 6.0, "Ω0 6: fastest {fastest}"),
+            None => assert!(slowest > 1.0, "Ω0 85: {slowest}–{fastest}"),
+        }
+        assert!(
+            2 * joint_iterations <= generic_iterations,
+            "Ω0 {initial_speed:?}: {joint_iterations} joint vs {generic_iterations} generic residuals"
+        );
+    }
+}

@@ -40,7 +40,8 @@
 //!
 //! sweep::sea_states(case)                 (sea states, power matrix, scatter; rayon over sea states)
 //!   per model and quadrature ω: sea_state::ResponseBasis (one LU of Z for X and f_p)
-//!   per sea state: spectrum::Spectrum weights → sea_state::solve (Gaussian orifice fixed point)
+//!   per sea state: spectrum::Spectrum weights → sea_state::solve_cached (the Gaussian fixed
+//!                 point; a turbine on a rotor: pto::spectral_rotor, its SpeedTable per thread)
 //!   ──► sea_state::SpectralResults, written through results::sea_state_columns
 //!
 //! sweep::time_domain(case, options, progress)        (parallel over (model, ω) with rayon)

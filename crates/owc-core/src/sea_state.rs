@@ -20,7 +20,7 @@ use crate::assembly::CoupledSystem;
 use crate::device::PowerTakeOff;
 use crate::drag::{self, DragChannel};
 use crate::error::{Error, Result};
-use crate::pto::{GaussianMemo, Law, PneumaticLaw};
+use crate::pto::{GaussianMemo, Law, PneumaticLaw, SpeedTable};
 
 /// √(π/8): the Gaussian describing function of p = K_q |Q| Q is G_eq = √(π/8) / (K_q σ_Q).
 pub use crate::pto::orifice::GAUSSIAN_CONDUCTANCE_FACTOR;
@@ -212,6 +212,58 @@ pub fn solve(
     tolerance: f64,
     maximum_iterations: usize,
 ) -> Result<SpectralResponse> {
+    solve_with_table(
+        bases,
+        weights,
+        power_take_off,
+        air_density_kg_m3,
+        free_surface_area_m2,
+        tolerance,
+        maximum_iterations,
+        None,
+    )
+}
+
+/// [`solve`] for one of many sea states of the same case: `table` (kept by the caller across
+/// them, one per thread) holds what a law's own fixed point shares between sea states — a
+/// turbine on a rotor's settled-speed table ([`crate::pto::spectral_rotor`]: Newton on the
+/// conductance and the speed together, accepted only where the exact residual is within
+/// `tolerance`). The result does not depend on what the table held before; it is a root of the
+/// same residual as [`solve`]'s to the same tolerance (not bit for bit the same root).
+#[allow(clippy::too_many_arguments)]
+pub fn solve_cached(
+    bases: &[ResponseBasis],
+    weights: &[f64],
+    power_take_off: &PowerTakeOff,
+    air_density_kg_m3: f64,
+    free_surface_area_m2: f64,
+    tolerance: f64,
+    maximum_iterations: usize,
+    table: &mut SpeedTable,
+) -> Result<SpectralResponse> {
+    solve_with_table(
+        bases,
+        weights,
+        power_take_off,
+        air_density_kg_m3,
+        free_surface_area_m2,
+        tolerance,
+        maximum_iterations,
+        Some(table),
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn solve_with_table(
+    bases: &[ResponseBasis],
+    weights: &[f64],
+    power_take_off: &PowerTakeOff,
+    air_density_kg_m3: f64,
+    free_surface_area_m2: f64,
+    tolerance: f64,
+    maximum_iterations: usize,
+    table: Option<&mut SpeedTable>,
+) -> Result<SpectralResponse> {
     // |Q̂_k/a|² = G² ω_k² |f_p·u_k|² / |G + D_k|², D_k = iω_k (C_a + f_p·v_k) = α_k + iβ_k: the
     // flux variance is G² Σ_k c_k / ((G + α_k)² + β_k²), c_k = w_k ω_k² |f_p·u_k|² (the same
     // quantity as Σ_k w_k |flux_per_amplitude(G)|², without a complex division per term).
@@ -240,9 +292,28 @@ pub fn solve(
     let law = power_take_off.law(air_density_kg_m3);
     // Fresh for this sea state: its result depends on it alone.
     let mut memo = GaussianMemo::default();
-    let (conductance, iterations) = match law.linear_conductance() {
-        Some(conductance_m3_s_pa) => (conductance_m3_s_pa, 0),
-        None => gaussian_fixed_point(bases, &flux_variance, &law, &mut memo, tolerance, maximum_iterations)?,
+    // σ_Q(G) and d ln σ_Q/d ln G = 1 − G Σ c_k (G + α_k)/den_k² / Σ c_k/den_k, for a law's own
+    // fixed point (the variance summed as `flux_variance` does).
+    let flux_and_slope = |g: f64| -> (f64, f64) {
+        let (sum, weighted) = terms.iter().fold((0.0, 0.0), |(sum, weighted), &[c, alpha, beta]| {
+            let real = g + alpha;
+            let inverse = 1.0 / (real * real + beta * beta);
+            let term = c * inverse;
+            (sum + term, weighted + term * real * inverse)
+        });
+        ((g * g * sum).sqrt(), 1.0 - g * weighted / sum)
+    };
+    let own = match (law.linear_conductance(), table) {
+        (None, Some(table)) => law.gaussian_fixed_point(&flux_and_slope, tolerance, table, &mut memo),
+        _ => None,
+    };
+    let (conductance, iterations) = match (law.linear_conductance(), own) {
+        (Some(conductance_m3_s_pa), _) => (conductance_m3_s_pa, 0),
+        (None, Some(root)) => root,
+        (None, None) => {
+            memo = GaussianMemo::default();
+            gaussian_fixed_point(bases, &flux_variance, &law, &mut memo, tolerance, maximum_iterations)?
+        }
     };
     Ok(statistics(
         bases,

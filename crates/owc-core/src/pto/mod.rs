@@ -10,12 +10,14 @@
 //!   frequency    (frequency)          linear_conductance | square_law_loss | harmonic_residual
 //!   spectral     (sea_state)          linear_conductance | gaussian_residual, gaussian_mean_power
 //!                                     (through a per-sea-state GaussianMemo: gaussian_residual_memo,
-//!                                     gaussian_statistics)
+//!                                     gaussian_statistics; across sea states, a law's own
+//!                                     gaussian_fixed_point with its SpeedTable: spectral_rotor)
 //!   rotor state  (time_domain::step)  has_state, initial_state, dynamic_pressure_and_flux
 //!   output                            label, instant_chain, harmonic/gaussian_power_chain
 //! ```
 //!
-//! One file per law ([`linear`], [`orifice`], [`turbine`]). [`Law`] is an enum with one variant
+//! One file per law ([`linear`], [`orifice`], [`turbine`]; the turbine's rotor in [`rotor`] and
+//! its spectral fixed point in [`spectral_rotor`]). [`Law`] is an enum with one variant
 //! per law and dispatches by a `match` in this file (enum dispatch: the time-domain step calls
 //! `pressure_and_flux` in its Newton loop, and a `match` inlines where a `dyn` call would not). Nothing outside this module matches on the law; docs/ARCHITECTURE.md
 //! ("PTO layer") lists what a new law touches.
@@ -26,12 +28,14 @@ pub mod generator;
 pub mod linear;
 pub mod orifice;
 pub mod rotor;
+pub mod spectral_rotor;
 pub mod turbine;
 
 pub use control::Rotor;
 pub use generator::{EfficiencyCurve, Generator};
 pub use linear::LinearTurbine;
 pub use orifice::Orifice;
+pub use spectral_rotor::SpeedTable;
 pub use turbine::{CurveTurbine, ReliefValve, TurbineCurve, TurbineKind};
 
 /// Power take-off as a case gives it: the law relating the volume flux Q out of the chamber to
@@ -272,6 +276,20 @@ pub trait PneumaticLaw {
             self.gaussian_power_chain(flux_std_m3_s),
         )
     }
+    /// One sea state's Gaussian fixed point by the law's own method, where it has one (a turbine
+    /// on a rotor: [`spectral_rotor`]), with a table kept across sea states: `flux(G)` gives
+    /// σ_Q (m³/s) and d ln σ_Q/d ln G of a trial G (m³ s⁻¹ Pa⁻¹). `Some((G, residuals))` only
+    /// where the law's exact residual ([`PneumaticLaw::gaussian_residual_memo`], left in
+    /// `memo`) at G is within `tolerance`; `None`: the generic fixed point (sea_state).
+    fn gaussian_fixed_point(
+        &self,
+        _flux: &dyn Fn(f64) -> (f64, f64),
+        _tolerance: f64,
+        _table: &mut SpeedTable,
+        _memo: &mut GaussianMemo,
+    ) -> Option<(f64, usize)> {
+        None
+    }
 }
 
 /// What a law keeps between the Gaussian residuals of one sea state's fixed point
@@ -478,5 +496,14 @@ impl PneumaticLaw for Law {
         memo: &mut GaussianMemo,
     ) -> (f64, Option<PowerChain>) {
         dispatch!(self, l => l.gaussian_statistics(conductance_m3_s_pa, pressure_variance_pa2, flux_std_m3_s, memo))
+    }
+    fn gaussian_fixed_point(
+        &self,
+        flux: &dyn Fn(f64) -> (f64, f64),
+        tolerance: f64,
+        table: &mut SpeedTable,
+        memo: &mut GaussianMemo,
+    ) -> Option<(f64, usize)> {
+        dispatch!(self, l => l.gaussian_fixed_point(flux, tolerance, table, memo))
     }
 }

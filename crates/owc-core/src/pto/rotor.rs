@@ -129,7 +129,7 @@ fn settled_speed_walk(start: f64, mut net: impl FnMut(usize, f64) -> f64) -> Wal
 
 impl CurveTurbine {
     /// The mechanical input at which the generator delivers its rating, W.
-    fn mechanical_cap_w(&self) -> f64 {
+    pub(super) fn mechanical_cap_w(&self) -> f64 {
         self.generator.rated_power_w / self.generator.efficiency
     }
 
@@ -353,7 +353,7 @@ impl CurveTurbine {
     }
 
     /// The mean turbine torque (N m) of `flow` at speed Ω (rad/s).
-    fn mean_torque(&self, flow: Flow, speed: f64) -> f64 {
+    pub(super) fn mean_torque(&self, flow: Flow, speed: f64) -> f64 {
         let scales = self.scales_at(speed);
         power_mean(self, &scales, flow) / speed
     }
@@ -636,7 +636,7 @@ fn power_mean(turbine: &CurveTurbine, scales: &Scales, flow: Flow) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::pto::turbine::{TurbineCurve, TurbineKind};
     use crate::pto::Generator;
@@ -646,7 +646,7 @@ mod tests {
         crate::pto::curve::tests::stalling()
     }
 
-    fn turbine(initial_speed: f64, coefficient: f64, rated_power_w: f64) -> (CurveTurbine, Rotor) {
+    pub(in crate::pto) fn turbine(initial_speed: f64, coefficient: f64, rated_power_w: f64) -> (CurveTurbine, Rotor) {
         let rotor = Rotor {
             inertia_kg_m2: 10.0,
             coefficient_n_m_s_b: coefficient,
@@ -672,7 +672,7 @@ mod tests {
     }
 
     /// No relief valve, and one opening at 150 Pa with G_v = 5e-3 m³/(s·Pa): the tests' two.
-    fn without_and_with_valve() -> [Option<crate::pto::ReliefValve>; 2] {
+    pub(in crate::pto) fn without_and_with_valve() -> [Option<crate::pto::ReliefValve>; 2] {
         [
             None,
             Some(crate::pto::ReliefValve {

@@ -137,7 +137,7 @@ impl Sweep {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct GaussianPass {
     /// E[Q p]/E[Q²], Pa s/m³.
-    ratio: f64,
+    pub(super) ratio: f64,
     /// E[P_t], W.
     shaft_power_w: f64,
     /// E[P_e] at constant speed (0 on a rotor: its generator's torque gives it), W.
@@ -446,7 +446,7 @@ impl CurveTurbine {
     /// when `electrical` (at constant speed), E[P_e] (W). The trapezoidal rule in u = |Q|/σ_Q
     /// over [0, 8] (its weight halves the end; the point u = 0 adds nothing to E[Q p] and E[Q²]),
     /// the powers normalized by the rule's own integral of the density.
-    fn gaussian_pass(&self, scales: &Scales, flux_std_m3_s: f64, electrical: bool) -> GaussianPass {
+    pub(super) fn gaussian_pass(&self, scales: &Scales, flux_std_m3_s: f64, electrical: bool) -> GaussianPass {
         let n = GAUSSIAN_POINTS;
         let h = GAUSSIAN_RANGE / n as f64;
         let (weights, total) = gaussian_weights();
@@ -589,7 +589,7 @@ impl CurveTurbine {
 /// The Gaussian expectations' trapezoidal weights w_k = e^{−u_k²/2} (halved at u = 0 and 8),
 /// u_k = k h, h = 8/[`GAUSSIAN_POINTS`], and their sum (in the order the rule adds them):
 /// computed once.
-fn gaussian_weights() -> &'static ([f64; GAUSSIAN_POINTS + 1], f64) {
+pub(super) fn gaussian_weights() -> &'static ([f64; GAUSSIAN_POINTS + 1], f64) {
     static WEIGHTS: OnceLock<([f64; GAUSSIAN_POINTS + 1], f64)> = OnceLock::new();
     WEIGHTS.get_or_init(|| {
         let n = GAUSSIAN_POINTS;
@@ -748,6 +748,16 @@ impl PneumaticLaw for CurveTurbine {
         }
         let last = self.gaussian_pass_with(conductance_m3_s_pa, flux_std_m3_s, memo);
         (conductance_m3_s_pa * last.pass.ratio).ln()
+    }
+    fn gaussian_fixed_point(
+        &self,
+        flux: &dyn Fn(f64) -> (f64, f64),
+        tolerance: f64,
+        table: &mut super::SpeedTable,
+        memo: &mut GaussianMemo,
+    ) -> Option<(f64, usize)> {
+        let rotor = self.rotor?;
+        self.rotor_fixed_point(&rotor, flux, tolerance, table, memo)
     }
     fn gaussian_statistics(
         &self,

@@ -14,7 +14,7 @@ use crate::bounds::UnitPowerBounds;
 use crate::case::Case;
 use crate::error::{Error, Number, Result};
 use crate::frequency::{self, FixedResponse, SchurBasis};
-use crate::pto::PneumaticLaw;
+use crate::pto::{PneumaticLaw, SpeedTable};
 use crate::results::{ComparisonRow, ResponseRow, RowContext};
 use crate::sea_state::{
     self, AnnualEnergyRow, BandEnergy, ResponseBasis, SeaState, SeaStateRow, SpectralResults, HOURS_PER_YEAR,
@@ -435,9 +435,13 @@ pub fn sea_states(case: &Case) -> Result<SpectralResults> {
         systems: &systems,
     };
     // Per sea state, the row of each model.
+    // Each thread keeps the PTO's table across its sea states (a turbine on a rotor:
+    // sea_state::solve_cached); a row does not depend on what the table held before.
     let rows: Vec<Vec<SeaStateRow>> = (0..states.len())
         .into_par_iter()
-        .map(|index| sea_state_rows(case, settings, states[index], index, &quadrature))
+        .map_init(SpeedTable::default, |table, index| {
+            sea_state_rows(case, settings, states[index], index, &quadrature, table)
+        })
         .collect::<Result<_>>()?;
     let count = settings.sea_states.len();
     let mut results = SpectralResults::default();
@@ -473,6 +477,7 @@ fn sea_state_rows(
     state: &SeaState,
     index: usize,
     quadrature: &Quadrature,
+    table: &mut SpeedTable,
 ) -> Result<Vec<SeaStateRow>> {
     let Quadrature { bases, bounds, systems } = *quadrature;
     let env = &case.environment;
@@ -501,7 +506,16 @@ fn sea_state_rows(
             let pto = &case.device.power_take_off;
             let model_systems = systems.get(m).filter(|s| !s.is_empty());
             let response = match model_systems {
-                None => sea_state::solve(bases, &weights, pto, env.air_density_kg_m3, area, tolerance, maximum),
+                None => sea_state::solve_cached(
+                    bases,
+                    &weights,
+                    pto,
+                    env.air_density_kg_m3,
+                    area,
+                    tolerance,
+                    maximum,
+                    table,
+                ),
                 Some(systems) => {
                     let channels = case.device.drag.channels(
                         model.dofs(),
