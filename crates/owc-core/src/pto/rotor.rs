@@ -409,6 +409,20 @@ impl CurveTurbine {
     /// there whose sign contradicts a certified one (never seen; it would be a wrong bound)
     /// falls back to the plain search.
     pub(super) fn settled_speed_walked(&self, rotor: &Rotor, flux_std_m3_s: f64, walk: &mut SpeedWalk) -> f64 {
+        self.settled_speed_walked_or(rotor, flux_std_m3_s, walk, &mut |_, _| None)
+    }
+
+    /// [`CurveTurbine::settled_speed_walked`] where the caller may know the root: once the walk
+    /// has its bracket (lo, hi) of ln Ω (the signs at its ends proved), `known(lo, hi)` returns
+    /// the root's ln Ω to rounding if it has it (then no refinement: the spectral joint Newton's
+    /// check, `spectral_rotor.rs`), or `None` for the refinement as above.
+    pub(super) fn settled_speed_walked_or(
+        &self,
+        rotor: &Rotor,
+        flux_std_m3_s: f64,
+        walk: &mut SpeedWalk,
+        known: &mut dyn FnMut(f64, f64) -> Option<f64>,
+    ) -> f64 {
         let flow = Flow::Gaussian(flux_std_m3_s);
         let cap = self.mechanical_cap_w();
         let sigma = flux_std_m3_s;
@@ -471,6 +485,12 @@ impl CurveTurbine {
         // ends' secant at σ itself, as the plain search.
         let (lo, f_lo, hi) = if a < b { (a, fa, b) } else { (b, fb, a) };
         let log_sigma = sigma.ln();
+        if let Some(x) = known(lo, hi) {
+            points.truncate(j + 1);
+            walk.points = points;
+            walk.roots = [Some((log_sigma, x)), walk.roots[0]];
+            return x.exp();
+        }
         let inside = |x: f64| x > lo && x < hi;
         let start = match walk.roots {
             [Some((s1, r1)), Some((s0, r0))] if inside(r1) && s1 != s0 => {

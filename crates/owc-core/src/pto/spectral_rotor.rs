@@ -82,6 +82,12 @@ pub(super) struct JointPass {
     pub torque_sigma: f64,
     /// ∂ ln T̄/∂ ln Ω.
     pub torque_speed: f64,
+    /// R, Pa s/m³.
+    pub ratio: f64,
+    /// T̄, N m.
+    pub torque_n_m: f64,
+    /// E[P_t] = Ω T̄, W.
+    pub shaft_power_w: f64,
 }
 
 impl SpeedTable {
@@ -203,13 +209,19 @@ impl CurveTurbine {
                 weight * scales.power_w * (3.0 * pi - phi * pi_slope + pi_slope * share_speed * scales.inverse_flux);
         }
         let (_, total) = gaussian_weights();
+        let ratio = qp / (sigma * qq);
+        let shaft_power_w = power / total;
+        let torque_n_m = shaft_power_w / speed_rad_s;
         JointPass {
-            log_ratio: (qp / (sigma * qq)).ln(),
+            log_ratio: ratio.ln(),
             ratio_sigma: qp_sigma / qp - 1.0,
             ratio_speed: qp_speed / qp,
-            log_torque: (power / (total * speed_rad_s)).ln(),
+            log_torque: torque_n_m.ln(),
             torque_sigma: power_sigma / power,
             torque_speed: power_speed / power - 1.0,
+            ratio,
+            torque_n_m,
+            shaft_power_w,
         }
     }
 
@@ -325,7 +337,10 @@ impl CurveTurbine {
             return None;
         }
         // The exact residual at G: the settled speed searched from the rotor's initial speed
-        // (the walk's signs certified from the nearest node, Newton from x), then the pass.
+        // (the walk's signs certified from the nearest node), then the pass there. Where x lies
+        // in the walk's bracket and Newton's correction from it is within 4 ulps (the
+        // refinement's own test), x is the root to rounding and one joint pass at x gives both
+        // that test and the residual's pass; else the refinement from x and a pass of its own.
         let conductance = g.exp();
         let (sigma, _) = flux(conductance);
         if !usable(sigma) {
@@ -335,8 +350,33 @@ impl CurveTurbine {
         memo.walk.points = table.nearest_walk(self, rotor, sigma.ln());
         memo.walk.roots = [Some((sigma.ln(), x)), None];
         memo.last = None;
-        let residual = self.gaussian_residual_memo(conductance, sigma, memo);
-        iterations += 1;
+        let (mut at_root, mut tried) = (None, 0);
+        let mut known = |lo: f64, hi: f64| -> Option<f64> {
+            if !(x > lo && x < hi) {
+                return None;
+            }
+            let speed = x.exp();
+            let pass = self.joint_pass(sigma, speed);
+            tried += 1;
+            let generator = rotor.generator_torque(speed, cap);
+            let net = pass.torque_n_m - generator.total_n_m;
+            let slope = pass.torque_n_m * pass.torque_speed - speed * generator.slope_n_m_s;
+            let limit = 4.0 * f64::EPSILON * hi.abs().max(lo.abs()).max(1.0);
+            ((net / slope).abs() <= limit).then(|| {
+                at_root = Some(pass);
+                x
+            })
+        };
+        let speed = self.settled_speed_walked_or(rotor, sigma, &mut memo.walk, &mut known);
+        iterations += tried;
+        let last = match at_root {
+            Some(pass) => self.record_pass(conductance, speed, pass.ratio, pass.shaft_power_w, memo),
+            None => {
+                iterations += 1;
+                self.gaussian_pass_at(conductance, sigma, speed, memo)
+            }
+        };
+        let residual = CurveTurbine::residual_of(&last);
         (residual.abs() <= tolerance).then_some((conductance, iterations))
     }
 }

@@ -492,15 +492,59 @@ impl CurveTurbine {
         flux_std_m3_s: f64,
         memo: &mut GaussianMemo,
     ) -> LastGaussian {
-        let (speed, scales) = self.gaussian_speed_with(flux_std_m3_s, memo);
+        let (speed, _) = self.gaussian_speed_with(flux_std_m3_s, memo);
+        self.gaussian_pass_at(conductance_m3_s_pa, flux_std_m3_s, speed, memo)
+    }
+
+    /// The residual's pass at σ_Q (m³/s) and the speed Ω (rad/s), recorded in `memo` with its
+    /// conductance.
+    pub(super) fn gaussian_pass_at(
+        &self,
+        conductance_m3_s_pa: f64,
+        flux_std_m3_s: f64,
+        speed_rad_s: f64,
+        memo: &mut GaussianMemo,
+    ) -> LastGaussian {
+        let scales = match self.rotor {
+            None => self.scales,
+            Some(_) => self.scales_at(speed_rad_s),
+        };
         let pass = self.gaussian_pass(&scales, flux_std_m3_s, self.rotor.is_none());
         let last = LastGaussian {
             conductance_m3_s_pa,
-            rotor_speed_rad_s: speed,
+            rotor_speed_rad_s: speed_rad_s,
             pass,
         };
         memo.last = Some(last);
         last
+    }
+
+    /// Records in `memo` a residual's pass computed elsewhere (the spectral joint Newton's
+    /// check, on a rotor): E[Qp]/E[Q²] (Pa s/m³) and E[P_t] (W) at σ_Q and the speed Ω (rad/s).
+    pub(super) fn record_pass(
+        &self,
+        conductance_m3_s_pa: f64,
+        speed_rad_s: f64,
+        ratio: f64,
+        shaft_power_w: f64,
+        memo: &mut GaussianMemo,
+    ) -> LastGaussian {
+        let last = LastGaussian {
+            conductance_m3_s_pa,
+            rotor_speed_rad_s: speed_rad_s,
+            pass: GaussianPass {
+                ratio,
+                shaft_power_w,
+                electrical_power_w: 0.0,
+            },
+        };
+        memo.last = Some(last);
+        last
+    }
+
+    /// The residual ln(G E[Qp]/E[Q²]) of a recorded pass.
+    pub(super) fn residual_of(last: &LastGaussian) -> f64 {
+        (last.conductance_m3_s_pa * last.pass.ratio).ln()
     }
 
     /// The speed of a harmonic flux of amplitude |Q̂| (m³/s): the constant speed, or the one
