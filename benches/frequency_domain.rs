@@ -123,7 +123,7 @@ fn power_matrix(setup: &PowerMatrixSetup) -> f64 {
                 case.device.chamber.free_surface_area_m2,
                 case.frequency_domain.describing_function_tolerance,
                 case.frequency_domain.maximum_describing_function_iterations,
-                &mut table,
+                Some(&mut table),
             )
             .expect("converges");
             total += response.mean_power_w;

@@ -532,8 +532,9 @@ fn the_spectral_joint_newton_is_the_fixed_points_root_whatever_the_table_held() 
             let mut out = vec![Vec::new(); states.len()];
             for s in order {
                 for b in &bases {
-                    let r = sea_state::solve_cached(b, &states[s], &pto, rho, area, tolerance, maximum, &mut table)
-                        .expect("solves");
+                    let r =
+                        sea_state::solve_cached(b, &states[s], &pto, rho, area, tolerance, maximum, Some(&mut table))
+                            .expect("solves");
                     out[s].push(r);
                 }
             }

@@ -212,7 +212,7 @@ pub fn solve(
     tolerance: f64,
     maximum_iterations: usize,
 ) -> Result<SpectralResponse> {
-    solve_with_table(
+    solve_cached(
         bases,
         weights,
         power_take_off,
@@ -228,33 +228,11 @@ pub fn solve(
 /// them, one per thread) holds what a law's own fixed point shares between sea states — a
 /// turbine on a rotor's settled-speed table ([`crate::pto::spectral_rotor`]: Newton on the
 /// conductance and the speed together, accepted only where the exact residual is within
-/// `tolerance`). The result does not depend on what the table held before; it is a root of the
-/// same residual as [`solve`]'s to the same tolerance (not bit for bit the same root).
+/// `tolerance`); `None` is [`solve`]. The result does not depend on what the table held before;
+/// it is a root of the same residual as [`solve`]'s to the same tolerance (not bit for bit the
+/// same root).
 #[allow(clippy::too_many_arguments)]
 pub fn solve_cached(
-    bases: &[ResponseBasis],
-    weights: &[f64],
-    power_take_off: &PowerTakeOff,
-    air_density_kg_m3: f64,
-    free_surface_area_m2: f64,
-    tolerance: f64,
-    maximum_iterations: usize,
-    table: &mut SpeedTable,
-) -> Result<SpectralResponse> {
-    solve_with_table(
-        bases,
-        weights,
-        power_take_off,
-        air_density_kg_m3,
-        free_surface_area_m2,
-        tolerance,
-        maximum_iterations,
-        Some(table),
-    )
-}
-
-#[allow(clippy::too_many_arguments)]
-fn solve_with_table(
     bases: &[ResponseBasis],
     weights: &[f64],
     power_take_off: &PowerTakeOff,

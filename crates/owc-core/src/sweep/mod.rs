@@ -514,7 +514,7 @@ fn sea_state_rows(
                     area,
                     tolerance,
                     maximum,
-                    table,
+                    Some(table),
                 ),
                 Some(systems) => {
                     let channels = case.device.drag.channels(
