@@ -271,7 +271,7 @@ pub fn solve_cached(
     // Fresh for this sea state: its result depends on it alone.
     let mut memo = GaussianMemo::default();
     // σ_Q(G) and d ln σ_Q/d ln G = 1 − G Σ c_k (G + α_k)/den_k² / Σ c_k/den_k, for a law's own
-    // fixed point (the variance summed as `flux_variance` does).
+    // fixed point (the variance as `flux_variance` sums it, to rounding).
     let flux_and_slope = |g: f64| -> (f64, f64) {
         let (sum, weighted) = terms.iter().fold((0.0, 0.0), |(sum, weighted), &[c, alpha, beta]| {
             let real = g + alpha;
@@ -281,17 +281,15 @@ pub fn solve_cached(
         });
         ((g * g * sum).sqrt(), 1.0 - g * weighted / sum)
     };
-    let own = match (law.linear_conductance(), table) {
-        (None, Some(table)) => law.gaussian_fixed_point(&flux_and_slope, tolerance, table, &mut memo),
-        _ => None,
-    };
-    let (conductance, iterations) = match (law.linear_conductance(), own) {
-        (Some(conductance_m3_s_pa), _) => (conductance_m3_s_pa, 0),
-        (None, Some(root)) => root,
-        (None, None) => {
-            memo = GaussianMemo::default();
-            gaussian_fixed_point(bases, &flux_variance, &law, &mut memo, tolerance, maximum_iterations)?
-        }
+    let (conductance, iterations) = match law.linear_conductance() {
+        Some(conductance_m3_s_pa) => (conductance_m3_s_pa, 0),
+        None => match table.and_then(|t| law.gaussian_fixed_point(&flux_and_slope, tolerance, t, &mut memo)) {
+            Some(root) => root,
+            None => {
+                memo = GaussianMemo::default();
+                gaussian_fixed_point(bases, &flux_variance, &law, &mut memo, tolerance, maximum_iterations)?
+            }
+        },
     };
     Ok(statistics(
         bases,

@@ -127,6 +127,12 @@ fn settled_speed_walk(start: f64, mut net: impl FnMut(usize, f64) -> f64) -> Wal
     WalkEnd::At { x: b, last: 200 }
 }
 
+/// The settled speed's Newton converges at a correction within this of ln Ω (4 ulps of the
+/// bracket (lo, hi)'s larger end, at least of 1).
+pub(super) fn rounding_limit(lo: f64, hi: f64) -> f64 {
+    4.0 * f64::EPSILON * hi.abs().max(lo.abs()).max(1.0)
+}
+
 impl CurveTurbine {
     /// The mechanical input at which the generator delivers its rating, W.
     pub(super) fn mechanical_cap_w(&self) -> f64 {
@@ -592,7 +598,7 @@ impl CurveTurbine {
             } else {
                 hi = x;
             }
-            let limit = 4.0 * f64::EPSILON * hi.abs().max(lo.abs()).max(1.0);
+            let limit = rounding_limit(lo, hi);
             let newton = x - fx / slope;
             if (newton - x).abs() <= limit {
                 // Converged: a correction within 4 ulps. x has just become one of the bracket's

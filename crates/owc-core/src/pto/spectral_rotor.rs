@@ -15,9 +15,10 @@
 //! from a start that a table of the settled speed and R over ln σ_Q gives ([`SpeedTable`]).
 //!
 //! Nothing here decides the answer: the converged g is accepted only when the law's own exact
-//! residual there ([`super::PneumaticLaw::gaussian_residual_memo`]: the settled speed searched
-//! from the rotor's initial speed, its walk's signs certified from the table's nearest node and its
-//! Newton started at the joint iterate, then the pass) is within the fixed point's tolerance. So
+//! residual there (as [`super::PneumaticLaw::gaussian_residual_memo`] evaluates it: the settled
+//! speed searched from the rotor's initial speed — its walk's signs certified from the table's
+//! nearest node, its Newton's test made at the joint iterate — then the pass, one joint pass for
+//! both where that iterate is the root to rounding) is within the fixed point's tolerance. So
 //! the result is a root of the generic fixed point's own residual to its tolerance, and the speed
 //! is the one the rotor settles to from its initial speed (the first balance it meets); anything
 //! else (no convergence, another branch of the balance) returns `None` and the caller runs the
@@ -30,7 +31,7 @@
 use std::collections::BTreeMap;
 
 use super::control::Rotor;
-use super::rotor::{SpeedWalk, WalkPoint};
+use super::rotor::{rounding_limit, SpeedWalk, WalkPoint};
 use super::turbine::{gaussian_weights, CurveTurbine, Sweep, GAUSSIAN_POINTS, GAUSSIAN_RANGE};
 use super::{GaussianMemo, PneumaticLaw};
 
@@ -70,24 +71,31 @@ struct TableNode {
 /// R, T̄ and their logarithmic derivatives at one (σ_Q, Ω) ([`CurveTurbine::joint_pass`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct JointPass {
-    /// ln R, R = E[Q p]/E[Q²] in Pa s/m³.
-    pub log_ratio: f64,
     /// ∂ ln R/∂ ln σ_Q.
     pub ratio_sigma: f64,
     /// ∂ ln R/∂ ln Ω.
     pub ratio_speed: f64,
-    /// ln T̄, T̄ = E[P_t]/Ω in N m.
-    pub log_torque: f64,
     /// ∂ ln T̄/∂ ln σ_Q.
     pub torque_sigma: f64,
     /// ∂ ln T̄/∂ ln Ω.
     pub torque_speed: f64,
-    /// R, Pa s/m³.
+    /// R = E[Q p]/E[Q²], Pa s/m³.
     pub ratio: f64,
-    /// T̄, N m.
+    /// T̄ = E[P_t]/Ω, N m.
     pub torque_n_m: f64,
     /// E[P_t] = Ω T̄, W.
     pub shaft_power_w: f64,
+}
+
+impl JointPass {
+    /// ln R.
+    pub fn log_ratio(&self) -> f64 {
+        self.ratio.ln()
+    }
+    /// ln T̄.
+    pub fn log_torque(&self) -> f64 {
+        self.torque_n_m.ln()
+    }
 }
 
 impl SpeedTable {
@@ -118,7 +126,7 @@ impl SpeedTable {
             let pass = turbine.joint_pass(sigma, speed);
             let node = TableNode {
                 log_speed: speed.ln(),
-                log_ratio: pass.log_ratio,
+                log_ratio: pass.log_ratio(),
                 walk: walk.points,
             };
             self.nodes.insert(i, node);
@@ -213,10 +221,8 @@ impl CurveTurbine {
         let shaft_power_w = power / total;
         let torque_n_m = shaft_power_w / speed_rad_s;
         JointPass {
-            log_ratio: ratio.ln(),
             ratio_sigma: qp_sigma / qp - 1.0,
             ratio_speed: qp_speed / qp,
-            log_torque: torque_n_m.ln(),
             torque_sigma: power_sigma / power,
             torque_speed: power_speed / power - 1.0,
             ratio,
@@ -241,7 +247,7 @@ impl CurveTurbine {
         let table = table.for_law(self);
         let cap = self.mechanical_cap_w();
         let usable = |v: f64| v.is_finite() && v > 0.0;
-        // The start: the table's fixed point g + ln R̃(σ_Q(g)) = 0 (R̃ linear between the nodes),
+        // The start: the table's fixed point g + ln R̃(σ_Q(g)) = 0 (R̃ the table's cubic),
         // by Newton with its slope, kept in a bracket once one is found.
         let mut g = self.gaussian_start()?.ln();
         let (mut lower, mut upper) = (f64::NEG_INFINITY, f64::INFINITY);
@@ -302,8 +308,8 @@ impl CurveTurbine {
             if !usable(generator.total_n_m) {
                 return None;
             }
-            let f1 = g + pass.log_ratio;
-            let f2 = pass.log_torque - generator.total_n_m.ln();
+            let f1 = g + pass.log_ratio();
+            let f2 = pass.log_torque() - generator.total_n_m.ln();
             let j11 = 1.0 + pass.ratio_sigma * sigma_slope;
             let j12 = pass.ratio_speed;
             let j21 = pass.torque_sigma * sigma_slope;
@@ -314,7 +320,7 @@ impl CurveTurbine {
                     -(f1 * j22 - j12 * f2) / determinant,
                     -(j11 * f2 - j21 * f1) / determinant,
                 )
-            } else if pass.log_torque == f64::NEG_INFINITY && j11.is_finite() && j11 != 0.0 {
+            } else if pass.log_torque() == f64::NEG_INFINITY && j11.is_finite() && j11 != 0.0 {
                 // No torque at all (every point beyond a stall to η = 0): the rotor does not turn
                 // and the table's speed is the search's floor; G alone at that speed.
                 (-f1 / j11, 0.0)
@@ -361,8 +367,7 @@ impl CurveTurbine {
             let generator = rotor.generator_torque(speed, cap);
             let net = pass.torque_n_m - generator.total_n_m;
             let slope = pass.torque_n_m * pass.torque_speed - speed * generator.slope_n_m_s;
-            let limit = 4.0 * f64::EPSILON * hi.abs().max(lo.abs()).max(1.0);
-            ((net / slope).abs() <= limit).then(|| {
+            ((net / slope).abs() <= rounding_limit(lo, hi)).then(|| {
                 at_root = Some(pass);
                 x
             })
@@ -407,19 +412,19 @@ mod tests {
                     if torque == 0.0 {
                         // Every point beyond the curve's stall to η = 0: no torque (the joint
                         // Newton gives up there: ln T̄ = −∞).
-                        assert_eq!(pass.log_torque, f64::NEG_INFINITY);
+                        assert_eq!(pass.log_torque(), f64::NEG_INFINITY);
                         continue;
                     }
                     assert!(
-                        (pass.log_ratio - ratio.ln()).abs() <= 1e-13,
+                        (pass.log_ratio() - ratio.ln()).abs() <= 1e-13,
                         "{valve:?} σ {sigma} Ω {speed}: {} vs {}",
-                        pass.log_ratio,
+                        pass.log_ratio(),
                         ratio.ln()
                     );
                     assert!(
-                        (pass.log_torque - torque.ln()).abs() <= 1e-13,
+                        (pass.log_torque() - torque.ln()).abs() <= 1e-13,
                         "{valve:?} σ {sigma} Ω {speed}: {} vs {}",
-                        pass.log_torque,
+                        pass.log_torque(),
                         torque.ln()
                     );
                     let at = |e: f64, of_sigma: bool| {
@@ -429,7 +434,7 @@ mod tests {
                             (sigma, speed * e.exp())
                         };
                         let p = t.joint_pass(s, w);
-                        [p.log_ratio, p.log_torque]
+                        [p.log_ratio(), p.log_torque()]
                     };
                     for (of_sigma, exact) in [
                         (true, [pass.ratio_sigma, pass.torque_sigma]),
@@ -437,7 +442,7 @@ mod tests {
                     ] {
                         let step = 1e-6;
                         let (plus, minus) = (at(step, of_sigma), at(-step, of_sigma));
-                        let here = [pass.log_ratio, pass.log_torque];
+                        let here = [pass.log_ratio(), pass.log_torque()];
                         for q in 0..2 {
                             let scale = exact[q].abs().max(1.0);
                             let (forward, backward) = ((plus[q] - here[q]) / step, (here[q] - minus[q]) / step);

@@ -473,15 +473,12 @@ impl CurveTurbine {
         }
     }
 
-    /// The settled speed (rad/s) and scales of a Gaussian flux σ_Q (m³/s), the walk kept in
-    /// `memo` (`rotor.rs`, bit for bit [`CurveTurbine::gaussian_speed_rad_s`]).
-    fn gaussian_speed_with(&self, flux_std_m3_s: f64, memo: &mut GaussianMemo) -> (f64, Scales) {
+    /// The settled speed (rad/s) of a Gaussian flux σ_Q (m³/s), the walk kept in `memo`
+    /// (`rotor.rs`, bit for bit [`CurveTurbine::gaussian_speed_rad_s`]).
+    fn gaussian_speed_with(&self, flux_std_m3_s: f64, memo: &mut GaussianMemo) -> f64 {
         match self.rotor {
-            None => (self.rotor_speed_rad_s, self.scales),
-            Some(rotor) => {
-                let speed = self.settled_speed_walked(&rotor, flux_std_m3_s, &mut memo.walk);
-                (speed, self.scales_at(speed))
-            }
+            None => self.rotor_speed_rad_s,
+            Some(rotor) => self.settled_speed_walked(&rotor, flux_std_m3_s, &mut memo.walk),
         }
     }
 
@@ -492,7 +489,7 @@ impl CurveTurbine {
         flux_std_m3_s: f64,
         memo: &mut GaussianMemo,
     ) -> LastGaussian {
-        let (speed, _) = self.gaussian_speed_with(flux_std_m3_s, memo);
+        let speed = self.gaussian_speed_with(flux_std_m3_s, memo);
         self.gaussian_pass_at(conductance_m3_s_pa, flux_std_m3_s, speed, memo)
     }
 
@@ -510,13 +507,7 @@ impl CurveTurbine {
             Some(_) => self.scales_at(speed_rad_s),
         };
         let pass = self.gaussian_pass(&scales, flux_std_m3_s, self.rotor.is_none());
-        let last = LastGaussian {
-            conductance_m3_s_pa,
-            rotor_speed_rad_s: speed_rad_s,
-            pass,
-        };
-        memo.last = Some(last);
-        last
+        remember(conductance_m3_s_pa, speed_rad_s, pass, memo)
     }
 
     /// Records in `memo` a residual's pass computed elsewhere (the spectral joint Newton's
@@ -529,17 +520,12 @@ impl CurveTurbine {
         shaft_power_w: f64,
         memo: &mut GaussianMemo,
     ) -> LastGaussian {
-        let last = LastGaussian {
-            conductance_m3_s_pa,
-            rotor_speed_rad_s: speed_rad_s,
-            pass: GaussianPass {
-                ratio,
-                shaft_power_w,
-                electrical_power_w: 0.0,
-            },
+        let pass = GaussianPass {
+            ratio,
+            shaft_power_w,
+            electrical_power_w: 0.0,
         };
-        memo.last = Some(last);
-        last
+        remember(conductance_m3_s_pa, speed_rad_s, pass, memo)
     }
 
     /// The residual ln(G E[Qp]/E[Q²]) of a recorded pass.
@@ -628,6 +614,23 @@ impl CurveTurbine {
         }
         sum / total
     }
+}
+
+/// A residual's pass at conductance G (m³ s⁻¹ Pa⁻¹) and speed Ω (rad/s), kept in `memo` as the
+/// last one (the statistics take it).
+fn remember(
+    conductance_m3_s_pa: f64,
+    rotor_speed_rad_s: f64,
+    pass: GaussianPass,
+    memo: &mut GaussianMemo,
+) -> LastGaussian {
+    let last = LastGaussian {
+        conductance_m3_s_pa,
+        rotor_speed_rad_s,
+        pass,
+    };
+    memo.last = Some(last);
+    last
 }
 
 /// The Gaussian expectations' trapezoidal weights w_k = e^{−u_k²/2} (halved at u = 0 and 8),
@@ -790,8 +793,7 @@ impl PneumaticLaw for CurveTurbine {
             memo.last = None;
             return (conductance_m3_s_pa / self.conductance_without_flow()).ln();
         }
-        let last = self.gaussian_pass_with(conductance_m3_s_pa, flux_std_m3_s, memo);
-        (conductance_m3_s_pa * last.pass.ratio).ln()
+        CurveTurbine::residual_of(&self.gaussian_pass_with(conductance_m3_s_pa, flux_std_m3_s, memo))
     }
     fn gaussian_fixed_point(
         &self,
